@@ -1,0 +1,13 @@
+// The one compiled module, tetrapore._core: one export function per area.
+#include <nanobind/nanobind.h>
+
+namespace nb = nanobind;
+
+void export_network(nb::module_& m);
+void export_packing(nb::module_& m);
+
+NB_MODULE(_core, m) {
+  m.doc() = "tetrapore's compiled kernels (private: use the tetrapore package)";
+  export_packing(m);
+  export_network(m);
+}

@@ -1,0 +1,89 @@
+#include "cgal/regular_triangulation.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+namespace tetrapore {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<
+    std::int64_t, K, CGAL::Regular_triangulation_vertex_base_3<K>>;
+// Hidden points are not kept: they would cost memory for nothing we use.
+using Cb = CGAL::Triangulation_cell_base_with_info_3<
+    std::int64_t, K,
+    CGAL::Regular_triangulation_cell_base_3<
+        K, CGAL::Triangulation_cell_base_3<K>, CGAL::Discard_hidden_points>>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb, CGAL::Sequential_tag>;
+using Rt = CGAL::Regular_triangulation_3<K, Tds>;
+using WPoint = K::Weighted_point_3;
+using Point = K::Point_3;
+
+// A wall is a sphere of radius L tangent to the wall plane at the middle of
+// the face. Its surface deviates from the plane by w^2 / (2 L) across a face of
+// width w, so L = 1e6 times the box size makes the combinatorics those of
+// the plane up to 5e-7 of the box size; every quantity computed later uses
+// the exact plane.
+constexpr double kFar = 1.0e6;
+
+}  // namespace
+
+RegularTriangulation regular_triangulation(const double* centres, const double* radii,
+                                           std::int64_t n, const Box& box) {
+  if (n <= 0) throw std::invalid_argument("regular_triangulation: no spheres");
+  double size = 0.0;
+  double mid[3];
+  for (int a = 0; a < 3; ++a) {
+    size = std::max(size, box.hi[a] - box.lo[a]);
+    mid[a] = 0.5 * (box.lo[a] + box.hi[a]);
+  }
+  const double far = kFar * size;
+
+  std::vector<std::pair<WPoint, std::int64_t>> points;
+  points.reserve(static_cast<std::size_t>(n) + 6);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      double c[3] = {mid[0], mid[1], mid[2]};
+      c[axis] = side == 0 ? box.lo[axis] - far : box.hi[axis] + far;
+      points.emplace_back(WPoint(Point(c[0], c[1], c[2]), far * far), wall_code(axis, side));
+    }
+  }
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double* p = centres + 3 * i;
+    points.emplace_back(WPoint(Point(p[0], p[1], p[2]), radii[i] * radii[i]), i);
+  }
+
+  Rt rt;
+  rt.insert(points.begin(), points.end());  // spatially sorted inside CGAL
+
+  RegularTriangulation out;
+  out.hidden.assign(static_cast<std::size_t>(n), 1);
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+    if (v->info() >= 0) out.hidden[static_cast<std::size_t>(v->info())] = 0;
+  }
+
+  std::int64_t index = 0;
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) c->info() = index++;
+  out.cells.resize(static_cast<std::size_t>(index));
+  out.neighbours.resize(static_cast<std::size_t>(index));
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+    auto& cell = out.cells[static_cast<std::size_t>(c->info())];
+    auto& next = out.neighbours[static_cast<std::size_t>(c->info())];
+    for (int k = 0; k < 4; ++k) {
+      cell[k] = c->vertex(k)->info();
+      auto nb = c->neighbor(k);
+      next[k] = rt.is_infinite(nb) ? -1 : nb->info();
+    }
+  }
+  return out;
+}
+
+}  // namespace tetrapore

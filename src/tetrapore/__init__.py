@@ -1,0 +1,34 @@
+"""tetrapore: pore-scale quasi-static two-phase flow in dense sphere packings.
+
+The pipeline, one subpackage a step:
+
+- `tetrapore.packing`: sphere packings (validated, read, written, lattices, DEM);
+- `tetrapore.network`: the pore network of the regular triangulation, exact
+  pore volumes and MS-P entry pressures;
+- `tetrapore.displacement`: quasi-static primary drainage with trapping;
+- `tetrapore.results`: ensembles, figures and ParaView files.
+
+All quantities are SI: metres, pascals, N/m; angles in radians inside the
+code (the fronts that take angles say which unit they accept).
+"""
+
+from tetrapore.packing import (
+    Packing,
+    PackingError,
+    PackingWarning,
+    fcc_packing,
+    read_packing,
+    simple_cubic_packing,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Packing",
+    "PackingError",
+    "PackingWarning",
+    "__version__",
+    "fcc_packing",
+    "read_packing",
+    "simple_cubic_packing",
+]
