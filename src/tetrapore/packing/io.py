@@ -39,7 +39,9 @@ def read_packing(path, **kwargs) -> Packing:
     try:
         text = path.read_text()
     except UnicodeDecodeError:
-        raise PackingError(f"{path} is not a text file; tetrapore reads 'x y z r' text lines") from None
+        raise PackingError(
+            f"{path} is not a text file; tetrapore reads 'x y z r' text lines"
+        ) from None
     box, metadata, rows = None, {}, []
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -54,7 +56,9 @@ def read_packing(path, **kwargs) -> Packing:
                 try:
                     metadata = json.loads(words[1])
                 except json.JSONDecodeError as exc:
-                    raise PackingError(f"{path}:{number}: meta line is not valid JSON ({exc})") from None
+                    raise PackingError(
+                        f"{path}:{number}: meta line is not valid JSON ({exc})"
+                    ) from None
             continue
         rows.append(_numbers(stripped, 4, path, number, "sphere line 'x y z r'"))
     if not rows:
@@ -84,4 +88,6 @@ def _numbers(text: str, count: int, path, number: int, what: str) -> np.ndarray:
     try:
         return np.array([float(f) for f in fields])
     except ValueError:
-        raise PackingError(f"{path}:{number}: {what} has a field that is not a number: {text!r}") from None
+        raise PackingError(
+            f"{path}:{number}: {what} has a field that is not a number: {text!r}"
+        ) from None

@@ -38,14 +38,19 @@ def fcc_packing(cells=2, radius: float = 1.0) -> Packing:
     nx, ny, nz = _cells(cells)
     r = positive_number(radius, "radius")
     half = np.sqrt(2.0) * r  # half the cubic cell side
-    i, j, k = np.meshgrid(np.arange(2 * nx + 1), np.arange(2 * ny + 1), np.arange(2 * nz + 1),
-                          indexing="ij")
+    i, j, k = np.meshgrid(
+        np.arange(2 * nx + 1), np.arange(2 * ny + 1), np.arange(2 * nz + 1), indexing="ij"
+    )
     keep = (i + j + k) % 2 == 0
     centres = half * np.column_stack([i[keep], j[keep], k[keep]]).astype(float)
     hi = half * np.array([2 * nx, 2 * ny, 2 * nz], float)
     box = np.array([[-r, -r, -r], hi + r])
-    return Packing(centres, np.full(len(centres), r), box,
-                   metadata={"lattice": "fcc", "cells": [nx, ny, nz], "radius": r})
+    return Packing(
+        centres,
+        np.full(len(centres), r),
+        box,
+        metadata={"lattice": "fcc", "cells": [nx, ny, nz], "radius": r},
+    )
 
 
 def simple_cubic_packing(cells=3, radius: float = 1.0) -> Packing:
@@ -63,5 +68,9 @@ def simple_cubic_packing(cells=3, radius: float = 1.0) -> Packing:
     i, j, k = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
     centres = 2 * r * np.column_stack([i.ravel(), j.ravel(), k.ravel()]).astype(float)
     box = np.array([[-r, -r, -r], 2 * r * np.array([nx, ny, nz], float) - r])
-    return Packing(centres, np.full(len(centres), r), box,
-                   metadata={"lattice": "simple cubic", "cells": [nx, ny, nz], "radius": r})
+    return Packing(
+        centres,
+        np.full(len(centres), r),
+        box,
+        metadata={"lattice": "simple cubic", "cells": [nx, ny, nz], "radius": r},
+    )

@@ -59,6 +59,8 @@ class Packing:
     """
 
     def __init__(self, centres, radii, box, *, metadata=None, wall_tolerance=WALL_TOLERANCE):
+        if np.size(radii) == 0 and np.size(centres) == 0:
+            raise PackingError("a packing needs at least one sphere; the input has none")
         try:
             centres = as_float_array(centres, "centres", ndim=2, width=3)
             radii = as_float_array(radii, "radii", ndim=1)
@@ -178,7 +180,9 @@ def lens_volume(r1, r2, d):
 
     Zero when they do not overlap; valid for |r1 - r2| < d (no sphere inside the other).
     """
-    r1, r2, d = np.broadcast_arrays(np.asarray(r1, float), np.asarray(r2, float), np.asarray(d, float))
+    r1, r2, d = np.broadcast_arrays(
+        np.asarray(r1, float), np.asarray(r2, float), np.asarray(d, float)
+    )
     h = np.clip(r1 + r2 - d, 0.0, None)
     with np.errstate(invalid="ignore", divide="ignore"):
         v = np.pi * h**2 * (d**2 + 2 * d * (r1 + r2) - 3 * (r1 - r2) ** 2) / (12 * d)
@@ -194,12 +198,14 @@ def _check(centres, radii, box, wall_tolerance) -> None:
     lo, hi = box
     if box.shape != (2, 3) or np.any(hi <= lo):
         raise PackingError(
-            f"box must be [[xmin, ymin, zmin], [xmax, ymax, zmax]] with min < max, got {box.tolist()}"
+            "box must be [[xmin, ymin, zmin], [xmax, ymax, zmax]] with min < max, "
+            f"got {box.tolist()}"
         )
     bad = np.nonzero(radii <= 0)[0]
     if len(bad):
         raise PackingError(
-            f"radii must be > 0 (metres); spheres {_list(bad)} have radius {_list_values(radii[bad])}"
+            f"radii must be > 0 (metres); spheres {_list(bad)} have radius "
+            f"{_list_values(radii[bad])}"
         )
     outside = np.nonzero(np.any((centres < lo) | (centres > hi), axis=1))[0]
     if len(outside):

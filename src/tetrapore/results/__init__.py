@@ -1,0 +1,1 @@
+"""Step 4 of the pipeline: ensembles, figures and ParaView files."""
