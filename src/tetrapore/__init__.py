@@ -12,6 +12,7 @@ All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
 """
 
+from tetrapore.network import PoreNetwork
 from tetrapore.packing import (
     Packing,
     PackingError,
@@ -27,6 +28,7 @@ __all__ = [
     "Packing",
     "PackingError",
     "PackingWarning",
+    "PoreNetwork",
     "__version__",
     "fcc_packing",
     "read_packing",

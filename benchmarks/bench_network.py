@@ -1,0 +1,107 @@
+"""Benchmark: pore network of dense random polydisperse packings (1e4, 1e5, 1e6 spheres).
+
+Times triangulation, pore geometry and throats (MS-P) separately and records
+wall time and peak memory (each size in its own process, so that the peak is
+its own) to benchmarks/results/network.md.
+
+    .venv/bin/python benchmarks/bench_network.py [--sizes 10000 100000 1000000] [--threads 2]
+
+The packings are face-centred cubic sites jittered by 10 % of the spacing,
+with radii uniform in [0.6, 1.0] of half the nearest-neighbour distance
+(porosity about 0.55 to 0.6, 6.4 to 6.6 cells a sphere like DEM packings);
+DEM packings of 1e6 spheres take too long to make for a benchmark of the network.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def dense_packing(n: int, seed: int = 0):
+    import tetrapore as tp
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(seed)
+    cells = max(1, round((n / 4) ** (1 / 3)))
+    a = 1.0e-3  # cubic cell side (m)
+    base = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
+    g = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
+    c = ((g + base).reshape(-1, 3) + 0.25) * a
+    c += rng.uniform(-0.1, 0.1, c.shape) * a / np.sqrt(2)
+    d = cKDTree(c).query(c, 2)[0][:, 1]
+    r = 0.5 * d * rng.uniform(0.6, 1.0, len(c))
+    box = np.array([[0, 0, 0], [cells * a] * 3])
+    r = np.minimum(r, np.minimum(c - box[0], box[1] - c).min(1))
+    return tp.Packing(c, r, box)
+
+
+def one(n: int, threads: int) -> dict:
+    import tetrapore as tp
+
+    t = time.perf_counter()
+    packing = dense_packing(n)
+    made = time.perf_counter() - t
+    t = time.perf_counter()
+    net = tp.PoreNetwork.from_packing(packing, threads=threads)
+    total = time.perf_counter() - t
+    return {
+        "spheres": packing.n,
+        "pores": net.n_pores,
+        "throats": net.n_throats,
+        "packing_s": made,
+        **net.timings,
+        "network_s": total,
+        "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--one", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "network.md"))
+    args = ap.parse_args()
+    if args.one:
+        print(json.dumps(one(args.one, args.threads)))
+        return
+    rows = []
+    for n in args.sizes:
+        res = subprocess.run([sys.executable, __file__, "--one", str(n), "--threads",
+                              str(args.threads)], capture_output=True, text=True, check=True)
+        row = json.loads(res.stdout.strip().splitlines()[-1])
+        rows.append(row)
+        print(row, flush=True)
+    cpu = platform.processor() or platform.machine()
+    lines = [
+        "# Network benchmark",
+        "",
+        f"Machine: {platform.node()}, {cpu}, {len(__import__('os').sched_getaffinity(0))} cores, "
+        f"Python {platform.python_version()}. Threads: {args.threads}.",
+        f"Command: `.venv/bin/python benchmarks/bench_network.py --sizes {' '.join(map(str, args.sizes))} "
+        f"--threads {args.threads}`",
+        "",
+        "| spheres | pores | throats | triangulation s | pore geometry s | throats (MS-P) s "
+        "| network total s | peak MiB |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['spheres']} | {r['pores']} | {r['throats']} | {r['triangulation_s']:.2f} "
+            f"| {r['pores_s']:.2f} | {r['throats_s']:.2f} | {r['network_s']:.2f} | {r['peak_mib']:.0f} |"
+        )
+    Path(args.out).write_text("\n".join(lines) + "\n")
+    print(f"written to {args.out}")
+
+
+if __name__ == "__main__":
+    main()

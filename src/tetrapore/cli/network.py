@@ -1,0 +1,34 @@
+"""`tetrapore network PACKING`: build the pore network, print its summary, save its arrays."""
+
+from __future__ import annotations
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "network",
+        help="build the pore network of a packing file and print its summary",
+        description="Build the regular-triangulation pore network of PACKING (a text file, "
+        "metres) and print counts, porosities and entry-pressure percentiles (Pa and P*).",
+    )
+    p.add_argument("packing", help="packing file: '# box ...' line, then 'x y z r' lines (m)")
+    p.add_argument("--sigma", type=float, default=0.0728, help="interfacial tension, N/m")
+    p.add_argument("--theta-deg", type=float, default=0.0,
+                   help="contact angle through the wetting phase, degrees (default 0)")
+    p.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
+    p.add_argument("--out", metavar="FILE.npz", help="write every network array to FILE.npz")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import tetrapore as tp
+
+    packing = tp.read_packing(args.packing)
+    net = tp.PoreNetwork.from_packing(packing, theta=args.theta_deg, degrees=True,
+                                      threads=args.threads)
+    print(net.summary(sigma=args.sigma))
+    t = net.timings
+    print(f"  time: triangulation {t['triangulation_s']:.3f} s, pores {t['pores_s']:.3f} s, "
+          f"throats {t['throats_s']:.3f} s")
+    if args.out:
+        print(f"arrays written to {net.save(args.out)}")
+    return 0
