@@ -1,0 +1,83 @@
+// Bindings of the MS-P entry radius of throat cross-sections (SPEC 4.3).
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/string.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "arrays.h"
+#include "common/parallel_for.h"
+#include "network/entry_radius.h"
+
+namespace nb = nanobind;
+using namespace tetrapore_bindings;
+
+namespace {
+
+using CSections = nb::ndarray<const double, nb::shape<-1, 3, 6>, nb::c_contig, nb::device::cpu>;
+
+nb::dict entry_radii(CSections solids, CDoubles theta, int threads, bool reorient) {
+  const std::int64_t t = static_cast<std::int64_t>(solids.shape(0));
+  if (static_cast<std::int64_t>(theta.shape(0)) != t)
+    throw std::invalid_argument("theta must have one value per section (" + std::to_string(t) +
+                                "), got " + std::to_string(theta.shape(0)));
+  if (threads < 0) throw std::invalid_argument("threads must be 0 (all cores) or positive");
+  std::vector<double> r_entry(t), r_ins(t), r_min(t), area(t), a_nw(t), l_nw(t), l_ns(t);
+  std::vector<std::int64_t> status(t);
+  const double* in = solids.data();
+  const double* th = theta.data();
+  {
+    nb::gil_scoped_release release;
+    tetrapore::parallel_for(t, threads, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t k = begin; k < end; ++k) {
+        tetrapore::ThroatSection sec;
+        for (int i = 0; i < 3; ++i) {
+          const double* row = in + 18 * k + 6 * i;
+          tetrapore::Solid2& s = sec.solid[i];
+          s.is_line = row[0] != 0;
+          s.x = row[1];
+          s.y = row[2];
+          s.r = row[3];
+          s.nx = row[4];
+          s.ny = row[5];
+        }
+        try {
+          if (reorient) sec = tetrapore::orient_counter_clockwise(sec);
+          const tetrapore::EntryRadius e = tetrapore::entry_radius(sec, th[k]);
+          r_entry[k] = e.r_entry;
+          r_ins[k] = e.r_inscribed;
+          r_min[k] = e.r_min;
+          area[k] = e.void_area;
+          a_nw[k] = e.area_nw;
+          l_nw[k] = e.length_nw;
+          l_ns[k] = e.length_ns;
+          status[k] = e.status;
+        } catch (const std::invalid_argument& err) {
+          throw std::invalid_argument("section " + std::to_string(k) + ": " + err.what());
+        }
+      }
+    });
+  }
+  const std::size_t n = static_cast<std::size_t>(t);
+  nb::dict out;
+  out["r_entry"] = to_numpy(std::move(r_entry), {n});
+  out["r_inscribed"] = to_numpy(std::move(r_ins), {n});
+  out["r_min"] = to_numpy(std::move(r_min), {n});
+  out["void_area"] = to_numpy(std::move(area), {n});
+  out["area_nw"] = to_numpy(std::move(a_nw), {n});
+  out["length_nw"] = to_numpy(std::move(l_nw), {n});
+  out["length_ns"] = to_numpy(std::move(l_ns), {n});
+  out["status"] = to_numpy(std::move(status), {n});
+  return out;
+}
+
+}  // namespace
+
+void export_entry_radius(nb::module_& m) {
+  m.def("entry_radii", &entry_radii, nb::arg("solids"), nb::arg("theta"),
+        nb::arg("threads") = 1, nb::arg("reorient") = true,
+        "MS-P entry radii of T throat sections. solids (T,3,6) rows [is_line, x, y, r, nx, ny] "
+        "(m), theta (T,) radians -> dict of (T,) arrays r_entry, r_inscribed, r_min, "
+        "void_area, area_nw, length_nw, length_ns (SI), status (int64).");
+}

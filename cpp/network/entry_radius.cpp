@@ -1,0 +1,649 @@
+// MS-P entry radius of a throat cross-section: see entry_radius.h for the
+// physics, the bracket and the clamping rule.
+//
+// Conventions used throughout: the section polygon is counter-clockwise; pair
+// k joins solid k ("first") to solid k+1 ("second"); its meniscus centre lies
+// to the left of the directed polygon edge from the first solid's anchor to
+// the second's. The NW boundary is traversed counter-clockwise (NW domain on
+// the left): the circle pieces clockwise about their centres, the menisci
+// counter-clockwise about theirs. Everything is computed in normalised
+// coordinates (polygon centred at the origin, lengths over sqrt(polygon
+// area)) so that Green's theorem loses no digits to far-away origins and the
+// result is exactly scale and translation covariant up to round-off.
+#include "network/entry_radius.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace tetrapore {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+struct V {
+  double x, y;
+};
+inline V operator+(V a, V b) { return {a.x + b.x, a.y + b.y}; }
+inline V operator-(V a, V b) { return {a.x - b.x, a.y - b.y}; }
+inline V operator*(double s, V a) { return {s * a.x, s * a.y}; }
+inline double dot(V a, V b) { return a.x * b.x + a.y * b.y; }
+inline double cross(V a, V b) { return a.x * b.y - a.y * b.x; }
+inline V perp(V a) { return {-a.y, a.x}; }  // rotated by +90 degrees
+inline double norm(V a) { return std::sqrt(dot(a, a)); }
+
+enum Kind { kCC, kCL, kLC, kLL };
+
+/// Validated, normalised section with everything that does not depend on r.
+struct Section {
+  bool line[3];
+  V c[3];
+  double R[3];  // circles
+  V p[3], n[3];  // lines: a point, the unit normal into the void
+  double ct, st;  // cos, sin theta
+  int kind[3];    // pair k = (k, k+1)
+  V e[3];         // CC: unit vector c_i -> c_j
+  double D[3];    // CC: centre distance
+  double hgt[3];  // CL / LC: height of the circle's centre above the line
+  V w[3];         // right of the pair's edge: from the meniscus towards its corner
+  V v[3];         // LL: n_i . v = n_j . v = 1
+  bool has_x[3];  // the two solids meet: X is their corner point on the interior side
+  V xpt[3];
+  V poly[4];
+  int nv;
+  double scale;  // metres per normalised unit
+};
+
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+
+V foot(V c, V p, V n) { return c - dot(n, c - p) * n; }
+
+V line_corner(V p1, V n1, V p2, V n2) {
+  const double det = cross(n1, n2);
+  const double b1 = dot(n1, p1), b2 = dot(n2, p2);
+  return {(b1 * n2.y - b2 * n1.y) / det, (n1.x * b2 - n2.x * b1) / det};
+}
+
+/// Polygon vertices (section order) from raw solids; returns the count.
+int build_polygon(const ThroatSection& s, V out[4]) {
+  int nv = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Solid2& a = s.solid[i];
+    if (!a.is_line) {
+      out[nv++] = {a.x, a.y};
+      continue;
+    }
+    const V p{a.x, a.y}, n{a.nx, a.ny};
+    const Solid2& prev = s.solid[(i + 2) % 3];
+    const Solid2& next = s.solid[(i + 1) % 3];
+    // A corner between two walls is pushed once, by the first of the two.
+    if (!prev.is_line) out[nv++] = foot({prev.x, prev.y}, p, n);
+    if (!next.is_line)
+      out[nv++] = foot({next.x, next.y}, p, n);
+    else
+      out[nv++] = line_corner(p, n, {next.x, next.y}, {next.nx, next.ny});
+  }
+  return nv;
+}
+
+/// Checks the raw solids one by one (everything the polygon needs).
+void check_solids(const ThroatSection& s) {
+  int lines = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Solid2& a = s.solid[i];
+    const std::string who = "solid " + std::to_string(i);
+    if (!std::isfinite(a.x) || !std::isfinite(a.y))
+      fail(who + " has a non-finite position; give finite coordinates in metres");
+    if (a.is_line) {
+      ++lines;
+      if (!std::isfinite(a.nx) || !std::isfinite(a.ny))
+        fail(who + " (wall) has a non-finite normal; give a finite unit normal");
+      const double len = std::hypot(a.nx, a.ny);
+      if (std::fabs(len - 1.0) > 1e-9)
+        fail(who + " (wall) normal has length " + std::to_string(len) +
+             "; give a unit normal pointing into the void");
+    } else {
+      if (!std::isfinite(a.r) || !(a.r > 0))
+        fail(who + " (circle) radius must be finite and > 0, got " + std::to_string(a.r));
+    }
+  }
+  if (lines == 3) fail("a throat section needs at least one circle; three walls were given");
+  for (int i = 0; i < 3; ++i) {
+    const Solid2& a = s.solid[i];
+    for (int j = i + 1; j < 3; ++j) {
+      const Solid2& b = s.solid[j];
+      if (!a.is_line && !b.is_line) {
+        const double d = std::hypot(b.x - a.x, b.y - a.y);
+        if (!(d > std::max(a.r, b.r)))
+          fail("the centre of circle " + std::to_string(d < a.r ? j : i) +
+               " lies inside circle " + std::to_string(d < a.r ? i : j) +
+               "; such overlaps are not a valid packing, separate the spheres");
+      } else if (a.is_line != b.is_line) {
+        const Solid2& l = a.is_line ? a : b;
+        const Solid2& c = a.is_line ? b : a;
+        const double h = l.nx * (c.x - l.x) + l.ny * (c.y - l.y);
+        if (!(h > 0))
+          fail("the centre of circle " + std::to_string(a.is_line ? j : i) +
+               " is not on the void side of wall " + std::to_string(a.is_line ? i : j) +
+               "; flip the wall normal or move the circle");
+      } else {
+        const double c = a.nx * b.ny - a.ny * b.nx;
+        if (std::fabs(c) < 1e-9)
+          fail("walls " + std::to_string(i) + " and " + std::to_string(j) +
+               " are parallel; a section with two walls needs walls that meet");
+      }
+    }
+  }
+}
+
+/// Twice the signed area of the polygon, and whether every turn is strictly left.
+double polygon_area2(const V* poly, int nv, bool* convex_ccw) {
+  double a2 = 0, perim2 = 0;
+  for (int k = 0; k < nv; ++k) {
+    a2 += cross(poly[k], poly[(k + 1) % nv]);
+    const V ed = poly[(k + 1) % nv] - poly[k];
+    perim2 += dot(ed, ed);
+  }
+  bool ok = true;
+  for (int k = 0; k < nv; ++k) {
+    const V e1 = poly[(k + 1) % nv] - poly[k];
+    const V e2 = poly[(k + 2) % nv] - poly[(k + 1) % nv];
+    if (!(cross(e1, e2) > 1e-10 * perim2)) ok = false;
+  }
+  *convex_ccw = ok;
+  return a2;
+}
+
+Section prepare(const ThroatSection& raw, double theta) {
+  if (!std::isfinite(theta) || theta < 0 || !(theta < kPi / 2))
+    fail("contact angle theta must be in [0, pi/2) radians, got " + std::to_string(theta));
+  check_solids(raw);
+  V poly[4];
+  const int nv = build_polygon(raw, poly);
+  bool convex = false;
+  const double a2 = polygon_area2(poly, nv, &convex);
+  if (!convex) {
+    if (a2 < 0)
+      fail("the solids are in clockwise order (or the section is degenerate); "
+           "give them counter-clockwise (orient_counter_clockwise does it)");
+    fail("the section polygon is degenerate (collinear or coincident vertices); "
+         "such a facet has no cross-section, drop it");
+  }
+  Section s{};
+  V shift{0, 0};
+  for (int k = 0; k < nv; ++k) shift = shift + poly[k];
+  shift = (1.0 / nv) * shift;
+  s.scale = std::sqrt(0.5 * a2);
+  const double inv = 1.0 / s.scale;
+  s.nv = nv;
+  for (int k = 0; k < nv; ++k) s.poly[k] = inv * (poly[k] - shift);
+  for (int i = 0; i < 3; ++i) {
+    const Solid2& a = raw.solid[i];
+    s.line[i] = a.is_line;
+    if (a.is_line) {
+      const double len = std::hypot(a.nx, a.ny);
+      s.n[i] = {a.nx / len, a.ny / len};
+      s.p[i] = inv * (V{a.x, a.y} - shift);
+    } else {
+      s.c[i] = inv * (V{a.x, a.y} - shift);
+      s.R[i] = a.r * inv;
+    }
+  }
+  s.ct = std::cos(theta);
+  s.st = std::sin(theta);
+  for (int k = 0; k < 3; ++k) {
+    const int i = k, j = (k + 1) % 3;
+    s.has_x[k] = false;
+    if (!s.line[i] && !s.line[j]) {
+      s.kind[k] = kCC;
+      const V d = s.c[j] - s.c[i];
+      s.D[k] = norm(d);
+      s.e[k] = (1.0 / s.D[k]) * d;
+      s.w[k] = {s.e[k].y, -s.e[k].x};
+      if (s.D[k] < s.R[i] + s.R[j]) {
+        const double a0 = (s.R[i] * s.R[i] - s.R[j] * s.R[j] + s.D[k] * s.D[k]) / (2 * s.D[k]);
+        const double h0 = std::sqrt(std::max(0.0, s.R[i] * s.R[i] - a0 * a0));
+        s.has_x[k] = true;
+        s.xpt[k] = s.c[i] + a0 * s.e[k] + h0 * perp(s.e[k]);
+      }
+    } else if (!s.line[i]) {
+      s.kind[k] = kCL;
+      const V n = s.n[j];
+      s.hgt[k] = dot(n, s.c[i] - s.p[j]);
+      s.w[k] = perp(n);
+      if (s.hgt[k] < s.R[i]) {
+        s.has_x[k] = true;
+        const double t = std::sqrt(s.R[i] * s.R[i] - s.hgt[k] * s.hgt[k]);
+        s.xpt[k] = s.c[i] - s.hgt[k] * n - t * perp(n);
+      }
+    } else if (!s.line[j]) {
+      s.kind[k] = kLC;
+      const V n = s.n[i];
+      s.hgt[k] = dot(n, s.c[j] - s.p[i]);
+      s.w[k] = {n.y, -n.x};
+      if (s.hgt[k] < s.R[j]) {
+        s.has_x[k] = true;
+        const double t = std::sqrt(s.R[j] * s.R[j] - s.hgt[k] * s.hgt[k]);
+        s.xpt[k] = s.c[j] - s.hgt[k] * n + t * perp(n);
+      }
+    } else {
+      s.kind[k] = kLL;
+      const V ni = s.n[i], nj = s.n[j];
+      const double det = cross(ni, nj);
+      s.v[k] = {(nj.y - ni.y) / det, (ni.x - nj.x) / det};
+      s.has_x[k] = true;
+      s.xpt[k] = line_corner(s.p[i], ni, s.p[j], nj);
+      s.w[k] = {0, 0};
+    }
+  }
+  return s;
+}
+
+struct Eval {
+  double area, lnw, lns;  // A_n, L_nw, L_ns
+  double valid;           // min over solid pieces of their signed extent: >= 0 when simple
+};
+
+/// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
+Eval evaluate(const Section& s, double r) {
+  const double delta = r * s.ct, rs = r * s.st;
+  double d[3];
+  for (int i = 0; i < 3; ++i)
+    d[i] = s.line[i] ? 0 : std::sqrt(s.R[i] * s.R[i] + r * r + 2 * s.R[i] * delta);
+  V pc[3], qc[3];  // pc[i]: contact on solid i of meniscus (i, i+1); qc[j]: of (j-1, j)
+  double a2 = 0, lnw = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int i = k, j = (k + 1) % 3;
+    V m;
+    switch (s.kind[k]) {
+      case kCC: {
+        const double a = (d[i] * d[i] - d[j] * d[j] + s.D[k] * s.D[k]) / (2 * s.D[k]);
+        const double h = std::sqrt(std::max(0.0, d[i] * d[i] - a * a));
+        m = s.c[i] + a * s.e[k] + h * perp(s.e[k]);
+        break;
+      }
+      case kCL: {
+        const double dz = s.hgt[k] - delta;
+        const double t = std::sqrt(std::max(0.0, d[i] * d[i] - dz * dz));
+        m = s.c[i] - dz * s.n[j] - t * perp(s.n[j]);
+        break;
+      }
+      case kLC: {
+        const double dz = s.hgt[k] - delta;
+        const double t = std::sqrt(std::max(0.0, d[j] * d[j] - dz * dz));
+        m = s.c[j] - dz * s.n[i] + t * perp(s.n[i]);
+        break;
+      }
+      default:
+        m = s.xpt[k] + delta * s.v[k];
+    }
+    // Contact points: the intersection of the meniscus circle with the solid
+    // on the corner side (right of centre->meniscus for the first solid, left
+    // for the second); closed forms of the circle-circle intersection.
+    V p, q;
+    if (!s.line[i]) {
+      const V u = (1.0 / d[i]) * (m - s.c[i]);
+      p = s.c[i] + (s.R[i] * (s.R[i] + delta) / d[i]) * u - (s.R[i] * rs / d[i]) * perp(u);
+    } else {
+      p = m - delta * s.n[i] - rs * perp(s.n[i]);
+    }
+    if (!s.line[j]) {
+      const V u = (1.0 / d[j]) * (m - s.c[j]);
+      q = s.c[j] + (s.R[j] * (s.R[j] + delta) / d[j]) * u + (s.R[j] * rs / d[j]) * perp(u);
+    } else {
+      q = m - delta * s.n[j] + rs * perp(s.n[j]);
+    }
+    const V pm = p - m, qm = q - m;
+    double beta = std::atan2(cross(pm, qm), dot(pm, qm));
+    // A meniscus of nearly pi (a gap just bridged, theta = 0) is positive when
+    // it faces the corner; atan2 alone cannot tell +pi from -pi.
+    if (beta < -0.5 * kPi && cross(pm, s.w[k]) > 0) beta += 2 * kPi;
+    if (beta < 0) {
+      // The meniscus would turn inside out: a dry corner (see the header).
+      p = q = s.has_x[k] ? s.xpt[k] : 0.5 * (p + q);
+      beta = 0;
+    } else {
+      a2 += r * r * beta + cross(m, qm - pm);
+      lnw += r * beta;
+    }
+    pc[i] = p;
+    qc[j] = q;
+  }
+  double lns = 0, valid = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const V p = pc[i], q = qc[i];
+    if (!s.line[i]) {
+      const V pr = p - s.c[i], qr = q - s.c[i];
+      const double phi = std::atan2(cross(pr, qr), dot(pr, qr));
+      lns += s.R[i] * phi;
+      a2 += -s.R[i] * s.R[i] * phi + cross(s.c[i], p - q);
+      valid = std::min(valid, s.R[i] * phi);
+    } else {
+      const V t{s.n[i].y, -s.n[i].x};
+      const double len = dot(p - q, t);
+      lns += len;
+      a2 += cross(q, p);
+      valid = std::min(valid, len);
+    }
+  }
+  return {0.5 * a2, lnw, lns, valid};
+}
+
+/// Smallest r (normalised) at which the meniscus of pair k exists.
+double pair_r_min(const Section& s, int k) {
+  const int i = k, j = (k + 1) % 3;
+  double a, b, c0;  // a r^2 + 2 b r + c0 = 0 with c0 < 0, a >= 0
+  if (s.kind[k] == kCC) {
+    const double D = s.D[k];
+    if (D <= s.R[i] + s.R[j]) return 0;
+    // d_i + d_j = D, squared twice.
+    const double kk = (s.R[j] - s.R[i]) * s.ct / D;
+    const double e0 = (D * D + s.R[j] * s.R[j] - s.R[i] * s.R[i]) / (2 * D);
+    a = 1 - kk * kk;
+    b = s.R[j] * s.ct - e0 * kk;
+    c0 = s.R[j] * s.R[j] - e0 * e0;
+  } else if (s.kind[k] == kLL) {
+    return 0;
+  } else {
+    const double R = s.R[s.kind[k] == kCL ? i : j], h = s.hgt[k];
+    if (h <= R) return 0;
+    // d = h - r cos(theta), squared.
+    a = s.st * s.st;
+    b = s.ct * (R + h);
+    c0 = R * R - h * h;
+  }
+  const double disc = std::sqrt(std::max(0.0, b * b - a * c0));
+  return b >= 0 ? -c0 / (b + disc) : (-b + disc) / a;
+}
+
+bool inside_polygon(const Section& s, V x) {
+  for (int k = 0; k < s.nv; ++k) {
+    const V a = s.poly[k], b = s.poly[(k + 1) % s.nv];
+    if (cross(b - a, x - a) < -1e-12) return false;
+  }
+  return true;
+}
+
+/// Radius of the circle tangent to the three solids (externally to circles,
+/// on the void side of lines): Apollonius' problem, reduced to a quadratic.
+double inscribed_radius(const Section& s) {
+  struct Eq {
+    V a;
+    double b0, b1;  // a . x = b0 + b1 r
+  } eq[2];
+  int ne = 0, base = -1, prev_circle = -1;
+  for (int i = 0; i < 3; ++i) {
+    if (s.line[i]) {
+      eq[ne++] = {s.n[i], dot(s.n[i], s.p[i]), 1.0};
+    } else if (base < 0) {
+      base = prev_circle = i;
+    } else {
+      const int a = prev_circle;
+      eq[ne++] = {2.0 * (s.c[i] - s.c[a]),
+                  s.R[a] * s.R[a] - s.R[i] * s.R[i] - dot(s.c[a], s.c[a]) + dot(s.c[i], s.c[i]),
+                  2 * (s.R[a] - s.R[i])};
+    }
+  }
+  const double det = cross(eq[0].a, eq[1].a);
+  auto solve = [&](double r0, double r1) {
+    return V{(r0 * eq[1].a.y - r1 * eq[0].a.y) / det, (eq[0].a.x * r1 - eq[1].a.x * r0) / det};
+  };
+  const V x0 = solve(eq[0].b0, eq[1].b0), x1 = solve(eq[0].b1, eq[1].b1);
+  const V g = x0 - s.c[base];
+  const double R = s.R[base];
+  const double qa = dot(x1, x1) - 1, qb = dot(x1, g) - R, qc = dot(g, g) - R * R;
+  double roots[2];
+  int nr = 0;
+  if (std::fabs(qa) < 1e-14) {
+    if (qb != 0) roots[nr++] = -qc / (2 * qb);
+  } else {
+    const double disc = qb * qb - qa * qc;
+    if (disc >= 0) {
+      const double sq = std::sqrt(disc);
+      const double t = qb >= 0 ? -(qb + sq) : -(qb - sq);  // stable pair of roots
+      roots[nr++] = t / qa;
+      if (t != 0) roots[nr++] = qc / t;
+    }
+  }
+  double best = -1, best_out = -1;
+  for (int k = 0; k < nr; ++k) {
+    const double r = roots[k];
+    if (!(r > 0) || !std::isfinite(r)) continue;
+    if (inside_polygon(s, x0 + r * x1)) {
+      if (best < 0 || r < best) best = r;
+    } else if (best_out < 0 || r < best_out) {
+      best_out = r;
+    }
+  }
+  if (best < 0) best = best_out;
+  if (best < 0)
+    fail("no circle touches all three solids of this section (degenerate geometry); "
+         "check the section's solids");
+  return best;
+}
+
+// ---- void area: Green's theorem over the boundary of polygon minus discs ----
+
+bool in_any_disc(const Section& s, V x, int skip) {
+  for (int i = 0; i < 3; ++i)
+    if (i != skip && !s.line[i] && dot(x - s.c[i], x - s.c[i]) < s.R[i] * s.R[i]) return true;
+  return false;
+}
+
+bool strictly_inside_polygon(const Section& s, V x) {
+  for (int k = 0; k < s.nv; ++k) {
+    const V a = s.poly[k], b = s.poly[(k + 1) % s.nv];
+    if (cross(b - a, x - a) <= 0) return false;
+  }
+  return true;
+}
+
+double void_area(const Section& s) {
+  double a2 = 0;
+  // Polygon edges, outside every disc.
+  for (int k = 0; k < s.nv; ++k) {
+    const V a = s.poly[k], b = s.poly[(k + 1) % s.nv], ab = b - a;
+    double t[8];
+    int nt = 0;
+    t[nt++] = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (s.line[i]) continue;
+      const V f = a - s.c[i];
+      const double qa = dot(ab, ab), qb = dot(f, ab), qc = dot(f, f) - s.R[i] * s.R[i];
+      const double disc = qb * qb - qa * qc;
+      if (disc <= 0) continue;
+      const double sq = std::sqrt(disc);
+      for (double tt : {(-qb - sq) / qa, (-qb + sq) / qa})
+        if (tt > 0 && tt < 1) t[nt++] = tt;
+    }
+    t[nt++] = 1;
+    std::sort(t, t + nt);
+    for (int m = 0; m + 1 < nt; ++m) {
+      const V p0 = a + t[m] * ab, p1 = a + t[m + 1] * ab;
+      if (!in_any_disc(s, 0.5 * (p0 + p1), -1)) a2 += cross(p0, p1);
+    }
+  }
+  // Circle arcs inside the polygon and outside the other discs, clockwise.
+  for (int i = 0; i < 3; ++i) {
+    if (s.line[i]) continue;
+    const V c = s.c[i];
+    const double R = s.R[i];
+    double ang[12];
+    int na = 0;
+    for (int k = 0; k < s.nv; ++k) {
+      const V a = s.poly[k], b = s.poly[(k + 1) % s.nv], ab = b - a;
+      const V f = a - c;
+      const double qa = dot(ab, ab), qb = dot(f, ab), qc = dot(f, f) - R * R;
+      const double disc = qb * qb - qa * qc;
+      if (disc < 0) continue;
+      const double sq = std::sqrt(disc);
+      for (double tt : {(-qb - sq) / qa, (-qb + sq) / qa})
+        if (tt >= 0 && tt <= 1) {
+          const V x = a + tt * ab - c;
+          ang[na++] = std::atan2(x.y, x.x);
+        }
+    }
+    for (int j = 0; j < 3; ++j) {
+      if (j == i || s.line[j]) continue;
+      const V dc = s.c[j] - c;
+      const double D = norm(dc);
+      if (D >= R + s.R[j]) continue;
+      const double a0 = (R * R - s.R[j] * s.R[j] + D * D) / (2 * D);
+      const double h0 = std::sqrt(std::max(0.0, R * R - a0 * a0));
+      const double base = std::atan2(dc.y, dc.x), half = std::atan2(h0, a0);
+      ang[na++] = base - half;
+      ang[na++] = base + half;
+    }
+    for (int m = 0; m < na; ++m) ang[m] = std::remainder(ang[m], 2 * kPi);
+    std::sort(ang, ang + na);
+    for (int m = 0; m < na; ++m) {
+      const double a0 = ang[m], a1 = m + 1 < na ? ang[m + 1] : ang[0] + 2 * kPi;
+      if (a1 - a0 <= 0) continue;
+      const double mid = 0.5 * (a0 + a1);
+      const V x = c + R * V{std::cos(mid), std::sin(mid)};
+      if (!strictly_inside_polygon(s, x) || in_any_disc(s, x, i)) continue;
+      const V p0 = c + R * V{std::cos(a0), std::sin(a0)};
+      const V p1 = c + R * V{std::cos(a1), std::sin(a1)};
+      a2 += -R * R * (a1 - a0) + cross(c, p0 - p1);
+    }
+  }
+  return 0.5 * a2;
+}
+
+// ---- root finding ------------------------------------------------------------
+
+/// Brent's method for f on [a, b] with f(a), f(b) of opposite signs.
+template <class F>
+double brent(F&& f, double a, double b, double fa, double fb, double tol) {
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int iter = 0; iter < 200; ++iter) {
+    if ((fb > 0 && fc > 0) || (fb < 0 && fc < 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
+    }
+    if (std::fabs(fc) < std::fabs(fb)) {
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
+    }
+    const double tol1 = 2 * kEps * std::fabs(b) + 0.5 * tol;
+    const double xm = 0.5 * (c - b);
+    if (std::fabs(xm) <= tol1 || fb == 0) return b;
+    if (std::fabs(e) >= tol1 && std::fabs(fa) > std::fabs(fb)) {
+      const double s = fb / fa;
+      double p, q;
+      if (a == c) {
+        p = 2 * xm * s;
+        q = 1 - s;
+      } else {
+        const double qq = fa / fc, rr = fb / fc;
+        p = s * (2 * xm * qq * (qq - rr) - (b - a) * (rr - 1));
+        q = (qq - 1) * (rr - 1) * (s - 1);
+      }
+      if (p > 0) q = -q;
+      p = std::fabs(p);
+      if (2 * p < std::min(3 * xm * q - std::fabs(tol1 * q), std::fabs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    b += std::fabs(d) > tol1 ? d : std::copysign(tol1, xm);
+    fb = f(b);
+  }
+  return b;
+}
+
+/// r F(r) = A_n - r (L_nw + L_ns cos theta): same sign as F, finite at r -> 0.
+inline double balance(const Section& s, const Eval& ev, double r) {
+  return ev.area - r * (ev.lnw + ev.lns * s.ct);
+}
+
+}  // namespace
+
+ThroatSection orient_counter_clockwise(const ThroatSection& section) {
+  check_solids(section);
+  V poly[4];
+  const int nv = build_polygon(section, poly);
+  bool convex = false;
+  if (polygon_area2(poly, nv, &convex) >= 0) return section;
+  ThroatSection out = section;
+  std::swap(out.solid[1], out.solid[2]);
+  return out;
+}
+
+EntryRadius entry_radius(const ThroatSection& section, double theta) {
+  const Section s = prepare(section, theta);
+  const double r_ins = inscribed_radius(s);
+  double r_min = 0;
+  for (int k = 0; k < 3; ++k) r_min = std::max(r_min, pair_r_min(s, k));
+  const double tol = 1e-13 * r_ins;  // normalised units are O(1): ~1e-12 relative
+
+  double rc;
+  int status;
+  if (r_min >= r_ins) {
+    rc = r_ins;
+    status = 3;
+  } else {
+    const double lo = std::max(r_min, 1e-9 * r_ins);
+    const Eval ev_lo = evaluate(s, lo);
+    const double h_lo = balance(s, ev_lo, lo);
+    // The first r (from below) at which a solid piece vanishes, in [lo, hi].
+    auto r_valid = [&](double hi, double g_hi) {
+      return brent([&](double r) { return evaluate(s, r).valid; }, lo, hi, ev_lo.valid, g_hi,
+                   tol);
+    };
+    if (ev_lo.valid < 0) {
+      rc = r_min;
+      status = 3;
+    } else if (r_min > 0 && h_lo <= 0) {
+      rc = r_min;
+      status = 1;
+    } else {
+      const Eval ev_hi = evaluate(s, r_ins);
+      const double h_hi = balance(s, ev_hi, r_ins);
+      if (h_hi >= 0) {
+        status = 2;
+        rc = ev_hi.valid >= 0 ? r_ins : r_valid(r_ins, ev_hi.valid);
+      } else {
+        rc = brent([&](double r) { return balance(s, evaluate(s, r), r); }, lo, r_ins, h_lo,
+                   h_hi, tol);
+        status = 0;
+        const double g = evaluate(s, rc).valid;
+        // For theta = 0 the pieces vanish exactly at r_inscribed: allow round-off there.
+        if (g < -1e-10) {
+          rc = r_valid(rc, g);
+          status = 2;
+        }
+      }
+    }
+  }
+  const Eval ev = evaluate(s, std::max(rc, 1e-9 * r_ins));
+  const double L = s.scale;
+  EntryRadius out;
+  out.r_entry = rc * L;
+  out.r_inscribed = r_ins * L;
+  out.r_min = r_min * L;
+  out.void_area = void_area(s) * L * L;
+  out.area_nw = ev.area * L * L;
+  out.length_nw = ev.lnw * L;
+  out.length_ns = ev.lns * L;
+  out.status = status;
+  return out;
+}
+
+}  // namespace tetrapore

@@ -1,0 +1,83 @@
+// Mayer-Stowe-Princen (MS-P) entry radius of one throat cross-section (SPEC 4.3).
+//
+// A throat's cross-section is a convex polygon whose vertices are the circle
+// centres and, on a wall line, the feet of the neighbouring centres (or the
+// corner where two walls meet); the solids are three great circles of spheres
+// and/or wall lines. At entry the non-wetting (NW) phase fills the middle, the
+// wetting phase the three corners behind circular menisci of one radius r. The
+// MS-P balance on the NW domain,
+//
+//   (sigma / r) A_n(r) = sigma (L_nw(r) + L_ns(r) cos theta),
+//
+// fixes r = r_c and the entry pressure Pe = sigma / r_c. A_n, L_nw and L_ns are
+// exact (Green's theorem over the arcs and segments of the NW boundary).
+//
+// Bracket and clamping rule (keeps Pe continuous as a gap between two solids
+// opens): the root is sought between
+//   r_min: the smallest r at which every pair of neighbouring solids is bridged
+//          by a meniscus (0 when all touch or overlap; for a gap, the meniscus
+//          centre then lies on the polygon edge), and
+//   upper: min(r_inscribed, r_valid), r_valid being the largest r at which the
+//          NW boundary is a simple curve (no solid piece has shrunk to zero;
+//          for theta = 0 this is the inscribed circle).
+// With F(r) = A_n/r - L_nw - L_ns cos theta (decreasing):
+//   status 0: F changes sign in [r_min, upper]; r_c is the root (1e-12 rel.).
+//   status 1: F(r_min) < 0: r_c = r_min. The balance would only hold at a radius
+//             too small to bridge the widest gap, so the NW phase passes that
+//             gap as soon as it can: the throat is entered at r_min.
+//   status 2: F(upper) > 0: r_c = upper (the NW phase pushes in as soon as a
+//             simple NW domain exists). r_c never exceeds r_inscribed.
+//   status 3: no radius is both bridged and valid (r_min >= upper, possible for
+//             theta > 0 with wide gaps): r_c = min(r_min, r_inscribed). This is
+//             the one case where r_c < r_min.
+// Each status joins the next continuously, so Pe is continuous as a gap opens.
+//
+// A corner between overlapping solids whose meniscus would turn inside out
+// (e.g. theta > 45 degrees in a right-angled wall corner) holds no wetting
+// phase: the NW boundary runs into the corner point of the two solids there.
+// Not checked: a meniscus that crosses the third solid (far outside the
+// geometries of dense packings).
+#pragma once
+#include <cstdint>
+
+namespace tetrapore {
+
+/// One solid of a throat cross-section, in the section's own 2D plane (metres).
+struct Solid2 {
+  bool is_line = false;   // false: a circle (great circle of a sphere); true: a wall line
+  double x = 0, y = 0;    // circle: centre; line: any point on it
+  double r = 0;           // circle radius
+  double nx = 0, ny = 0;  // line: unit normal pointing into the void
+};
+
+/// Three solids in counter-clockwise cyclic order around the section.
+struct ThroatSection {
+  Solid2 solid[3];
+};
+
+struct EntryRadius {
+  double r_entry;      // MS-P entry radius r_c (m); entry pressure = sigma / r_entry
+  double r_inscribed;  // radius of the circle tangent to the three solids (m): the upper bound
+  double r_min;        // smallest radius at which every pair of neighbouring solids is
+                       // bridged by a meniscus (m): the lower bound
+  double void_area;    // area of the section polygon not covered by solid (m^2), overlaps once
+  double area_nw, length_nw, length_ns;  // A_n (m^2), L_nw (m), L_ns (m) at r_entry
+  int status;  // 0 root inside the bracket; 1 clamped to r_min; 2 clamped to the upper
+               // bound; 3 no bridged valid radius (see the file comment)
+};
+
+/// MS-P entry radius of `section` for contact angle `theta` (radians, [0, pi/2),
+/// measured through the wetting phase).
+/// @param[in] section  three solids in counter-clockwise order (see orient_counter_clockwise)
+/// @throws std::invalid_argument for non-finite values, radius <= 0, a circle centre inside
+///         another circle or behind a wall, a wall normal not of unit length, theta outside
+///         [0, pi/2), a clockwise or degenerate polygon, or three walls.
+/// Cost: O(1), about 1 microsecond.
+EntryRadius entry_radius(const ThroatSection& section, double theta);
+
+/// The same section with its solids in counter-clockwise order (solids 1 and 2
+/// swapped if the section polygon is clockwise). Throws like entry_radius for
+/// degenerate sections.
+ThroatSection orient_counter_clockwise(const ThroatSection& section);
+
+}  // namespace tetrapore
