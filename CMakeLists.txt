@@ -29,7 +29,8 @@ add_library(tetrapore_core STATIC
   cpp/packing/overlaps.cpp
   cpp/network/ball_polyhedron.cpp
   cpp/network/pore_geometry.cpp
-  cpp/network/throat_geometry.cpp)
+  cpp/network/throat_geometry.cpp
+  cpp/network/entry_radius.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)
 target_compile_options(tetrapore_core PRIVATE -Wall -Wextra)
@@ -38,6 +39,7 @@ target_compile_options(tetrapore_core PRIVATE -Wall -Wextra)
 nanobind_add_module(_core NOMINSIZE
   bindings/module.cpp
   bindings/export_packing.cpp
-  bindings/export_network.cpp)
+  bindings/export_network.cpp
+  bindings/export_entry_radius.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)
