@@ -43,20 +43,29 @@ def test_lattices_tile_the_box(builder):
 
 
 def test_fcc_interior_pores_are_the_lattice_holes():
-    # Interior cells of FCC are regular tetrahedra (edge 2R) or quarters of
-    # the octahedral holes (4 tetrahedra of volume (2R)^3 sqrt(2)/3 / 4 each).
+    # Interior cells of FCC are the regular tetrahedral holes (edge 2R) and
+    # quarters of the octahedral holes (one edge 2 sqrt(2) R); both have the
+    # volume (2R)^3 / (6 sqrt(2)).
     R = 1.0
     net = tp.PoreNetwork.from_packing(tp.fcc_packing(2, radius=R))
     inner = np.all(net.pore_vertices >= 0, axis=1)
-    v = np.sort(np.unique(np.round(net.pore_region_volume[inner], 9)))
+    c = net.packing.centres[net.pore_vertices[inner]]
+    edges = np.linalg.norm(c[:, [0, 0, 0, 1, 1, 2]] - c[:, [1, 2, 3, 2, 3, 3]], axis=2)
+    regular = np.all(np.isclose(edges, 2 * R), axis=1)
+    quarter = np.isclose(edges, 2 * np.sqrt(2) * R).sum(axis=1) == 1
+    assert np.all(regular | quarter) and regular.any() and quarter.any()
     tet = (2 * R) ** 3 / (6 * np.sqrt(2))
-    octa_quarter = np.sqrt(2) / 3 * (2 * R) ** 3 / 4
-    assert np.allclose(v, [tet, octa_quarter], rtol=1e-9)
-    # Void of the regular tetrahedron: volume minus 4 sectors of solid angle
-    # 3 acos(23/27) - pi (the regular tetrahedron's vertex solid angle).
-    omega = 3 * np.arccos(23 / 27) - np.pi
-    tets = inner & np.isclose(net.pore_region_volume, tet, rtol=1e-9)
-    assert np.allclose(net.pore_void_volume[tets], tet - 4 * omega * R**3 / 3, rtol=1e-12)
+    assert np.allclose(net.pore_region_volume[inner], tet, rtol=1e-12)
+    # Void of the regular tetrahedron: volume minus 4 sectors of the vertex
+    # solid angle acos(23/27).
+    void = net.pore_void_volume[inner]
+    assert np.allclose(void[regular], tet - 4 * np.arccos(23 / 27) * R**3 / 3, rtol=1e-12)
+    # Quarter octahedron: every vertex of the octahedral hole sees 4 asin(1/3);
+    # the four quarters around the long diagonal give each of its two ends a
+    # quarter of that and each of the two others a half.
+    omega = 4 * np.arcsin(1 / 3)
+    solid = (2 * omega / 4 + 2 * omega / 2) * R**3 / 3
+    assert np.allclose(void[quarter], tet - solid, rtol=1e-12)
 
 
 def test_flat_tetrahedra_whose_spheres_cross_the_opposite_face():
