@@ -26,7 +26,8 @@ target_include_directories(tetrapore_cgal PUBLIC cpp)
 target_link_libraries(tetrapore_cgal PRIVATE CGAL::CGAL)
 
 add_library(tetrapore_core STATIC
-  cpp/packing/overlaps.cpp)
+  cpp/packing/overlaps.cpp
+  cpp/displacement/drainage.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)
 target_compile_options(tetrapore_core PRIVATE -Wall -Wextra)
@@ -35,6 +36,7 @@ target_compile_options(tetrapore_core PRIVATE -Wall -Wextra)
 nanobind_add_module(_core NOMINSIZE
   bindings/module.cpp
   bindings/export_packing.cpp
-  bindings/export_network.cpp)
+  bindings/export_network.cpp
+  bindings/export_drainage.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

@@ -3,6 +3,7 @@
 
 namespace nb = nanobind;
 
+void export_drainage(nb::module_& m);
 void export_network(nb::module_& m);
 void export_packing(nb::module_& m);
 
@@ -10,4 +11,5 @@ NB_MODULE(_core, m) {
   m.doc() = "tetrapore's compiled kernels (private: use the tetrapore package)";
   export_packing(m);
   export_network(m);
+  export_drainage(m);
 }

@@ -12,6 +12,7 @@ All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
 """
 
+from tetrapore.displacement import DrainageResult, TrappedClusters, drainage
 from tetrapore.packing import (
     Packing,
     PackingError,
@@ -24,10 +25,13 @@ from tetrapore.packing import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "DrainageResult",
     "Packing",
     "PackingError",
     "PackingWarning",
+    "TrappedClusters",
     "__version__",
+    "drainage",
     "fcc_packing",
     "read_packing",
     "simple_cubic_packing",

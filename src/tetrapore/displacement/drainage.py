@@ -1,0 +1,359 @@
+"""Quasi-static primary drainage with trapping (SPEC 5) on a pore network."""
+
+from __future__ import annotations
+
+import math
+import numbers
+import time
+
+import numpy as np
+
+from tetrapore import _core
+from tetrapore._validation import as_float_array, positive_number
+from tetrapore.displacement.result import (
+    EXCLUDED,
+    INVADED,
+    NW_RESERVOIR,
+    TRAPPED,
+    W_RESERVOIR,
+    WETTING,
+    DrainageResult,
+    TrappedClusters,
+    _frozen,
+)
+
+# Pore roles of the compiled engine (cpp/displacement/drainage.h).
+_INTERIOR, _NW_RES, _W_RES, _EXCLUDED = 0, 1, 2, 3
+
+_AXES = {0: 0, 1: 1, 2: 2, "x": 0, "y": 1, "z": 2}
+
+
+def drainage(
+    network,
+    sigma: float = 0.0728,
+    theta: float = 0.0,
+    sides: str = "open",
+    pressures=None,
+    window=None,
+    *,
+    continuous: bool | None = None,
+    steps: int | None = None,
+    axis=2,
+    inlet: str = "high",
+) -> DrainageResult:
+    """Primary drainage of a wetting-saturated pore network, with trapping.
+
+    The non-wetting phase enters from the pores touching the inlet wall (the
+    top, z = zmax, by default), the wetting phase leaves through the pores
+    touching the opposite (outlet) wall; both sets are reservoir pores whose
+    state never changes and whose volume is not counted. Pc = Pn - Pw is
+    raised from 0 with Pw fixed. A wetting pore linked to the wetting
+    reservoir by wetting pores drains when one of its throats leads to a
+    non-wetting pore and has entry pressure <= Pc; within a Haines jump pores
+    drain one at a time, lowest entry pressure on the front first (ties by
+    lowest throat id), and trapping applies after every single invasion.
+    The cost is O(N log N) in the number of pores N.
+
+    Parameters
+    ----------
+    network : PoreNetwork or any object with the same attributes
+        Needs ``n_pores``, ``n_throats``, ``throat_pores`` (T, 2),
+        ``pore_void_volume`` (M,) m^3, ``pore_centroid`` (M, 3) m,
+        ``pore_walls`` (M,) uint8 (bit 2*axis + side, side 0 low / 1 high),
+        ``mean_diameter`` (m) and ``entry_pressure(sigma, theta)`` -> (T,) Pa.
+    sigma : float
+        Interfacial tension in N/m (> 0). Default water-air at 20 C.
+    theta : float
+        Contact angle through the wetting phase, in radians, in [0, pi/2).
+    sides : {"open", "closed"}
+        Open: side pores are ordinary pores (invaded, counted). Closed: pores
+        touching any of the four side walls (and not reservoir pores) neither
+        conduct, nor drain, nor count.
+    pressures : (K,) array_like of float, optional
+        Stepped mode at these capillary pressures (Pa, >= 0, strictly
+        increasing).
+    window : sequence of 6 floats, optional
+        Measurement window (x0, y0, z0, x1, y1, z1) in m. Sw then counts only
+        the pores whose centroid lies in the closed box; a pore cut by a face
+        counts whole or not at all, by its centroid. The window changes the
+        counted pores and nothing else.
+    continuous : bool, optional
+        Record every Haines jump (the default when neither `pressures` nor
+        `steps` is given).
+    steps : int, optional
+        Stepped mode with `steps` uniform steps from 0 to the Pc of the last
+        invasion (steps + 1 equilibria, Pc = 0 included).
+    axis : {0, 1, 2, "x", "y", "z"}
+        Axis of the flow (default z).
+    inlet : {"high", "low"}
+        Wall of `axis` where the non-wetting phase enters (default high: from
+        the top). A pore touching both inlet and outlet walls is an inlet
+        (non-wetting reservoir) pore; the reservoirs then meet from the start
+        and the breakthrough pressure is 0.
+
+    Returns
+    -------
+    DrainageResult
+
+    Notes
+    -----
+    A throat with infinite entry pressure is closed: it conducts neither
+    phase. Pores of the wetting graph never linked to the wetting reservoir
+    (enclosed by closed throats, say) are reported as trapped at Pc = 0.
+    """
+    t0 = time.perf_counter()
+    sigma = positive_number(sigma, "sigma (N/m)")
+    theta = _check_theta(theta)
+    sides = _check_choice(sides, "sides", ("open", "closed"))
+    inlet = _check_choice(inlet, "inlet", ("high", "low"))
+    if isinstance(axis, str):
+        axis = axis.lower()
+    if isinstance(axis, bool) or axis not in _AXES:
+        raise ValueError(f"axis must be 0, 1, 2 or 'x', 'y', 'z', got {axis!r}")
+    axis = _AXES[axis]
+    mode, pressures, steps = _check_mode(continuous, pressures, steps)
+
+    m, nt, throats, volume, centroid, walls = _read_network(network)
+    win = _check_window(window)
+
+    # Roles from the walls.
+    hi_bit, lo_bit = 1 << (2 * axis + 1), 1 << (2 * axis)
+    in_bit, out_bit = (hi_bit, lo_bit) if inlet == "high" else (lo_bit, hi_bit)
+    side_mask = 0x3F & ~(hi_bit | lo_bit)
+    at_in = (walls & in_bit) != 0
+    at_out = (walls & out_bit) != 0
+    role = np.full(m, _INTERIOR, dtype=np.uint8)
+    role[at_out] = _W_RES
+    role[at_in] = _NW_RES  # the inlet wins for a pore touching both
+    if sides == "closed":
+        role[((walls & side_mask) != 0) & (role == _INTERIOR)] = _EXCLUDED
+    name = f"{'xyz'[axis]}-{inlet}"
+    if not at_in.any():
+        raise ValueError(
+            f"no pore touches the inlet wall ({name}): the network has no non-wetting "
+            "reservoir; check pore_walls or choose another axis/inlet"
+        )
+    if not (role == _W_RES).any():
+        raise ValueError(
+            "no pore touches the outlet wall (opposite the inlet) without also touching "
+            "the inlet: the network has no wetting reservoir; check pore_walls"
+        )
+    counted = role == _INTERIOR
+    if win is not None:
+        lo, hi = np.array(win[:3]), np.array(win[3:])
+        counted &= np.all((centroid >= lo) & (centroid <= hi), axis=1)
+    weight = np.where(counted, volume, 0.0)
+    if not counted.any() or not weight.sum() > 0:
+        where = "inside the window" if win is not None else "outside the reservoirs"
+        raise ValueError(
+            f"no pore with void volume > 0 is counted in Sw ({where}, "
+            f"{'closed' if sides == 'closed' else 'open'} sides): Sw is undefined; "
+            "enlarge the window or check the network"
+        )
+
+    entry = network.entry_pressure(sigma, theta)
+    entry = np.asarray(entry, dtype=np.float64)
+    if entry.shape != (nt,):
+        raise ValueError(f"network.entry_pressure returned shape {entry.shape}, expected ({nt},)")
+    if np.isnan(entry).any() or (entry < 0).any():
+        bad = np.flatnonzero(np.isnan(entry) | (entry < 0))
+        raise ValueError(
+            f"entry pressures of throats {bad[:8].tolist()} are NaN or negative; "
+            "they must be >= 0 Pa (inf for closed throats)"
+        )
+    entry = np.ascontiguousarray(entry)
+    t1 = time.perf_counter()
+
+    inv_pc, order, cluster, cluster_pc, breakthrough = _core.primary_drainage(throats, entry, role)
+    t2 = time.perf_counter()
+    if (at_in & at_out).any():
+        breakthrough = 0.0
+
+    # Wetting volume left after each invasion of the order, as tail sums of
+    # non-negative terms: monotone and within [0, 1] without any clipping.
+    drained_w = weight[order]
+    never = float(weight[~np.isfinite(inv_pc)].sum())
+    tail = np.zeros(order.shape[0] + 1)
+    tail[:-1] = np.cumsum(drained_w[::-1])[::-1]
+    remaining = never + tail
+    total = remaining[0]
+    pcs = inv_pc[order]
+
+    if mode == "continuous":
+        if pcs.shape[0]:
+            ends = np.flatnonzero(np.append(pcs[1:] != pcs[:-1], True)) + 1
+        else:
+            ends = np.zeros(0, dtype=np.int64)
+        pc = pcs[ends - 1]
+        sw = remaining[ends] / total
+        if pc.shape[0] == 0 or pc[0] > 0:
+            pc = np.concatenate(([0.0], pc))
+            sw = np.concatenate(([1.0], sw))
+    else:
+        if pressures is None:
+            end = float(pcs[-1]) if pcs.shape[0] else 0.0
+            pressures = np.linspace(0.0, end, steps + 1)
+        pc = np.asarray(pressures, dtype=np.float64)
+        sw = remaining[np.searchsorted(pcs, pc, side="right")] / total
+    residual = float(remaining[-1] / total)
+
+    state = np.empty(m, dtype=np.int8)
+    state[:] = WETTING
+    state[np.isfinite(inv_pc)] = INVADED
+    state[cluster >= 0] = TRAPPED
+    state[role == _NW_RES] = NW_RESERVOIR
+    state[role == _W_RES] = W_RESERVOIR
+    state[role == _EXCLUDED] = EXCLUDED
+
+    nc = cluster_pc.shape[0]
+    has = cluster >= 0
+    trapped = TrappedClusters(
+        pore_cluster=_frozen(cluster),
+        pc_trap=_frozen(cluster_pc),
+        volume=_frozen(np.bincount(cluster[has], weights=volume[has], minlength=nc)),
+        counted_volume=_frozen(np.bincount(cluster[has], weights=weight[has], minlength=nc)),
+        n_pores=_frozen(np.bincount(cluster[has], minlength=nc).astype(np.int64)),
+    )
+    dbar = float(network.mean_diameter)
+    t3 = time.perf_counter()
+    return DrainageResult(
+        pc=_frozen(pc),
+        p_star=_frozen(pc * dbar / sigma),
+        sw=_frozen(sw),
+        mode=mode,
+        breakthrough_pc=float(breakthrough),
+        residual_sw=residual,
+        invasion_pc=_frozen(inv_pc),
+        state=_frozen(state),
+        counted=_frozen(counted),
+        pore_volume=_frozen(volume),
+        trapped=trapped,
+        sigma=sigma,
+        theta=theta,
+        mean_diameter=dbar,
+        sides=sides,
+        window=win,
+        axis=axis,
+        inlet=inlet,
+        n_pores=m,
+        n_throats=nt,
+        timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
+    )
+
+
+def _check_theta(theta) -> float:
+    if isinstance(theta, bool) or not isinstance(theta, numbers.Real):
+        raise TypeError(f"theta must be a real number in radians, got {theta!r}")
+    theta = float(theta)
+    if not (0.0 <= theta < math.pi / 2):
+        raise ValueError(
+            f"theta must be in [0, pi/2) radians for a drainage (wetting phase displaced), "
+            f"got {theta!r}; convert degrees with math.radians"
+        )
+    return theta
+
+
+def _check_choice(value, name, choices):
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
+    return value
+
+
+def _check_mode(continuous, pressures, steps):
+    if continuous not in (None, True, False):
+        raise TypeError(f"continuous must be True, False or None, got {continuous!r}")
+    if pressures is not None and steps is not None:
+        raise ValueError("give either pressures or steps, not both")
+    stepped = pressures is not None or steps is not None
+    if continuous and stepped:
+        raise ValueError(
+            "continuous=True records every Haines jump: do not also give pressures or steps"
+        )
+    if continuous is False and not stepped:
+        raise ValueError("continuous=False needs pressures (Pa) or steps (a number of steps)")
+    if not stepped:
+        return "continuous", None, None
+    if steps is not None:
+        if isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1:
+            raise ValueError(f"steps must be a positive integer, got {steps!r}")
+        return "stepped", None, int(steps)
+    p = as_float_array(pressures, "pressures (Pa)", ndim=1)
+    if p.shape[0] == 0:
+        raise ValueError("pressures is empty: give at least one capillary pressure in Pa")
+    if (p < 0).any():
+        raise ValueError(
+            f"pressures must be >= 0 Pa; negative at index {np.flatnonzero(p < 0)[:8].tolist()}"
+        )
+    if (np.diff(p) <= 0).any():
+        i = int(np.flatnonzero(np.diff(p) <= 0)[0])
+        raise ValueError(
+            f"pressures must increase strictly (a drainage raises Pc); "
+            f"pressures[{i + 1}] = {p[i + 1]!r} <= pressures[{i}] = {p[i]!r}"
+        )
+    return "stepped", p, None
+
+
+def _check_window(window):
+    if window is None:
+        return None
+    try:
+        w = [float(v) for v in window]
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"window must be 6 numbers (x0, y0, z0, x1, y1, z1) in m, got {window!r}"
+        ) from None
+    if len(w) != 6:
+        raise ValueError(
+            f"window must be 6 numbers (x0, y0, z0, x1, y1, z1) in m, got {len(w)} numbers"
+        )
+    if not all(math.isfinite(v) for v in w):
+        raise ValueError(f"window has NaN or infinite values: {w}")
+    for a in range(3):
+        if not w[a] < w[a + 3]:
+            raise ValueError(
+                f"window must have {'xyz'[a]}0 < {'xyz'[a]}1, got {w[a]!r} and {w[a + 3]!r}"
+            )
+    return tuple(w)
+
+
+def _read_network(network):
+    """Checks the network's arrays and returns them as the engine wants them."""
+    missing = [
+        a
+        for a in (
+            "n_pores",
+            "n_throats",
+            "throat_pores",
+            "pore_void_volume",
+            "pore_centroid",
+            "pore_walls",
+            "mean_diameter",
+            "entry_pressure",
+        )
+        if not hasattr(network, a)
+    ]
+    if missing:
+        raise TypeError(
+            f"network lacks {', '.join(missing)}: pass a tetrapore.PoreNetwork "
+            "(PoreNetwork.from_packing(packing))"
+        )
+    m, nt = int(network.n_pores), int(network.n_throats)
+    throats = np.ascontiguousarray(np.asarray(network.throat_pores, dtype=np.int64))
+    if throats.shape != (nt, 2):
+        raise ValueError(f"throat_pores must have shape ({nt}, 2), got {throats.shape}")
+    if nt and (throats.min() < 0 or throats.max() >= m):
+        raise ValueError(f"throat_pores has pore ids outside [0, {m})")
+    volume = as_float_array(network.pore_void_volume, "pore_void_volume (m^3)", ndim=1)
+    if volume.shape != (m,):
+        raise ValueError(f"pore_void_volume must have shape ({m},), got {volume.shape}")
+    if (volume < 0).any():
+        raise ValueError("pore_void_volume has negative volumes")
+    centroid = as_float_array(network.pore_centroid, "pore_centroid (m)", ndim=2, width=3)
+    if centroid.shape[0] != m:
+        raise ValueError(f"pore_centroid must have shape ({m}, 3), got {centroid.shape}")
+    walls = np.asarray(network.pore_walls)
+    if walls.shape != (m,):
+        raise ValueError(f"pore_walls must have shape ({m},), got {walls.shape}")
+    walls = walls.astype(np.uint8)
+    positive_number(float(network.mean_diameter), "network.mean_diameter (m)")
+    return m, nt, throats, volume, centroid, walls

@@ -1,0 +1,236 @@
+"""The drainage engine against a literal brute-force simulation.
+
+The reference below invades one pore at a time (lowest entry pressure on the
+non-wetting front first, ties by lowest throat id) and redoes a breadth-first
+search for the wetting clusters linked to the wetting reservoir after every
+single invasion: the definition of SPEC 5.2-5.3 taken word for word, O(N^2).
+"""
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+import tetrapore as tp
+from tetrapore.displacement import INVADED, TRAPPED
+
+INT, NW, W, EXC = 0, 1, 2, 3
+
+
+@dataclass
+class FakeNetwork:
+    """Exactly the attributes `tetrapore.drainage` reads from a PoreNetwork."""
+
+    throat_pores: np.ndarray
+    pe: np.ndarray
+    pore_void_volume: np.ndarray
+    pore_centroid: np.ndarray
+    pore_walls: np.ndarray
+    box: np.ndarray
+    mean_diameter: float = 1e-3
+
+    @property
+    def n_pores(self):
+        return self.pore_void_volume.shape[0]
+
+    @property
+    def n_throats(self):
+        return self.throat_pores.shape[0]
+
+    def entry_pressure(self, sigma, theta):
+        # Scaling with sigma cos(theta) as an MS-P threshold does.
+        return self.pe * (sigma / 0.0728) * np.cos(theta)
+
+
+def random_network(seed, m=300, k=4, ties=False):
+    """Random geometric graph in the unit cube (k nearest neighbours)."""
+    rng = np.random.default_rng(seed)
+    x = rng.random((m, 3))
+    _, nb = cKDTree(x).query(x, k + 1)
+    pairs = {(min(i, j), max(i, j)) for i in range(m) for j in nb[i, 1:]}
+    throats = np.array(sorted(pairs), dtype=np.int64)
+    rng.shuffle(throats)
+    t = throats.shape[0]
+    pe = rng.integers(1, 5, t).astype(float) if ties else rng.uniform(100.0, 1000.0, t)
+    pe[rng.random(t) < 0.05] = np.inf
+    walls = np.zeros(m, dtype=np.uint8)
+    for a in range(3):
+        walls |= np.where(x[:, a] < 0.12, 1 << (2 * a), 0).astype(np.uint8)
+        walls |= np.where(x[:, a] > 0.88, 1 << (2 * a + 1), 0).astype(np.uint8)
+    box = np.array([[0.0, 0, 0], [1, 1, 1]])
+    vol = rng.uniform(0.5, 2.0, m) * 1e-12
+    return FakeNetwork(throats, pe, vol, x, walls, box)
+
+
+def roles(net, sides):
+    w = net.pore_walls
+    role = np.full(net.n_pores, INT)
+    role[(w & 16) != 0] = W
+    role[(w & 32) != 0] = NW
+    if sides == "closed":
+        role[((w & 15) != 0) & (role == INT)] = EXC
+    return role
+
+
+class Brute:
+    def __init__(self, net, sides):
+        self.role = roles(net, sides)
+        self.a, self.b = net.throat_pores.T
+        r = self.role
+        self.open = np.isfinite(net.pe) & (r[self.a] != EXC) & (r[self.b] != EXC)
+        self.pe = net.pe
+        self.adj = [[] for _ in range(net.n_pores)]
+        for t in np.flatnonzero(self.open):
+            self.adj[self.a[t]].append(self.b[t])
+            self.adj[self.b[t]].append(self.a[t])
+        self.nw = r == NW
+
+    def linked(self):
+        """Wetting pores linked to the wetting reservoir (BFS)."""
+        wet = ((self.role == INT) & ~self.nw) | (self.role == W)
+        seen = self.role == W
+        queue = deque(np.flatnonzero(seen))
+        while queue:
+            p = queue.popleft()
+            for q in self.adj[p]:
+                if wet[q] and not seen[q]:
+                    seen[q] = True
+                    queue.append(q)
+        return seen & (self.role == INT)
+
+    def candidates(self, linked):
+        a, b = self.a, self.b
+        ok_b = self.open & self.nw[a] & linked[b]
+        ok_a = self.open & self.nw[b] & linked[a]
+        target = np.where(ok_b, b, a)
+        return ok_a | ok_b, target
+
+    def invade_one(self, linked, limit):
+        mask, target = self.candidates(linked)
+        mask &= self.pe <= limit
+        if not mask.any():
+            return None
+        t = np.flatnonzero(mask)[np.argmin(self.pe[mask])]  # first = lowest id on ties
+        self.nw[target[t]] = True
+        return target[t], self.pe[t]
+
+
+def brute_continuous(net, sides):
+    br = Brute(net, sides)
+    m = net.n_pores
+    inv = np.full(m, np.inf)
+    trap = np.full(m, np.nan)
+    linked = br.linked()
+    trap[(br.role == INT) & ~linked] = 0.0
+    pc, bt, events = 0.0, np.inf, []
+    to_w = br.open & (br.role[br.a] == W) | br.open & (br.role[br.b] == W)
+    while True:
+        mask, _ = br.candidates(linked)
+        e1 = br.pe[mask].min() if mask.any() else np.inf
+        nw_to_w = to_w & (br.nw[br.a] | br.nw[br.b])
+        e2 = br.pe[nw_to_w].min() if nw_to_w.any() else np.inf
+        if np.isinf(bt) and np.isfinite(e2) and e2 <= e1:
+            bt = max(pc, e2)
+        got = br.invade_one(linked, np.inf)
+        if got is None:
+            break
+        q, pe = got
+        pc = max(pc, pe)
+        inv[q] = pc
+        linked = br.linked()
+        newly = (br.role == INT) & ~br.nw & ~linked & np.isnan(trap)
+        trap[newly] = pc
+        events.append((pc, br.nw.copy()))
+    return inv, trap, bt, events
+
+
+def brute_stepped(net, sides, pressures):
+    br = Brute(net, sides)
+    states = []
+    for p in pressures:
+        while True:
+            linked = br.linked()
+            if br.invade_one(linked, p) is None:
+                break
+        trapped = (br.role == INT) & ~br.nw & ~linked
+        states.append((br.nw & (br.role == INT), trapped))
+    return states
+
+
+def sw_of(net, res, nw_interior):
+    w = np.where(res.counted, net.pore_void_volume, 0.0)
+    return w[~nw_interior].sum() / w.sum()
+
+
+CASES = [(s, sides, ties) for s in range(4) for sides in ("open", "closed") for ties in (False,)]
+CASES += [(10, "open", True), (11, "closed", True)]
+
+
+@pytest.mark.parametrize(("seed", "sides", "ties"), CASES)
+def test_continuous_matches_bruteforce(seed, sides, ties):
+    net = random_network(seed, ties=ties)
+    res = tp.drainage(net, sides=sides)
+    inv, trap, bt, events = brute_continuous(net, sides)
+    np.testing.assert_array_equal(res.invasion_pc, np.where(roles(net, sides) == INT, inv, np.inf))
+    assert res.breakthrough_pc == bt
+    # Trapped pores and the Pc at which each was cut off.
+    is_trapped = ~np.isnan(trap)
+    np.testing.assert_array_equal(res.state == TRAPPED, is_trapped)
+    np.testing.assert_array_equal(
+        res.trapped.pc_trap[res.trapped.pore_cluster[is_trapped]], trap[is_trapped]
+    )
+    np.testing.assert_array_equal(res.state == INVADED, np.isfinite(inv))
+    # Clusters are the components of the trapped pores.
+    br = Brute(net, sides)
+    comp = np.full(net.n_pores, -1)
+    for start in np.flatnonzero(is_trapped):
+        if comp[start] >= 0:
+            continue
+        comp[start] = start
+        stack = [start]
+        while stack:
+            p = stack.pop()
+            for q in br.adj[p]:
+                if is_trapped[q] and comp[q] < 0:
+                    comp[q] = start
+                    stack.append(q)
+    cl = res.trapped.pore_cluster
+    pairs = {(int(c), int(k)) for c, k in zip(comp[is_trapped], cl[is_trapped], strict=True)}
+    assert (
+        len(pairs) == len({c for c, _ in pairs}) == len({k for _, k in pairs}) == len(res.trapped)
+    )
+    # The curve: one point after every jump (the last event at each Pc).
+    pts = {}
+    for pc, nw in events:
+        pts[pc] = sw_of(net, res, nw & (roles(net, sides) == INT))
+    pcs = sorted(pts)
+    if not pcs or pcs[0] > 0:
+        pcs = [0.0, *pcs]
+        pts[0.0] = 1.0
+    np.testing.assert_array_equal(res.pc, pcs)
+    np.testing.assert_allclose(res.sw, [pts[p] for p in pcs], rtol=0, atol=1e-12)
+    assert res.residual_sw == pytest.approx(res.sw[-1], abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("seed", "sides", "ties"), [(20, "open", False), (21, "closed", False), (22, "open", True)]
+)
+def test_stepped_every_threshold_matches_bruteforce(seed, sides, ties):
+    net = random_network(seed, m=160, ties=ties)
+    pe = net.entry_pressure(0.0728, 0.0)
+    pressures = np.unique(np.concatenate(([0.0], pe[np.isfinite(pe)])))
+    stepped = tp.drainage(net, sides=sides, pressures=pressures)
+    cont = tp.drainage(net, sides=sides)
+    brute = brute_stepped(net, sides, pressures)
+    for p, sw, (nw, trapped) in zip(pressures, stepped.sw, brute, strict=True):
+        s = cont.state_at(p)
+        np.testing.assert_array_equal(s == INVADED, nw)
+        np.testing.assert_array_equal(s == TRAPPED, trapped)
+        np.testing.assert_array_equal(stepped.state_at(p), s)
+        assert sw == pytest.approx(sw_of(net, stepped, nw), abs=1e-12)
+    # The stepped curve at every threshold passes through every jump of the continuous one.
+    at = np.searchsorted(pressures, cont.pc)
+    np.testing.assert_array_equal(pressures[at], cont.pc)
+    np.testing.assert_allclose(stepped.sw[at], cont.sw, rtol=0, atol=1e-12)
