@@ -172,7 +172,7 @@ class DrainageResult:
         s = self.state.copy()
         interior = (s == WETTING) | (s == INVADED) | (s == TRAPPED)
         s[interior] = WETTING
-        s[self.invasion_pc <= pc] = INVADED
+        s[np.isfinite(self.invasion_pc) & (self.invasion_pc <= pc)] = INVADED
         cl = self.trapped.pore_cluster
         has = cl >= 0
         idx = np.flatnonzero(has)
