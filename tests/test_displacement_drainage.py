@@ -1,5 +1,6 @@
 """Primary drainage on hand-made networks, invariants, the result object, bad inputs."""
 
+import json
 import math
 import types
 
@@ -302,3 +303,28 @@ def test_fcc_closed_sides_breakthrough_at_equilateral_window():
     network = tp.PoreNetwork.from_packing(packing)
     r = tp.drainage(network, sigma=1.0, sides="closed")
     assert r.breakthrough_pc == pytest.approx(11.3198, abs=1e-4)
+
+
+# --- the command line (network stage replaced by a hand-made network) -------------
+
+
+def test_cli_drain_writes_outputs(tmp_path, monkeypatch, fcc):
+    import tetrapore.cli.drain as drain_cli
+    from tetrapore.cli import main
+
+    path = fcc.save(tmp_path / "fcc.txt")
+    monkeypatch.setattr(drain_cli, "_build_network", lambda packing: chain())
+    out = tmp_path / "out"
+    assert main(["drain", str(path), "--steps", "3", "-o", str(out)]) == 0
+    curve = np.loadtxt(out / "curve.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(curve[:, 0], [0, 1, 2, 3])
+    np.testing.assert_allclose(curve[:, 2], [1, 5 / 6, 5 / 6, 0], atol=1e-15)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["breakthrough_pa"] == 5.0 and summary["residual_sw"] == 0.0
+    assert summary["n_trapped_clusters"] == 0
+    assert (summary["n_pores"], summary["n_throats"]) == (5, 4)
+    assert set(summary["timings"]) >= {"read_s", "network_s", "drainage_s"}
+    with np.load(out / "pores.npz") as z:
+        np.testing.assert_array_equal(z["invasion_pc"], [np.inf, 1, 3, 3, np.inf])
+    # Bad input ends with a message and exit code 1, not a traceback.
+    assert main(["drain", str(path), "--sigma", "-1", "-o", str(out)]) == 1
