@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -59,6 +59,69 @@ struct FrontEntry {
   bool operator>(const FrontEntry& o) const { return pe > o.pe || (pe == o.pe && t > o.t); }
 };
 
+// The non-wetting front: a priority queue of throats on (Pe, throat id).
+// Invasion percolation keeps most front throats waiting a long time (the
+// front grows like the invaded volume), so a plain binary heap of all of them
+// is dominated by cache misses. Throats are instead binned by Pe into up to
+// 4096 ordered buckets (bounds from quantiles of a sample of the entry
+// pressures); only the lowest non-empty bucket is kept as a heap, the others
+// are plain vectors, and a two-level bitmap finds the lowest non-empty bucket
+// in O(1). Pops come out in exact (Pe, id) order, as from a single heap.
+template <class I>
+class BucketFront {
+ public:
+  BucketFront(const double* pe, std::int64_t nt) {
+    std::vector<double> sample;
+    const std::int64_t stride = std::max<std::int64_t>(1, nt / 65536);
+    for (std::int64_t t = 0; t < nt; t += stride)
+      if (std::isfinite(pe[t])) sample.push_back(pe[t]);
+    std::sort(sample.begin(), sample.end());
+    const std::size_t nb = std::clamp<std::size_t>(sample.size() / 16, 1, 4096);
+    for (std::size_t k = 1; k < nb; ++k) {
+      const double b = sample[k * sample.size() / nb];
+      if (bounds_.empty() || b > bounds_.back()) bounds_.push_back(b);
+    }
+    buckets_.resize(bounds_.size() + 1);
+    heap_.assign(buckets_.size(), 0);
+    occ_.assign((buckets_.size() + 63) / 64, 0);
+  }
+  bool empty() const { return top_ == 0; }
+  void push(FrontEntry<I> e) {
+    const std::size_t b = static_cast<std::size_t>(
+        std::upper_bound(bounds_.begin(), bounds_.end(), e.pe) - bounds_.begin());
+    auto& v = buckets_[b];
+    v.push_back(e);
+    if (heap_[b]) std::push_heap(v.begin(), v.end(), std::greater<FrontEntry<I>>());
+    occ_[b >> 6] |= std::uint64_t{1} << (b & 63);
+    top_ |= std::uint64_t{1} << (b >> 6);
+  }
+  FrontEntry<I> pop() {
+    const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(top_));
+    const std::size_t b = (w << 6) + static_cast<std::size_t>(__builtin_ctzll(occ_[w]));
+    auto& v = buckets_[b];
+    if (!heap_[b]) {
+      std::make_heap(v.begin(), v.end(), std::greater<FrontEntry<I>>());
+      heap_[b] = 1;
+    }
+    std::pop_heap(v.begin(), v.end(), std::greater<FrontEntry<I>>());
+    const FrontEntry<I> e = v.back();
+    v.pop_back();
+    if (v.empty()) {
+      occ_[w] &= ~(std::uint64_t{1} << (b & 63));
+      if (occ_[w] == 0) top_ &= ~(std::uint64_t{1} << w);
+      std::vector<FrontEntry<I>>().swap(v);
+    }
+    return e;
+  }
+
+ private:
+  std::vector<double> bounds_;
+  std::vector<std::vector<FrontEntry<I>>> buckets_;
+  std::vector<std::uint8_t> heap_;
+  std::vector<std::uint64_t> occ_;
+  std::uint64_t top_ = 0;
+};
+
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, std::int64_t m) {
@@ -74,8 +137,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   std::vector<std::uint8_t> nw(static_cast<std::size_t>(m), 0);
   std::vector<I> seq;
   std::vector<double> threshold;
-  std::priority_queue<FrontEntry<I>, std::vector<FrontEntry<I>>, std::greater<FrontEntry<I>>>
-      front;
+  BucketFront<I> front(pe, nt);
   auto push_front_of = [&](I p) {
     for (I k = g.offset[p]; k < g.offset[p + 1]; ++k) {
       const I t = g.throat[k];
@@ -88,8 +150,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   for (std::int64_t p = 0; p < m; ++p)
     if (role[p] == kNwReservoir) push_front_of(static_cast<I>(p));
   while (!front.empty()) {
-    const FrontEntry<I> e = front.top();
-    front.pop();
+    const FrontEntry<I> e = front.pop();
     const I a = static_cast<I>(tp[2 * static_cast<std::int64_t>(e.t)]);
     const I q = nw[a] ? other(e.t, a) : a;
     if (nw[q]) continue;
@@ -99,7 +160,6 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     threshold.push_back(e.pe);
     push_front_of(q);
   }
-  { decltype(front) empty; front.swap(empty); }
 
   // 2. Union-find over the wetting graph (interior and wetting-reservoir
   // pores) in reverse invasion order. Before step t is undone the sets are
