@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import resource
 import subprocess
@@ -27,8 +28,9 @@ import numpy as np
 
 
 def dense_packing(n: int, seed: int = 0):
-    import tetrapore as tp
     from scipy.spatial import cKDTree
+
+    import tetrapore as tp
 
     rng = np.random.default_rng(seed)
     cells = max(1, round((n / 4) ** (1 / 3)))
@@ -76,18 +78,24 @@ def main() -> None:
         return
     rows = []
     for n in args.sizes:
-        res = subprocess.run([sys.executable, __file__, "--one", str(n), "--threads",
-                              str(args.threads)], capture_output=True, text=True, check=True)
+        res = subprocess.run(
+            [sys.executable, __file__, "--one", str(n), "--threads", str(args.threads)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         row = json.loads(res.stdout.strip().splitlines()[-1])
         rows.append(row)
         print(row, flush=True)
     cpu = platform.processor() or platform.machine()
+    sizes = " ".join(map(str, args.sizes))
+    cores = len(os.sched_getaffinity(0))
     lines = [
         "# Network benchmark",
         "",
-        f"Machine: {platform.node()}, {cpu}, {len(__import__('os').sched_getaffinity(0))} cores, "
+        f"Machine: {platform.node()}, {cpu}, {cores} cores, "
         f"Python {platform.python_version()}. Threads: {args.threads}.",
-        f"Command: `.venv/bin/python benchmarks/bench_network.py --sizes {' '.join(map(str, args.sizes))} "
+        f"Command: `.venv/bin/python benchmarks/bench_network.py --sizes {sizes} "
         f"--threads {args.threads}`",
         "",
         "| spheres | pores | throats | triangulation s | pore geometry s | throats (MS-P) s "
@@ -97,7 +105,8 @@ def main() -> None:
     for r in rows:
         lines.append(
             f"| {r['spheres']} | {r['pores']} | {r['throats']} | {r['triangulation_s']:.2f} "
-            f"| {r['pores_s']:.2f} | {r['throats_s']:.2f} | {r['network_s']:.2f} | {r['peak_mib']:.0f} |"
+            f"| {r['pores_s']:.2f} | {r['throats_s']:.2f} | {r['network_s']:.2f} "
+            f"| {r['peak_mib']:.0f} |"
         )
     Path(args.out).write_text("\n".join(lines) + "\n")
     print(f"written to {args.out}")

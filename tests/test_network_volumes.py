@@ -3,9 +3,9 @@ and each pore's void volume matches an independent Monte Carlo estimate."""
 
 import numpy as np
 import pytest
-from packings import random_packing
 
 import tetrapore as tp
+from packings import random_packing
 from tetrapore.packing.packing import lens_volume
 
 
@@ -19,7 +19,11 @@ def closure(packing):
     if len(p):
         d = np.linalg.norm(packing.centres[p[:, 0]] - packing.centres[p[:, 1]], axis=1)
         solid -= lens_volume(r[p[:, 0]], r[p[:, 1]], d).sum()
-    return net, net.pore_region_volume.sum() / box - 1, (net.pore_void_volume.sum() - (box - solid)) / box
+    return (
+        net,
+        net.pore_region_volume.sum() / box - 1,
+        (net.pore_void_volume.sum() - (box - solid)) / box,
+    )
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -71,8 +75,12 @@ def test_fcc_interior_pores_are_the_lattice_holes():
 def test_flat_tetrahedra_whose_spheres_cross_the_opposite_face():
     # Four big spheres with almost coplanar centres: the flat cells' spheres
     # reach through their opposite faces (the sector formula would be wrong).
-    c = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 1.7, 0.0], [1.0, 0.6, 0.08],
-                  [1.0, 0.6, -1.9]]) + 3.0
+    c = (
+        np.array(
+            [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 1.7, 0.0], [1.0, 0.6, 0.08], [1.0, 0.6, -1.9]]
+        )
+        + 3.0
+    )
     r = np.array([0.98, 0.98, 0.98, 0.97, 0.9])
     packing = tp.Packing(c, r, [[0, 0, 0], [6, 6, 6]])
     net, region_err, void_err = closure(packing)
@@ -103,7 +111,11 @@ def _in_region(points, vertices, centres, box):
         m = np.column_stack([b - a, c - a])
         lam = np.linalg.solve(m, (pts[:, other] - a).T).T
         in_tri = np.all(lam >= 0, axis=1) & (lam.sum(axis=1) <= 1)
-        height = tri[0, ax] + lam[:, 0] * (tri[1, ax] - tri[0, ax]) + lam[:, 1] * (tri[2, ax] - tri[0, ax])
+        height = (
+            tri[0, ax]
+            + lam[:, 0] * (tri[1, ax] - tri[0, ax])
+            + lam[:, 1] * (tri[2, ax] - tri[0, ax])
+        )
         below = pts[:, ax] <= height if walls[0] % 2 == 0 else pts[:, ax] >= height
         return inside & in_tri & below
     if len(walls) == 2:
@@ -132,8 +144,11 @@ def test_void_volume_of_pores_matches_monte_carlo():
     for k in range(4):  # the largest pore with 0, 1, 2 and 3 walls
         ids = np.nonzero(n_walls == k)[0]
         chosen.append(ids[np.argmax(net.pore_region_volume[ids])])
-    flat = np.nonzero(n_walls == 0)[0]
-    chosen.append(flat[np.argmin(net.pore_region_volume[flat] / net.pore_region_volume[flat].max())])
+    # and the flattest tetrahedron (least volume for its longest edge)
+    inner = np.nonzero(n_walls == 0)[0]
+    pts4 = c[net.pore_vertices[inner]]
+    edge = np.linalg.norm(pts4[:, [0, 0, 0, 1, 1, 2]] - pts4[:, [1, 2, 3, 2, 3, 3]], axis=2).max(1)
+    chosen.append(inner[np.argmin(net.pore_region_volume[inner] / edge**3)])
     for pore in chosen:
         verts = net.pore_vertices[pore]
         corners = np.vstack([c[v] if v >= 0 else np.full(3, np.nan) for v in verts])
@@ -149,12 +164,15 @@ def test_void_volume_of_pores_matches_monte_carlo():
         pts = rng.uniform(lo, hi, (n, 3))
         vol = np.prod(hi - lo)
         inside = _in_region(pts, verts, c, box)
-        near = np.nonzero(np.linalg.norm(c - (lo + hi) / 2, axis=1) < np.linalg.norm(hi - lo) + r.max())[0]
+        reach = np.linalg.norm(hi - lo) + r.max()
+        near = np.nonzero(np.linalg.norm(c - (lo + hi) / 2, axis=1) < reach)[0]
         solid = np.zeros(n, bool)
         for i in near:
             solid |= np.sum((pts - c[i]) ** 2, axis=1) < r[i] ** 2
-        for estimate, exact in [(inside, net.pore_region_volume[pore]),
-                                (inside & ~solid, net.pore_void_volume[pore])]:
+        for estimate, exact in [
+            (inside, net.pore_region_volume[pore]),
+            (inside & ~solid, net.pore_void_volume[pore]),
+        ]:
             f = estimate.mean()
             sd = vol * np.sqrt(f * (1 - f) / n)
             assert abs(vol * f - exact) < 4.5 * sd + 1e-12 * vol, (pore, verts, vol * f, exact, sd)

@@ -1,6 +1,8 @@
 #include "network/throat_geometry.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "common/parallel_for.h"
 
@@ -88,7 +90,15 @@ ThroatGeometry throat_geometry(const double* centres, const double* radii, const
     ThroatSection section;
     for (std::int64_t k = begin; k < end; ++k) {
       if (!throat_section(facets[k], centres, radii, box, section)) continue;
-      const EntryRadius e = entry_radius(section, theta);
+      EntryRadius e;
+      try {
+        e = entry_radius(section, theta);
+      } catch (const std::invalid_argument& err) {
+        // Name the facet: a bad section means a bad packing or a bug, never silence.
+        throw std::invalid_argument("throat with vertices (" + std::to_string(facets[k][0]) +
+                                    ", " + std::to_string(facets[k][1]) + ", " +
+                                    std::to_string(facets[k][2]) + "): " + err.what());
+      }
       out.void_area[k] = e.void_area;
       out.r_inscribed[k] = e.r_inscribed;
       out.r_entry[k] = e.r_entry;

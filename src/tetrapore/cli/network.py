@@ -12,8 +12,12 @@ def add_parser(sub) -> None:
     )
     p.add_argument("packing", help="packing file: '# box ...' line, then 'x y z r' lines (m)")
     p.add_argument("--sigma", type=float, default=0.0728, help="interfacial tension, N/m")
-    p.add_argument("--theta-deg", type=float, default=0.0,
-                   help="contact angle through the wetting phase, degrees (default 0)")
+    p.add_argument(
+        "--theta-deg",
+        type=float,
+        default=0.0,
+        help="contact angle through the wetting phase, degrees (default 0)",
+    )
     p.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
     p.add_argument("--out", metavar="FILE.npz", help="write every network array to FILE.npz")
     p.set_defaults(run=run)
@@ -23,12 +27,15 @@ def run(args) -> int:
     import tetrapore as tp
 
     packing = tp.read_packing(args.packing)
-    net = tp.PoreNetwork.from_packing(packing, theta=args.theta_deg, degrees=True,
-                                      threads=args.threads)
+    net = tp.PoreNetwork.from_packing(
+        packing, theta=args.theta_deg, degrees=True, threads=args.threads
+    )
     print(net.summary(sigma=args.sigma))
     t = net.timings
-    print(f"  time: triangulation {t['triangulation_s']:.3f} s, pores {t['pores_s']:.3f} s, "
-          f"throats {t['throats_s']:.3f} s")
+    print(
+        f"  time: triangulation {t['triangulation_s']:.3f} s, pores {t['pores_s']:.3f} s, "
+        f"throats {t['throats_s']:.3f} s"
+    )
     if args.out:
         print(f"arrays written to {net.save(args.out)}")
     return 0

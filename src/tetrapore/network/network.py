@@ -262,7 +262,9 @@ class PoreNetwork:
         return "\n".join(lines)
 
     def __repr__(self) -> str:
-        return f"<PoreNetwork pores={self.n_pores} throats={self.n_throats} spheres={self.packing.n}>"
+        return (
+            f"<PoreNetwork pores={self.n_pores} throats={self.n_throats} spheres={self.packing.n}>"
+        )
 
     def save(self, path) -> Path:
         """Write every array (and the packing) to a compressed ``.npz`` file."""

@@ -1,0 +1,92 @@
+"""SPEC 4.1 and 4.3 on whole networks: throat sections built from the
+triangulation, MS-P entry pressures of the lattice windows, the CLI."""
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from packings import random_packing
+from tetrapore.cli import main
+
+
+@pytest.fixture(scope="module")
+def fcc_net():
+    return tp.PoreNetwork.from_packing(tp.fcc_packing(2, radius=1.0))
+
+
+def _touching_triples(net, radius):
+    c, tv = net.packing.centres, net.throat_vertices
+    real = np.all(tv >= 0, axis=1)
+    e = np.linalg.norm(c[tv[:, [0, 0, 1]]] - c[tv[:, [1, 2, 2]]], axis=2)
+    return real & np.all(np.isclose(e, 2 * radius, rtol=1e-12), axis=1)
+
+
+@pytest.mark.parametrize(("theta_deg", "expected"), [(0, 11.3198), (20, 10.8975), (40, 9.4645)])
+def test_fcc_equilateral_windows(fcc_net, theta_deg, expected):
+    touching = _touching_triples(fcc_net, 1.0)
+    assert touching.sum() > 100
+    pe = fcc_net.entry_pressure(sigma=1.0, theta=theta_deg, degrees=True)[touching]
+    np.testing.assert_allclose(pe, expected, rtol=1e-5)
+    # Void area of the equilateral window: triangle minus half a circle.
+    area = fcc_net.throat_area[touching]
+    np.testing.assert_allclose(area, np.sqrt(3) - np.pi / 2, rtol=1e-12)
+
+
+def test_fcc_wall_windows(fcc_net):
+    # Facets of two touching spheres resting on a wall: Pe R / sigma = 6.970.
+    tv = fcc_net.throat_vertices
+    c = fcc_net.packing.centres
+    one_wall = (tv < 0).sum(axis=1) == 1
+    pairs = np.sort(np.where(tv < 0, -1, tv), axis=1)[:, 1:]  # the two spheres
+    gap = np.linalg.norm(c[pairs[:, 0]] - c[pairs[:, 1]], axis=1)
+    resting = one_wall & np.isclose(gap, 2.0)
+    assert resting.sum() > 20
+    np.testing.assert_allclose(fcc_net.entry_pressure(1.0)[resting], 6.970, rtol=1e-4)
+
+
+def test_entry_radius_bounds_on_random_packings():
+    net = tp.PoreNetwork.from_packing(random_packing(400, np.random.default_rng(5), overlap=1.05))
+    r, r_in = net.throat_entry_radius, net.throat_inscribed_radius
+    assert np.all(r > 0) and np.all(np.isfinite(r))
+    assert np.all(r <= r_in * (1 + 1e-12))
+    # Larger contact angles make every throat easier to enter (SPEC 4.3).
+    assert np.all(net.entry_radius(np.radians(30)) >= r * (1 - 1e-12))
+    # Every pore has at least one throat; throats join distinct pores.
+    assert np.all(net.throat_pores[:, 0] < net.throat_pores[:, 1])
+    assert len(np.unique(net.throat_pores)) == net.n_pores
+
+
+def test_walls_are_vertices_and_flags(fcc_net):
+    v = fcc_net.pore_vertices
+    for name, code in tp.network.WALLS.items():
+        np.testing.assert_array_equal(fcc_net.touches(name), np.any(v == code, axis=1))
+    assert fcc_net.touches("zmax").any() and fcc_net.touches("zmin").any()
+    with pytest.raises(ValueError, match="unknown wall"):
+        fcc_net.touches("top")
+
+
+def test_theta_out_of_range(fcc_net):
+    for bad in (-1, 90, 120, float("nan")):
+        with pytest.raises(ValueError, match=r"\[0, 90\) degrees"):
+            fcc_net.entry_pressure(theta=bad, degrees=True)
+    with pytest.raises(ValueError, match="sigma"):
+        fcc_net.entry_pressure(sigma=0)
+
+
+def test_save_load_round_trip(tmp_path, fcc_net):
+    back = tp.PoreNetwork.load(fcc_net.save(tmp_path / "net.npz"))
+    for name in ("pore_vertices", "throat_pores", "pore_void_volume", "throat_entry_radius"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(fcc_net, name))
+
+
+def test_cli_network(tmp_path, capsys):
+    path = tp.fcc_packing(2, radius=0.5e-3).save(tmp_path / "fcc.txt")
+    assert main(["network", str(path), "--out", str(tmp_path / "n.npz")]) == 0
+    out = capsys.readouterr().out
+    assert "pores" in out and "P*" in out and "hidden" in out
+    with np.load(tmp_path / "n.npz") as z:
+        assert z["throat_pores"].shape[1] == 2
+    bad = tmp_path / "bad.txt"
+    bad.write_text("1 2 3\n")
+    assert main(["network", str(bad)]) == 1
+    assert "needs 4 numbers" in capsys.readouterr().err
