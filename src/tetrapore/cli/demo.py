@@ -1,29 +1,26 @@
-"""`tetrapore demo`: the main job on the built-in case."""
+"""`tetrapore demo`: the seed paper's case (SPEC 6), end to end."""
 
 from __future__ import annotations
 
+from tetrapore.cli.run import add_ensemble_options, run_case
+
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("demo", help="run the main job on the built-in case and print the results")
-    p.add_argument("--out", default="results/demo", help="output folder (default results/demo)")
-    p.set_defaults(run=run)
+    p = sub.add_parser(
+        "demo",
+        help="the paper's case: 100 packings of Culligan et al.'s beads, figures in results/demo",
+        description="Run the built-in case (src/tetrapore/cases/culligan2004.toml: 7 mm cube, "
+        "porosity 0.34, central 5 mm window, open sides, 100 packings) and write the results, "
+        "figures and a ParaView file to results/demo.",
+    )
+    add_ensemble_options(p)
+    p.set_defaults(run=run, out="results/demo")
 
 
 def run(args) -> int:
-    from pathlib import Path
+    from importlib.resources import files
 
-    import tetrapore as tp
+    from tetrapore.case import Case
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    # A face-centred cubic packing of 0.8675 mm beads (the paper's mean size).
-    packing = tp.fcc_packing(cells=4, radius=0.8675e-3 / 2)
-    packing.save(out / "packing.txt")
-    print(packing.summary())
-    network = tp.PoreNetwork.from_packing(packing)
-    print(network.summary())
-    result = tp.drainage(network, sides="closed", continuous=True)
-    print(result.summary())
-    result.to_csv(out / "curve.csv")
-    print(f"results written to {out}/")
-    return 0
+    case = Case.from_toml(files("tetrapore") / "cases" / "culligan2004.toml")
+    return run_case(case, args)

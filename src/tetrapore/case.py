@@ -1,0 +1,276 @@
+"""Cases as TOML files: everything one study needs, checked key by key.
+
+A case file (all values SI: metres, pascals, N/m; angles in degrees where the
+key says ``_deg``)::
+
+    name = "culligan2004"
+    runs = 100              # packings in the ensemble
+    seed = 0                # run i uses seed + i
+
+    [packing]
+    psd = "culligan2004"    # a built-in name, or [[mass_fraction, dmin, dmax], ...] in m
+    porosity = 0.34
+    box = 7.0e-3            # cube side (m), or [x0, y0, z0, x1, y1, z1]; or give n instead
+    # n = 800
+    # friction = 0.3        # friction restored at the end of the DEM (optional)
+    # file = "pack.txt"     # read this packing instead of generating (runs must be 1)
+
+    [drainage]
+    sides = "open"          # or "closed"
+    window_side = 5.0e-3    # central cube of this side (m); or window = [x0, y0, z0, x1, y1, z1]
+    sigma = 0.0728          # N/m
+    theta_deg = 0.0
+    mode = "continuous"     # or "stepped" with steps = N or pressures = [...] (Pa)
+
+    [output]
+    p_star_grid = [0.0, 30.0, 301]   # start, stop, number of points of the mean curve
+
+Unknown keys and bad values are errors that name the key.
+"""
+
+from __future__ import annotations
+
+import numbers
+import tomllib
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+class CaseError(ValueError):
+    """A case file or dictionary that cannot be run; the message names the key."""
+
+
+@dataclass(frozen=True)
+class PackingSpec:
+    """How each run gets its packing (SI units)."""
+
+    psd: str | tuple = "culligan2004"
+    porosity: float = 0.34
+    n: int | None = None
+    box: float | tuple | None = None
+    friction: float | None = None
+    file: str | None = None
+
+
+@dataclass(frozen=True)
+class DrainageSpec:
+    """How each packing is drained (SI units; theta in degrees)."""
+
+    sides: str = "open"
+    window: tuple | None = None
+    window_side: float | None = None
+    sigma: float = 0.0728
+    theta_deg: float = 0.0
+    mode: str = "continuous"
+    steps: int | None = None
+    pressures: tuple | None = None
+
+
+@dataclass(frozen=True)
+class Case:
+    """One study: an ensemble of packings, each drained the same way."""
+
+    name: str = "case"
+    runs: int = 1
+    seed: int = 0
+    packing: PackingSpec = field(default_factory=PackingSpec)
+    drainage: DrainageSpec = field(default_factory=DrainageSpec)
+    p_star_grid: tuple = (0.0, 30.0, 301)
+
+    def to_dict(self) -> dict:
+        """Plain dictionary (JSON- and TOML-friendly), the inverse of `Case.from_dict`."""
+        d = asdict(self)
+        d["output"] = {"p_star_grid": list(d.pop("p_star_grid"))}
+        return _drop_none(d)
+
+    @classmethod
+    def from_dict(cls, data: dict, *, source: str = "case") -> Case:
+        """Check and build a case from a dictionary laid out like the TOML file."""
+        return _parse(data, source)
+
+    @classmethod
+    def from_toml(cls, path) -> Case:
+        """Read a case file (see the module docstring for its keys)."""
+        path = Path(path)
+        if not path.is_file():
+            raise CaseError(f"case file {path} does not exist")
+        try:
+            data = tomllib.loads(path.read_text())
+        except tomllib.TOMLDecodeError as exc:
+            raise CaseError(f"{path} is not valid TOML: {exc}") from None
+        case = _parse(data, str(path))
+        if case.packing.file is not None and not Path(case.packing.file).is_absolute():
+            # A packing file is found relative to its case file.
+            spec = PackingSpec(
+                **{**asdict(case.packing), "file": str(path.parent / case.packing.file)}
+            )
+            case = Case(**{**_shallow(case), "packing": spec})
+        return case
+
+    def window(self, box: np.ndarray):
+        """The measurement window (6 floats, m) for a packing's box, or None."""
+        d = self.drainage
+        if d.window is not None:
+            return tuple(d.window)
+        if d.window_side is not None:
+            mid = box.mean(axis=0)
+            h = d.window_side / 2
+            return (*(mid - h), *(mid + h))
+        return None
+
+
+def _shallow(case: Case) -> dict:
+    return {k: getattr(case, k) for k in case.__dataclass_fields__}
+
+
+def _drop_none(d):
+    if isinstance(d, dict):
+        return {k: _drop_none(v) for k, v in d.items() if v is not None}
+    if isinstance(d, tuple):
+        return [_drop_none(v) for v in d]
+    return d
+
+
+_TOP = {"name", "runs", "seed", "packing", "drainage", "output"}
+_PACKING = {"psd", "porosity", "n", "box", "friction", "file"}
+_DRAINAGE = {"sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures"}
+_OUTPUT = {"p_star_grid"}
+
+
+def _parse(data: dict, source: str) -> Case:
+    def err(key, text):
+        return CaseError(f"{source}: {key}: {text}")
+
+    def table(d, name, allowed):
+        if not isinstance(d, dict):
+            raise err(name, "must be a table")
+        unknown = sorted(set(d) - allowed)
+        if unknown:
+            raise err(
+                f"{name}.{unknown[0]}" if name else unknown[0],
+                f"unknown key; allowed keys: {', '.join(sorted(allowed))}",
+            )
+        return d
+
+    def integer(key, value, low):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+            raise err(key, f"must be an integer >= {low}, got {value!r}")
+        return int(value)
+
+    def number(key, value, *, low=None, high=None, low_open=False, high_open=False):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value):
+            raise err(key, f"must be a finite number, got {value!r}")
+        v = float(value)
+        if low is not None and (v < low or (low_open and v == low)):
+            raise err(key, f"must be {'>' if low_open else '>='} {low}, got {value!r}")
+        if high is not None and (v > high or (high_open and v == high)):
+            raise err(key, f"must be {'<' if high_open else '<='} {high}, got {value!r}")
+        return v
+
+    def numbers_list(key, value, count=None):
+        if not isinstance(value, (list, tuple)) or (count is not None and len(value) != count):
+            want = f"{count} numbers" if count else "a list of numbers"
+            raise err(key, f"must be {want}, got {value!r}")
+        return tuple(number(key, v) for v in value)
+
+    table(data, "", _TOP)
+    name = data.get("name", "case")
+    if not isinstance(name, str) or not name:
+        raise err("name", f"must be a non-empty string, got {name!r}")
+    runs = integer("runs", data.get("runs", 1), 1)
+    seed = integer("seed", data.get("seed", 0), 0)
+
+    p = table(data.get("packing", {}), "packing", _PACKING)
+    psd = p.get("psd", "culligan2004")
+    if isinstance(psd, list):
+        rows = []
+        for row in psd:
+            rows.append(numbers_list("packing.psd", row, 3))
+        psd = tuple(rows)
+    elif not isinstance(psd, str):
+        raise err("packing.psd", "must be a built-in name or a list of [fraction, dmin, dmax]")
+    file = p.get("file")
+    if file is not None:
+        if not isinstance(file, str):
+            raise err("packing.file", f"must be a path string, got {file!r}")
+        if runs != 1:
+            raise err("runs", "must be 1 when packing.file gives the packing")
+        if {"n", "box"} & set(p):
+            raise err("packing.file", "cannot be combined with packing.n or packing.box")
+    elif ("n" in p) == ("box" in p):
+        raise err("packing", "give exactly one of n (spheres) and box (m)")
+    n = integer("packing.n", p["n"], 1) if "n" in p else None
+    box = p.get("box")
+    if box is not None:
+        box = (
+            number("packing.box", box, low=0, low_open=True)
+            if not isinstance(box, list)
+            else numbers_list("packing.box", box, 6)
+        )
+    porosity = number(
+        "packing.porosity", p.get("porosity", 0.34), low=0, high=1, low_open=True, high_open=True
+    )
+    friction = p.get("friction")
+    if friction is not None:
+        friction = number("packing.friction", friction, low=0)
+
+    d = table(data.get("drainage", {}), "drainage", _DRAINAGE)
+    sides = d.get("sides", "open")
+    if sides not in ("open", "closed"):
+        raise err("drainage.sides", f"must be 'open' or 'closed', got {sides!r}")
+    window = d.get("window")
+    if window is not None:
+        window = numbers_list("drainage.window", window, 6)
+        if not all(window[i] < window[i + 3] for i in range(3)):
+            raise err("drainage.window", "needs x0 < x1, y0 < y1, z0 < z1")
+    window_side = d.get("window_side")
+    if window_side is not None:
+        if window is not None:
+            raise err("drainage.window_side", "give window or window_side, not both")
+        window_side = number("drainage.window_side", window_side, low=0, low_open=True)
+    sigma = number("drainage.sigma", d.get("sigma", 0.0728), low=0, low_open=True)
+    theta = number("drainage.theta_deg", d.get("theta_deg", 0.0), low=0, high=90, high_open=True)
+    mode = d.get("mode", "continuous")
+    if mode not in ("continuous", "stepped"):
+        raise err("drainage.mode", f"must be 'continuous' or 'stepped', got {mode!r}")
+    steps = d.get("steps")
+    pressures = d.get("pressures")
+    if mode == "continuous" and (steps is not None or pressures is not None):
+        raise err("drainage.mode", "steps and pressures go with mode = 'stepped'")
+    if mode == "stepped":
+        if (steps is None) == (pressures is None):
+            raise err("drainage", "mode = 'stepped' needs exactly one of steps and pressures")
+        if steps is not None:
+            steps = integer("drainage.steps", steps, 1)
+        else:
+            pressures = numbers_list("drainage.pressures", pressures)
+            if (
+                any(b <= a for a, b in zip(pressures, pressures[1:], strict=False))
+                or min(pressures) < 0
+            ):
+                raise err("drainage.pressures", "must be >= 0 and strictly increasing (Pa)")
+
+    o = table(data.get("output", {}), "output", _OUTPUT)
+    grid = numbers_list("output.p_star_grid", o.get("p_star_grid", [0.0, 30.0, 301]), 3)
+    if not (grid[1] > grid[0] and grid[2] >= 2 and grid[2] == int(grid[2])):
+        raise err("output.p_star_grid", "must be [start, stop > start, number >= 2]")
+
+    return Case(
+        name=name,
+        runs=runs,
+        seed=seed,
+        packing=PackingSpec(psd=psd, porosity=porosity, n=n, box=box, friction=friction, file=file),
+        drainage=DrainageSpec(
+            sides=sides,
+            window=window,
+            window_side=window_side,
+            sigma=sigma,
+            theta_deg=theta,
+            mode=mode,
+            steps=steps,
+            pressures=pressures,
+        ),
+        p_star_grid=(grid[0], grid[1], int(grid[2])),
+    )

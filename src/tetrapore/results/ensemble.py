@@ -1,0 +1,406 @@
+"""Ensembles: many random packings of one case, each packed, networked and drained.
+
+Each run i of a case uses seed ``case.seed + i`` and depends on nothing else,
+so an ensemble gives the same numbers on one process, many, or a Dask
+cluster. Every finished run is saved at once under ``out/runs/run_NNNN/``
+(packing, curve, summary; the summary is written last and marks the run as
+done), and a rerun of the same case skips finished runs: a kill or Ctrl-C
+loses only the runs under way.
+
+Workers compute and return their results; only the calling process writes
+files, so a Dask cluster needs no shared file system.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import os
+import sys
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from tetrapore.case import Case
+
+
+def case_key(case: Case) -> str:
+    """Hash of everything that makes a run's numbers (not the number of runs)."""
+    d = case.to_dict()
+    d.pop("runs", None)
+    d.pop("output", None)
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def run_one(case_dict: dict, index: int) -> dict:
+    """Pack, network and drain run `index` of a case; returns plain data (picklable).
+
+    Runs single-threaded: ensembles get their parallelism from running many
+    runs at once.
+    """
+    import tetrapore as tp
+    from tetrapore.packing.generate import generate_packing
+    from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
+
+    case = Case.from_dict(case_dict)
+    seed = case.seed + index
+    p, d = case.packing, case.drainage
+    t0 = time.perf_counter()
+    if p.file is not None:
+        packing = tp.read_packing(p.file)
+        dbar = None
+    else:
+        psd = NAMED[p.psd] if isinstance(p.psd, str) else GrainSizeDistribution(p.psd)
+        packing = generate_packing(
+            psd,
+            p.porosity,
+            n=p.n,
+            box=p.box,
+            seed=seed,
+            friction=p.friction,
+            threads=1,
+            progress=False,
+        )
+        dbar = psd.mean_diameter
+    t1 = time.perf_counter()
+    network = tp.PoreNetwork.from_packing(packing, theta=d.theta_deg, degrees=True, threads=1)
+    t2 = time.perf_counter()
+    kwargs = (
+        {"continuous": True}
+        if d.mode == "continuous"
+        else ({"steps": d.steps} if d.steps is not None else {"pressures": np.asarray(d.pressures)})
+    )
+    result = tp.drainage(
+        network,
+        sigma=d.sigma,
+        theta=np.radians(d.theta_deg),
+        sides=d.sides,
+        window=case.window(packing.box),
+        **kwargs,
+    )
+    t3 = time.perf_counter()
+    dbar = network.mean_diameter if dbar is None else dbar
+    to_star = dbar / d.sigma
+    summary = {
+        "index": index,
+        "seed": seed,
+        "case_key": case_key(case),
+        "n_spheres": packing.n,
+        "porosity_box": packing.porosity,
+        "n_pores": network.n_pores,
+        "n_throats": network.n_throats,
+        "mean_diameter_m": dbar,
+        "breakthrough_pa": _finite(result.breakthrough_pc),
+        "breakthrough_p_star": _finite(result.breakthrough_pc * to_star),
+        "residual_sw": float(result.residual_sw),
+        "n_trapped_clusters": len(result.trapped),
+        "timings": {"packing_s": t1 - t0, "network_s": t2 - t1, "drainage_s": t3 - t2},
+    }
+    return {
+        "summary": summary,
+        "curve": np.column_stack([result.pc, result.pc * to_star, result.sw]),
+        "packing": (packing.centres, packing.radii, packing.box, packing.metadata),
+    }
+
+
+def _finite(x: float):
+    return float(x) if np.isfinite(x) else None
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """One finished run: its summary (dict) and curve columns pc (Pa), p_star, sw."""
+
+    summary: dict
+    pc: np.ndarray
+    p_star: np.ndarray
+    sw: np.ndarray
+
+    @property
+    def index(self) -> int:
+        return int(self.summary["index"])
+
+
+def run_dir(out: Path, index: int) -> Path:
+    return Path(out) / "runs" / f"run_{index:04d}"
+
+
+def _save_run(out: Path, record: dict) -> RunRecord:
+    from tetrapore.packing import Packing
+
+    s = record["summary"]
+    folder = run_dir(out, s["index"])
+    folder.mkdir(parents=True, exist_ok=True)
+    centres, radii, box, meta = record["packing"]
+    Packing(centres, radii, box, metadata=meta).save(folder / "packing.txt")
+    curve = record["curve"]
+    np.savetxt(
+        folder / "curve.csv",
+        curve,
+        delimiter=",",
+        header="pc_pa,p_star,sw",
+        comments="",
+        fmt="%.17g",
+    )
+    tmp = folder / "summary.json.tmp"
+    tmp.write_text(json.dumps(s, indent=2))
+    os.replace(tmp, folder / "summary.json")  # atomic: the run is done only when this exists
+    return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy())
+
+
+def _load_run(folder: Path, key: str) -> RunRecord | None:
+    path = folder / "summary.json"
+    if not path.is_file():
+        return None
+    s = json.loads(path.read_text())
+    if s.get("case_key") != key:
+        raise ValueError(
+            f"{folder} holds a run of another case; give another output folder or delete it"
+        )
+    curve = np.loadtxt(folder / "curve.csv", delimiter=",", skiprows=1, ndmin=2)
+    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2])
+
+
+def ensemble(
+    case,
+    runs: int | None = None,
+    workers: int | None = None,
+    scheduler=None,
+    out="results/ensemble",
+    *,
+    progress: bool = True,
+) -> EnsembleResult:
+    """Run (or finish) the ensemble of a case.
+
+    Parameters
+    ----------
+    case : Case, dict or path
+        The case (a `Case`, a dictionary laid out like the TOML file, or a
+        TOML path).
+    runs : int, optional
+        Number of runs (default ``case.runs``); runs 0 .. runs-1 are made.
+    workers : int, optional
+        Local worker processes (default: all cores). Ignored with `scheduler`.
+    scheduler : str or dask.distributed.Client, optional
+        A Dask scheduler address (``"tcp://host:8786"``) or a Client: the runs
+        go to that cluster (dask-jobqueue gives one on Slurm or PBS).
+    out : path
+        Output folder; finished runs found there are reused.
+    progress : bool
+        Show runs done and the time left.
+
+    Returns
+    -------
+    EnsembleResult
+    """
+    if not isinstance(case, Case):
+        case = (
+            Case.from_toml(case) if isinstance(case, (str, os.PathLike)) else Case.from_dict(case)
+        )
+    runs = case.runs if runs is None else int(runs)
+    if runs < 1:
+        raise ValueError(f"runs must be >= 1, got {runs}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    key = case_key(case)
+    (out / "case.json").write_text(json.dumps(case.to_dict(), indent=2))
+    done = {}
+    for i in range(runs):
+        rec = _load_run(run_dir(out, i), key)
+        if rec is not None:
+            done[i] = rec
+    todo = [i for i in range(runs) if i not in done]
+    bar = _Bar(runs, len(done), progress)
+    case_dict = case.to_dict()
+    try:
+        if todo:
+            if scheduler is not None:
+                _on_dask(scheduler, case_dict, todo, out, done, bar)
+            else:
+                _on_processes(workers, case_dict, todo, out, done, bar)
+    finally:
+        bar.close()
+    result = EnsembleResult(case, [done[i] for i in range(runs)], out, reused=runs - len(todo))
+    result.save()
+    return result
+
+
+def _on_processes(workers, case_dict, todo, out, done, bar):
+    workers = workers or len(os.sched_getaffinity(0))
+    if workers == 1:
+        for i in todo:
+            done[i] = _save_run(out, run_one(case_dict, i))
+            bar.update()
+        return
+    # spawn: a fresh interpreter per worker, no inherited threads or locks.
+    with ProcessPoolExecutor(
+        max_workers=min(workers, len(todo)), mp_context=get_context("spawn")
+    ) as pool:
+        pending = {pool.submit(run_one, case_dict, i) for i in todo}
+        try:
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    rec = _save_run(out, f.result())
+                    done[rec.index] = rec
+                    bar.update()
+        except BaseException:
+            for f in pending:
+                f.cancel()
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+def _on_dask(scheduler, case_dict, todo, out, done, bar):
+    from dask.distributed import Client, as_completed
+
+    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    try:
+        futures = [client.submit(run_one, case_dict, i, pure=False) for i in todo]
+        try:
+            for f in as_completed(futures):
+                rec = _save_run(out, f.result())
+                done[rec.index] = rec
+                bar.update()
+        except BaseException:
+            client.cancel(futures)
+            raise
+    finally:
+        if client is not scheduler:
+            client.close()
+
+
+class _Bar:
+    """Runs done and time left: tqdm when installed, else a line on stderr."""
+
+    def __init__(self, total, initial, enabled):
+        self.bar = None
+        self.total, self.n, self.start, self.first = total, initial, time.time(), initial
+        self.enabled = enabled and initial < total
+        if self.enabled:
+            try:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=total, initial=initial, unit="run", desc="ensemble")
+            except ImportError:
+                pass
+
+    def update(self):
+        self.n += 1
+        if self.bar is not None:
+            self.bar.update()
+        elif self.enabled:
+            rate = (time.time() - self.start) / max(1, self.n - self.first)
+            left = rate * (self.total - self.n)
+            print(
+                f"ensemble: {self.n}/{self.total} runs, about {left:.0f} s left",
+                file=sys.stderr,
+                flush=True,
+            )
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def sw_on_grid(p_star: np.ndarray, sw: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """Sw of one run at each P* of the grid.
+
+    A drainage curve is a right-continuous, non-increasing step function of
+    P*: the state after every invasion at or below P*. Before the first
+    point Sw is 1.
+    """
+    k = np.searchsorted(p_star, grid, side="right") - 1
+    return np.where(k >= 0, sw[np.maximum(k, 0)], 1.0)
+
+
+class EnsembleResult:
+    """The runs of an ensemble and their aggregate.
+
+    Attributes
+    ----------
+    case : Case
+    runs : list of RunRecord
+        In run order.
+    out : Path
+        The output folder.
+    reused : int
+        Runs found finished in `out` and not recomputed.
+    """
+
+    def __init__(self, case: Case, runs: list, out: Path, reused: int = 0):
+        self.case, self.runs, self.out, self.reused = case, runs, Path(out), reused
+
+    @property
+    def points(self) -> np.ndarray:
+        """(K, 3): run index, Sw, P* of every recorded equilibrium of every run."""
+        return np.vstack(
+            [np.column_stack([np.full(len(r.sw), r.index), r.sw, r.p_star]) for r in self.runs]
+        )
+
+    @property
+    def p_star_grid(self) -> np.ndarray:
+        start, stop, num = self.case.p_star_grid
+        return np.linspace(start, stop, int(num))
+
+    def mean_curve(self):
+        """(grid, mean Sw, standard deviation of Sw) over the runs, on the case's P* grid."""
+        grid = self.p_star_grid
+        s = np.array([sw_on_grid(r.p_star, r.sw, grid) for r in self.runs])
+        return grid, s.mean(axis=0), s.std(axis=0)
+
+    def _stat(self, key):
+        v = np.array([r.summary[key] for r in self.runs if r.summary[key] is not None], float)
+        return (float(v.mean()), float(v.std()), len(v)) if len(v) else (None, None, 0)
+
+    def headline(self) -> dict:
+        """Mean and spread of the breakthrough P* and of the residual Sw."""
+        bt, bt_sd, n_bt = self._stat("breakthrough_p_star")
+        rs, rs_sd, _ = self._stat("residual_sw")
+        return {
+            "runs": len(self.runs),
+            "runs_with_breakthrough": n_bt,
+            "breakthrough_p_star_mean": bt,
+            "breakthrough_p_star_std": bt_sd,
+            "residual_sw_mean": rs,
+            "residual_sw_std": rs_sd,
+        }
+
+    def save(self) -> None:
+        """Write summary.json, points.csv and mean_curve.csv into `out`."""
+        head = self.headline()
+        head["case"] = self.case.name
+        head["reused_runs"] = self.reused
+        (self.out / "summary.json").write_text(json.dumps(head, indent=2))
+        with open(self.out / "points.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["run", "sw", "p_star"])
+            for i, sw, ps in self.points:
+                w.writerow([int(i), repr(float(sw)), repr(float(ps))])
+        grid, mean, std = self.mean_curve()
+        np.savetxt(
+            self.out / "mean_curve.csv",
+            np.column_stack([grid, mean, std]),
+            delimiter=",",
+            header="p_star,sw_mean,sw_std",
+            comments="",
+            fmt="%.10g",
+        )
+
+    def summary(self) -> str:
+        h = self.headline()
+
+        def fmt(m, s):
+            return "n/a" if m is None else f"{m:.4g} +- {s:.2g}"
+
+        return (
+            f"ensemble {self.case.name}: {h['runs']} runs ({self.reused} reused) in {self.out}\n"
+            f"  breakthrough P* {fmt(h['breakthrough_p_star_mean'], h['breakthrough_p_star_std'])}"
+            f" ({h['runs_with_breakthrough']} runs broke through)\n"
+            f"  residual Sw {fmt(h['residual_sw_mean'], h['residual_sw_std'])}"
+        )
