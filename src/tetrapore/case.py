@@ -30,6 +30,7 @@ Unknown keys and bad values are errors that name the key.
 
 from __future__ import annotations
 
+import itertools
 import numbers
 import tomllib
 from dataclasses import asdict, dataclass, field
@@ -247,7 +248,7 @@ def _parse(data: dict, source: str) -> Case:
         else:
             pressures = numbers_list("drainage.pressures", pressures)
             if (
-                any(b <= a for a, b in zip(pressures, pressures[1:], strict=False))
+                any(b <= a for a, b in itertools.pairwise(pressures))
                 or min(pressures) < 0
             ):
                 raise err("drainage.pressures", "must be >= 0 and strictly increasing (Pa)")
