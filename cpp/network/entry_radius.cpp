@@ -139,8 +139,9 @@ void check_solids(const ThroatSection& s) {
   }
 }
 
-/// Twice the signed area of the polygon, and whether every turn is strictly left.
-double polygon_area2(const V* poly, int nv, bool* convex_ccw) {
+/// Twice the signed area of the polygon, whether every turn is strictly left,
+/// and whether it is degenerate (area negligible against its squared edges).
+double polygon_area2(const V* poly, int nv, bool* convex_ccw, bool* flat = nullptr) {
   double a2 = 0, perim2 = 0;
   for (int k = 0; k < nv; ++k) {
     a2 += cross(poly[k], poly[(k + 1) % nv]);
@@ -154,6 +155,7 @@ double polygon_area2(const V* poly, int nv, bool* convex_ccw) {
     if (!(cross(e1, e2) > 1e-10 * perim2)) ok = false;
   }
   *convex_ccw = ok;
+  if (flat) *flat = !(std::fabs(a2) > 1e-10 * perim2);
   return a2;
 }
 
@@ -163,10 +165,10 @@ Section prepare(const ThroatSection& raw, double theta) {
   check_solids(raw);
   V poly[4];
   const int nv = build_polygon(raw, poly);
-  bool convex = false;
-  const double a2 = polygon_area2(poly, nv, &convex);
+  bool convex = false, flat = false;
+  const double a2 = polygon_area2(poly, nv, &convex, &flat);
   if (!convex) {
-    if (a2 < 0)
+    if (a2 < 0 && !flat)
       fail("the solids are in clockwise order (or the section is degenerate); "
            "give them counter-clockwise (orient_counter_clockwise does it)");
     fail("the section polygon is degenerate (collinear or coincident vertices); "
@@ -588,6 +590,15 @@ ThroatSection orient_counter_clockwise(const ThroatSection& section) {
 
 EntryRadius entry_radius(const ThroatSection& section, double theta) {
   const Section s = prepare(section, theta);
+  const double L = s.scale;
+  const double area = void_area(s);
+  if (area <= 1e-13) {
+    // Overlapping circles cover the whole section: it is closed to both phases.
+    EntryRadius closed{};
+    closed.void_area = std::max(area, 0.0) * L * L;
+    closed.status = 4;
+    return closed;
+  }
   const double r_ins = inscribed_radius(s);
   double r_min = 0;
   for (int k = 0; k < 3; ++k) r_min = std::max(r_min, pair_r_min(s, k));
@@ -633,15 +644,16 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     }
   }
   const Eval ev = evaluate(s, std::max(rc, 1e-9 * r_ins));
-  const double L = s.scale;
   EntryRadius out;
   out.r_entry = rc * L;
   out.r_inscribed = r_ins * L;
   out.r_min = r_min * L;
-  out.void_area = void_area(s) * L * L;
-  out.area_nw = ev.area * L * L;
-  out.length_nw = ev.lnw * L;
-  out.length_ns = ev.lns * L;
+  out.void_area = area * L * L;
+  // Status 3 has no simple, bridged NW domain to describe.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.area_nw = status == 3 ? nan : ev.area * L * L;
+  out.length_nw = status == 3 ? nan : ev.lnw * L;
+  out.length_ns = status == 3 ? nan : ev.lns * L;
   out.status = status;
   return out;
 }

@@ -29,7 +29,11 @@
 //             simple NW domain exists). r_c never exceeds r_inscribed.
 //   status 3: no radius is both bridged and valid (r_min >= upper, possible for
 //             theta > 0 with wide gaps): r_c = min(r_min, r_inscribed). This is
-//             the one case where r_c < r_min.
+//             the one case where r_c < r_min. No NW domain exists: A_n, L_nw
+//             and L_ns are NaN.
+//   status 4: the circles overlap so much that no void is left in the section:
+//             it is closed, r_c = 0 (Pe infinite, never entered) and every
+//             other output is 0.
 // Each status joins the next continuously, so Pe is continuous as a gap opens.
 //
 // A corner between overlapping solids whose meniscus would turn inside out
@@ -62,8 +66,9 @@ struct EntryRadius {
                        // bridged by a meniscus (m): the lower bound
   double void_area;    // area of the section polygon not covered by solid (m^2), overlaps once
   double area_nw, length_nw, length_ns;  // A_n (m^2), L_nw (m), L_ns (m) at r_entry
+                                         // (NaN for status 3)
   int status;  // 0 root inside the bracket; 1 clamped to r_min; 2 clamped to the upper
-               // bound; 3 no bridged valid radius (see the file comment)
+               // bound; 3 no bridged valid radius; 4 closed section, r_entry = 0 (see above)
 };
 
 /// MS-P entry radius of `section` for contact angle `theta` (radians, [0, pi/2),
