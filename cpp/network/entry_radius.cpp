@@ -469,12 +469,18 @@ double void_area(const Section& s) {
     }
   }
   // Circle arcs inside the polygon and outside the other discs, clockwise.
+  // Breakpoints are kept as points with their angle (one atan2 each); the
+  // arcs between them need no further trigonometry.
   for (int i = 0; i < 3; ++i) {
     if (s.line[i]) continue;
     const V c = s.c[i];
     const double R = s.R[i];
-    double ang[12];
+    struct Brk {
+      double ang;
+      V p;  // relative to c
+    } brk[12];
     int na = 0;
+    auto add = [&](V x) { brk[na++] = {std::atan2(x.y, x.x), x}; };
     for (int k = 0; k < s.nv; ++k) {
       const V a = s.poly[k], b = s.poly[(k + 1) % s.nv], ab = b - a;
       const V f = a - c;
@@ -483,10 +489,7 @@ double void_area(const Section& s) {
       if (disc < 0) continue;
       const double sq = std::sqrt(disc);
       for (double tt : {(-qb - sq) / qa, (-qb + sq) / qa})
-        if (tt >= 0 && tt <= 1) {
-          const V x = a + tt * ab - c;
-          ang[na++] = std::atan2(x.y, x.x);
-        }
+        if (tt >= 0 && tt <= 1) add(f + tt * ab);
     }
     for (int j = 0; j < 3; ++j) {
       if (j == i || s.line[j]) continue;
@@ -495,21 +498,28 @@ double void_area(const Section& s) {
       if (D >= R + s.R[j]) continue;
       const double a0 = (R * R - s.R[j] * s.R[j] + D * D) / (2 * D);
       const double h0 = std::sqrt(std::max(0.0, R * R - a0 * a0));
-      const double base = std::atan2(dc.y, dc.x), half = std::atan2(h0, a0);
-      ang[na++] = base - half;
-      ang[na++] = base + half;
+      const V u = (1.0 / D) * dc;
+      add(a0 * u - h0 * perp(u));
+      add(a0 * u + h0 * perp(u));
     }
-    for (int m = 0; m < na; ++m) ang[m] = std::remainder(ang[m], 2 * kPi);
-    std::sort(ang, ang + na);
+    for (int m = 1; m < na; ++m)  // insertion sort: at most a dozen points
+      for (int q = m; q > 0 && brk[q].ang < brk[q - 1].ang; --q) std::swap(brk[q], brk[q - 1]);
     for (int m = 0; m < na; ++m) {
-      const double a0 = ang[m], a1 = m + 1 < na ? ang[m + 1] : ang[0] + 2 * kPi;
-      if (a1 - a0 <= 0) continue;
-      const double mid = 0.5 * (a0 + a1);
-      const V x = c + R * V{std::cos(mid), std::sin(mid)};
+      const Brk& b0 = brk[m];
+      const Brk& b1 = brk[(m + 1) % na];
+      const double sweep = m + 1 < na ? b1.ang - b0.ang : b1.ang + 2 * kPi - b0.ang;
+      if (sweep <= 0) continue;
+      // Midpoint of the arc: along the bisector of its ends, flipped past pi.
+      V u = b0.p + b1.p;
+      const double len = norm(u);
+      V mid;
+      if (len > 1e-9 * R)
+        mid = (sweep < kPi ? R / len : -R / len) * u;
+      else
+        mid = perp(b0.p);
+      const V x = c + mid;
       if (!strictly_inside_polygon(s, x) || in_any_disc(s, x, i)) continue;
-      const V p0 = c + R * V{std::cos(a0), std::sin(a0)};
-      const V p1 = c + R * V{std::cos(a1), std::sin(a1)};
-      a2 += -R * R * (a1 - a0) + cross(c, p0 - p1);
+      a2 += -R * R * sweep + cross(c, b0.p - b1.p);
     }
   }
   return 0.5 * a2;
@@ -606,6 +616,8 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
 
   double rc;
   int status;
+  Eval ev_out{};
+  bool have_ev = false;  // ev_out already holds the NW domain at rc
   if (r_min >= r_ins) {
     rc = r_ins;
     status = 3;
@@ -625,25 +637,62 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
       rc = r_min;
       status = 1;
     } else {
-      const Eval ev_hi = evaluate(s, r_ins);
-      const double h_hi = balance(s, ev_hi, r_ins);
-      if (h_hi >= 0) {
-        status = 2;
-        rc = ev_hi.valid >= 0 ? r_ins : r_valid(r_ins, ev_hi.valid);
-      } else {
-        rc = brent([&](double r) { return balance(s, evaluate(s, r), r); }, lo, r_ins, h_lo,
-                   h_hi, tol);
-        status = 0;
-        const double g = evaluate(s, rc).valid;
+      // Newton on H(r) = A_n - r P with P = L_nw + L_ns cos(theta). Along this
+      // family of menisci (contact angle fixed) the first variation of the
+      // interfacial energy gives dP/dr = (1/r) dA_n/dr, hence H' = -P exactly
+      // and the Newton step is the fixed point r <- A_n / P. H is decreasing
+      // and (A_n shrinking with r) convex, so iterates from the left rise
+      // monotonically and quadratically; a bracket [lo, hi] guards the rest.
+      double a = lo, b = r_ins;
+      bool b_known = false;
+      double r = lo;
+      Eval ev = ev_lo;
+      rc = -1;
+      status = 0;
+      for (int it = 0; it < 100; ++it) {
+        double rn = ev.area / (ev.lnw + ev.lns * s.ct);
+        // The Newton step is the error of r: stop when it is round-off.
+        if (std::fabs(rn - r) <= 1e-12 * r || b - a <= tol) {
+          rc = r;
+          break;
+        }
+        if (!(rn < b) && !b_known) {
+          const Eval ev_hi = evaluate(s, r_ins);
+          if (balance(s, ev_hi, r_ins) >= 0) {
+            status = 2;
+            rc = ev_hi.valid >= 0 ? r_ins : r_valid(r_ins, ev_hi.valid);
+            break;
+          }
+          b_known = true;
+        }
+        if (!(rn > a && rn < b)) rn = 0.5 * (a + b);
+        r = rn;
+        ev = evaluate(s, r);
+        const double h = balance(s, ev, r);
+        if (h > 0) {
+          a = r;
+        } else if (h < 0) {
+          b = r;
+          b_known = true;
+        } else {
+          rc = r;
+          break;
+        }
+      }
+      if (status == 0) {
+        if (rc < 0) rc = r;  // 100 steps: not reached for any section tried
         // For theta = 0 the pieces vanish exactly at r_inscribed: allow round-off there.
-        if (g < -1e-10) {
-          rc = r_valid(rc, g);
+        if (ev.valid < -1e-10) {
+          rc = r_valid(rc, ev.valid);
           status = 2;
+        } else {
+          ev_out = ev;
+          have_ev = true;
         }
       }
     }
   }
-  const Eval ev = evaluate(s, std::max(rc, 1e-9 * r_ins));
+  const Eval ev = have_ev ? ev_out : evaluate(s, std::max(rc, 1e-9 * r_ins));
   EntryRadius out;
   out.r_entry = rc * L;
   out.r_inscribed = r_ins * L;
