@@ -623,72 +623,103 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     status = 3;
   } else {
     const double lo = std::max(r_min, 1e-9 * r_ins);
-    const Eval ev_lo = evaluate(s, lo);
-    const double h_lo = balance(s, ev_lo, lo);
-    // The first r (from below) at which a solid piece vanishes, in [lo, hi].
-    auto r_valid = [&](double hi, double g_hi) {
-      return brent([&](double r) { return evaluate(s, r).valid; }, lo, hi, ev_lo.valid, g_hi,
-                   tol);
-    };
-    if (ev_lo.valid < 0) {
-      rc = r_min;
-      status = 3;
-    } else if (r_min > 0 && h_lo <= 0) {
-      rc = r_min;
-      status = 1;
-    } else {
-      // Newton on H(r) = A_n - r P with P = L_nw + L_ns cos(theta). Along this
-      // family of menisci (contact angle fixed) the first variation of the
-      // interfacial energy gives dP/dr = (1/r) dA_n/dr, hence H' = -P exactly
-      // and the Newton step is the fixed point r <- A_n / P. H is decreasing
-      // and (A_n shrinking with r) convex, so iterates from the left rise
-      // monotonically and quadratically; a bracket [lo, hi] guards the rest.
-      double a = lo, b = r_ins;
-      bool b_known = false;
-      double r = lo;
-      Eval ev = ev_lo;
-      rc = -1;
-      status = 0;
-      for (int it = 0; it < 100; ++it) {
-        double rn = ev.area / (ev.lnw + ev.lns * s.ct);
-        // The Newton step is the error of r: stop when it is round-off.
-        if (std::fabs(rn - r) <= 1e-12 * r || b - a <= tol) {
-          rc = r;
-          break;
-        }
-        if (!(rn < b) && !b_known) {
-          const Eval ev_hi = evaluate(s, r_ins);
-          if (balance(s, ev_hi, r_ins) >= 0) {
-            status = 2;
-            rc = ev_hi.valid >= 0 ? r_ins : r_valid(r_ins, ev_hi.valid);
-            break;
-          }
-          b_known = true;
-        }
-        if (!(rn > a && rn < b)) rn = 0.5 * (a + b);
-        r = rn;
-        ev = evaluate(s, r);
-        const double h = balance(s, ev, r);
-        if (h > 0) {
-          a = r;
-        } else if (h < 0) {
-          b = r;
-          b_known = true;
-        } else {
-          rc = r;
-          break;
-        }
+    // Newton on H(r) = A_n - r P with P = L_nw + L_ns cos(theta). Along this
+    // family of menisci (contact angle fixed) the first variation of the
+    // interfacial energy gives dP/dr = (1/r) dA_n/dr, hence H' = -P exactly
+    // and the Newton step is the fixed point r <- A_n / P. H is decreasing
+    // and (A_n shrinking with r) convex: from a first guess one step lands
+    // left of the root, then the iterates rise quadratically. The bracket
+    // [a, b] guards the rest; its ends are evaluated only when a step would
+    // leave it (r_min: status 1 or 3; r_inscribed: status 2). With every pair
+    // touching or overlapping, H(lo) ~ void area > 0 is known without one.
+    // First guess: r_c / r_inscribed of three equal touching circles, which
+    // grows with theta.
+    const double f = std::min(0.99, 0.57 + 0.43 * (1 - s.ct));
+    double a = lo, b = r_ins;
+    bool a_known = r_min == 0, b_known = false;
+    double g_lo = std::numeric_limits<double>::quiet_NaN();  // validity at lo, if known
+    double r = lo + f * (r_ins - lo);
+    Eval ev = evaluate(s, r);
+    rc = -1;
+    status = 0;
+    auto update = [&](double h) {
+      if (h > 0) {
+        a = r;
+        if (!a_known) a_known = true;
+      } else if (h < 0) {
+        b = r;
+        b_known = true;
       }
-      if (status == 0) {
-        if (rc < 0) rc = r;  // 100 steps: not reached for any section tried
-        // For theta = 0 the pieces vanish exactly at r_inscribed: allow round-off there.
-        if (ev.valid < -1e-10) {
-          rc = r_valid(rc, ev.valid);
-          status = 2;
-        } else {
-          ev_out = ev;
-          have_ev = true;
+    };
+    // The first r (from below) at which a solid piece vanishes, in [lo, hi];
+    // status 3 when the boundary is not simple even at lo.
+    auto r_valid = [&](double hi, double g_hi, int* st) {
+      if (std::isnan(g_lo)) g_lo = evaluate(s, lo).valid;
+      if (!(g_lo > 0)) {
+        *st = 3;
+        return r_min;
+      }
+      *st = 2;
+      return brent([&](double x) { return evaluate(s, x).valid; }, lo, hi, g_lo, g_hi, tol);
+    };
+    double h = balance(s, ev, r);
+    if (h == 0) rc = r;
+    update(h);
+    for (int it = 0; it < 100 && rc < 0; ++it) {
+      double rn = ev.area / (ev.lnw + ev.lns * s.ct);
+      // The Newton step is the error of r: stop when it is round-off.
+      if (std::fabs(rn - r) <= 1e-12 * r || b - a <= tol) {
+        rc = r;
+        break;
+      }
+      if (!(rn > a) && !a_known) {
+        const Eval ev_lo = evaluate(s, lo);
+        g_lo = ev_lo.valid;
+        if (ev_lo.valid < 0) {
+          status = 3;
+          rc = r_min;
+          break;
         }
+        if (balance(s, ev_lo, lo) <= 0) {
+          status = 1;
+          rc = r_min;
+          ev_out = ev_lo;
+          have_ev = true;
+          break;
+        }
+        a_known = true;
+        rn = ev_lo.area / (ev_lo.lnw + ev_lo.lns * s.ct);
+      }
+      if (!(rn < b) && !b_known) {
+        const Eval ev_hi = evaluate(s, r_ins);
+        if (balance(s, ev_hi, r_ins) >= 0) {
+          if (ev_hi.valid >= 0) {
+            status = 2;
+            rc = r_ins;
+            ev_out = ev_hi;
+            have_ev = true;
+          } else {
+            rc = r_valid(r_ins, ev_hi.valid, &status);
+          }
+          break;
+        }
+        b_known = true;
+      }
+      if (!(rn > a && rn < b)) rn = 0.5 * (a + b);
+      r = rn;
+      ev = evaluate(s, r);
+      h = balance(s, ev, r);
+      if (h == 0) rc = r;
+      update(h);
+    }
+    if (status == 0) {
+      if (rc < 0) rc = r;  // 100 steps: not reached for any section tried
+      // For theta = 0 the pieces vanish exactly at r_inscribed: allow round-off there.
+      if (ev.valid < -1e-10) {
+        rc = r_valid(rc, ev.valid, &status);
+      } else {
+        ev_out = ev;
+        have_ev = true;
       }
     }
   }
