@@ -469,18 +469,21 @@ double void_area(const Section& s) {
     }
   }
   // Circle arcs inside the polygon and outside the other discs, clockwise.
-  // Breakpoints are kept as points with their angle (one atan2 each); the
-  // arcs between them need no further trigonometry.
+  // Breakpoints are sorted by a pseudo-angle (monotone in the angle, no
+  // trigonometry); one atan2 per arc that counts gives its sweep.
   for (int i = 0; i < 3; ++i) {
     if (s.line[i]) continue;
     const V c = s.c[i];
     const double R = s.R[i];
     struct Brk {
-      double ang;
+      double key;
       V p;  // relative to c
     } brk[12];
     int na = 0;
-    auto add = [&](V x) { brk[na++] = {std::atan2(x.y, x.x), x}; };
+    auto add = [&](V x) {
+      const double t = x.y / (std::fabs(x.x) + std::fabs(x.y));
+      brk[na++] = {x.x < 0 ? 2 - t : (x.y < 0 ? 4 + t : t), x};
+    };
     for (int k = 0; k < s.nv; ++k) {
       const V a = s.poly[k], b = s.poly[(k + 1) % s.nv], ab = b - a;
       const V f = a - c;
@@ -503,22 +506,23 @@ double void_area(const Section& s) {
       add(a0 * u + h0 * perp(u));
     }
     for (int m = 1; m < na; ++m)  // insertion sort: at most a dozen points
-      for (int q = m; q > 0 && brk[q].ang < brk[q - 1].ang; --q) std::swap(brk[q], brk[q - 1]);
+      for (int q = m; q > 0 && brk[q].key < brk[q - 1].key; --q) std::swap(brk[q], brk[q - 1]);
     for (int m = 0; m < na; ++m) {
       const Brk& b0 = brk[m];
       const Brk& b1 = brk[(m + 1) % na];
-      const double sweep = m + 1 < na ? b1.ang - b0.ang : b1.ang + 2 * kPi - b0.ang;
-      if (sweep <= 0) continue;
-      // Midpoint of the arc: along the bisector of its ends, flipped past pi.
-      V u = b0.p + b1.p;
+      double dkey = b1.key - b0.key;
+      if (m + 1 == na) dkey += 4;
+      if (!(dkey > 0)) continue;
+      // Midpoint of the arc: along the bisector of its ends, flipped past pi
+      // (a pseudo-angle step of 2 is a half turn).
+      const V u = b0.p + b1.p;
       const double len = norm(u);
-      V mid;
-      if (len > 1e-9 * R)
-        mid = (sweep < kPi ? R / len : -R / len) * u;
-      else
-        mid = perp(b0.p);
+      const V mid = len > 1e-9 * R ? (dkey < 2 ? R / len : -R / len) * u : perp(b0.p);
       const V x = c + mid;
       if (!strictly_inside_polygon(s, x) || in_any_disc(s, x, i)) continue;
+      double sweep = std::atan2(cross(b0.p, b1.p), dot(b0.p, b1.p));
+      if (sweep < 0 || (sweep == 0 && dkey > 2)) sweep += 2 * kPi;
+      if (dkey < 1 && sweep > kPi) sweep = 0;  // coincident ends: round-off
       a2 += -R * R * sweep + cross(c, b0.p - b1.p);
     }
   }
