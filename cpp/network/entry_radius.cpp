@@ -139,8 +139,9 @@ void check_solids(const ThroatSection& s) {
   }
 }
 
-/// Twice the signed area of the polygon, and whether every turn is strictly left.
-double polygon_area2(const V* poly, int nv, bool* convex_ccw) {
+/// Twice the signed area of the polygon, whether every turn is strictly left,
+/// and whether it is degenerate (area negligible against its squared edges).
+double polygon_area2(const V* poly, int nv, bool* convex_ccw, bool* flat = nullptr) {
   double a2 = 0, perim2 = 0;
   for (int k = 0; k < nv; ++k) {
     a2 += cross(poly[k], poly[(k + 1) % nv]);
@@ -154,6 +155,7 @@ double polygon_area2(const V* poly, int nv, bool* convex_ccw) {
     if (!(cross(e1, e2) > 1e-10 * perim2)) ok = false;
   }
   *convex_ccw = ok;
+  if (flat) *flat = !(std::fabs(a2) > 1e-10 * perim2);
   return a2;
 }
 
@@ -163,10 +165,10 @@ Section prepare(const ThroatSection& raw, double theta) {
   check_solids(raw);
   V poly[4];
   const int nv = build_polygon(raw, poly);
-  bool convex = false;
-  const double a2 = polygon_area2(poly, nv, &convex);
+  bool convex = false, flat = false;
+  const double a2 = polygon_area2(poly, nv, &convex, &flat);
   if (!convex) {
-    if (a2 < 0)
+    if (a2 < 0 && !flat)
       fail("the solids are in clockwise order (or the section is degenerate); "
            "give them counter-clockwise (orient_counter_clockwise does it)");
     fail("the section polygon is degenerate (collinear or coincident vertices); "
@@ -467,12 +469,21 @@ double void_area(const Section& s) {
     }
   }
   // Circle arcs inside the polygon and outside the other discs, clockwise.
+  // Breakpoints are sorted by a pseudo-angle (monotone in the angle, no
+  // trigonometry); one atan2 per arc that counts gives its sweep.
   for (int i = 0; i < 3; ++i) {
     if (s.line[i]) continue;
     const V c = s.c[i];
     const double R = s.R[i];
-    double ang[12];
+    struct Brk {
+      double key;
+      V p;  // relative to c
+    } brk[12];
     int na = 0;
+    auto add = [&](V x) {
+      const double t = x.y / (std::fabs(x.x) + std::fabs(x.y));
+      brk[na++] = {x.x < 0 ? 2 - t : (x.y < 0 ? 4 + t : t), x};
+    };
     for (int k = 0; k < s.nv; ++k) {
       const V a = s.poly[k], b = s.poly[(k + 1) % s.nv], ab = b - a;
       const V f = a - c;
@@ -481,10 +492,7 @@ double void_area(const Section& s) {
       if (disc < 0) continue;
       const double sq = std::sqrt(disc);
       for (double tt : {(-qb - sq) / qa, (-qb + sq) / qa})
-        if (tt >= 0 && tt <= 1) {
-          const V x = a + tt * ab - c;
-          ang[na++] = std::atan2(x.y, x.x);
-        }
+        if (tt >= 0 && tt <= 1) add(f + tt * ab);
     }
     for (int j = 0; j < 3; ++j) {
       if (j == i || s.line[j]) continue;
@@ -493,21 +501,29 @@ double void_area(const Section& s) {
       if (D >= R + s.R[j]) continue;
       const double a0 = (R * R - s.R[j] * s.R[j] + D * D) / (2 * D);
       const double h0 = std::sqrt(std::max(0.0, R * R - a0 * a0));
-      const double base = std::atan2(dc.y, dc.x), half = std::atan2(h0, a0);
-      ang[na++] = base - half;
-      ang[na++] = base + half;
+      const V u = (1.0 / D) * dc;
+      add(a0 * u - h0 * perp(u));
+      add(a0 * u + h0 * perp(u));
     }
-    for (int m = 0; m < na; ++m) ang[m] = std::remainder(ang[m], 2 * kPi);
-    std::sort(ang, ang + na);
+    for (int m = 1; m < na; ++m)  // insertion sort: at most a dozen points
+      for (int q = m; q > 0 && brk[q].key < brk[q - 1].key; --q) std::swap(brk[q], brk[q - 1]);
     for (int m = 0; m < na; ++m) {
-      const double a0 = ang[m], a1 = m + 1 < na ? ang[m + 1] : ang[0] + 2 * kPi;
-      if (a1 - a0 <= 0) continue;
-      const double mid = 0.5 * (a0 + a1);
-      const V x = c + R * V{std::cos(mid), std::sin(mid)};
+      const Brk& b0 = brk[m];
+      const Brk& b1 = brk[(m + 1) % na];
+      double dkey = b1.key - b0.key;
+      if (m + 1 == na) dkey += 4;
+      if (!(dkey > 0)) continue;
+      // Midpoint of the arc: along the bisector of its ends, flipped past pi
+      // (a pseudo-angle step of 2 is a half turn).
+      const V u = b0.p + b1.p;
+      const double len = norm(u);
+      const V mid = len > 1e-9 * R ? (dkey < 2 ? R / len : -R / len) * u : perp(b0.p);
+      const V x = c + mid;
       if (!strictly_inside_polygon(s, x) || in_any_disc(s, x, i)) continue;
-      const V p0 = c + R * V{std::cos(a0), std::sin(a0)};
-      const V p1 = c + R * V{std::cos(a1), std::sin(a1)};
-      a2 += -R * R * (a1 - a0) + cross(c, p0 - p1);
+      double sweep = std::atan2(cross(b0.p, b1.p), dot(b0.p, b1.p));
+      if (sweep < 0 || (sweep == 0 && dkey > 2)) sweep += 2 * kPi;
+      if (dkey < 1 && sweep > kPi) sweep = 0;  // coincident ends: round-off
+      a2 += -R * R * sweep + cross(c, b0.p - b1.p);
     }
   }
   return 0.5 * a2;
@@ -588,6 +604,15 @@ ThroatSection orient_counter_clockwise(const ThroatSection& section) {
 
 EntryRadius entry_radius(const ThroatSection& section, double theta) {
   const Section s = prepare(section, theta);
+  const double L = s.scale;
+  const double area = void_area(s);
+  if (area <= 1e-13) {
+    // Overlapping circles cover the whole section: it is closed to both phases.
+    EntryRadius closed{};
+    closed.void_area = std::max(area, 0.0) * L * L;
+    closed.status = 4;
+    return closed;
+  }
   const double r_ins = inscribed_radius(s);
   double r_min = 0;
   for (int k = 0; k < 3; ++k) r_min = std::max(r_min, pair_r_min(s, k));
@@ -595,53 +620,124 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
 
   double rc;
   int status;
+  Eval ev_out{};
+  bool have_ev = false;  // ev_out already holds the NW domain at rc
   if (r_min >= r_ins) {
     rc = r_ins;
     status = 3;
   } else {
     const double lo = std::max(r_min, 1e-9 * r_ins);
-    const Eval ev_lo = evaluate(s, lo);
-    const double h_lo = balance(s, ev_lo, lo);
-    // The first r (from below) at which a solid piece vanishes, in [lo, hi].
-    auto r_valid = [&](double hi, double g_hi) {
-      return brent([&](double r) { return evaluate(s, r).valid; }, lo, hi, ev_lo.valid, g_hi,
-                   tol);
+    // Newton on H(r) = A_n - r P with P = L_nw + L_ns cos(theta). Along this
+    // family of menisci (contact angle fixed) the first variation of the
+    // interfacial energy gives dP/dr = (1/r) dA_n/dr, hence H' = -P exactly
+    // and the Newton step is the fixed point r <- A_n / P. H is decreasing
+    // and (A_n shrinking with r) convex: from a first guess one step lands
+    // left of the root, then the iterates rise quadratically. The bracket
+    // [a, b] guards the rest; its ends are evaluated only when a step would
+    // leave it (r_min: status 1 or 3; r_inscribed: status 2). With every pair
+    // touching or overlapping, H(lo) ~ void area > 0 is known without one.
+    // First guess: r_c / r_inscribed of three equal touching circles, which
+    // grows with theta.
+    const double f = std::min(0.99, 0.57 + 0.43 * (1 - s.ct));
+    double a = lo, b = r_ins;
+    bool a_known = r_min == 0, b_known = false;
+    double g_lo = std::numeric_limits<double>::quiet_NaN();  // validity at lo, if known
+    double r = lo + f * (r_ins - lo);
+    Eval ev = evaluate(s, r);
+    rc = -1;
+    status = 0;
+    auto update = [&](double h) {
+      if (h > 0) {
+        a = r;
+        if (!a_known) a_known = true;
+      } else if (h < 0) {
+        b = r;
+        b_known = true;
+      }
     };
-    if (ev_lo.valid < 0) {
-      rc = r_min;
-      status = 3;
-    } else if (r_min > 0 && h_lo <= 0) {
-      rc = r_min;
-      status = 1;
-    } else {
-      const Eval ev_hi = evaluate(s, r_ins);
-      const double h_hi = balance(s, ev_hi, r_ins);
-      if (h_hi >= 0) {
-        status = 2;
-        rc = ev_hi.valid >= 0 ? r_ins : r_valid(r_ins, ev_hi.valid);
-      } else {
-        rc = brent([&](double r) { return balance(s, evaluate(s, r), r); }, lo, r_ins, h_lo,
-                   h_hi, tol);
-        status = 0;
-        const double g = evaluate(s, rc).valid;
-        // For theta = 0 the pieces vanish exactly at r_inscribed: allow round-off there.
-        if (g < -1e-10) {
-          rc = r_valid(rc, g);
-          status = 2;
+    // The first r (from below) at which a solid piece vanishes, in [lo, hi];
+    // status 3 when the boundary is not simple even at lo.
+    auto r_valid = [&](double hi, double g_hi, int* st) {
+      if (std::isnan(g_lo)) g_lo = evaluate(s, lo).valid;
+      if (!(g_lo > 0)) {
+        *st = 3;
+        return r_min;
+      }
+      *st = 2;
+      return brent([&](double x) { return evaluate(s, x).valid; }, lo, hi, g_lo, g_hi, tol);
+    };
+    double h = balance(s, ev, r);
+    if (h == 0) rc = r;
+    update(h);
+    for (int it = 0; it < 100 && rc < 0; ++it) {
+      double rn = ev.area / (ev.lnw + ev.lns * s.ct);
+      // The Newton step is the error of r: stop when it is round-off.
+      if (std::fabs(rn - r) <= 1e-12 * r || b - a <= tol) {
+        rc = r;
+        break;
+      }
+      if (!(rn > a) && !a_known) {
+        const Eval ev_lo = evaluate(s, lo);
+        g_lo = ev_lo.valid;
+        if (ev_lo.valid < 0) {
+          status = 3;
+          rc = r_min;
+          break;
         }
+        if (balance(s, ev_lo, lo) <= 0) {
+          status = 1;
+          rc = r_min;
+          ev_out = ev_lo;
+          have_ev = true;
+          break;
+        }
+        a_known = true;
+        rn = ev_lo.area / (ev_lo.lnw + ev_lo.lns * s.ct);
+      }
+      if (!(rn < b) && !b_known) {
+        const Eval ev_hi = evaluate(s, r_ins);
+        if (balance(s, ev_hi, r_ins) >= 0) {
+          if (ev_hi.valid >= 0) {
+            status = 2;
+            rc = r_ins;
+            ev_out = ev_hi;
+            have_ev = true;
+          } else {
+            rc = r_valid(r_ins, ev_hi.valid, &status);
+          }
+          break;
+        }
+        b_known = true;
+      }
+      if (!(rn > a && rn < b)) rn = 0.5 * (a + b);
+      r = rn;
+      ev = evaluate(s, r);
+      h = balance(s, ev, r);
+      if (h == 0) rc = r;
+      update(h);
+    }
+    if (status == 0) {
+      if (rc < 0) rc = r;  // 100 steps: not reached for any section tried
+      // For theta = 0 the pieces vanish exactly at r_inscribed: allow round-off there.
+      if (ev.valid < -1e-10) {
+        rc = r_valid(rc, ev.valid, &status);
+      } else {
+        ev_out = ev;
+        have_ev = true;
       }
     }
   }
-  const Eval ev = evaluate(s, std::max(rc, 1e-9 * r_ins));
-  const double L = s.scale;
+  const Eval ev = have_ev ? ev_out : evaluate(s, std::max(rc, 1e-9 * r_ins));
   EntryRadius out;
   out.r_entry = rc * L;
   out.r_inscribed = r_ins * L;
   out.r_min = r_min * L;
-  out.void_area = void_area(s) * L * L;
-  out.area_nw = ev.area * L * L;
-  out.length_nw = ev.lnw * L;
-  out.length_ns = ev.lns * L;
+  out.void_area = area * L * L;
+  // Status 3 has no simple, bridged NW domain to describe.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.area_nw = status == 3 ? nan : ev.area * L * L;
+  out.length_nw = status == 3 ? nan : ev.lnw * L;
+  out.length_ns = status == 3 ? nan : ev.lns * L;
   out.status = status;
   return out;
 }
