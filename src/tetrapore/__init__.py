@@ -13,7 +13,7 @@ code (the fronts that take angles say which unit they accept).
 """
 
 from tetrapore.displacement import DrainageResult, TrappedClusters, drainage
-from tetrapore.network import PoreNetwork
+from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     Packing,
     PackingError,
@@ -34,6 +34,7 @@ __all__ = [
     "TrappedClusters",
     "__version__",
     "drainage",
+    "entry_radius",
     "fcc_packing",
     "read_packing",
     "simple_cubic_packing",
