@@ -8,13 +8,13 @@ for the invariances and the continuity the physics demands.
 """
 
 import doctest
+import importlib
 import math
 
 import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-import tetrapore.network.entry_radius as er_module
 from tetrapore import _core
 from tetrapore.network.entry_radius import ThroatEntry, entry_radius
 
@@ -231,6 +231,8 @@ def test_result_is_a_frozen_dataclass():
 
 
 def test_docstring_examples():
+    # the package re-exports the function under the module's name: fetch the module itself
+    er_module = importlib.import_module("tetrapore.network.entry_radius")
     result = doctest.testmod(er_module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
 

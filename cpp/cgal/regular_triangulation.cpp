@@ -34,6 +34,17 @@ using Point = K::Point_3;
 // the exact plane.
 constexpr double kFar = 1.0e6;
 
+// The 21 low bits of x spread to every third bit (for Morton keys).
+std::uint64_t spread_bits(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
 }  // namespace
 
 RegularTriangulation regular_triangulation(const double* centres, const double* radii,
@@ -70,8 +81,34 @@ RegularTriangulation regular_triangulation(const double* centres, const double* 
     if (v->info() >= 0) out.hidden[static_cast<std::size_t>(v->info())] = 0;
   }
 
+  // Number the cells along a Morton curve of their spheres' mean centre: CGAL's
+  // own order is scattered by memory reuse, and every later pass (volumes,
+  // throats, drainage) walks neighbouring cells. O(M log M) for the sort.
+  std::vector<std::pair<std::uint64_t, Rt::Cell_handle>> order;
+  order.reserve(rt.number_of_finite_cells());
+  double scale[3];
+  for (int a = 0; a < 3; ++a) scale[a] = ((1u << 21) - 1) / std::max(box.hi[a] - box.lo[a], 1e-300);
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+    double mean[3] = {0, 0, 0};
+    int real = 0;
+    for (int k = 0; k < 4; ++k) {
+      if (c->vertex(k)->info() < 0) continue;
+      const double* p = centres + 3 * c->vertex(k)->info();
+      for (int a = 0; a < 3; ++a) mean[a] += p[a];
+      ++real;
+    }
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double q = real ? (mean[a] / real - box.lo[a]) * scale[a] : 0.0;
+      key |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0))) << a;
+    }
+    order.emplace_back(key, c);
+  }
+  // Ties keep CGAL's order (stable), so the numbering is deterministic.
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
   std::int64_t index = 0;
-  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) c->info() = index++;
+  for (auto& entry : order) entry.second->info() = index++;
   out.cells.resize(static_cast<std::size_t>(index));
   out.neighbours.resize(static_cast<std::size_t>(index));
   for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
