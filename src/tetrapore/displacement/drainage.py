@@ -238,6 +238,7 @@ def drainage(
         n_pores=m,
         n_throats=nt,
         timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
+        network=network,
     )
 
 

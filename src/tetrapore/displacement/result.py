@@ -128,6 +128,9 @@ class DrainageResult:
     n_pores, n_throats : int
     timings : dict
         Wall times in seconds of the stages.
+    network : PoreNetwork or None
+        The network drained (kept so that `to_vtk` and the slice plots need
+        no other argument); None for a result built without one.
     """
 
     pc: np.ndarray
@@ -151,6 +154,7 @@ class DrainageResult:
     n_pores: int
     n_throats: int
     timings: dict = field(default_factory=dict)
+    network: object = field(default=None, repr=False)
 
     @property
     def breakthrough_p_star(self) -> float:
@@ -211,6 +215,41 @@ class DrainageResult:
         ax.set_ylabel(r"$P^* = P_c \bar{D} / \sigma$" if dimensionless else "$P_c$ (Pa)")
         ax.set_xlim(0.0, 1.0)
         return ax
+
+    def _network_or(self, network):
+        network = self.network if network is None else network
+        if network is None:
+            raise ValueError("this result holds no network: pass the PoreNetwork it was drained on")
+        return network
+
+    def to_vtk(self, path, network=None, *, pn=None, binary=True) -> dict:
+        """Write the spheres and the pores as ParaView files (see `tetrapore.results.vtk`).
+
+        Writes ``<path>_spheres.vtu``, ``<path>_pores.vtu`` and ``<path>.vtm``
+        and returns their paths; `pn` (Pa) is the non-wetting pressure of
+        the phase and pressure arrays, default the last recorded Pc.
+        """
+        from tetrapore.results.vtk import write_vtk
+
+        return write_vtk(path, self._network_or(network), self, pn=pn, binary=binary)
+
+    def plot_phase_slices(self, pcs, network=None, **kwargs):
+        """Figure 6: phases on a vertical slice at capillary pressures `pcs` (Pa).
+
+        See `tetrapore.results.figures.plot_phase_slices`; returns the Figure.
+        """
+        from tetrapore.results.figures import plot_phase_slices
+
+        return plot_phase_slices(self._network_or(network), self, pcs, **kwargs)
+
+    def plot_pressure_slice(self, network=None, **kwargs):
+        """Figure 7: phase pressure (Pa) on a vertical slice at the end of drainage.
+
+        See `tetrapore.results.figures.plot_pressure_slice`; returns the Axes.
+        """
+        from tetrapore.results.figures import plot_pressure_slice
+
+        return plot_pressure_slice(self._network_or(network), self, **kwargs)
 
     def summary(self) -> str:
         """A short human-readable account of the drainage."""

@@ -1,0 +1,479 @@
+"""The paper's figures: ensemble Pc-Sw curves (5), phase slices (6), pressure slice (7).
+
+matplotlib is imported only when a figure is drawn. Every function takes an
+``ax`` (or ``axes``) to draw into and returns what it drew on; `save_figure`
+writes a PNG and a PDF. Sizes and fonts are chosen for print (a 17 cm wide
+figure stays legible at 8-9 pt); the colours of the phases follow the issue
+(grains brown, wetting phase blue, non-wetting light cyan) and differ in
+lightness as well as hue, so they stay apart in grey scale and for
+colour-blind readers; pressure maps use the perceptually uniform, colour-blind
+safe 'cividis' map.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import numpy as np
+
+from tetrapore.displacement.result import (
+    EXCLUDED,
+    INVADED,
+    NW_RESERVOIR,
+    TRAPPED,
+    W_RESERVOIR,
+    WETTING,
+)
+from tetrapore.results import slices
+from tetrapore.results.vtk import default_pn, phase_pressure
+
+#: Colours of the phase slices (figure 6).
+GRAIN = "#8c5a2b"  # brown
+WETTING_COLOUR = "#2166ac"  # blue
+TRAPPED_COLOUR = "#0b2a5b"  # darker blue: wetting phase cut off from its reservoir
+NONWETTING_COLOUR = "#b5ecf5"  # light cyan
+EXCLUDED_COLOUR = "#d0d0d0"  # light grey: closed-side pores, no part in the flow
+
+#: Colour of each state code in figure 6. Reservoir pores hold their phase:
+#: the non-wetting reservoir is non-wetting, the wetting reservoir wetting.
+STATE_COLOURS = {
+    WETTING: WETTING_COLOUR,
+    INVADED: NONWETTING_COLOUR,
+    TRAPPED: TRAPPED_COLOUR,
+    NW_RESERVOIR: NONWETTING_COLOUR,
+    W_RESERVOIR: WETTING_COLOUR,
+    EXCLUDED: EXCLUDED_COLOUR,
+}
+
+_STYLE = {
+    "font.size": 9,
+    "axes.labelsize": 9,
+    "axes.titlesize": 9,
+    "legend.fontsize": 8,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "axes.linewidth": 0.8,
+    "lines.linewidth": 1.5,
+    "savefig.dpi": 200,
+}
+
+P_STAR_LABEL = r"$P^* = P_c \bar{D} / \sigma$"
+SW_LABEL = r"wetting saturation $S_w$"
+
+
+def _plt():
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise ImportError("figures need matplotlib: pip install matplotlib") from None
+    return plt
+
+
+def _new_figure(width, height, ncols=1):
+    plt = _plt()
+    with plt.rc_context(_STYLE):
+        fig, axes = plt.subplots(1, ncols, figsize=(width, height), layout="constrained")
+    return fig, axes
+
+
+def save_figure(fig, path_without_suffix, *, dpi: int = 200) -> tuple[Path, Path]:
+    """Save a figure as ``<path>.png`` (at `dpi`) and ``<path>.pdf``; returns both paths.
+
+    A ``.png`` or ``.pdf`` suffix on the path is dropped. The figure keeps
+    its size (no tight bounding box), so the PNG is exactly figsize * dpi
+    pixels.
+    """
+    stem = Path(path_without_suffix)
+    if stem.suffix.lower() in (".png", ".pdf"):
+        stem = stem.with_suffix("")
+    if not stem.name:
+        raise ValueError(f"path {str(stem)!r} has no file name: give e.g. 'results/figure5'")
+    if isinstance(dpi, bool) or not isinstance(dpi, (int, np.integer)) or dpi < 10:
+        raise ValueError(f"dpi must be an integer >= 10, got {dpi!r}")
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    png, pdf = stem.with_suffix(".png"), stem.with_suffix(".pdf")
+    fig.savefig(png, dpi=int(dpi))
+    fig.savefig(pdf)
+    return png, pdf
+
+
+# -- figure 5: the ensemble ------------------------------------------------------
+
+
+def _as_curve(c, i):
+    if hasattr(c, "sw") and hasattr(c, "p_star"):
+        sw, ps = c.sw, c.p_star
+    else:
+        try:
+            sw, ps = c
+        except (TypeError, ValueError):
+            raise TypeError(
+                f"curve {i} must be a DrainageResult or a pair (sw, p_star) of arrays, "
+                f"got {type(c).__name__}"
+            ) from None
+    sw = np.asarray(sw, dtype=np.float64).ravel()
+    ps = np.asarray(ps, dtype=np.float64).ravel()
+    if sw.shape != ps.shape or sw.size == 0:
+        raise ValueError(
+            f"curve {i}: sw and p_star must be non-empty and of equal length, "
+            f"got {sw.size} and {ps.size}"
+        )
+    if not (np.isfinite(sw).all() and np.isfinite(ps).all()):
+        raise ValueError(f"curve {i} has NaN or infinite values")
+    if (np.diff(ps) < 0).any():
+        raise ValueError(f"curve {i}: p_star must be non-decreasing (a drainage raises Pc)")
+    return sw, ps
+
+
+def _curves(curves):
+    if hasattr(curves, "sw") and hasattr(curves, "p_star"):
+        curves = [curves]
+    curves = list(curves)
+    if not curves:
+        raise ValueError("curves is empty: give at least one run")
+    return [_as_curve(c, i) for i, c in enumerate(curves)]
+
+
+def sw_at(sw, p_star, grid) -> np.ndarray:
+    """Sw of one run at the P* of `grid`, as a right-continuous step function.
+
+    The recorded point k holds the state after all invasions at p_star[k],
+    and Sw stays there until the next point: Sw(P) = sw[k] for the last k
+    with p_star[k] <= P, and 1 below the first point (nothing drained).
+    """
+    sw = np.asarray(sw, dtype=np.float64)
+    k = np.searchsorted(np.asarray(p_star, dtype=np.float64), grid, side="right") - 1
+    return np.where(k >= 0, sw[np.maximum(k, 0)], 1.0)
+
+
+def mean_curve(curves, p_star_grid, *, ddof: int = 0):
+    """Mean and standard deviation of Sw over runs on a common P* grid.
+
+    Parameters
+    ----------
+    curves : sequence of DrainageResult or of (sw, p_star) pairs of arrays
+        Each run's curve; P* = Pc Dbar / sigma is dimensionless.
+    p_star_grid : (G,) array_like of float
+        The P* at which to evaluate.
+    ddof : int
+        Delta degrees of freedom of the standard deviation (0: over the runs
+        as a population; 1: the sample estimate).
+
+    Returns
+    -------
+    (p_star_grid, mean_sw, std_sw) : three (G,) float64 ndarrays
+
+    Notes
+    -----
+    Each run's Sw(P*) is the right-continuous non-increasing step function
+    of `sw_at`.
+    """
+    runs = _curves(curves)
+    grid = np.asarray(p_star_grid, dtype=np.float64).ravel()
+    if grid.size == 0 or not np.isfinite(grid).all():
+        raise ValueError("p_star_grid must be a non-empty array of finite numbers")
+    if len(runs) <= ddof:
+        raise ValueError(f"a standard deviation with ddof={ddof} needs more than {ddof} runs")
+    s = np.vstack([sw_at(sw, ps, grid) for sw, ps in runs])
+    return grid, s.mean(axis=0), s.std(axis=0, ddof=ddof)
+
+
+def _norm(name: str) -> str:
+    return re.sub(r"[^a-z0-9*]", "", name.strip().lower())
+
+
+_SW_NAMES = {"sw", "s", "saturation", "wettingsaturation", "swet"}
+_PSTAR_NAMES = {"pstar", "p*", "p", "pc*", "dimensionlesspressure"}
+
+
+def read_experiment_csv(path) -> tuple[np.ndarray, np.ndarray]:
+    """Read an experimental curve: columns sw and p_star (dimensionless).
+
+    Accepts a header naming the columns (``sw``, ``p_star``; case, spaces,
+    underscores and units in brackets are ignored; other columns are
+    skipped) or two unnamed numeric columns in the order sw, p_star. Lines
+    starting with ``#`` are comments. Returns (sw, p_star).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"experimental curve {str(path)!r} not found")
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and any(x.strip() for x in r)]
+    rows = [r for r in rows if not r[0].lstrip().startswith("#")]
+    if not rows:
+        raise ValueError(f"{path}: no data rows (expected columns sw, p_star)")
+
+    def numeric(row):
+        try:
+            [float(x) for x in row]
+            return True
+        except ValueError:
+            return False
+
+    if numeric(rows[0]):
+        if len(rows[0]) != 2:
+            raise ValueError(
+                f"{path}: {len(rows[0])} unnamed columns; give two (sw, p_star) or a header "
+                "naming the columns sw and p_star"
+            )
+        isw, ips, data = 0, 1, rows
+    else:
+        names = [_norm(re.sub(r"[\[(].*?[\])]", "", n)) for n in rows[0]]
+        sw_cols = [i for i, n in enumerate(names) if n in _SW_NAMES]
+        ps_cols = [i for i, n in enumerate(names) if n in _PSTAR_NAMES]
+        if len(sw_cols) != 1 or len(ps_cols) != 1:
+            raise ValueError(
+                f"{path}: header {rows[0]} does not name one sw column and one p_star "
+                "column; name them 'sw' and 'p_star' (or drop the header and give two "
+                "columns in that order)"
+            )
+        isw, ips, data = sw_cols[0], ps_cols[0], rows[1:]
+    try:
+        sw = np.array([float(r[isw]) for r in data])
+        ps = np.array([float(r[ips]) for r in data])
+    except (ValueError, IndexError):
+        raise ValueError(f"{path}: a data row is not numeric or lacks a column") from None
+    if sw.size == 0:
+        raise ValueError(f"{path}: a header but no data rows")
+    if not (np.isfinite(sw).all() and np.isfinite(ps).all()):
+        raise ValueError(f"{path}: NaN or infinite values")
+    if sw.min() < 0 or sw.max() > 1:
+        raise ValueError(
+            f"{path}: sw must be a fraction in [0, 1], got values in [{sw.min()}, {sw.max()}]"
+            " (divide percentages by 100)"
+        )
+    return sw, ps
+
+
+def plot_ensemble(curves, mean=None, experiment_csv=None, ax=None, *, experiment_label=None):
+    """Figure 5: every run's (Sw, P*) points, the mean curve, an experiment.
+
+    Parameters
+    ----------
+    curves : sequence of DrainageResult or of (sw, p_star) pairs of arrays
+        The runs; every recorded point is drawn, small and translucent.
+    mean : (p_star_grid, mean_sw, std_sw), optional
+        The mean curve (`mean_curve`), drawn thick with a band of +- one
+        standard deviation in Sw.
+    experiment_csv : str or Path, optional
+        An experimental curve (see `read_experiment_csv`), drawn as a line
+        with markers.
+    ax : matplotlib Axes, optional
+        Where to draw; a new 8.5 x 7 cm figure when None.
+    experiment_label : str, optional
+        Legend text of the experiment (default "experiment").
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    runs = _curves(curves)
+    exp = read_experiment_csv(experiment_csv) if experiment_csv is not None else None
+    plt = _plt()
+    if ax is None:
+        _, ax = _new_figure(3.35, 2.9)
+    with plt.rc_context(_STYLE):
+        sw = np.concatenate([c[0] for c in runs])
+        ps = np.concatenate([c[1] for c in runs])
+        alpha = float(np.clip(3.0 / np.sqrt(len(runs)), 0.15, 0.6))
+        ax.scatter(
+            sw, ps, s=4, color="#7f7f7f", alpha=alpha, linewidths=0,
+            label=f"runs ({len(runs)})", rasterized=len(sw) > 5000,
+        )  # fmt: skip
+        if mean is not None:
+            grid, msw, ssw = (np.asarray(a, dtype=np.float64) for a in mean)
+            if not grid.shape == msw.shape == ssw.shape:
+                raise ValueError("mean must be three arrays of equal length (grid, mean, std)")
+            ax.fill_betweenx(
+                grid, np.clip(msw - ssw, 0, 1), np.clip(msw + ssw, 0, 1),
+                color="#0072b2", alpha=0.2, linewidth=0, label=r"mean $\pm$ 1 s.d.",
+            )  # fmt: skip
+            ax.plot(msw, grid, color="#0072b2", linewidth=2.2, label="mean")
+        if exp is not None:
+            ax.plot(
+                exp[0], exp[1], color="#d55e00", linewidth=1.5, marker="o", markersize=3,
+                label=experiment_label or "experiment",
+            )  # fmt: skip
+        ax.set_xlim(0.0, 1.0)
+        ax.set_ylim(bottom=0.0)
+        ax.set_xlabel(SW_LABEL)
+        ax.set_ylabel(P_STAR_LABEL)
+        ax.legend(frameon=False, loc="upper right")
+    return ax
+
+
+# -- figures 6 and 7: slices -----------------------------------------------------
+
+
+def _length_unit(extent):
+    size = max(extent[1] - extent[0], extent[3] - extent[2])
+    if size < 0.5:
+        return 1e3, "mm"
+    return 1.0, "m"
+
+
+def _draw_section(ax, sec, facecolors, *, grain_colour, grain_edge, poly_kw=None):
+    """Pore polygons filled with `facecolors`, then the grains' discs on top."""
+    from matplotlib.collections import PatchCollection, PolyCollection
+    from matplotlib.patches import Circle, Rectangle
+
+    f, unit = _length_unit(sec.extent)
+    polys = [p * f for p in sec.polygons]
+    kw = {"antialiased": False} if poly_kw is None else poly_kw
+    # Edges in the face colour hide the hairline seams between touching polygons.
+    pc = PolyCollection(polys, linewidths=0.25, **kw)
+    if isinstance(facecolors, np.ndarray) and facecolors.dtype.kind == "f" and facecolors.ndim == 1:
+        pc.set_array(facecolors)
+    else:
+        pc.set_facecolor(facecolors)
+        pc.set_edgecolor(facecolors)
+    ax.add_collection(pc)
+    h0, h1, v0, v1 = sec.extent * f
+    clip = Rectangle((h0, v0), h1 - h0, v1 - v0, transform=ax.transData)
+    discs = PatchCollection(
+        [Circle(c * f, r * f) for c, r in zip(sec.disc_centres, sec.disc_radii, strict=True)],
+        facecolor=grain_colour, edgecolor=grain_edge, linewidths=0.3,
+    )  # fmt: skip
+    discs.set_clip_path(clip)
+    ax.add_collection(discs)
+    ax.add_patch(Rectangle((h0, v0), h1 - h0, v1 - v0, fill=False, linewidth=0.8, color="k"))
+    ax.set_xlim(h0, h1)
+    ax.set_ylim(v0, v1)
+    ax.set_aspect("equal")
+    h, v = sec.axes
+    ax.set_xlabel(f"{'xyz'[h]} ({unit})")
+    ax.set_ylabel(f"{'xyz'[v]} ({unit})")
+    return pc
+
+
+def _sw_of(result, pc):
+    return float(sw_at(result.sw, result.pc, [pc])[0])
+
+
+def plot_phase_slices(network, result, pcs, axis="y", position=None, axes=None):
+    """Figure 6: the phases on a slice through the packing at increasing Pc.
+
+    Each pore region cut by the plane (its exact convex section, see
+    `tetrapore.results.slices`) is filled with its phase at that Pc
+    (`DrainageResult.state_at`), then the spheres' discs sqrt(R^2 - d^2)
+    are drawn on top: grains brown, wetting phase blue (trapped wetting
+    phase darker blue), non-wetting light cyan. Reservoir pores hold their
+    reservoir's phase (non-wetting at the inlet wall, wetting at the
+    outlet); excluded pores (closed sides) are light grey.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+    result : DrainageResult
+        A drainage of `network`.
+    pcs : sequence of float
+        Capillary pressures in Pa (>= 0), one panel each (the paper shows four).
+    axis : {"x", "y", "z"}
+        Normal of the plane (default y: a vertical x-z slice).
+    position : float, optional
+        The plane's coordinate (m), default the box's middle.
+    axes : sequence of matplotlib Axes, optional
+        One per Pc; a new figure of one row when None.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    pcs = np.atleast_1d(np.asarray(pcs, dtype=np.float64))
+    if pcs.ndim != 1 or pcs.size == 0 or not (np.isfinite(pcs).all() and (pcs >= 0).all()):
+        raise ValueError(f"pcs must be one or more finite capillary pressures >= 0 Pa, got {pcs}")
+    _check_pair(network, result)
+    sec = slices.section(network, axis, position)
+    plt = _plt()
+    n = len(pcs)
+    if axes is None:
+        ext = sec.extent
+        aspect = (ext[3] - ext[2]) / (ext[1] - ext[0])
+        width = min(6.7, 1.9 * n)
+        fig, axes = _new_figure(width, 0.9 + (width / n) * aspect, ncols=n)
+    axes = list(np.atleast_1d(axes))
+    if len(axes) != n:
+        raise ValueError(f"axes has {len(axes)} Axes for {n} pressures: give one per Pc")
+    fig = axes[0].figure
+    from matplotlib.patches import Patch
+
+    with plt.rc_context(_STYLE):
+        for ax, pc in zip(axes, pcs, strict=True):
+            state = result.state_at(float(pc))[sec.pores]
+            colours = [STATE_COLOURS[int(s)] for s in state]
+            _draw_section(ax, sec, colours, grain_colour=GRAIN, grain_edge=GRAIN)
+            pstar = pc * result.mean_diameter / result.sigma
+            ax.set_title(
+                f"$P_c$ = {pc:.4g} Pa\n$P^*$ = {pstar:.3g}, $S_w$ = {_sw_of(result, pc):.2f}"
+            )
+        for ax in axes[1:]:
+            ax.set_ylabel("")
+        handles = [
+            Patch(color=GRAIN, label="grain"),
+            Patch(color=WETTING_COLOUR, label="wetting"),
+            Patch(color=TRAPPED_COLOUR, label="trapped wetting"),
+            Patch(facecolor=NONWETTING_COLOUR, edgecolor="0.6", label="non-wetting"),
+        ]
+        if (result.state == EXCLUDED).any():
+            handles.append(Patch(color=EXCLUDED_COLOUR, label="excluded (closed sides)"))
+        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
+    return fig
+
+
+def plot_pressure_slice(network, result, pn=None, axis="y", position=None, ax=None):
+    """Figure 7: the slice at the end of drainage coloured by phase pressure.
+
+    Non-wetting pores are at Pn; each trapped cluster at its own
+    Pw = Pn - Pc_trap; wetting pores linked to the wetting reservoir at its
+    pressure, 0 (all pressures gauge, in Pa); grains white; excluded pores
+    (closed sides) grey.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+    result : DrainageResult
+    pn : float, optional
+        Non-wetting pressure in Pa; default the last recorded Pc (the end
+        of the drainage).
+    axis, position
+        The plane, as in `plot_phase_slices`.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Axes
+        The colour bar is attached to it.
+    """
+    _check_pair(network, result)
+    pn = default_pn(result) if pn is None else float(pn)
+    if not np.isfinite(pn) or pn < 0:
+        raise ValueError(f"pn must be a finite pressure >= 0 Pa, got {pn!r}")
+    sec = slices.section(network, axis, position)
+    plt = _plt()
+    if ax is None:
+        ext = sec.extent
+        aspect = (ext[3] - ext[2]) / (ext[1] - ext[0])
+        _, ax = _new_figure(3.6, 0.8 + 2.6 * aspect)
+    with plt.rc_context(_STYLE):
+        p = phase_pressure(result, pn)[sec.pores]
+        cmap = plt.get_cmap("cividis").with_extremes(bad=EXCLUDED_COLOUR)
+        pc = _draw_section(
+            ax, sec, p,
+            grain_colour="white", grain_edge="0.55", poly_kw={"antialiased": False, "cmap": cmap},
+        )  # fmt: skip
+        pc.set_clim(0.0, max(pn, 1e-12))
+        pc.set_edgecolor("face")
+        cb = ax.figure.colorbar(pc, ax=ax, shrink=0.9)
+        cb.set_label("phase pressure (Pa, gauge)")
+        ax.set_title(f"$P_n$ = {pn:.4g} Pa, {len(result.trapped)} trapped clusters")
+    return ax
+
+
+def _check_pair(network, result):
+    if int(result.n_pores) != int(network.n_pores):
+        raise ValueError(
+            f"the result has {result.n_pores} pores but the network {network.n_pores}: "
+            "pass the network the drainage was run on"
+        )

@@ -1,0 +1,269 @@
+"""ParaView files of a drainage: the spheres and the pores, through meshio.
+
+`write_vtk` writes three files next to each other:
+
+``<stem>_spheres.vtu``
+    The sphere centres as a point cloud (one VTK_VERTEX cell per sphere)
+    with point arrays ``radius`` (m), ``diameter`` (m) and ``hidden``
+    (1 for spheres that are not triangulation vertices; still solid). In
+    ParaView apply the Glyph filter with glyph type Sphere, Scale Array
+    ``diameter`` and scale factor 1 (the glyph source has radius 0.5), or
+    Scale Array ``radius`` with a glyph of radius 1.
+``<stem>_pores.vtu``
+    One cell per pore: its region (SPEC 4.2), which lies inside the box by
+    construction (every centre does and the wall regions end on the walls),
+    so the cells tile the box. Interior pores are VTK_TETRA; a pore with one
+    wall is the prism from its three centres down to the wall, VTK_WEDGE; a
+    pore with two walls (into their edge) or three (into their corner) is a
+    hexahedron with planar faces, VTK_HEXAHEDRON. Cell arrays are listed in
+    `write_vtk`.
+``<stem>.vtm``
+    A multiblock file naming both, so that opening it in ParaView loads the
+    two blocks at once.
+
+ParaView does not show inf (it breaks colour ranges and thresholds), so no
+array holds inf: a pore that never drains has ``invasion_pc`` NaN (shown in
+the NaN colour, skipped by Threshold) and ``is_invaded`` 0.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from tetrapore.displacement.result import (
+    INVADED,
+    NW_RESERVOIR,
+    TRAPPED,
+    W_RESERVOIR,
+    WETTING,
+)
+from tetrapore.results.slices import region_vertices
+
+
+def _meshio():
+    try:
+        import meshio
+    except ImportError:
+        raise ImportError("writing VTK files needs meshio: pip install meshio") from None
+    return meshio
+
+
+def _stem(path) -> Path:
+    path = Path(path)
+    if path.suffix.lower() in (".vtu", ".vtm", ".vtk"):
+        path = path.with_suffix("")
+    if not path.name:
+        raise ValueError(f"path {str(path)!r} has no file name: give e.g. 'results/run0'")
+    return path
+
+
+def pore_cells(network):
+    """Points and cells of the pores' regions, in meshio's node order.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+
+    Returns
+    -------
+    points : (P, 3) float64 ndarray
+        Distinct vertices (m): sphere centres and their feet on the walls,
+        shared between cells (feet are computed exactly the same way for
+        every cell, so equal points merge).
+    blocks : list of (cell_type, (K, n) int64 connectivity, (K,) pore ids)
+        ``"tetra"``, ``"wedge"`` and ``"hexahedron"`` blocks, each cell
+        oriented with positive volume in VTK's convention (meshio's for the
+        wedge, which it reorders to VTK's on writing).
+    """
+    verts, n_walls = region_vertices(network)
+    m = len(verts)
+    conn = {}
+    # Tetrahedra: positive orientation det(v1 - v0, v2 - v0, v3 - v0) > 0.
+    tet = np.flatnonzero(n_walls == 0)
+    idx = np.tile(np.arange(4), (len(tet), 1))
+    v = verts[tet]
+    det = np.einsum("ij,ij->i", np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), v[:, 3] - v[:, 0])
+    idx[det < 0] = [0, 2, 1, 3]
+    conn["tetra"] = (tet, idx)
+    # Prisms: meshio (gmsh) orders the wedge with the normal of (0, 1, 2)
+    # pointing towards (3, 4, 5); rows 0-2 are the centres, 3-5 their feet.
+    pri = np.flatnonzero(n_walls == 1)
+    idx = np.tile(np.arange(6), (len(pri), 1))
+    v = verts[pri]
+    normal = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    down = (v[:, 3] + v[:, 4] + v[:, 5] - v[:, 0] - v[:, 1] - v[:, 2]) / 3.0
+    idx[np.einsum("ij,ij->i", normal, down) < 0] = [0, 2, 1, 3, 5, 4]
+    conn["wedge"] = (pri, idx)
+    # Hexahedra: bottom quad 0-3, top 4-7 above them, the bottom's normal
+    # (right-hand rule) pointing to the top.
+    hexa = np.flatnonzero(n_walls >= 2)
+    v = verts[hexa]
+    two = n_walls[hexa] == 2
+    # two walls: rows a, b, a1, b1, a2, b2, a12, b12 -> quads (a a1 a12 a2), (b b1 b12 b2)
+    # three walls: rows a, a1, a2, a3, a12, a13, a23, a123 -> (a a1 a12 a2), (a3 a13 a123 a23)
+    idx = np.where(two[:, None], [0, 2, 6, 4, 1, 3, 7, 5], [0, 1, 4, 2, 3, 5, 7, 6])
+    rows = np.arange(len(hexa))[:, None]
+    q = v[rows, idx]
+    normal = np.cross(q[:, 1] - q[:, 0], q[:, 3] - q[:, 0])
+    up = q[:, 4:].mean(axis=1) - q[:, :4].mean(axis=1)
+    flip = np.einsum("ij,ij->i", normal, up) < 0
+    idx[flip] = idx[flip][:, [0, 3, 2, 1, 4, 7, 6, 5]]
+    conn["hexahedron"] = (hexa, idx)
+
+    flat = verts.reshape(-1, 3)
+    points, inverse = np.unique(flat, axis=0, return_inverse=True)
+    inverse = inverse.reshape(m, 8)
+    blocks = []
+    for kind, (pores, local) in conn.items():
+        if len(pores):
+            c = np.take_along_axis(inverse[pores], local, axis=1).astype(np.int64)
+            blocks.append((kind, c, pores.astype(np.int64)))
+    return points, blocks
+
+
+def pore_arrays(network, result, pn=None) -> dict:
+    """Per-pore arrays written to the pores' file, in pore order.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+    result : DrainageResult
+    pn : float, optional
+        Non-wetting pressure in Pa (gauge: wetting reservoir at 0, so Pn
+        equals the imposed Pc). Default: the last recorded Pc of the result
+        (the end of the drainage in continuous mode).
+
+    Returns
+    -------
+    dict of (M,) arrays
+        ``pore_id``; ``phase`` (state code at Pn, see
+        `tetrapore.displacement.STATE_NAMES`); ``invasion_pc`` (Pa, NaN for
+        a pore that never drains); ``is_invaded`` (1 when drained at Pn);
+        ``cluster`` (trapped-cluster id at Pn, -1 if none); ``pw`` (Pa: the
+        phase pressure, Pn in non-wetting pores, 0 in wetting pores linked to
+        the reservoir, Pn - Pc_trap in a trapped cluster, NaN in excluded
+        pores); ``phase_pressure`` (Pa: same as pw, the pressure of the fluid
+        filling the pore); ``void_volume`` and ``region_volume`` (m^3);
+        ``counted`` (1 when the pore counts in Sw).
+    """
+    m = int(network.n_pores)
+    if int(result.n_pores) != m:
+        raise ValueError(
+            f"the result has {result.n_pores} pores but the network {m}: "
+            "pass the network the drainage was run on"
+        )
+    pn = default_pn(result) if pn is None else float(pn)
+    if not np.isfinite(pn) or pn < 0:
+        raise ValueError(f"pn must be a finite pressure >= 0 Pa, got {pn!r}")
+    state = result.state_at(pn)
+    inv = np.asarray(result.invasion_pc, dtype=np.float64)
+    cluster = np.where(state == TRAPPED, result.trapped.pore_cluster, -1).astype(np.int64)
+    return {
+        "pore_id": np.arange(m, dtype=np.int64),
+        "phase": state.astype(np.int32),
+        "invasion_pc": np.where(np.isfinite(inv), inv, np.nan),
+        "is_invaded": (state == INVADED).astype(np.int32),
+        "cluster": cluster,
+        "pw": phase_pressure(result, pn, state),
+        "void_volume": np.asarray(network.pore_void_volume, dtype=np.float64),
+        "region_volume": np.asarray(network.pore_region_volume, dtype=np.float64),
+        "counted": np.asarray(result.counted).astype(np.int32),
+    }
+
+
+def default_pn(result) -> float:
+    """The last recorded capillary pressure of a result (Pa)."""
+    return float(result.pc[-1]) if len(result.pc) else 0.0
+
+
+def phase_pressure(result, pn: float, state=None) -> np.ndarray:
+    """(M,) pressure in Pa of the fluid filling each pore at Pn (gauge: W reservoir 0).
+
+    Non-wetting pores (invaded and non-wetting reservoir) are at Pn; wetting
+    pores linked to the wetting reservoir (and the reservoir) at 0; a trapped
+    cluster at its own Pw = Pn - Pc_trap; excluded pores NaN (they take no
+    part in the displacement).
+    """
+    pn = float(pn)
+    state = result.state_at(pn) if state is None else state
+    p = np.full(state.shape, np.nan)
+    p[(state == INVADED) | (state == NW_RESERVOIR)] = pn
+    p[(state == WETTING) | (state == W_RESERVOIR)] = 0.0
+    tr = np.flatnonzero(state == TRAPPED)
+    p[tr] = result.trapped.pw(pn)[result.trapped.pore_cluster[tr]]
+    return p
+
+
+def write_vtk(path, network, result=None, *, pn=None, binary=True) -> dict:
+    """Write the spheres and the pores of a drainage as ParaView files.
+
+    Parameters
+    ----------
+    path : str or Path
+        File stem, e.g. ``results/run0`` (a ``.vtu``/``.vtm`` suffix is
+        dropped): writes ``run0_spheres.vtu``, ``run0_pores.vtu`` and
+        ``run0.vtm`` (see the module docstring for what each holds).
+    network : PoreNetwork
+        The network the drainage ran on.
+    result : DrainageResult, optional
+        Without it the pores get only geometry arrays (``pore_id``,
+        ``void_volume``, ``region_volume`` in m^3).
+    pn : float, optional
+        Non-wetting pressure (Pa) of the ``phase``, ``pw``, ``cluster`` and
+        ``is_invaded`` arrays (see `pore_arrays`); default the last
+        recorded Pc.
+    binary : bool
+        Binary (zlib) or ASCII XML.
+
+    Returns
+    -------
+    dict
+        Paths ``{"spheres": ..., "pores": ..., "multiblock": ...}``.
+    """
+    meshio = _meshio()
+    stem = _stem(path)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    packing = network.packing
+    centres = np.asarray(packing.centres, dtype=np.float64)
+    radii = np.asarray(packing.radii, dtype=np.float64)
+    spheres = meshio.Mesh(
+        centres,
+        [("vertex", np.arange(len(centres), dtype=np.int64)[:, None])],
+        point_data={
+            "radius": radii,
+            "diameter": 2.0 * radii,
+            "hidden": np.asarray(network.hidden).astype(np.int32),
+        },
+    )
+    if result is None:
+        arrays = {
+            "pore_id": np.arange(network.n_pores, dtype=np.int64),
+            "void_volume": np.asarray(network.pore_void_volume, dtype=np.float64),
+            "region_volume": np.asarray(network.pore_region_volume, dtype=np.float64),
+        }
+    else:
+        arrays = pore_arrays(network, result, pn)
+    points, blocks = pore_cells(network)
+    pores = meshio.Mesh(
+        points,
+        [(kind, c) for kind, c, _ in blocks],
+        cell_data={name: [a[ids] for _, _, ids in blocks] for name, a in arrays.items()},
+    )
+    sphere_path = stem.with_name(stem.name + "_spheres.vtu")
+    pore_path = stem.with_name(stem.name + "_pores.vtu")
+    vtm_path = stem.with_name(stem.name + ".vtm")
+    meshio.write(sphere_path, spheres, file_format="vtu", binary=bool(binary))
+    meshio.write(pore_path, pores, file_format="vtu", binary=bool(binary))
+    vtm_path.write_text(
+        '<?xml version="1.0"?>\n'
+        '<VTKFile type="vtkMultiBlockDataSet" version="1.0">\n'
+        "  <vtkMultiBlockDataSet>\n"
+        f'    <DataSet index="0" name="spheres" file={quoteattr(sphere_path.name)}/>\n'
+        f'    <DataSet index="1" name="pores" file={quoteattr(pore_path.name)}/>\n'
+        "  </vtkMultiBlockDataSet>\n"
+        "</VTKFile>\n"
+    )
+    return {"spheres": sphere_path, "pores": pore_path, "multiblock": vtm_path}
