@@ -37,58 +37,61 @@ def case_key(case: Case) -> str:
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
+def make_packing(case: Case, index: int):
+    """The packing of run `index` (seed ``case.seed + index``) and the Dbar (m) of its P*.
+
+    Dbar is the distribution's mass-weighted mean diameter, the same for every
+    run; for a packing read from a file, that of its spheres.
+    """
+    import tetrapore as tp
+    from tetrapore.packing.generate import generate_packing
+    from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
+
+    p = case.packing
+    if p.file is not None:
+        packing = tp.read_packing(p.file)
+        d = 2.0 * packing.radii
+        return packing, float(np.sum(d**4) / np.sum(d**3))
+    psd = NAMED[p.psd] if isinstance(p.psd, str) else GrainSizeDistribution(p.psd)
+    packing = generate_packing(psd, p.porosity, n=p.n, box=p.box, seed=case.seed + index,
+                               friction=p.friction, threads=1, progress=False)
+    return packing, psd.mean_diameter
+
+
+def drain_packing(case: Case, packing, *, threads: int = 1):
+    """The network of a packing and its drainage as the case says: (network, result)."""
+    import tetrapore as tp
+
+    d = case.drainage
+    network = tp.PoreNetwork.from_packing(packing, theta=d.theta_deg, degrees=True,
+                                          threads=threads)
+    if d.mode == "continuous":
+        mode = {"continuous": True}
+    elif d.steps is not None:
+        mode = {"steps": d.steps}
+    else:
+        mode = {"pressures": np.asarray(d.pressures)}
+    result = tp.drainage(network, sigma=d.sigma, theta=np.radians(d.theta_deg), sides=d.sides,
+                         window=case.window(packing.box), **mode)
+    return network, result
+
+
 def run_one(case_dict: dict, index: int) -> dict:
     """Pack, network and drain run `index` of a case; returns plain data (picklable).
 
     Runs single-threaded: ensembles get their parallelism from running many
     runs at once.
     """
-    import tetrapore as tp
-    from tetrapore.packing.generate import generate_packing
-    from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
-
     case = Case.from_dict(case_dict)
-    seed = case.seed + index
-    p, d = case.packing, case.drainage
     t0 = time.perf_counter()
-    if p.file is not None:
-        packing = tp.read_packing(p.file)
-        dbar = None
-    else:
-        psd = NAMED[p.psd] if isinstance(p.psd, str) else GrainSizeDistribution(p.psd)
-        packing = generate_packing(
-            psd,
-            p.porosity,
-            n=p.n,
-            box=p.box,
-            seed=seed,
-            friction=p.friction,
-            threads=1,
-            progress=False,
-        )
-        dbar = psd.mean_diameter
+    packing, dbar = make_packing(case, index)
     t1 = time.perf_counter()
-    network = tp.PoreNetwork.from_packing(packing, theta=d.theta_deg, degrees=True, threads=1)
+    network, result = drain_packing(case, packing)
     t2 = time.perf_counter()
-    kwargs = (
-        {"continuous": True}
-        if d.mode == "continuous"
-        else ({"steps": d.steps} if d.steps is not None else {"pressures": np.asarray(d.pressures)})
-    )
-    result = tp.drainage(
-        network,
-        sigma=d.sigma,
-        theta=np.radians(d.theta_deg),
-        sides=d.sides,
-        window=case.window(packing.box),
-        **kwargs,
-    )
-    t3 = time.perf_counter()
-    dbar = network.mean_diameter if dbar is None else dbar
-    to_star = dbar / d.sigma
+    to_star = dbar / case.drainage.sigma
     summary = {
         "index": index,
-        "seed": seed,
+        "seed": case.seed + index,
         "case_key": case_key(case),
         "n_spheres": packing.n,
         "porosity_box": packing.porosity,
@@ -99,7 +102,7 @@ def run_one(case_dict: dict, index: int) -> dict:
         "breakthrough_p_star": _finite(result.breakthrough_pc * to_star),
         "residual_sw": float(result.residual_sw),
         "n_trapped_clusters": len(result.trapped),
-        "timings": {"packing_s": t1 - t0, "network_s": t2 - t1, "drainage_s": t3 - t2},
+        "timings": {"packing_s": t1 - t0, "network_and_drainage_s": t2 - t1},
     }
     return {
         "summary": summary,
@@ -308,17 +311,6 @@ class _Bar:
             self.bar.close()
 
 
-def sw_on_grid(p_star: np.ndarray, sw: np.ndarray, grid: np.ndarray) -> np.ndarray:
-    """Sw of one run at each P* of the grid.
-
-    A drainage curve is a right-continuous, non-increasing step function of
-    P*: the state after every invasion at or below P*. Before the first
-    point Sw is 1.
-    """
-    k = np.searchsorted(p_star, grid, side="right") - 1
-    return np.where(k >= 0, sw[np.maximum(k, 0)], 1.0)
-
-
 class EnsembleResult:
     """The runs of an ensemble and their aggregate.
 
@@ -350,9 +342,9 @@ class EnsembleResult:
 
     def mean_curve(self):
         """(grid, mean Sw, standard deviation of Sw) over the runs, on the case's P* grid."""
-        grid = self.p_star_grid
-        s = np.array([sw_on_grid(r.p_star, r.sw, grid) for r in self.runs])
-        return grid, s.mean(axis=0), s.std(axis=0)
+        from tetrapore.results.figures import mean_curve
+
+        return mean_curve([(r.sw, r.p_star) for r in self.runs], self.p_star_grid)
 
     def _stat(self, key):
         v = np.array([r.summary[key] for r in self.runs if r.summary[key] is not None], float)

@@ -1,0 +1,64 @@
+"""The figures and ParaView file of an ensemble (the paper's figures 5, 6 and 7)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def slice_pressures(result, count: int = 4) -> np.ndarray:
+    """`count` increasing Pc (Pa) that show a drainage unfold: early invasion,
+    the middle of the saturation drop, breakthrough (when there is one), the end."""
+    pc, sw = result.pc, result.sw
+    final = float(pc[-1])
+    first = float(pc[np.argmax(sw < 1.0)]) if np.any(sw < 1.0) else final
+    half = float(pc[np.argmax(sw <= 0.5 * (1.0 + sw[-1]))])
+    bt = result.breakthrough_pc if np.isfinite(result.breakthrough_pc) else 0.5 * (half + final)
+    picks = np.array([first, half, min(bt, final), final])[:count]
+    return np.maximum.accumulate(picks)
+
+
+def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> list[Path]:
+    """Write figure 5 (all runs and the mean, P* against Sw, with an experimental
+    curve when `experiment_csv` names one), figures 6 and 7 (slices of run 0)
+    and, with `vtk`, run 0's ParaView files, into the ensemble's folder.
+
+    Returns the paths written.
+    """
+    from tetrapore.packing import read_packing
+    from tetrapore.results.ensemble import drain_packing, run_dir
+    from tetrapore.results.figures import (
+        plot_ensemble,
+        plot_phase_slices,
+        plot_pressure_slice,
+        save_figure,
+    )
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    out = Path(ensemble_result.out)
+    case = ensemble_result.case
+    paths = []
+    ax = plot_ensemble([(r.sw, r.p_star) for r in ensemble_result.runs],
+                       mean=ensemble_result.mean_curve(), experiment_csv=experiment_csv)
+    ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings, primary drainage")
+    paths += save_figure(ax.figure, out / "figure5_pstar_sw")
+    plt.close(ax.figure)
+
+    first = ensemble_result.runs[0]
+    packing = read_packing(run_dir(out, first.index) / "packing.txt")
+    network, result = drain_packing(case, packing, threads=0)
+    fig = plot_phase_slices(network, result, slice_pressures(result))
+    paths += save_figure(fig, out / "figure6_phases")
+    plt.close(fig)
+    ax = plot_pressure_slice(network, result)
+    paths += save_figure(ax.figure, out / "figure7_pressures")
+    plt.close(ax.figure)
+    if vtk:
+        written = result.to_vtk(out / f"run_{first.index:04d}", network)
+        paths += [Path(p) for p in (written.values() if isinstance(written, dict) else written)]
+    return paths
