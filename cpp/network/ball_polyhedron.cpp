@@ -76,9 +76,21 @@ double ball_pyramid_volume(const Vec3& centre, double radius, const Vec3& p, con
   const double twice_area = norm(n);
   if (twice_area == 0.0) return 0.0;
   n = {n[0] / twice_area, n[1] / twice_area, n[2] / twice_area};
-  const double hs = dot(sub(p, centre), n);
-  const Vec3 foot = axpy(hs, n, centre);
+  const Vec3 a = sub(p, centre), b = sub(q, centre), c = sub(s, centre);
+  const double hs = dot(a, n);
   const double h = std::fabs(hs);
+  // Three closed forms that need no splitting: a face through the centre
+  // holds nothing; a face the ball does not reach cuts a cone of the face's
+  // solid angle; a face inside the ball gives the whole pyramid.
+  const double scale = std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2]), radius});
+  if (h <= 1e-15 * scale) return 0.0;
+  const double r2 = radius * radius;
+  if (h >= radius) {
+    const double omega = solid_angle(a, b, c);
+    return (hs > 0 ? omega : -omega) * r2 * radius / 3.0;
+  }
+  if (dot(a, a) <= r2 && dot(b, b) <= r2 && dot(c, c) <= r2) return hs * twice_area / 6.0;
+  const Vec3 foot = axpy(hs, n, centre);
   const double sum = edge_term(foot, p, q, n, h, radius) + edge_term(foot, q, s, n, h, radius) +
                      edge_term(foot, s, p, n, h, radius);
   return hs >= 0.0 ? sum : -sum;

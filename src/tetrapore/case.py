@@ -247,10 +247,7 @@ def _parse(data: dict, source: str) -> Case:
             steps = integer("drainage.steps", steps, 1)
         else:
             pressures = numbers_list("drainage.pressures", pressures)
-            if (
-                any(b <= a for a, b in itertools.pairwise(pressures))
-                or min(pressures) < 0
-            ):
+            if any(b <= a for a, b in itertools.pairwise(pressures)) or min(pressures) < 0:
                 raise err("drainage.pressures", "must be >= 0 and strictly increasing (Pa)")
 
     o = table(data.get("output", {}), "output", _OUTPUT)

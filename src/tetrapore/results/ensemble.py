@@ -17,9 +17,9 @@ import csv
 import hashlib
 import json
 import os
+import signal
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
@@ -53,8 +53,16 @@ def make_packing(case: Case, index: int):
         d = 2.0 * packing.radii
         return packing, float(np.sum(d**4) / np.sum(d**3))
     psd = NAMED[p.psd] if isinstance(p.psd, str) else GrainSizeDistribution(p.psd)
-    packing = generate_packing(psd, p.porosity, n=p.n, box=p.box, seed=case.seed + index,
-                               friction=p.friction, threads=1, progress=False)
+    packing = generate_packing(
+        psd,
+        p.porosity,
+        n=p.n,
+        box=p.box,
+        seed=case.seed + index,
+        friction=p.friction,
+        threads=1,
+        progress=False,
+    )
     return packing, psd.mean_diameter
 
 
@@ -63,16 +71,21 @@ def drain_packing(case: Case, packing, *, threads: int = 1):
     import tetrapore as tp
 
     d = case.drainage
-    network = tp.PoreNetwork.from_packing(packing, theta=d.theta_deg, degrees=True,
-                                          threads=threads)
+    network = tp.PoreNetwork.from_packing(packing, theta=d.theta_deg, degrees=True, threads=threads)
     if d.mode == "continuous":
         mode = {"continuous": True}
     elif d.steps is not None:
         mode = {"steps": d.steps}
     else:
         mode = {"pressures": np.asarray(d.pressures)}
-    result = tp.drainage(network, sigma=d.sigma, theta=np.radians(d.theta_deg), sides=d.sides,
-                         window=case.window(packing.box), **mode)
+    result = tp.drainage(
+        network,
+        sigma=d.sigma,
+        theta=np.radians(d.theta_deg),
+        sides=d.sides,
+        window=case.window(packing.box),
+        **mode,
+    )
     return network, result
 
 
@@ -233,30 +246,35 @@ def ensemble(
     return result
 
 
+def _ignore_sigint():
+    # Ctrl-C is the parent's to handle: it terminates the workers itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_star(job):
+    return run_one(*job)
+
+
 def _on_processes(workers, case_dict, todo, out, done, bar):
-    workers = workers or len(os.sched_getaffinity(0))
+    workers = min(workers or len(os.sched_getaffinity(0)), len(todo))
     if workers == 1:
         for i in todo:
             done[i] = _save_run(out, run_one(case_dict, i))
             bar.update()
         return
     # spawn: a fresh interpreter per worker, no inherited threads or locks.
-    with ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=get_context("spawn")
-    ) as pool:
-        pending = {pool.submit(run_one, case_dict, i) for i in todo}
-        try:
-            while pending:
-                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for f in finished:
-                    rec = _save_run(out, f.result())
-                    done[rec.index] = rec
-                    bar.update()
-        except BaseException:
-            for f in pending:
-                f.cancel()
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
+    pool = get_context("spawn").Pool(workers, initializer=_ignore_sigint)
+    try:
+        for record in pool.imap_unordered(_run_star, [(case_dict, i) for i in todo]):
+            rec = _save_run(out, record)
+            done[rec.index] = rec
+            bar.update()
+        pool.close()
+    except BaseException:
+        pool.terminate()  # runs under way are lost, finished ones are saved
+        raise
+    finally:
+        pool.join()
 
 
 def _on_dask(scheduler, case_dict, todo, out, done, bar):

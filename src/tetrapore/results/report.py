@@ -26,6 +26,8 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
 
     Returns the paths written.
     """
+    import matplotlib
+
     from tetrapore.packing import read_packing
     from tetrapore.results.ensemble import drain_packing, run_dir
     from tetrapore.results.figures import (
@@ -35,16 +37,17 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
         save_figure,
     )
 
-    import matplotlib
-
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
     out = Path(ensemble_result.out)
     case = ensemble_result.case
     paths = []
-    ax = plot_ensemble([(r.sw, r.p_star) for r in ensemble_result.runs],
-                       mean=ensemble_result.mean_curve(), experiment_csv=experiment_csv)
+    ax = plot_ensemble(
+        [(r.sw, r.p_star) for r in ensemble_result.runs],
+        mean=ensemble_result.mean_curve(),
+        experiment_csv=experiment_csv,
+    )
     ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings, primary drainage")
     paths += save_figure(ax.figure, out / "figure5_pstar_sw")
     plt.close(ax.figure)

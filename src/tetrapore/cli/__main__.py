@@ -1,0 +1,5 @@
+import sys
+
+from tetrapore.cli import main
+
+sys.exit(main())

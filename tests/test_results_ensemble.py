@@ -1,0 +1,129 @@
+"""Ensembles: the same numbers run by run, on processes or on a Dask cluster,
+and resumable after a kill."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from tetrapore.case import Case
+from tetrapore.results.ensemble import ensemble, run_dir, run_one
+
+SMALL = {
+    "name": "small",
+    "runs": 4,
+    "seed": 11,
+    "packing": {"psd": [[1.0, 0.8e-3, 1.2e-3]], "porosity": 0.45, "n": 60},
+    "drainage": {"sides": "open", "mode": "continuous"},
+    "output": {"p_star_grid": [0.0, 40.0, 81]},
+}
+
+
+def _same(a, b):
+    assert len(a.runs) == len(b.runs)
+    for x, y in zip(a.runs, b.runs, strict=True):
+        np.testing.assert_array_equal(x.pc, y.pc)
+        np.testing.assert_array_equal(x.sw, y.sw)
+        assert x.summary["residual_sw"] == y.summary["residual_sw"]
+    for u, v in zip(a.mean_curve(), b.mean_curve(), strict=True):
+        np.testing.assert_array_equal(u, v)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    return ensemble(SMALL, workers=2, out=tmp_path_factory.mktemp("ref"), progress=False)
+
+
+def test_ensemble_equals_runs_one_by_one(reference):
+    case = Case.from_dict(SMALL)
+    for i, rec in enumerate(reference.runs):
+        alone = run_one(case.to_dict(), i)
+        np.testing.assert_array_equal(alone["curve"][:, 0], rec.pc)
+        np.testing.assert_array_equal(alone["curve"][:, 2], rec.sw)
+        assert alone["summary"]["seed"] == SMALL["seed"] + i
+    # Different seeds give different packings and curves.
+    assert not np.array_equal(reference.runs[0].sw, reference.runs[1].sw)
+    # The aggregate: mean of the runs' step functions; Sw in [0, 1], non-increasing.
+    grid, mean, std = reference.mean_curve()
+    assert np.all(np.diff(mean) <= 1e-15) and mean[0] == 1.0 and np.all(std >= 0)
+    pts = reference.points
+    assert len(pts) == sum(len(r.sw) for r in reference.runs)
+    head = json.loads((reference.out / "summary.json").read_text())
+    res = [r.summary["residual_sw"] for r in reference.runs]
+    assert head["residual_sw_mean"] == pytest.approx(np.mean(res), rel=1e-12)
+
+
+def test_rerun_reuses_finished_runs(tmp_path, reference):
+    part = ensemble(SMALL, runs=2, workers=1, out=tmp_path, progress=False)
+    assert part.reused == 0
+    stamp = (run_dir(tmp_path, 0) / "summary.json").stat().st_mtime_ns
+    full = ensemble(SMALL, workers=2, out=tmp_path, progress=False)
+    assert full.reused == 2
+    assert (run_dir(tmp_path, 0) / "summary.json").stat().st_mtime_ns == stamp
+    _same(full, reference)
+
+
+def test_other_case_in_the_same_folder_is_refused(tmp_path):
+    ensemble(SMALL, runs=1, workers=1, out=tmp_path, progress=False)
+    other = {**SMALL, "seed": 12}
+    with pytest.raises(ValueError, match="another case"):
+        ensemble(other, runs=1, workers=1, out=tmp_path, progress=False)
+
+
+def test_dask_local_cluster_gives_the_same_results(tmp_path, reference):
+    distributed = pytest.importorskip("dask.distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        on_dask = ensemble(SMALL, scheduler=client, out=tmp_path, progress=False)
+    _same(on_dask, reference)
+
+
+def test_killed_run_resumes_without_redoing_finished_runs(tmp_path, reference):
+    case_file = tmp_path / "small.toml"
+    case_file.write_text(
+        'name = "small"\nruns = 4\nseed = 11\n'
+        "[packing]\npsd = [[1.0, 0.8e-3, 1.2e-3]]\nporosity = 0.45\nn = 60\n"
+        '[drainage]\nsides = "open"\nmode = "continuous"\n'
+        "[output]\np_star_grid = [0.0, 40.0, 81]\n"
+    )
+    out = tmp_path / "out"
+    cmd = [
+        sys.executable,
+        "-m",
+        "tetrapore.cli",
+        "run",
+        str(case_file),
+        "-o",
+        str(out),
+        "--workers",
+        "1",
+        "--no-figures",
+        "--quiet",
+    ]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not (run_dir(out, 0) / "summary.json").exists():
+        assert time.time() < deadline and proc.poll() is None
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=60) == 130
+    finished = [i for i in range(4) if (run_dir(out, i) / "summary.json").exists()]
+    assert 1 <= len(finished) < 4
+    stamps = {i: os.stat(run_dir(out, i) / "summary.json").st_mtime_ns for i in finished}
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    for i in finished:
+        assert os.stat(run_dir(out, i) / "summary.json").st_mtime_ns == stamps[i]
+    head = json.loads((out / "summary.json").read_text())
+    assert head["reused_runs"] == len(finished)
+    resumed = ensemble(SMALL, out=out, progress=False)  # all four are there now
+    assert resumed.reused == 4
+    _same(resumed, reference)
