@@ -51,6 +51,10 @@ def test_ensemble_equals_runs_one_by_one(reference):
     # The aggregate: mean of the runs' step functions; Sw in [0, 1], non-increasing.
     grid, mean, std = reference.mean_curve()
     assert np.all(np.diff(mean) <= 1e-15) and mean[0] == 1.0 and np.all(std >= 0)
+    for g in grid[::10]:  # by hand: each run's Sw after every event at P* <= g
+        at = [min([sw for sw, ps in zip(r.sw, r.p_star, strict=True) if ps <= g], default=1.0)
+              for r in reference.runs]
+        assert mean[list(grid).index(g)] == pytest.approx(np.mean(at), abs=1e-12)
     pts = reference.points
     assert len(pts) == sum(len(r.sw) for r in reference.runs)
     head = json.loads((reference.out / "summary.json").read_text())
