@@ -26,7 +26,8 @@ target_include_directories(tetrapore_cgal PUBLIC cpp)
 target_link_libraries(tetrapore_cgal PRIVATE CGAL::CGAL)
 
 add_library(tetrapore_core STATIC
-  cpp/packing/overlaps.cpp)
+  cpp/packing/overlaps.cpp
+  cpp/packing/dem.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)
 target_compile_options(tetrapore_core PRIVATE -Wall -Wextra)

@@ -13,6 +13,10 @@ code (the fronts that take angles say which unit they accept).
 """
 
 from tetrapore.packing import (
+    GrainSizeDistribution,
+    UnreachablePorosityError,
+    culligan2004,
+    generate_packing,
     Packing,
     PackingError,
     PackingWarning,
@@ -24,6 +28,10 @@ from tetrapore.packing import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "GrainSizeDistribution",
+    "UnreachablePorosityError",
+    "culligan2004",
+    "generate_packing",
     "Packing",
     "PackingError",
     "PackingWarning",

@@ -10,7 +10,7 @@ import sys
 from tetrapore import __version__
 
 #: Subcommand modules of tetrapore.cli, in the order --help lists them.
-COMMANDS = ()
+COMMANDS = ("pack",)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,542 @@
+#include "packing/dem.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "common/parallel_for.h"
+
+namespace tetrapore {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// splitmix64: a tiny, portable, seedable generator (the output must not
+/// depend on the standard library's distributions, which differ by vendor).
+struct SplitMix {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+};
+
+/// Uniform grid over the box; cells of side >= `cell`, at most ~8 per sphere.
+struct Grid {
+  double lo[3], cell[3];
+  std::int64_t dims[3];
+  void init(const double l[3], const double h[3], double c, std::int64_t n) {
+    const double cap = 2.0 * std::cbrt(static_cast<double>(std::max<std::int64_t>(n, 1))) + 1;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = l[a];
+      double d = std::floor((h[a] - l[a]) / c);
+      d = std::clamp(d, 1.0, cap);
+      dims[a] = static_cast<std::int64_t>(d);
+      cell[a] = (h[a] - l[a]) / static_cast<double>(dims[a]);
+    }
+  }
+  std::int64_t coord(double x, int a) const {
+    auto k = static_cast<std::int64_t>(std::floor((x - lo[a]) / cell[a]));
+    return std::clamp<std::int64_t>(k, 0, dims[a] - 1);
+  }
+  std::int64_t size() const { return dims[0] * dims[1] * dims[2]; }
+};
+
+/// Random sequential placement of spheres of radii r without overlap,
+/// largest first. O(N) expected with the grid (the cloud is loose).
+std::vector<double> place_loose(const std::vector<double>& r, const double lo[3],
+                                const double hi[3], std::uint64_t seed) {
+  const std::int64_t n = static_cast<std::int64_t>(r.size());
+  std::vector<std::int64_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::int64_t a, std::int64_t b) { return r[a] > r[b]; });
+  const double rmax = r[order[0]];
+  Grid g;
+  g.init(lo, hi, 2.0 * rmax, n);
+  std::vector<std::vector<std::int64_t>> cells(static_cast<std::size_t>(g.size()));
+  std::vector<double> x(3 * n, 0.0);
+  SplitMix rng{seed};
+  const int kAttempts = 20000;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const std::int64_t i = order[k];
+    for (int a = 0; a < 3; ++a)
+      if (hi[a] - lo[a] <= 2.0 * r[i])
+        throw std::invalid_argument("the box is narrower than a sphere's initial diameter: "
+                                    "enlarge the box or use smaller spheres");
+    bool placed = false;
+    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+      double p[3];
+      for (int a = 0; a < 3; ++a) p[a] = lo[a] + r[i] + rng.uniform() * (hi[a] - lo[a] - 2 * r[i]);
+      // Neighbours up to rmax + r[i] <= 2 rmax away lie in the 27 cells around.
+      bool free = true;
+      const std::int64_t c0 = g.coord(p[0], 0), c1 = g.coord(p[1], 1), c2 = g.coord(p[2], 2);
+      for (std::int64_t z = std::max<std::int64_t>(0, c2 - 1);
+           free && z <= std::min(g.dims[2] - 1, c2 + 1); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(0, c1 - 1);
+             free && y <= std::min(g.dims[1] - 1, c1 + 1); ++y)
+          for (std::int64_t xx = std::max<std::int64_t>(0, c0 - 1);
+               free && xx <= std::min(g.dims[0] - 1, c0 + 1); ++xx)
+            for (std::int64_t j : cells[(z * g.dims[1] + y) * g.dims[0] + xx]) {
+              double d2 = 0;
+              for (int a = 0; a < 3; ++a) d2 += (p[a] - x[3 * j + a]) * (p[a] - x[3 * j + a]);
+              if (d2 < (r[i] + r[j]) * (r[i] + r[j])) {
+                free = false;
+                break;
+              }
+            }
+      if (free) {
+        for (int a = 0; a < 3; ++a) x[3 * i + a] = p[a];
+        cells[(c2 * g.dims[1] + c1) * g.dims[0] + c0].push_back(i);
+        placed = true;
+      }
+    }
+    if (!placed)
+      throw std::invalid_argument("could not place sphere " + std::to_string(i) +
+                                  " without overlap in the loose initial cloud; lower "
+                                  "initial_fraction or enlarge the box");
+  }
+  return x;
+}
+
+inline void cross(const double* a, const double* b, double* c) {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+class Dem {
+ public:
+  Dem(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
+      const DemParams& p)
+      : n_(n), p_(p), R_(radii, radii + n) {
+    for (int a = 0; a < 3; ++a) lo_[a] = lo[a], hi_[a] = hi[a];
+    double vs = 0;
+    rmin_ = R_[0];
+    rmax_ = R_[0];
+    for (double r : R_) {
+      vs += 4.0 / 3.0 * kPi * r * r * r;
+      rmin_ = std::min(rmin_, r);
+      rmax_ = std::max(rmax_, r);
+    }
+    const double vbox = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    vbox_ = vbox;
+    s_ = std::min(1.0, std::cbrt(p.initial_fraction * vbox / vs));
+    m_.resize(n);
+    inertia_.resize(n);
+    // Density scaling: m_i = rho 4/3 pi R_i R_max^2, so that every sphere has
+    // the same sqrt(m / k) and the time step is set by the largest radius, not
+    // the smallest. The static end state does not depend on the masses.
+    for (std::int64_t i = 0; i < n; ++i) {
+      m_[i] = p.density * 4.0 / 3.0 * kPi * R_[i] * rmax_ * rmax_;
+      inertia_[i] = 0.4 * m_[i] * R_[i] * R_[i];
+    }
+    // Stiffest spring on sphere i is 2 E r_i (a wall).
+    dt_ = p.dt_factor * rmax_ * std::sqrt(p.density * 4.0 / 3.0 * kPi / (2.0 * p.young));
+    r_.resize(n);
+    for (std::int64_t i = 0; i < n; ++i) r_[i] = s_ * R_[i];
+    x_ = place_loose(r_, lo_, hi_, p.seed);
+    v_.assign(3 * n, 0.0);
+    w_.assign(3 * n, 0.0);
+    f_.assign(3 * n, 0.0);
+    t_.assign(3 * n, 0.0);
+    skin_ = 0.2 * rmin_;
+    mu_ = p.start_friction;
+  }
+
+  DemResult run(const std::function<bool(const DemProgress&)>& progress, double interval);
+
+ private:
+  void build_neighbours();
+  void step(bool grow);
+  void measure();
+
+  std::int64_t n_;
+  DemParams p_;
+  std::vector<double> R_, r_, m_, inertia_, x_, v_, w_, f_, t_, xbuild_;
+  double lo_[3], hi_[3];
+  double s_, dt_, skin_, mu_, rmin_, rmax_;
+  double growth_since_build_ = 0;
+  double grow_rate_ = 0;
+  // Candidate pairs (i < j), sorted, with their tangential springs and outputs.
+  std::vector<std::int64_t> pi_, pj_;
+  std::vector<double> us_, pf_, pti_, ptj_, pdelta_;
+  std::vector<std::int64_t> adj_start_, adj_;
+  // Measurements at the last check.
+  double unbalanced_ = 1, max_overlap_ = 0, mean_overlap_ = 0, coordination_ = 0, porosity_ = 1;
+  double vbox_ = 1;
+  std::int64_t steps_ = 0;
+};
+
+void Dem::build_neighbours() {
+  Grid g;
+  const double reach = 2.0 * s_ * rmax_ + skin_;
+  g.init(lo_, hi_, reach, n_);
+  std::vector<std::int64_t> start(static_cast<std::size_t>(g.size()) + 1, 0), key(n_), order(n_);
+  for (std::int64_t i = 0; i < n_; ++i) {
+    key[i] = (g.coord(x_[3 * i + 2], 2) * g.dims[1] + g.coord(x_[3 * i + 1], 1)) * g.dims[0] +
+             g.coord(x_[3 * i], 0);
+    ++start[key[i] + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::int64_t i = 0; i < n_; ++i) order[fill[key[i]]++] = i;
+  }
+  std::vector<std::int64_t> ni, nj;
+  ni.reserve(pi_.size() + 16);
+  nj.reserve(pi_.size() + 16);
+  std::vector<std::int64_t> mine;
+  for (std::int64_t i = 0; i < n_; ++i) {
+    const double* xi = &x_[3 * i];
+    const std::int64_t c0 = g.coord(xi[0], 0), c1 = g.coord(xi[1], 1), c2 = g.coord(xi[2], 2);
+    mine.clear();
+    for (std::int64_t z = std::max<std::int64_t>(0, c2 - 1); z <= std::min(g.dims[2] - 1, c2 + 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(0, c1 - 1); y <= std::min(g.dims[1] - 1, c1 + 1); ++y)
+        for (std::int64_t xx = std::max<std::int64_t>(0, c0 - 1); xx <= std::min(g.dims[0] - 1, c0 + 1); ++xx) {
+          const std::int64_t c = (z * g.dims[1] + y) * g.dims[0] + xx;
+          for (std::int64_t k = start[c]; k < start[c + 1]; ++k) {
+            const std::int64_t j = order[k];
+            if (j <= i) continue;
+            double d2 = 0;
+            for (int a = 0; a < 3; ++a) d2 += (xi[a] - x_[3 * j + a]) * (xi[a] - x_[3 * j + a]);
+            const double rr = r_[i] + r_[j] + skin_;
+            if (d2 < rr * rr) mine.push_back(j);
+          }
+        }
+    std::sort(mine.begin(), mine.end());
+    for (std::int64_t j : mine) {
+      ni.push_back(i);
+      nj.push_back(j);
+    }
+  }
+  // Carry the tangential springs of pairs that stay candidates (both lists sorted).
+  const std::size_t np = ni.size();
+  std::vector<double> nus(3 * np, 0.0);
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < np; ++k) {
+    while (o < pi_.size() && (pi_[o] < ni[k] || (pi_[o] == ni[k] && pj_[o] < nj[k]))) ++o;
+    if (o < pi_.size() && pi_[o] == ni[k] && pj_[o] == nj[k])
+      for (int a = 0; a < 3; ++a) nus[3 * k + a] = us_[3 * o + a];
+  }
+  pi_.swap(ni);
+  pj_.swap(nj);
+  us_.swap(nus);
+  pf_.assign(3 * np, 0.0);
+  pti_.assign(3 * np, 0.0);
+  ptj_.assign(3 * np, 0.0);
+  pdelta_.assign(np, 0.0);
+  // Each sphere's contacts in increasing pair order: a fixed summation order.
+  adj_start_.assign(n_ + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) {
+    ++adj_start_[pi_[k] + 1];
+    ++adj_start_[pj_[k] + 1];
+  }
+  std::partial_sum(adj_start_.begin(), adj_start_.end(), adj_start_.begin());
+  adj_.assign(2 * np, 0);
+  std::vector<std::int64_t> fill(adj_start_.begin(), adj_start_.end() - 1);
+  for (std::size_t k = 0; k < np; ++k) {
+    adj_[fill[pi_[k]]++] = 2 * static_cast<std::int64_t>(k);
+    adj_[fill[pj_[k]]++] = 2 * static_cast<std::int64_t>(k) + 1;
+  }
+  xbuild_ = x_;
+  growth_since_build_ = 0;
+}
+
+void Dem::step(bool grow) {
+  if (grow && grow_rate_ != 0.0) {
+    const double s_new = s_ * (1.0 + grow_rate_);
+    growth_since_build_ += std::fabs(s_new - s_) * rmax_;
+    s_ = s_new;
+    for (std::int64_t i = 0; i < n_; ++i) r_[i] = s_ * R_[i];
+  }
+  // Rebuild when a pair not in the list could have come into contact.
+  double maxdisp2 = 0;
+  for (std::int64_t k = 0; k < 3 * n_; k += 3) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += (x_[k + a] - xbuild_[k + a]) * (x_[k + a] - xbuild_[k + a]);
+    maxdisp2 = std::max(maxdisp2, d2);
+  }
+  if (2.0 * std::sqrt(maxdisp2) + 2.0 * growth_since_build_ >= skin_) build_neighbours();
+
+  const double dt = dt_, mu = mu_, E = p_.young, ktr = p_.kt_ratio;
+  const std::int64_t np = static_cast<std::int64_t>(pi_.size());
+  // parallel_for starts its threads at each call: worth it only for big steps.
+  const int threads = np >= p_.parallel_min ? p_.threads : 1;
+  parallel_for(np, threads, [&](std::int64_t b, std::int64_t e) {
+    for (std::int64_t k = b; k < e; ++k) {
+      const std::int64_t i = pi_[k], j = pj_[k];
+      double d[3], dist2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        d[a] = x_[3 * j + a] - x_[3 * i + a];
+        dist2 += d[a] * d[a];
+      }
+      const double dist = std::sqrt(dist2);
+      const double delta = r_[i] + r_[j] - dist;
+      double* us = &us_[3 * k];
+      if (delta <= 0 || dist <= 0) {
+        us[0] = us[1] = us[2] = 0;
+        pdelta_[k] = 0;
+        for (int a = 0; a < 3; ++a) pf_[3 * k + a] = pti_[3 * k + a] = ptj_[3 * k + a] = 0;
+        continue;
+      }
+      double nrm[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+      const double kn = E * 2.0 * r_[i] * r_[j] / (r_[i] + r_[j]);
+      const double kt = ktr * kn;
+      const double fn = kn * delta;
+      const double ai = r_[i] - 0.5 * delta, aj = r_[j] - 0.5 * delta;
+      // Relative velocity of j's surface with respect to i's at the contact point.
+      double armi[3], armj[3], wi[3], wj[3], vr[3];
+      for (int a = 0; a < 3; ++a) armi[a] = ai * nrm[a], armj[a] = -aj * nrm[a];
+      cross(&w_[3 * i], armi, wi);
+      cross(&w_[3 * j], armj, wj);
+      double vn = 0;
+      for (int a = 0; a < 3; ++a) {
+        vr[a] = (v_[3 * j + a] + wj[a]) - (v_[3 * i + a] + wi[a]);
+        vn += vr[a] * nrm[a];
+      }
+      // Keep the spring in the current tangent plane (same length), then add the slip.
+      double old2 = 0, un = 0;
+      for (int a = 0; a < 3; ++a) old2 += us[a] * us[a], un += us[a] * nrm[a];
+      for (int a = 0; a < 3; ++a) us[a] -= un * nrm[a];
+      double new2 = 0;
+      for (int a = 0; a < 3; ++a) new2 += us[a] * us[a];
+      if (new2 > 0) {
+        const double sc = std::sqrt(old2 / new2);
+        for (int a = 0; a < 3; ++a) us[a] *= sc;
+      }
+      for (int a = 0; a < 3; ++a) us[a] += (vr[a] - vn * nrm[a]) * dt;
+      double ft2 = 0;
+      for (int a = 0; a < 3; ++a) ft2 += us[a] * us[a];
+      ft2 *= kt * kt;
+      const double ftmax = mu * fn;
+      if (ft2 > ftmax * ftmax) {
+        const double sc = ft2 > 0 ? ftmax / std::sqrt(ft2) : 0.0;
+        for (int a = 0; a < 3; ++a) us[a] *= sc;
+      }
+      double ft[3];
+      for (int a = 0; a < 3; ++a) ft[a] = kt * us[a];
+      double* fk = &pf_[3 * k];
+      for (int a = 0; a < 3; ++a) fk[a] = -fn * nrm[a] + ft[a];  // on i; j gets -fk
+      double ti[3], tj[3];
+      cross(armi, ft, ti);
+      double mft[3] = {-ft[0], -ft[1], -ft[2]};
+      cross(armj, mft, tj);
+      for (int a = 0; a < 3; ++a) pti_[3 * k + a] = ti[a], ptj_[3 * k + a] = tj[a];
+      pdelta_[k] = delta;
+    }
+  });
+
+  const double damp = p_.damping;
+  parallel_for(n_, threads, [&](std::int64_t b, std::int64_t e) {
+    for (std::int64_t i = b; i < e; ++i) {
+      double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
+      for (std::int64_t q = adj_start_[i]; q < adj_start_[i + 1]; ++q) {
+        const std::int64_t k = adj_[q] >> 1;
+        if (adj_[q] & 1) {
+          for (int a = 0; a < 3; ++a) f[a] -= pf_[3 * k + a], t[a] += ptj_[3 * k + a];
+        } else {
+          for (int a = 0; a < 3; ++a) f[a] += pf_[3 * k + a], t[a] += pti_[3 * k + a];
+        }
+      }
+      const double kw = 2.0 * E * r_[i];
+      for (int a = 0; a < 3; ++a) {
+        const double dl = r_[i] - (x_[3 * i + a] - lo_[a]);
+        if (dl > 0) f[a] += kw * dl;
+        const double dh = r_[i] - (hi_[a] - x_[3 * i + a]);
+        if (dh > 0) f[a] -= kw * dh;
+      }
+      for (int a = 0; a < 3; ++a) {
+        f_[3 * i + a] = f[a];
+        t_[3 * i + a] = t[a];
+        // Cundall: damp each component against the direction of motion.
+        const double sv = v_[3 * i + a] > 0 ? 1.0 : (v_[3 * i + a] < 0 ? -1.0 : 0.0);
+        const double sw = w_[3 * i + a] > 0 ? 1.0 : (w_[3 * i + a] < 0 ? -1.0 : 0.0);
+        const double fd = f[a] - damp * std::fabs(f[a]) * sv;
+        const double td = t[a] - damp * std::fabs(t[a]) * sw;
+        v_[3 * i + a] += dt * fd / m_[i];
+        w_[3 * i + a] += dt * td / inertia_[i];
+        x_[3 * i + a] += dt * v_[3 * i + a];
+      }
+    }
+  });
+  ++steps_;
+}
+
+void Dem::measure() {
+  // Serial sums in a fixed order: the same numbers on any thread count.
+  double sum_res = 0, sum_contact = 0, maxov = 0, sumov = 0;
+  std::int64_t ncontact = 0, nsphere_contacts = 0;
+  for (std::size_t k = 0; k < pi_.size(); ++k) {
+    if (pdelta_[k] <= 0) continue;
+    const double* fk = &pf_[3 * k];
+    sum_contact += std::sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]);
+    ++ncontact;
+    ++nsphere_contacts;
+    sumov += pdelta_[k];
+    maxov = std::max(maxov, pdelta_[k]);
+  }
+  for (std::int64_t i = 0; i < n_; ++i) {
+    const double* f = &f_[3 * i];
+    sum_res += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (int a = 0; a < 3; ++a) {
+      const double dl = r_[i] - (x_[3 * i + a] - lo_[a]);
+      const double dh = r_[i] - (hi_[a] - x_[3 * i + a]);
+      for (double dd : {dl, dh})
+        if (dd > 0) {
+          sum_contact += 2.0 * p_.young * r_[i] * dd;
+          ++ncontact;
+          sumov += dd;
+          maxov = std::max(maxov, dd);
+        }
+    }
+  }
+  const double mean_contact = ncontact ? sum_contact / static_cast<double>(ncontact) : 0.0;
+  const double mean_res = sum_res / static_cast<double>(n_);
+  unbalanced_ = mean_contact > 0 ? mean_res / mean_contact : 0.0;
+  // Box porosity as Packing.porosity computes it: spheres minus wall caps minus lenses.
+  double solid = 0;
+  for (std::int64_t i = 0; i < n_; ++i) {
+    solid += 4.0 / 3.0 * kPi * r_[i] * r_[i] * r_[i];
+    for (int a = 0; a < 3; ++a)
+      for (double h : {r_[i] - (x_[3 * i + a] - lo_[a]), r_[i] - (hi_[a] - x_[3 * i + a])})
+        if (h > 0) solid -= kPi * h * h * (3.0 * r_[i] - h) / 3.0;
+  }
+  for (std::size_t k = 0; k < pi_.size(); ++k) {
+    const double h = pdelta_[k];
+    if (h <= 0) continue;
+    const double r1 = r_[pi_[k]], r2 = r_[pj_[k]], d = r1 + r2 - h;
+    solid -= kPi * h * h * (d * d + 2 * d * (r1 + r2) - 3 * (r1 - r2) * (r1 - r2)) / (12 * d);
+  }
+  porosity_ = 1.0 - solid / vbox_;
+  max_overlap_ = maxov;
+  // Summed overlap per sphere: a measure of the confining stress that a few
+  // chance collisions in a loose cloud cannot mimic.
+  mean_overlap_ = sumov / static_cast<double>(n_);
+  coordination_ = 2.0 * static_cast<double>(nsphere_contacts) / static_cast<double>(n_);
+}
+
+DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, double interval) {
+  DemResult res;
+  const double dmin = 2.0 * rmin_;
+  const double stress_overlap = p_.grow_overlap * dmin;  // servo set point of the mean overlap
+  const int kCheck = 20;  // steps between measurements
+  const double target = p_.target_porosity;
+  build_neighbours();
+  auto last = std::chrono::steady_clock::now();
+  std::int64_t level_steps = 0;
+  bool jammed_once = false, locked = false;
+  double prev_mu = mu_;
+  double lowest_mu = mu_;
+  res.status = kDemStepLimit;
+  grow_rate_ = p_.max_growth;
+  while (steps_ < p_.max_steps) {
+    step(true);
+    if (steps_ % kCheck) continue;
+    measure();
+    if (progress) {
+      auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() >= interval) {
+        last = now;
+        if (!progress(DemProgress{steps_, s_, mu_, unbalanced_, max_overlap_ / dmin, porosity_})) {
+          res.status = kDemInterrupted;
+          break;
+        }
+      }
+    }
+    const bool stressed = mean_overlap_ > 0.8 * stress_overlap;
+    const bool close = porosity_ <= target + p_.porosity_tol;
+    if (close && stressed && unbalanced_ < p_.unbalanced_tol) {
+      res.status = kDemReached;  // static, confined, at (or just below) the target
+      break;
+    }
+    if (porosity_ <= target && jammed_once && !locked) {
+      // Crossed the target while rearranging at the lowered friction: go back
+      // to the friction of the last level, which jammed above the target and so
+      // holds the denser assembly; it then jams at once, close to the target.
+      mu_ = prev_mu;
+      locked = true;
+    }
+    if (!jammed_once && porosity_ < target - p_.porosity_tol) {
+      // Still loose below the target with the start friction: it jams the
+      // spheres only at a lower porosity, so no static packing exists here.
+      res.status = kDemTooLoose;
+      break;
+    }
+    // Growth is one-sided (shrinking would unload the assembly and set it
+    // flying): fast while loose, stopping as the summed overlap nears its set
+    // point, slowing down near the target porosity so as not to overshoot it,
+    // and creeping below it until the assembly jams.
+    double g = p_.max_growth * std::clamp(1.0 - mean_overlap_ / stress_overlap, 0.0, 1.0);
+    const double near = (porosity_ - target) / (3.0 * (1.0 - porosity_) * kCheck);
+    g = std::min(g, near > 0 ? std::max(0.3 * near, 1e-7) : 1e-7);
+    grow_rate_ = g;
+    if (stressed) level_steps += kCheck;
+    else level_steps = 0;
+    // Jammed above the target at this friction: lower it. Small steps keep the
+    // assembly close to static all along.
+    if (!close && stressed && (unbalanced_ < p_.jam_tol || level_steps >= p_.settle_steps)) {
+      jammed_once = true;
+      if (mu_ == 0.0) {
+        res.status = kDemTooDense;
+        break;
+      }
+      prev_mu = mu_;
+      // Finer friction steps near the target: each step densifies less.
+      mu_ *= porosity_ - target > 0.01 ? p_.friction_factor : p_.fine_friction_factor;
+      if (mu_ < p_.min_friction) mu_ = 0.0;
+      lowest_mu = mu_;
+      ++res.friction_steps;
+      level_steps = 0;
+    }
+  }
+  // Restore the user's friction: a static state stays static when mu rises.
+  if (res.status == kDemReached && p_.final_friction >= 0) mu_ = std::max(mu_, p_.final_friction);
+  measure();
+  res.centres = x_;
+  res.radii = r_;
+  res.growth = s_;
+  res.friction = mu_;
+  res.friction_reached = lowest_mu;
+  res.unbalanced = unbalanced_;
+  res.max_overlap = max_overlap_;
+  res.coordination = coordination_;
+  res.porosity = porosity_;
+  res.steps = steps_;
+  res.time_step = dt_;
+  return res;
+}
+
+}  // namespace
+
+DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
+                   const DemParams& params,
+                   const std::function<bool(const DemProgress&)>& progress,
+                   double progress_interval) {
+  if (n < 1) throw std::invalid_argument("dem_refd needs at least one sphere (n >= 1)");
+  for (std::int64_t i = 0; i < n; ++i)
+    if (!(radii[i] > 0) || !std::isfinite(radii[i]))
+      throw std::invalid_argument("radius " + std::to_string(i) + " is not a finite number > 0");
+  for (int a = 0; a < 3; ++a)
+    if (!(hi[a] > lo[a]) || !std::isfinite(lo[a]) || !std::isfinite(hi[a]))
+      throw std::invalid_argument("the box needs finite lo < hi on every axis");
+  if (!(params.young > 0) || !(params.density > 0) || !(params.kt_ratio >= 0) ||
+      !(params.damping >= 0 && params.damping < 1) || !(params.start_friction >= 0) ||
+      !(params.friction_factor > 0 && params.friction_factor < 1) ||
+      !(params.initial_fraction > 0 && params.initial_fraction < 0.35) ||
+      !(params.dt_factor > 0 && params.dt_factor <= 0.5))
+    throw std::invalid_argument(
+        "DEM parameters out of range: need young > 0, density > 0, kt_ratio >= 0, "
+        "0 <= damping < 1, start_friction >= 0, 0 < friction_factor < 1, "
+        "0 < initial_fraction < 0.35, 0 < dt_factor <= 0.5");
+  Dem dem(radii, n, lo, hi, params);
+  return dem.run(progress, progress_interval);
+}
+
+}  // namespace tetrapore

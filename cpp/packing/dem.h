@@ -1,0 +1,91 @@
+// Dense random sphere packings by soft-sphere DEM with the radius-expansion /
+// friction-decrease protocol (REFD, Chareyre, Briancon & Villard 2002).
+//
+// Model: linear normal spring kn = E * 2 ri rj / (ri + rj) (a wall counts as a
+// sphere of infinite radius: kn = 2 E ri), linear tangential spring kt =
+// kt_ratio * kn with Coulomb's limit |Ft| <= mu Fn, frictionless rigid walls,
+// Cundall's local non-viscous damping, leapfrog (velocity Verlet) integration
+// of translations and rotations (I = 2/5 m r^2), contacts from a cell list
+// rebuilt with a Verlet skin (O(N) per step).
+//
+// Determinism: forces are computed per contact into a contact array (in
+// parallel), then each sphere sums its own contacts in a fixed order; all
+// reductions are serial. Results are bit-identical for any thread count.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tetrapore {
+
+struct DemParams {
+  double young = 1e8;          ///< contact modulus E (Pa): kn = 2 E ri rj / (ri + rj) (N/m)
+  double density = 2500.0;     ///< grain density (kg/m^3); sets the time scale only
+  double kt_ratio = 0.5;       ///< kt / kn
+  double damping = 0.7;        ///< Cundall local damping coefficient, 0 <= a < 1
+  double start_friction = 0.5; ///< friction coefficient at the start of REFD
+  double final_friction = -1;  ///< friction restored at the end (< 0: keep the one reached)
+  double target_porosity = 0.4;   ///< stop when the box porosity falls to this
+  double porosity_tol = 0.002;    ///< a static confined state this close above the target ends REFD
+  double friction_factor = 0.6;   ///< each friction step multiplies mu by this
+  double fine_friction_factor = 0.9;  ///< ... within 0.01 of the target porosity
+  double min_friction = 2e-3;     ///< below this mu is set to 0 (the last step)
+  double initial_fraction = 0.25; ///< solid fraction of the loose initial cloud
+  double grow_overlap = 0.001;    ///< servo set point: summed overlap per sphere / dmin
+  double unbalanced_tol = 1e-3;   ///< static when the unbalanced force ratio is below this
+  double jam_tol = 1e-2;          ///< jammed (for friction steps) below this ratio
+  double max_growth = 2e-4;       ///< largest relative radius growth per step
+  double dt_factor = 0.3;         ///< dt = dt_factor * sqrt(m_i / (2 E r_i)) (same for all i)
+  std::int64_t max_steps = 5000000;
+  std::int64_t settle_steps = 3000;   ///< most steps spent at one friction level when blocked
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::int64_t parallel_min = 20000;  ///< fewer candidate pairs than this: one thread
+};
+
+struct DemProgress {
+  std::int64_t step;
+  double growth;       ///< current radius factor s (1 = final radii)
+  double friction;     ///< current interparticle friction
+  double unbalanced;   ///< unbalanced force ratio at the last check
+  double max_overlap;  ///< largest overlap / dmin at the last check
+  double porosity;     ///< box porosity at the last check
+};
+
+/// Outcome codes of dem_refd.
+enum DemStatus : int {
+  kDemReached = 0,       ///< target box porosity reached, then settled
+  kDemTooDense = 1,      ///< jammed with zero friction above the target porosity
+  kDemTooLoose = 2,      ///< target reached with the start friction before jamming
+  kDemInterrupted = 3,   ///< the progress callback asked to stop
+  kDemStepLimit = 4,     ///< max_steps reached
+};
+
+struct DemResult {
+  std::vector<double> centres;  ///< (N,3) final centres (m)
+  std::vector<double> radii;    ///< (N,) final radii s * R (m)
+  int status = kDemReached;
+  double growth = 0;            ///< final radius factor s: radii are s * the input radii
+  double friction = 0;          ///< friction at the end (after restoring)
+  double friction_reached = 0;  ///< lowest friction used by REFD
+  double unbalanced = 0;        ///< unbalanced force ratio at the end
+  double max_overlap = 0;       ///< largest sphere-sphere or sphere-wall overlap (m)
+  double coordination = 0;      ///< mean number of sphere-sphere contacts per sphere
+  double porosity = 1;          ///< box porosity (spheres minus wall caps and lenses)
+  std::int64_t steps = 0;
+  std::int64_t friction_steps = 0;  ///< number of friction decreases
+  double time_step = 0;         ///< dt (s)
+};
+
+/// Runs REFD for spheres of radii s * `radii` (N) in the box lo..hi (m), s grown
+/// until the box porosity reaches params.target_porosity.
+/// `progress`, if set, is called about every `progress_interval` seconds of
+/// wall time; when it returns false the run stops (status kDemInterrupted).
+/// @throws std::invalid_argument for bad input or a box too small for the
+///         loose initial placement.
+DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
+                   const DemParams& params, const std::function<bool(const DemProgress&)>& progress,
+                   double progress_interval = 0.2);
+
+}  // namespace tetrapore

@@ -1,0 +1,389 @@
+"""Dense random packings by DEM with radius expansion and friction decrease (SPEC 3).
+
+Which porosity the target is
+----------------------------
+The target is the porosity of the whole box (SPEC 3: "the porosity that is
+reported is the one measured in the box"), since that is what the radii and
+the box fix exactly: the spheres grow to the sampled diameters, so the box
+porosity is ``1 - solid volume / box volume``. The porosity of an inner window
+(the box shrunk by one mean diameter Dbar on every side, like the paper's 5 mm
+window in a 7 mm box) is reported too: it is close to the bulk value, while
+the box porosity is raised by the loose layers along the six walls, by about
+``0.34 * 1.5 * Dbar / L`` for a cube of side L (Dixon's wall correction for
+beds, carried to six walls). So in a small box a bulk-like target (0.34 for
+culligan2004 in a 7 mm box) is below what any random packing reaches; the
+generator then stops with `UnreachablePorosityError`, giving the box and
+window porosities it did reach with zero friction. Bigger boxes come closer
+to the bulk value.
+
+Protocol (REFD)
+---------------
+Loose random placement without overlap at a solid fraction of 0.25 (radii
+reduced by a common factor s); all radii grown by s with the six walls fixed,
+fast while loose and stopping when the summed overlap per sphere (a measure
+of the confining stress) nears 1e-3 of the smallest diameter; whenever the
+assembly is jammed there (static, unbalanced force ratio < 1e-2, or stuck for
+3000 steps) above the target porosity, the interparticle friction is lowered
+(x 0.6, then x 0.9 within 0.01 of the target; below 2e-3 it is set to 0) and
+the assembly rearranges and grows again. When the box porosity crosses the
+target, the friction goes back to the previous level (which jammed a looser
+assembly and so holds this one) and the radii creep until the assembly is
+jammed and static (ratio < 1e-3). Then the user's friction is restored if
+asked (a static state stays static when the friction rises). Since the growth
+stops at the target, s ends within a few 1e-3 of 1: given n, positions and box
+are scaled by 1/s so that the radii are exactly the sampled ones (the box side
+follows); given the box, the box is kept and the radii carry the factor s
+(``metadata["dem"]["growth"]``).
+
+The masses are density-scaled (m_i proportional to R_i R_max^2), so that one
+time step suits every sphere; the static end state does not depend on them.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+from tetrapore import _core
+from tetrapore._validation import check_threads, positive_number
+from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
+from tetrapore.packing.packing import Packing, lens_volume
+
+#: No static packing of spheres confined by walls is looser than this (the
+#: random loose packing of frictional spheres is about 0.45 in bulk, Onoda and
+#: Liniger 1990; the walls of small boxes add a few hundredths).
+LOOSEST = 0.60
+
+_STATUS = {0: "reached", 1: "too dense", 2: "too loose", 3: "interrupted", 4: "step limit"}
+
+
+class UnreachablePorosityError(ValueError):
+    """The target porosity cannot be reached with this distribution and box.
+
+    Attributes
+    ----------
+    reachable : float or None
+        The box porosity that could be reached (None when not run).
+    """
+
+    def __init__(self, message, reachable=None, report=None):
+        super().__init__(message)
+        self.reachable = reachable
+        self.report = report
+
+
+def random_close_porosity(radii) -> float:
+    """Bulk porosity of frictionless random close packing for these radii (estimate).
+
+    Desmond and Weeks, Phys. Rev. E 90, 022204 (2014), eq. 4:
+    phi_rcp = 0.634 + 0.0658 delta + 0.0857 S delta^2, with delta the
+    polydispersity (std / mean of the radius, by number) and S the skewness.
+    """
+    r = np.asarray(radii, dtype=np.float64)
+    mean = r.mean()
+    sd = r.std()
+    delta = sd / mean
+    skew = float(np.mean(((r - mean) / sd) ** 3)) if sd > 0 else 0.0
+    return float(1.0 - (0.634 + 0.0658 * delta + 0.0857 * skew * delta**2))
+
+
+def window_porosity(centres, radii, lo, hi) -> float:
+    """Porosity of the window [lo, hi] (m): exact sphere parts, by quadrature.
+
+    Spheres wholly inside count fully; spheres cut by the window faces by a
+    64 x 64 midpoint rule over (z, x) with the chord along y exact (relative
+    error about 1e-4 a cut sphere). Lenses of overlapping pairs whose contact
+    point lies in the window are subtracted.
+    """
+    c = np.asarray(centres, float)
+    r = np.asarray(radii, float)
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    vol_window = float(np.prod(hi - lo))
+    full = np.all((c - r[:, None] >= lo) & (c + r[:, None] <= hi), axis=1)
+    touching = np.all((c + r[:, None] > lo) & (c - r[:, None] < hi), axis=1)
+    solid = float(np.sum(4.0 / 3.0 * np.pi * r[full] ** 3))
+    cut = touching & ~full
+    if cut.any():
+        cc, rc = c[cut], r[cut]
+        m = 64
+        t = (np.arange(m) + 0.5) / m * 2.0 - 1.0  # midpoints on [-1, 1]
+        z = cc[:, 2, None] + rc[:, None] * t  # (k, m)
+        dz = 2.0 * rc / m
+        inz = (z >= lo[2]) & (z <= hi[2])
+        rho = np.sqrt(np.clip(rc[:, None] ** 2 - (z - cc[:, 2, None]) ** 2, 0.0, None))
+        x = cc[:, 0, None, None] + rho[:, :, None] * t[None, None, :]  # (k, m, m)
+        dx = 2.0 * rho / m
+        s = np.sqrt(np.clip(rho[:, :, None] ** 2 - (x - cc[:, 0, None, None]) ** 2, 0.0, None))
+        y0 = np.maximum(lo[1], cc[:, 1, None, None] - s)
+        y1 = np.minimum(hi[1], cc[:, 1, None, None] + s)
+        chord = np.clip(y1 - y0, 0.0, None) * ((x >= lo[0]) & (x <= hi[0]))
+        area = chord.sum(axis=2) * dx
+        solid += float(np.sum(area * inz * dz[:, None]))
+    pairs = _core.overlapping_pairs(np.ascontiguousarray(c), np.ascontiguousarray(r), 0.0)
+    if len(pairs):
+        i, j = pairs[:, 0], pairs[:, 1]
+        d = np.linalg.norm(c[j] - c[i], axis=1)
+        mid = c[i] + (c[j] - c[i]) * (r[i] / (r[i] + r[j]))[:, None]
+        inside = np.all((mid >= lo) & (mid <= hi), axis=1)
+        solid -= float(np.sum(lens_volume(r[i], r[j], d)[inside]))
+    return 1.0 - solid / vol_window
+
+
+def _as_psd(psd) -> GrainSizeDistribution:
+    if isinstance(psd, GrainSizeDistribution):
+        return psd
+    if isinstance(psd, str):
+        if psd in NAMED:
+            return NAMED[psd]
+        raise ValueError(f"unknown distribution {psd!r}; known: {', '.join(sorted(NAMED))}")
+    raise TypeError("psd must be a GrainSizeDistribution or the name of a built-in one")
+
+
+def _as_box(box) -> np.ndarray:
+    b = np.asarray(box, dtype=np.float64)
+    if b.ndim == 0:
+        side = positive_number(float(b), "box")
+        return np.array([[0.0, 0.0, 0.0], [side, side, side]])
+    b = b.reshape(-1)
+    if b.size != 6 or not np.all(np.isfinite(b)):
+        raise ValueError("box must be a side L (m) or (xmin, ymin, zmin, xmax, ymax, zmax) (m)")
+    b = b.reshape(2, 3)
+    if np.any(b[1] <= b[0]):
+        raise ValueError(f"box needs min < max on every axis, got {b.tolist()}")
+    return b
+
+
+class _Progress:
+    """tqdm bar if installed, else a line on stderr; driven by the C++ callback."""
+
+    def __init__(self, enabled: bool):
+        self.enabled = enabled
+        self.bar = None
+        self.t0 = time.monotonic()
+        if enabled:
+            try:
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=1000, desc="REFD", unit="‰", leave=False, file=sys.stderr)
+            except ImportError:
+                self.bar = None
+
+    def __call__(self, step, growth, friction, unbalanced, overlap, porosity):
+        if not self.enabled:
+            return
+        text = (
+            f"step {step} porosity={porosity:.4f} mu={friction:.3g} unbalanced={unbalanced:.1e}"
+        )
+        if self.bar is not None:
+            self.bar.n = max(0, min(1000, int(1000 * growth**3)))
+            self.bar.set_postfix_str(text, refresh=True)
+        else:
+            print(f"REFD {time.monotonic() - self.t0:6.1f} s  {text}", file=sys.stderr)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def generate_packing(
+    psd,
+    porosity: float,
+    n: int | None = None,
+    box=None,
+    seed: int = 0,
+    *,
+    friction: float | None = None,
+    start_friction: float = 0.5,
+    threads: int = 0,
+    progress: bool = True,
+    window_margin: float | None = None,
+    max_steps: int = 5_000_000,
+) -> Packing:
+    """A dense random packing of the distribution at a target box porosity (REFD DEM).
+
+    Parameters
+    ----------
+    psd : GrainSizeDistribution or str
+        Grain sizes by mass (m), or a built-in name such as ``"culligan2004"``.
+    porosity : float
+        Target porosity of the box (dimensionless; see the module notes on
+        the box and the inner window).
+    n : int, optional
+        Number of spheres; the cubic box side follows from the porosity.
+    box : float or (6,) or (2, 3) array_like, optional
+        A cube side L (box [0, L]^3) or the corners (m); n follows. Give
+        exactly one of n and box.
+    seed : int
+        Seed of the sampling and of the placement; the result depends only on
+        the inputs and the seed (not on `threads`).
+    friction : float, optional
+        Interparticle friction to restore at the end (None keeps the one reached).
+    start_friction : float
+        Friction at the start of REFD; the loosest reachable packings need a high one.
+    threads : int
+        Worker threads (0: all cores); results are identical for any count.
+    progress : bool
+        Show a progress bar (tqdm, or lines on stderr) about every 0.2 s.
+    window_margin : float, optional
+        Margin (m) of the inner window whose porosity is reported; default Dbar.
+    max_steps : int
+        Cap on DEM steps.
+
+    Returns
+    -------
+    Packing
+        With ``metadata["dem"]``, the report: ``porosity_box``,
+        ``porosity_window``, ``window`` (m), ``unbalanced_force_ratio``,
+        ``max_overlap`` (m), ``max_overlap_over_dmin``, ``coordination``
+        (mean sphere-sphere contacts a sphere), ``steps``, ``friction``,
+        ``friction_reached``, ``time_step`` (s). Top-level metadata records
+        the psd, the target, the seed, n and the tetrapore version.
+
+    Raises
+    ------
+    UnreachablePorosityError
+        At once when the target is below the random close packing of the
+        sampled sizes (Desmond and Weeks 2014 estimate minus 0.01) or above
+        LOOSEST; after the run when the walls keep the box looser than the
+        target even without friction (its ``reachable`` says what was reached),
+        or the start friction does not jam the spheres at the target.
+    ValueError
+        Bad n, box, seed or options.
+    KeyboardInterrupt
+        On Ctrl-C; the C++ loop stops cleanly.
+    """
+    from tetrapore import __version__
+
+    psd = _as_psd(psd)
+    phi = positive_number(porosity, "porosity")
+    if phi >= 1:
+        raise ValueError(f"porosity must be < 1, got {porosity!r}")
+    threads = check_threads(threads)
+    if (n is None) == (box is None):
+        raise ValueError("give exactly one of n (the box follows) and box (n follows)")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    if friction is not None:
+        friction = positive_number(friction, "friction", allow_zero=True)
+    start_friction = positive_number(start_friction, "start_friction", allow_zero=True)
+    if friction is not None and friction > start_friction:
+        start_friction = friction
+    if phi > LOOSEST:
+        raise UnreachablePorosityError(
+            f"porosity {phi:g} is above any static random packing (loosest about {LOOSEST:g} "
+            "with walls); ask for a lower porosity"
+        )
+    rng = np.random.default_rng(int(seed))
+    if box is not None:
+        box = _as_box(box)
+        vol = float(np.prod(box[1] - box[0]))
+        n_est = round(vol * (1.0 - phi) / psd.mean_grain_volume)
+        if n_est < 1:
+            raise ValueError(
+                f"a box of {vol:.3g} m^3 at porosity {phi:g} holds no grain of this "
+                "distribution; enlarge the box"
+            )
+        d = psd.sample(n_est, rng)
+    else:
+        d = psd.sample(n, rng)
+        vs = float(np.sum(np.pi / 6.0 * d**3))
+        side = (vs / (1.0 - phi)) ** (1.0 / 3.0)
+        box = np.array([[0.0, 0.0, 0.0], [side, side, side]])
+    radii = 0.5 * d
+    rcp = random_close_porosity(radii)
+    if phi < rcp - 0.01:
+        raise UnreachablePorosityError(
+            f"porosity {phi:g} is below the random close packing of these sizes (about "
+            f"{rcp:.3f} in bulk, Desmond and Weeks 2014; walls only raise it); no random "
+            "packing reaches it: ask for a higher porosity or a wider distribution",
+            reachable=rcp,
+        )
+    if np.any(box[1] - box[0] <= d.max()):
+        raise ValueError("the box is narrower than the largest grain; enlarge it")
+
+    options = {
+        "seed": int(rng.integers(0, 2**63 - 1)),
+        "threads": threads,
+        "start_friction": start_friction,
+        "final_friction": -1.0 if friction is None else friction,
+        "initial_fraction": min(0.25, 0.8 * (1.0 - phi)),
+        "target_porosity": phi,
+        "max_steps": int(max_steps),
+    }
+    bar = _Progress(progress)
+    try:
+        out = _core.dem_refd(
+            np.ascontiguousarray(radii), box[0].copy(), box[1].copy(), options, bar
+        )
+    finally:
+        bar.close()
+    status = _STATUS[int(out["status"])]
+    margin = psd.mean_diameter if window_margin is None else positive_number(
+        window_margin, "window_margin"
+    )
+    win = np.array([box[0] + margin, box[1] - margin])
+    centres, r_out = out["centres"], out["radii"]
+    report = {
+        "status": status,
+        "unbalanced_force_ratio": float(out["unbalanced"]),
+        "max_overlap": float(out["max_overlap"]),
+        "max_overlap_over_dmin": float(out["max_overlap"] / d.min()),
+        "coordination": float(out["coordination"]),
+        "steps": int(out["steps"]),
+        "friction": float(out["friction"]),
+        "friction_reached": float(out["friction_reached"]),
+        "friction_steps": int(out["friction_steps"]),
+        "growth": float(out["growth"]),
+        "time_step": float(out["time_step"]),
+        "window": win.tolist() if np.all(win[1] > win[0]) else None,
+    }
+    s_final = float(out["growth"])
+    if n is not None and status == "reached":
+        # Undo the common factor so that the radii are the sampled diameters / 2.
+        centres = box[0] + (centres - box[0]) / s_final
+        box = np.array([box[0], box[0] + (box[1] - box[0]) / s_final])
+        r_out = radii.copy()
+        win = np.array([box[0] + margin, box[1] - margin])
+        report["window"] = win.tolist() if np.all(win[1] > win[0]) else None
+        report["max_overlap"] /= s_final
+        report["max_overlap_over_dmin"] /= s_final
+    packing = Packing(centres, r_out, box)
+    report["porosity_box"] = packing.porosity
+    report["porosity_window"] = (
+        window_porosity(centres, r_out, win[0], win[1]) if report["window"] else None
+    )
+    if status == "too dense":
+        raise UnreachablePorosityError(
+            f"porosity {phi:g} of the box is not reachable with {len(d)} spheres: even without "
+            f"friction they jam at box porosity {report['porosity_box']:.4f} (inner window "
+            f"{report['porosity_window']}); the loose layers along the walls raise the box "
+            "porosity of small boxes: ask for at least that, or use more spheres",
+            reachable=report["porosity_box"],
+            report=report,
+        )
+    if status == "too loose":
+        raise UnreachablePorosityError(
+            f"porosity {phi:g} is looser than the spheres jam with the start friction "
+            f"{start_friction:g}: they reach the final sizes without forming a static "
+            "packing; ask for a lower porosity or a higher start_friction",
+            reachable=None,
+            report=report,
+        )
+    if status == "step limit":
+        raise RuntimeError(
+            f"REFD did not finish in {max_steps} steps (unbalanced force ratio "
+            f"{report['unbalanced_force_ratio']:.2e}); raise max_steps"
+        )
+    packing.metadata = {
+        "generator": "tetrapore.generate_packing (REFD DEM)",
+        "version": __version__,
+        "psd": psd.to_dict(),
+        "porosity_target": phi,
+        "porosity_reached": report["porosity_box"],
+        "n": int(len(d)),
+        "seed": int(seed),
+        "dem": report,
+    }
+    return packing
