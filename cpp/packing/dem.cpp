@@ -432,7 +432,6 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
   auto last = std::chrono::steady_clock::now();
   std::int64_t level_steps = 0;
   bool jammed_once = false, locked = false;
-  double prev_mu = mu_;
   double lowest_mu = mu_;
   res.status = kDemStepLimit;
   grow_rate_ = p_.max_growth;
@@ -458,9 +457,9 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
     }
     if (porosity_ <= target && jammed_once && !locked) {
       // Crossed the target while rearranging at the lowered friction: go back
-      // to the friction of the last level, which jammed above the target and so
-      // holds the denser assembly; it then jams at once, close to the target.
-      mu_ = prev_mu;
+      // to the start friction, which jammed a looser assembly and so holds
+      // this denser one; it then jams at once, close to the target.
+      mu_ = p_.start_friction;
       locked = true;
     }
     if (!jammed_once && porosity_ < target - p_.porosity_tol) {
@@ -487,7 +486,6 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
         res.status = kDemTooDense;
         break;
       }
-      prev_mu = mu_;
       // Finer friction steps near the target: each step densifies less.
       mu_ *= porosity_ - target > 0.01 ? p_.friction_factor : p_.fine_friction_factor;
       if (mu_ < p_.min_friction) mu_ = 0.0;
@@ -496,8 +494,21 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
       level_steps = 0;
     }
   }
-  // Restore the user's friction: a static state stays static when mu rises.
-  if (res.status == kDemReached && p_.final_friction >= 0) mu_ = std::max(mu_, p_.final_friction);
+  // Restore the user's friction and settle again with the radii fixed.
+  if (res.status == kDemReached && p_.final_friction >= 0 && p_.final_friction != mu_) {
+    mu_ = p_.final_friction;
+    grow_rate_ = 0.0;
+    res.status = kDemStepLimit;
+    while (steps_ < p_.max_steps) {
+      step(false);
+      if (steps_ % kCheck) continue;
+      measure();
+      if (unbalanced_ < p_.unbalanced_tol) {
+        res.status = kDemReached;
+        break;
+      }
+    }
+  }
   measure();
   res.centres = x_;
   res.radii = r_;

@@ -14,13 +14,13 @@ code (the fronts that take angles say which unit they accept).
 
 from tetrapore.packing import (
     GrainSizeDistribution,
-    UnreachablePorosityError,
-    culligan2004,
-    generate_packing,
     Packing,
     PackingError,
     PackingWarning,
+    UnreachablePorosityError,
+    culligan2004,
     fcc_packing,
+    generate_packing,
     read_packing,
     simple_cubic_packing,
 )
@@ -29,14 +29,14 @@ __version__ = "0.1.0"
 
 __all__ = [
     "GrainSizeDistribution",
-    "UnreachablePorosityError",
-    "culligan2004",
-    "generate_packing",
     "Packing",
     "PackingError",
     "PackingWarning",
+    "UnreachablePorosityError",
     "__version__",
+    "culligan2004",
     "fcc_packing",
+    "generate_packing",
     "read_packing",
     "simple_cubic_packing",
 ]

@@ -8,13 +8,13 @@ from tetrapore.packing.packing import Packing, PackingError, PackingWarning
 
 __all__ = [
     "GrainSizeDistribution",
-    "UnreachablePorosityError",
-    "culligan2004",
-    "generate_packing",
     "Packing",
     "PackingError",
     "PackingWarning",
+    "UnreachablePorosityError",
+    "culligan2004",
     "fcc_packing",
+    "generate_packing",
     "read_packing",
     "simple_cubic_packing",
 ]

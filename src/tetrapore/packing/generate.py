@@ -173,9 +173,7 @@ class _Progress:
     def __call__(self, step, growth, friction, unbalanced, overlap, porosity):
         if not self.enabled:
             return
-        text = (
-            f"step {step} porosity={porosity:.4f} mu={friction:.3g} unbalanced={unbalanced:.1e}"
-        )
+        text = f"step {step} porosity={porosity:.4f} mu={friction:.3g} unbalanced={unbalanced:.1e}"
         if self.bar is not None:
             self.bar.n = max(0, min(1000, int(1000 * growth**3)))
             self.bar.set_postfix_str(text, refresh=True)
@@ -320,8 +318,10 @@ def generate_packing(
     finally:
         bar.close()
     status = _STATUS[int(out["status"])]
-    margin = psd.mean_diameter if window_margin is None else positive_number(
-        window_margin, "window_margin"
+    margin = (
+        psd.mean_diameter
+        if window_margin is None
+        else positive_number(window_margin, "window_margin")
     )
     win = np.array([box[0] + margin, box[1] - margin])
     centres, r_out = out["centres"], out["radii"]
@@ -354,12 +354,13 @@ def generate_packing(
     report["porosity_window"] = (
         window_porosity(centres, r_out, win[0], win[1]) if report["window"] else None
     )
+    window_text = f" (inner window {report['porosity_window']:.4f})" if report["window"] else ""
     if status == "too dense":
         raise UnreachablePorosityError(
             f"porosity {phi:g} of the box is not reachable with {len(d)} spheres: even without "
-            f"friction they jam at box porosity {report['porosity_box']:.4f} (inner window "
-            f"{report['porosity_window']}); the loose layers along the walls raise the box "
-            "porosity of small boxes: ask for at least that, or use more spheres",
+            f"friction they jam at box porosity {report['porosity_box']:.4f}{window_text}; "
+            "the loose layers along the walls raise the box porosity of small boxes: ask "
+            "for at least that, or use more spheres",
             reachable=report["porosity_box"],
             report=report,
         )
@@ -382,7 +383,7 @@ def generate_packing(
         "psd": psd.to_dict(),
         "porosity_target": phi,
         "porosity_reached": report["porosity_box"],
-        "n": int(len(d)),
+        "n": len(d),
         "seed": int(seed),
         "dem": report,
     }

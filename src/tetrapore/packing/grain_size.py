@@ -134,8 +134,9 @@ class GrainSizeDistribution:
             raise ValueError(f"classes must be a positive integer, got {classes!r}")
         z = math.sqrt(2.0) * _erfinv(1.0 - 2.0 * tail)
         edges = d50 * np.exp(np.linspace(-z * sigma, z * sigma, classes + 1))
-        cdf = np.array([0.5 * (1.0 + math.erf(math.log(e / d50) / (sigma * math.sqrt(2))))
-                        for e in edges])
+        cdf = np.array(
+            [0.5 * (1.0 + math.erf(math.log(e / d50) / (sigma * math.sqrt(2)))) for e in edges]
+        )
         w = np.diff(cdf)
         w = w / w.sum()
         return cls(

@@ -1,0 +1,169 @@
+"""REFD DEM packings: target reached, validity, overlaps, determinism, clear errors."""
+
+import time
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from tetrapore import _core
+from tetrapore.cli import main
+from tetrapore.packing.generate import random_close_porosity, window_porosity
+
+MONO = tp.GrainSizeDistribution.monodisperse(1e-3)
+
+
+@pytest.fixture(scope="module")
+def culligan():
+    return tp.generate_packing(tp.culligan2004, 0.42, n=400, seed=0, progress=False)
+
+
+def _brute_force_largest_overlap(p):
+    c, r = p.centres, p.radii
+    d = np.linalg.norm(c[:, None, :] - c[None, :, :], axis=2)
+    ov = r[:, None] + r[None, :] - d
+    np.fill_diagonal(ov, -np.inf)
+    walls = np.concatenate([r[:, None] - (c - p.box[0]), r[:, None] - (p.box[1] - c)], axis=1)
+    return max(ov.max(), walls.max(), 0.0)
+
+
+def _check_packing(p, target):
+    rep = p.metadata["dem"]
+    assert rep["status"] == "reached"
+    assert abs(p.porosity - target) < 0.005
+    assert rep["porosity_box"] == pytest.approx(p.porosity, abs=1e-12)
+    assert rep["unbalanced_force_ratio"] < 1e-3
+    dmin = 2 * p.radii.min()
+    largest = _brute_force_largest_overlap(p)
+    assert largest < 0.005 * dmin
+    assert rep["max_overlap"] == pytest.approx(largest, rel=0.05, abs=1e-3 * dmin)
+    # Every sphere inside the box, to within its (tiny) wall overlap.
+    assert np.all(p.centres - p.radii[:, None] >= p.box[0] - 0.005 * dmin)
+    assert np.all(p.centres + p.radii[:, None] <= p.box[1] + 0.005 * dmin)
+    # A jammed packing: each sphere has several contacts on average.
+    assert rep["coordination"] > 3.0
+    # Revalidates by SPEC 2 (Packing raises on any violation).
+    tp.Packing(p.centres, p.radii, p.box)
+
+
+def test_culligan_reaches_target_and_is_valid(culligan):
+    _check_packing(culligan, 0.42)
+    meta = culligan.metadata
+    assert meta["porosity_target"] == 0.42 and meta["seed"] == 0 and meta["n"] == 400
+    assert meta["psd"]["name"] == "culligan2004" and meta["version"] == tp.__version__
+    # Radii are exactly the sampled diameters / 2 (the box side followed).
+    d = tp.culligan2004.sample(400, np.random.default_rng(0))
+    np.testing.assert_array_equal(culligan.radii, d / 2)
+    # The inner window is denser than the box: the walls add loose layers.
+    assert meta["dem"]["porosity_window"] < culligan.porosity
+
+
+def test_monodisperse_reaches_a_loose_target():
+    _check_packing(tp.generate_packing(MONO, 0.45, n=300, seed=0, progress=False), 0.45)
+
+
+@pytest.mark.parametrize("psd, porosity, n", [(tp.culligan2004, 0.34, 400), (MONO, 0.37, 300)])
+def test_bulk_targets_reached_or_reported_unreachable(psd, porosity, n):
+    try:
+        p = tp.generate_packing(psd, porosity, n=n, seed=0, progress=False)
+    except tp.UnreachablePorosityError as exc:
+        # The walls keep a box of a few grains looser than the bulk value.
+        assert exc.reachable > porosity
+        assert exc.reachable >= random_close_porosity(np.full(3, 1.0)) - 0.05
+        assert "not reachable" in str(exc) and f"{exc.reachable:.4f}" in str(exc)
+    else:
+        _check_packing(p, porosity)
+
+
+def test_same_seed_same_bytes_other_seed_other_packing(culligan, tmp_path):
+    again = tp.generate_packing(tp.culligan2004, 0.42, n=400, seed=0, progress=False)
+    a, b = culligan.save(tmp_path / "a.txt"), again.save(tmp_path / "b.txt")
+    assert a.read_bytes() == b.read_bytes()
+    other = tp.generate_packing(tp.culligan2004, 0.42, n=400, seed=1, progress=False)
+    assert not np.array_equal(other.centres, culligan.centres)
+
+
+def test_one_and_two_threads_identical():
+    d = MONO.sample(600, 0)
+    side = (np.sum(np.pi / 6 * d**3) / (1 - 0.47)) ** (1 / 3)
+    runs = []
+    for threads in (1, 2):
+        # parallel_min=0 makes both loops really run on two threads.
+        opts = {"seed": 5, "threads": threads, "target_porosity": 0.47, "parallel_min": 0}
+        runs.append(_core.dem_refd(d / 2, np.zeros(3), np.full(3, side), opts, None))
+    assert runs[0]["status"] == 0
+    np.testing.assert_array_equal(runs[0]["centres"], runs[1]["centres"])
+    assert runs[0]["steps"] == runs[1]["steps"]
+
+
+def test_box_given_keeps_the_box():
+    p = tp.generate_packing(MONO, 0.47, box=6e-3, seed=2, progress=False)
+    np.testing.assert_array_equal(p.box, [[0, 0, 0], [6e-3, 6e-3, 6e-3]])
+    # n from the box: round(V (1 - porosity) / grain volume).
+    assert p.n == round(6e-3**3 * 0.53 / (np.pi / 6 * 1e-9))
+    assert abs(p.porosity - 0.47) < 0.005
+
+
+def test_window_porosity_of_one_sphere_cut_in_half():
+    # A sphere centred on a face of the window: exactly half of it inside.
+    r = 1e-3
+    por = window_porosity([[0.0, 2e-3, 2e-3]], [r], [0, 0, 0], [4e-3, 4e-3, 4e-3])
+    assert 1 - por == pytest.approx(2 / 3 * np.pi * r**3 / 64e-9, rel=1e-3)
+
+
+def test_ctrl_c_stops_the_loop_cleanly():
+    d = tp.culligan2004.sample(400, 0)
+    side = (np.sum(np.pi / 6 * d**3) / 0.66) ** (1 / 3)
+
+    def interrupt(*args):
+        raise KeyboardInterrupt
+
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        _core.dem_refd(d / 2, np.zeros(3), np.full(3, side), {"target_porosity": 0.34}, interrupt)
+    assert time.perf_counter() - t0 < 2.0
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, match",
+    [
+        ({"porosity": 0.20, "n": 400}, tp.UnreachablePorosityError, "random close packing"),
+        ({"porosity": 0.70, "n": 400}, tp.UnreachablePorosityError, "above any static"),
+        ({"porosity": 0.40, "n": 0}, ValueError, "n must be"),
+        ({"porosity": 0.40}, ValueError, "exactly one of n"),
+        ({"porosity": -0.1, "n": 10}, ValueError, "porosity"),
+        ({"porosity": 0.40, "box": 1e-4}, ValueError, "holds no grain"),
+    ],
+)
+def test_impossible_requests_fail_at_once(kwargs, error, match):
+    t0 = time.perf_counter()
+    with pytest.raises(error, match=match):
+        tp.generate_packing(tp.culligan2004, progress=False, **kwargs)
+    assert time.perf_counter() - t0 < 0.5
+
+
+def test_cli_pack_writes_a_readable_file(tmp_path, capsys):
+    out = tmp_path / "pack.txt"
+    code = main(
+        [
+            "pack",
+            "--psd",
+            "culligan2004",
+            "--porosity",
+            "0.48",
+            "--n",
+            "150",
+            "--seed",
+            "7",
+            "--quiet",
+            "-o",
+            str(out),
+        ]
+    )
+    assert code == 0
+    text = out.read_text()
+    assert "# meta" in text and '"seed": 7' in text
+    p = tp.read_packing(out)
+    assert p.n == 150 and abs(p.porosity - 0.48) < 0.005
+    assert main(["pack", "--porosity", "0.2", "--n", "100", "-o", str(out), "--quiet"]) == 1
+    assert "random close packing" in capsys.readouterr().err
