@@ -31,7 +31,8 @@ add_library(tetrapore_core STATIC
   cpp/network/pore_geometry.cpp
   cpp/network/throat_geometry.cpp
   cpp/network/entry_radius.cpp
-  cpp/displacement/drainage.cpp)
+  cpp/displacement/drainage.cpp
+  cpp/packing/dem.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)
 target_compile_options(tetrapore_core PRIVATE -Wall -Wextra)

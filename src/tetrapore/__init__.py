@@ -15,10 +15,14 @@ code (the fronts that take angles say which unit they accept).
 from tetrapore.displacement import DrainageResult, TrappedClusters, drainage
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
+    GrainSizeDistribution,
     Packing,
     PackingError,
     PackingWarning,
+    UnreachablePorosityError,
+    culligan2004,
     fcc_packing,
+    generate_packing,
     read_packing,
     simple_cubic_packing,
 )
@@ -27,15 +31,19 @@ __version__ = "0.1.0"
 
 __all__ = [
     "DrainageResult",
+    "GrainSizeDistribution",
     "Packing",
     "PackingError",
     "PackingWarning",
     "PoreNetwork",
     "TrappedClusters",
+    "UnreachablePorosityError",
     "__version__",
+    "culligan2004",
     "drainage",
     "entry_radius",
     "fcc_packing",
+    "generate_packing",
     "read_packing",
     "simple_cubic_packing",
 ]
