@@ -18,7 +18,7 @@ SMALL = {
     "name": "small",
     "runs": 4,
     "seed": 11,
-    "packing": {"psd": [[1.0, 0.8e-3, 1.2e-3]], "porosity": 0.45, "n": 60},
+    "packing": {"psd": [[1.0, 0.8e-3, 1.2e-3]], "porosity": 0.48, "n": 120},
     "drainage": {"sides": "open", "mode": "continuous"},
     "output": {"p_star_grid": [0.0, 40.0, 81]},
 }
@@ -95,7 +95,7 @@ def test_killed_run_resumes_without_redoing_finished_runs(tmp_path, reference):
     case_file = tmp_path / "small.toml"
     case_file.write_text(
         'name = "small"\nruns = 4\nseed = 11\n'
-        "[packing]\npsd = [[1.0, 0.8e-3, 1.2e-3]]\nporosity = 0.45\nn = 60\n"
+        "[packing]\npsd = [[1.0, 0.8e-3, 1.2e-3]]\nporosity = 0.48\nn = 120\n"
         '[drainage]\nsides = "open"\nmode = "continuous"\n'
         "[output]\np_star_grid = [0.0, 40.0, 81]\n"
     )
