@@ -52,8 +52,10 @@ def test_ensemble_equals_runs_one_by_one(reference):
     grid, mean, std = reference.mean_curve()
     assert np.all(np.diff(mean) <= 1e-15) and mean[0] == 1.0 and np.all(std >= 0)
     for g in grid[::10]:  # by hand: each run's Sw after every event at P* <= g
-        at = [min([sw for sw, ps in zip(r.sw, r.p_star, strict=True) if ps <= g], default=1.0)
-              for r in reference.runs]
+        at = [
+            min([sw for sw, ps in zip(r.sw, r.p_star, strict=True) if ps <= g], default=1.0)
+            for r in reference.runs
+        ]
         assert mean[list(grid).index(g)] == pytest.approx(np.mean(at), abs=1e-12)
     pts = reference.points
     assert len(pts) == sum(len(r.sw) for r in reference.runs)
@@ -131,3 +133,25 @@ def test_killed_run_resumes_without_redoing_finished_runs(tmp_path, reference):
     resumed = ensemble(SMALL, out=out, progress=False)  # all four are there now
     assert resumed.reused == 4
     _same(resumed, reference)
+
+
+def test_report_writes_the_three_figures_and_the_vtu(reference):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from tetrapore.results.report import slice_pressures, write_figures
+
+    paths = write_figures(reference)
+    names = {p.name for p in paths}
+    for stem in ("figure5_pstar_sw", "figure6_phases", "figure7_pressures"):
+        assert {stem + ".png", stem + ".pdf"} <= names
+    assert any(n.endswith("_pores.vtu") for n in names)
+    assert all(p.stat().st_size > 0 for p in paths)
+    # The slices of figure 6: distinct, increasing, the last at the end of drainage.
+    import tetrapore as tp
+    from tetrapore.results.ensemble import drain_packing, run_dir
+
+    packing = tp.read_packing(run_dir(reference.out, 0) / "packing.txt")
+    _, result = drain_packing(reference.case, packing)
+    pcs = slice_pressures(result)
+    assert len(pcs) == 4 and np.all(np.diff(pcs) > 0) and pcs[-1] == result.pc[-1]

@@ -8,15 +8,18 @@ import numpy as np
 
 
 def slice_pressures(result, count: int = 4) -> np.ndarray:
-    """`count` increasing Pc (Pa) that show a drainage unfold: early invasion,
-    the middle of the saturation drop, breakthrough (when there is one), the end."""
-    pc, sw = result.pc, result.sw
-    final = float(pc[-1])
-    first = float(pc[np.argmax(sw < 1.0)]) if np.any(sw < 1.0) else final
-    half = float(pc[np.argmax(sw <= 0.5 * (1.0 + sw[-1]))])
-    bt = result.breakthrough_pc if np.isfinite(result.breakthrough_pc) else 0.5 * (half + final)
-    picks = np.array([first, half, min(bt, final), final])[:count]
-    return np.maximum.accumulate(picks)
+    """`count` distinct increasing Pc (Pa) that show a drainage unfold: the
+    recorded equilibria where Sw first falls below 1 - f (1 - Sw_end) for f
+    spread over (0, 1], the last one the end of drainage."""
+    pc, sw = np.asarray(result.pc), np.asarray(result.sw)
+    drop = 1.0 - sw[-1]
+    picks = []
+    for f in np.linspace(0.05, 1.0, count):
+        k = int(np.argmax(sw <= 1.0 - f * drop + 1e-12))
+        while picks and k <= picks[-1] and k + 1 < len(pc):
+            k += 1  # one jump can cross several levels: show the next equilibrium
+        picks.append(k)
+    return np.unique(pc[picks])
 
 
 def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> list[Path]:
@@ -48,7 +51,7 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
         mean=ensemble_result.mean_curve(),
         experiment_csv=experiment_csv,
     )
-    ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings, primary drainage")
+    ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings")
     paths += save_figure(ax.figure, out / "figure5_pstar_sw")
     plt.close(ax.figure)
 
