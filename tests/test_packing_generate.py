@@ -54,6 +54,7 @@ def test_culligan_reaches_target_and_is_valid(culligan):
     # Radii are exactly the sampled diameters / 2 (the box side followed).
     d = tp.culligan2004.sample(400, np.random.default_rng(0))
     np.testing.assert_array_equal(culligan.radii, d / 2)
+    np.testing.assert_allclose(tp.culligan2004.mass_fractions_of(d), [0.30, 0.35, 0.35], atol=0.02)
     # The inner window is denser than the box: the walls add loose layers.
     assert meta["dem"]["porosity_window"] < culligan.porosity
 

@@ -8,9 +8,10 @@ the box fix exactly: the spheres grow to the sampled diameters, so the box
 porosity is ``1 - solid volume / box volume``. The porosity of an inner window
 (the box shrunk by one mean diameter Dbar on every side, like the paper's 5 mm
 window in a 7 mm box) is reported too: it is close to the bulk value, while
-the box porosity is raised by the loose layers along the six walls, by about
-``0.34 * 1.5 * Dbar / L`` for a cube of side L (Dixon's wall correction for
-beds, carried to six walls). So in a small box a bulk-like target (0.34 for
+the box porosity is raised by the loose layers along the six walls (for
+culligan2004, 800 spheres: about 0.405 in the box with 0.351 in the window
+when jammed without friction; the rise shrinks like Dbar / L for a cube of
+side L). So in a small box a bulk-like target (0.34 for
 culligan2004 in a 7 mm box) is below what any random packing reaches; the
 generator then stops with `UnreachablePorosityError`, giving the box and
 window porosities it did reach with zero friction. Bigger boxes come closer
@@ -26,10 +27,11 @@ assembly is jammed there (static, unbalanced force ratio < 1e-2, or stuck for
 3000 steps) above the target porosity, the interparticle friction is lowered
 (x 0.6, then x 0.9 within 0.01 of the target; below 2e-3 it is set to 0) and
 the assembly rearranges and grows again. When the box porosity crosses the
-target, the friction goes back to the previous level (which jammed a looser
+target, the friction goes back to the start friction (which jammed a looser
 assembly and so holds this one) and the radii creep until the assembly is
-jammed and static (ratio < 1e-3). Then the user's friction is restored if
-asked (a static state stays static when the friction rises). Since the growth
+jammed and static (ratio < 1e-3); a static confined state within 0.002 above
+the target also ends the run. Then the user's friction, if asked, is set and
+the assembly settled again with the radii fixed. Since the growth
 stops at the target, s ends within a few 1e-3 of 1: given n, positions and box
 are scaled by 1/s so that the radii are exactly the sampled ones (the box side
 follows); given the box, the box is kept and the radii carry the factor s
@@ -104,11 +106,13 @@ def window_porosity(centres, radii, lo, hi) -> float:
     full = np.all((c - r[:, None] >= lo) & (c + r[:, None] <= hi), axis=1)
     touching = np.all((c + r[:, None] > lo) & (c - r[:, None] < hi), axis=1)
     solid = float(np.sum(4.0 / 3.0 * np.pi * r[full] ** 3))
-    cut = touching & ~full
-    if cut.any():
-        cc, rc = c[cut], r[cut]
-        m = 64
-        t = (np.arange(m) + 0.5) / m * 2.0 - 1.0  # midpoints on [-1, 1]
+    cut = np.nonzero(touching & ~full)[0]
+    m = 64
+    t = (np.arange(m) + 0.5) / m * 2.0 - 1.0  # midpoints on [-1, 1]
+    # Chunks of 256 cut spheres keep the (k, m, m) work arrays at a few MiB.
+    for start in range(0, len(cut), 256):
+        sel = cut[start : start + 256]
+        cc, rc = c[sel], r[sel]
         z = cc[:, 2, None] + rc[:, None] * t  # (k, m)
         dz = 2.0 * rc / m
         inz = (z >= lo[2]) & (z <= hi[2])
