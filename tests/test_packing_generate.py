@@ -168,3 +168,17 @@ def test_cli_pack_writes_a_readable_file(tmp_path, capsys):
     assert p.n == 150 and abs(p.porosity - 0.48) < 0.005
     assert main(["pack", "--porosity", "0.2", "--n", "100", "-o", str(out), "--quiet"]) == 1
     assert "random close packing" in capsys.readouterr().err
+
+
+def test_real_sigint_raises_keyboard_interrupt_promptly():
+    import os
+    import signal
+    import threading
+
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        tp.generate_packing(tp.culligan2004, 0.40, n=3000, progress=False)
+    timer.join()
+    assert time.perf_counter() - t0 < 2.0
