@@ -54,6 +54,7 @@ def test_culligan_reaches_target_and_is_valid(culligan):
     # Radii are exactly the sampled diameters / 2 (the box side followed).
     d = tp.culligan2004.sample(400, np.random.default_rng(0))
     np.testing.assert_array_equal(culligan.radii, d / 2)
+    np.testing.assert_allclose(tp.culligan2004.mass_fractions_of(d), [0.30, 0.35, 0.35], atol=0.02)
     # The inner window is denser than the box: the walls add loose layers.
     assert meta["dem"]["porosity_window"] < culligan.porosity
 
@@ -167,3 +168,17 @@ def test_cli_pack_writes_a_readable_file(tmp_path, capsys):
     assert p.n == 150 and abs(p.porosity - 0.48) < 0.005
     assert main(["pack", "--porosity", "0.2", "--n", "100", "-o", str(out), "--quiet"]) == 1
     assert "random close packing" in capsys.readouterr().err
+
+
+def test_real_sigint_raises_keyboard_interrupt_promptly():
+    import os
+    import signal
+    import threading
+
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        tp.generate_packing(tp.culligan2004, 0.40, n=3000, progress=False)
+    timer.join()
+    assert time.perf_counter() - t0 < 2.0
