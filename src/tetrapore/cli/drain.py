@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
@@ -55,6 +54,11 @@ def add_parser(subparsers) -> None:
         help="contact angle through the wetting phase, degrees (default 0)",
     )
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
+    p.add_argument(
+        "--vtk",
+        action="store_true",
+        help="also write DIR/drainage.vtm (spheres and pores with their phase) for ParaView",
+    )
     p.set_defaults(run=run)
 
 
@@ -71,11 +75,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     packing = read_packing(args.packing)
     t1 = time.perf_counter()
-    try:
-        network = _build_network(packing)
-    except ImportError as exc:
-        print(f"tetrapore drain: error: the pore network is not available: {exc}", file=sys.stderr)
-        return 1
+    network = _build_network(packing)
     t2 = time.perf_counter()
     result = drainage(
         network,
@@ -88,6 +88,8 @@ def run(args) -> int:
     t3 = time.perf_counter()
     timings = {"read_s": t1 - t0, "network_s": t2 - t1, "drainage_s": t3 - t2}
     write_outputs(result, Path(args.output), timings)
+    if args.vtk:
+        result.to_vtk(Path(args.output) / "drainage", network)
     print(result.summary())
     return 0
 
