@@ -155,3 +155,32 @@ def test_report_writes_the_three_figures_and_the_vtu(reference):
     _, result = drain_packing(reference.case, packing)
     pcs = slice_pressures(result)
     assert len(pcs) == 4 and np.all(np.diff(pcs) > 0) and pcs[-1] == result.pc[-1]
+
+
+def test_unreachable_packings_are_failed_runs_not_a_crash(tmp_path, monkeypatch):
+    # Monodisperse spheres cannot reach box porosity 0.40 in so small a box:
+    # every seed fails, and the ensemble says so.
+    case = {**SMALL, "packing": {**SMALL["packing"], "porosity": 0.40}}
+    with pytest.raises(ValueError, match=r"every run of small failed.*not reachable"):
+        ensemble(case, runs=2, workers=1, out=tmp_path / "a", progress=False)
+    summary = json.loads((run_dir(tmp_path / "a", 0) / "summary.json").read_text())
+    assert "not reachable" in summary["failed"]
+    # One failing seed among others: the others are kept and the failure reported.
+    import tetrapore.results.ensemble as ens
+    from tetrapore.packing.generate import UnreachablePorosityError
+
+    real = ens.make_packing
+
+    def flaky(case, index):
+        if index == 1:
+            raise UnreachablePorosityError("porosity not reachable for this seed")
+        return real(case, index)
+
+    monkeypatch.setattr(ens, "make_packing", flaky)
+    res = ensemble(SMALL, runs=3, workers=1, out=tmp_path / "b", progress=False)
+    assert [r.index for r in res.runs] == [0, 2] and [r.index for r in res.failed] == [1]
+    head = json.loads((tmp_path / "b" / "summary.json").read_text())
+    assert head["runs"] == 2 and "1" in head["failed_runs"]
+    assert "1 runs failed" in res.summary()
+    again = ensemble(SMALL, runs=3, workers=1, out=tmp_path / "b", progress=False)
+    assert again.reused == 3  # a failure is a property of the seed: not retried

@@ -95,9 +95,22 @@ def run_one(case_dict: dict, index: int) -> dict:
     Runs single-threaded: ensembles get their parallelism from running many
     runs at once.
     """
+    from tetrapore.packing.generate import UnreachablePorosityError
+
     case = Case.from_dict(case_dict)
     t0 = time.perf_counter()
-    packing, dbar = make_packing(case, index)
+    try:
+        packing, dbar = make_packing(case, index)
+    except UnreachablePorosityError as exc:
+        # A property of this seed's packing, not a fault: the run is recorded
+        # as failed (with why) and the others go on.
+        summary = {
+            "index": index,
+            "seed": case.seed + index,
+            "case_key": case_key(case),
+            "failed": str(exc),
+        }
+        return {"summary": summary, "curve": None, "packing": None}
     t1 = time.perf_counter()
     network, result = drain_packing(case, packing)
     t2 = time.perf_counter()
@@ -152,6 +165,9 @@ def _save_run(out: Path, record: dict) -> RunRecord:
     s = record["summary"]
     folder = run_dir(out, s["index"])
     folder.mkdir(parents=True, exist_ok=True)
+    if record["curve"] is None:
+        _write_summary(folder, s)
+        return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     centres, radii, box, meta = record["packing"]
     Packing(centres, radii, box, metadata=meta).save(folder / "packing.txt")
     curve = record["curve"]
@@ -163,10 +179,14 @@ def _save_run(out: Path, record: dict) -> RunRecord:
         comments="",
         fmt="%.17g",
     )
-    tmp = folder / "summary.json.tmp"
-    tmp.write_text(json.dumps(s, indent=2))
-    os.replace(tmp, folder / "summary.json")  # atomic: the run is done only when this exists
+    _write_summary(folder, s)
     return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy())
+
+
+def _write_summary(folder: Path, summary: dict) -> None:
+    tmp = folder / "summary.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=2))
+    os.replace(tmp, folder / "summary.json")  # atomic: the run is done only when this exists
 
 
 def _load_run(folder: Path, key: str) -> RunRecord | None:
@@ -178,6 +198,8 @@ def _load_run(folder: Path, key: str) -> RunRecord | None:
         raise ValueError(
             f"{folder} holds a run of another case; give another output folder or delete it"
         )
+    if "failed" in s:
+        return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     curve = np.loadtxt(folder / "curve.csv", delimiter=",", skiprows=1, ndmin=2)
     return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2])
 
@@ -336,7 +358,9 @@ class EnsembleResult:
     ----------
     case : Case
     runs : list of RunRecord
-        In run order.
+        The runs that finished, in run order; the aggregate is over these.
+    failed : list of RunRecord
+        Runs whose packing could not be made (``summary["failed"]`` says why).
     out : Path
         The output folder.
     reused : int
@@ -344,7 +368,13 @@ class EnsembleResult:
     """
 
     def __init__(self, case: Case, runs: list, out: Path, reused: int = 0):
-        self.case, self.runs, self.out, self.reused = case, runs, Path(out), reused
+        self.case, self.out, self.reused = case, Path(out), reused
+        self.runs = [r for r in runs if "failed" not in r.summary]
+        self.failed = [r for r in runs if "failed" in r.summary]
+        if not self.runs:
+            raise ValueError(
+                f"every run of {case.name} failed; the first: {self.failed[0].summary['failed']}"
+            )
 
     @property
     def points(self) -> np.ndarray:
@@ -386,6 +416,7 @@ class EnsembleResult:
         head = self.headline()
         head["case"] = self.case.name
         head["reused_runs"] = self.reused
+        head["failed_runs"] = {r.index: r.summary["failed"] for r in self.failed}
         (self.out / "summary.json").write_text(json.dumps(head, indent=2))
         with open(self.out / "points.csv", "w", newline="") as f:
             w = csv.writer(f)
@@ -413,4 +444,9 @@ class EnsembleResult:
             f"  breakthrough P* {fmt(h['breakthrough_p_star_mean'], h['breakthrough_p_star_std'])}"
             f" ({h['runs_with_breakthrough']} runs broke through)\n"
             f"  residual Sw {fmt(h['residual_sw_mean'], h['residual_sw_std'])}"
+        ) + (
+            f"\n  {len(self.failed)} runs failed, e.g. run {self.failed[0].index}: "
+            f"{self.failed[0].summary['failed']}"
+            if self.failed
+            else ""
         )
