@@ -12,6 +12,7 @@ All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
 """
 
+from tetrapore.case import Case, CaseError
 from tetrapore.displacement import DrainageResult, TrappedClusters, drainage
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
@@ -26,11 +27,15 @@ from tetrapore.packing import (
     read_packing,
     simple_cubic_packing,
 )
+from tetrapore.results.ensemble import EnsembleResult, ensemble
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Case",
+    "CaseError",
     "DrainageResult",
+    "EnsembleResult",
     "GrainSizeDistribution",
     "Packing",
     "PackingError",
@@ -41,6 +46,7 @@ __all__ = [
     "__version__",
     "culligan2004",
     "drainage",
+    "ensemble",
     "entry_radius",
     "fcc_packing",
     "generate_packing",
