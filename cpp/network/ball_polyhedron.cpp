@@ -110,21 +110,26 @@ void Polyhedron::add_face(std::initializer_list<int> loop) {
   face_size[n_faces++] = k;
 }
 
+Vec3 Polyhedron::face_normal(int f) const {
+  // Newell's normal (twice the area vector): robust for planar loops of any size.
+  Vec3 nrm = {0, 0, 0};
+  for (int k = 0; k < face_size[f]; ++k) {
+    const Vec3& a = vertex[face[f][k]];
+    const Vec3& b = vertex[face[f][(k + 1) % face_size[f]]];
+    nrm[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    nrm[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    nrm[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  return nrm;
+}
+
 void Polyhedron::orient_outward() {
   Vec3 inner = {0, 0, 0};
   for (int i = 0; i < n_vertices; ++i) inner = axpy(1.0 / n_vertices, vertex[i], inner);
   for (int f = 0; f < n_faces; ++f) {
-    // Newell's normal: robust for planar loops of any size.
-    Vec3 nrm = {0, 0, 0}, mid = {0, 0, 0};
-    for (int k = 0; k < face_size[f]; ++k) {
-      const Vec3& a = vertex[face[f][k]];
-      const Vec3& b = vertex[face[f][(k + 1) % face_size[f]]];
-      nrm[0] += (a[1] - b[1]) * (a[2] + b[2]);
-      nrm[1] += (a[2] - b[2]) * (a[0] + b[0]);
-      nrm[2] += (a[0] - b[0]) * (a[1] + b[1]);
-      mid = axpy(1.0 / face_size[f], a, mid);
-    }
-    if (dot(nrm, sub(mid, inner)) < 0.0) std::reverse(face[f], face[f] + face_size[f]);
+    Vec3 mid = {0, 0, 0};
+    for (int k = 0; k < face_size[f]; ++k) mid = axpy(1.0 / face_size[f], vertex[face[f][k]], mid);
+    if (dot(face_normal(f), sub(mid, inner)) < 0.0) std::reverse(face[f], face[f] + face_size[f]);
   }
 }
 
@@ -165,14 +170,7 @@ Vec3 Polyhedron::centroid() const {
 }
 
 void Polyhedron::plane(int f, Vec3& normal, double& offset) const {
-  Vec3 nrm = {0, 0, 0};
-  for (int k = 0; k < face_size[f]; ++k) {
-    const Vec3& a = vertex[face[f][k]];
-    const Vec3& b = vertex[face[f][(k + 1) % face_size[f]]];
-    nrm[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    nrm[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    nrm[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
+  const Vec3 nrm = face_normal(f);
   const double len = norm(nrm);
   normal = len > 0 ? Vec3{nrm[0] / len, nrm[1] / len, nrm[2] / len} : Vec3{0, 0, 0};
   offset = dot(normal, vertex[face[f][0]]);

@@ -33,6 +33,8 @@ struct Polyhedron {
   Vec3 centroid() const;
   /// Outward unit normal and offset of face f: n . x <= offset inside.
   void plane(int f, Vec3& normal, double& offset) const;
+  /// Twice the area vector of face f (Newell), along its outward normal.
+  Vec3 face_normal(int f) const;
 };
 
 /// Volume of ball(centre, radius) intersected with the polyhedron.
