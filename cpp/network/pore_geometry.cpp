@@ -191,11 +191,12 @@ bool pore_region(const std::array<std::int64_t, 4>& cell, const double* centres,
   for (int k = 0; k < n_real; ++k) region.add_vertex(point(centres, real[k]));
   switch (n_walls) {
     case 0:
+      // CGAL's finite cells are positively oriented, so these loops are outward.
       region.add_face({0, 2, 1});
       region.add_face({0, 1, 3});
       region.add_face({1, 2, 3});
       region.add_face({0, 3, 2});
-      break;
+      return true;
     case 1:  // prism from the triangle of centres down to the wall
       for (int k = 0; k < 3; ++k) region.add_vertex(onto_wall(region.vertex[k], walls[0], box));
       region.add_face({0, 1, 2});
