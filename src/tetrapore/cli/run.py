@@ -48,7 +48,7 @@ def run_case(case, args) -> int:
         from tetrapore.results.report import write_figures
 
         for path in write_figures(result, experiment_csv=args.experiment):
-            print(f"  figure {path}")
+            print(f"  wrote {path}")
     return 0
 
 
