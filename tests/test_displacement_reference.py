@@ -1,0 +1,170 @@
+"""The drainage engine and its Python front against stored reference output.
+
+``tests/data/drainage_reference.npz`` holds the full output of the engine and
+of `tetrapore.drainage` as they were before the speed work (the binary-heap /
+bucket-front engine at commit 7ee1466), on a few random graphs built below:
+with ties in the entry pressures, closed throats, zero entry pressures,
+parallel throats, excluded pores and both reservoirs. Any faster engine must
+reproduce it exactly: same invasion order (ties by lowest throat id), same
+trapped clusters and their numbering, same curve. Regenerate only from that
+reference engine: ``python tests/test_displacement_reference.py``.
+"""
+
+from __future__ import annotations
+
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from tetrapore import _core
+
+DATA = Path(__file__).parent / "data" / "drainage_reference.npz"
+
+# (seed, pores, throats a pore, kind of entry pressures)
+CASES = [
+    (1, 200, 2.0, "uniform"),
+    (2, 500, 2.5, "ties"),
+    (3, 1500, 2.0, "ties"),
+    (4, 3000, 1.6, "uniform"),
+    (5, 800, 3.0, "equal"),
+    (6, 2000, 2.2, "ties"),
+]
+
+
+def graph(seed, m, per_pore, kind):
+    """Random local graph: pores on a line in random 3-D positions, throats
+    mostly between near ids (plus some long ones), parallel throats, roles
+    of all four kinds."""
+    rng = np.random.default_rng(seed)
+    nt = int(per_pore * m)
+    a = rng.integers(0, m, nt)
+    near = a + rng.integers(1, 12, nt)
+    far = rng.integers(0, m, nt)
+    b = np.where(rng.random(nt) < 0.9, near, far) % m
+    keep = a != b
+    tpairs = np.stack([a[keep], b[keep]], axis=1)
+    dup = tpairs[rng.random(tpairs.shape[0]) < 0.03]  # parallel throats
+    tpairs = np.ascontiguousarray(np.concatenate([tpairs, dup[:, ::-1]]).astype(np.int64))
+    t = tpairs.shape[0]
+    if kind == "uniform":
+        pe = rng.uniform(100.0, 1000.0, t)
+    elif kind == "ties":
+        pe = rng.integers(0, 6, t).astype(float) * 100.0
+    else:
+        pe = np.full(t, 500.0)
+    pe[rng.random(t) < 0.05] = np.inf
+    x = rng.random((m, 3))
+    walls = np.zeros(m, dtype=np.uint8)
+    for ax in range(3):
+        walls |= np.where(x[:, ax] < 0.1, 1 << (2 * ax), 0).astype(np.uint8)
+        walls |= np.where(x[:, ax] > 0.9, 1 << (2 * ax + 1), 0).astype(np.uint8)
+    vol = rng.uniform(0.5, 2.0, m) * 1e-12
+    return tpairs, pe, vol, x, walls
+
+
+def network(case):
+    tpairs, pe, vol, x, walls = graph(*case)
+    return types.SimpleNamespace(
+        n_pores=vol.shape[0],
+        n_throats=tpairs.shape[0],
+        throat_pores=tpairs,
+        pore_void_volume=vol,
+        pore_centroid=x,
+        pore_walls=walls,
+        box=np.array([[0.0] * 3, [1.0] * 3]),
+        mean_diameter=1e-3,
+        entry_pressure=lambda s, t: pe * (s / 0.0728) * np.cos(t),
+    )
+
+
+def engine_roles(case):
+    """Role codes with every kind present: 1 top, 2 bottom, 3 some side pores."""
+    *_, walls = graph(*case)
+    role = np.zeros(walls.shape[0], dtype=np.uint8)
+    role[(walls & 16) != 0] = 2
+    role[(walls & 32) != 0] = 1
+    role[((walls & 3) != 0) & (role == 0)] = 3
+    return role
+
+
+def outputs(case):
+    """Every array the engine and the front produce, by name."""
+    tpairs, pe, *_ = graph(*case)
+    out = {}
+    inv, order, cl, cpc, bt = _core.primary_drainage(tpairs, pe, engine_roles(case))
+    out.update(engine_inv=inv, engine_order=order, engine_cluster=cl, engine_cluster_pc=cpc)
+    out["engine_bt"] = np.array([bt])
+    net = network(case)
+    for sides in ("open", "closed"):
+        for kw_name, kw in (("cont", {}), ("steps", {"steps": 7})):
+            r = tp.drainage(net, sides=sides, **kw)
+            k = f"{sides}_{kw_name}_"
+            out[k + "pc"] = r.pc
+            out[k + "sw"] = r.sw
+            out[k + "inv"] = r.invasion_pc
+            out[k + "state"] = r.state
+            out[k + "bt"] = np.array([r.breakthrough_pc, r.residual_sw])
+            out[k + "cluster"] = r.trapped.pore_cluster
+            out[k + "cpc"] = r.trapped.pc_trap
+            out[k + "cvol"] = r.trapped.volume
+            out[k + "ccount"] = r.trapped.counted_volume
+            out[k + "cn"] = r.trapped.n_pores
+    r = tp.drainage(net, window=(0.2, 0.2, 0.2, 0.8, 0.8, 0.8), axis="x", inlet="low")
+    out["window_sw"] = r.sw
+    out["window_state"] = r.state
+    out["window_ccount"] = r.trapped.counted_volume
+    return out
+
+
+@pytest.fixture(scope="module")
+def reference():
+    with np.load(DATA) as z:
+        return {k: z[k] for k in z.files}
+
+
+@pytest.mark.parametrize("i", range(len(CASES)))
+def test_engine_and_front_reproduce_reference(reference, i):
+    got = outputs(CASES[i])
+    names = sorted(k[len(f"c{i}_") :] for k in reference if k.startswith(f"c{i}_"))
+    assert names == sorted(got), "the reference and the outputs name different arrays"
+    for name in names:
+        ref = reference[f"c{i}_{name}"]
+        assert got[name].dtype == ref.dtype, name
+        np.testing.assert_array_equal(got[name], ref, err_msg=name)
+
+
+def test_reference_cases_exercise_trapping_and_ties(reference):
+    # The comparison means something only if the graphs trap clusters, have
+    # Haines jumps of several pores and invade most of the pores.
+    for i in range(len(CASES)):
+        assert reference[f"c{i}_engine_cluster_pc"].shape[0] >= 3
+        assert reference[f"c{i}_engine_order"].shape[0] > 0.2 * CASES[i][1]
+    pcs = reference["c2_engine_inv"][reference["c2_engine_order"]]
+    assert (np.diff(pcs) == 0).sum() > 10
+
+
+def test_trapped_cluster_pores_match_a_scan(reference):
+    net = network(CASES[2])
+    r = tp.drainage(net)
+    cl = r.trapped.pore_cluster
+    assert len(r.trapped) >= 3
+    for i in [*range(len(r.trapped)), -1]:
+        expect = np.flatnonzero(cl == (i % len(r.trapped)))
+        np.testing.assert_array_equal(r.trapped.pores(i), expect)
+        assert r.trapped.pores(i).shape[0] == r.trapped.n_pores[i]
+    with pytest.raises(IndexError):
+        r.trapped.pores(len(r.trapped))
+
+
+if __name__ == "__main__":
+    arrays = {}
+    for i, case in enumerate(CASES):
+        for k, v in outputs(case).items():
+            arrays[f"c{i}_{k}"] = v
+    DATA.parent.mkdir(exist_ok=True)
+    np.savez_compressed(DATA, **arrays)
+    print(f"wrote {DATA} ({DATA.stat().st_size} bytes, {len(arrays)} arrays)", file=sys.stderr)
