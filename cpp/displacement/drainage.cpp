@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <functional>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -17,161 +17,194 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // I is the internal index type: 32-bit whenever the ids fit, which halves the
 // memory traffic of the adjacency and the union-find on large networks.
-template <class I>
-struct Graph {
-  std::vector<I> offset;  // M + 1
-  std::vector<I> throat;  // throat ids of the open throats of each pore
-};
-
-template <class I>
-Graph<I> build_open_graph(const std::int64_t* tp, const double* pe, std::int64_t nt,
-                          const std::uint8_t* role, std::int64_t m) {
-  // A throat conducts (either phase) when its Pe is finite and neither end is
-  // excluded: a closed throat (Pe = inf) has no opening for any fluid.
-  auto open = [&](std::int64_t t) {
-    return std::isfinite(pe[t]) && role[tp[2 * t]] != kExcluded &&
-           role[tp[2 * t + 1]] != kExcluded;
-  };
-  Graph<I> g;
-  g.offset.assign(static_cast<std::size_t>(m) + 1, 0);
-  for (std::int64_t t = 0; t < nt; ++t) {
-    if (!open(t)) continue;
-    ++g.offset[tp[2 * t] + 1];
-    ++g.offset[tp[2 * t + 1] + 1];
-  }
-  for (std::int64_t p = 0; p < m; ++p) g.offset[p + 1] += g.offset[p];
-  g.throat.resize(static_cast<std::size_t>(g.offset[m]));
-  std::vector<I> fill(g.offset.begin(), g.offset.end() - 1);
-  for (std::int64_t t = 0; t < nt; ++t) {
-    if (!open(t)) continue;
-    g.throat[fill[tp[2 * t]]++] = static_cast<I>(t);
-    g.throat[fill[tp[2 * t + 1]]++] = static_cast<I>(t);
-  }
-  return g;
+// Key of a non-negative double whose unsigned order is the numeric order
+// (-0 maps to +0, so that it ties with 0 as it compares equal).
+inline std::uint64_t order_key(double x) {
+  if (x == 0.0) return 0;
+  std::uint64_t k;
+  std::memcpy(&k, &x, sizeof k);
+  return k;
 }
 
-template <class I>
-struct FrontEntry {
-  double pe;
-  I t;
-  // Min-heap on (Pe, throat id): the throat id breaks ties so that the order,
-  // and with it the trapping, is deterministic.
-  bool operator>(const FrontEntry& o) const { return pe > o.pe || (pe == o.pe && t > o.t); }
+struct KeyId {
+  std::uint64_t key;
+  std::uint64_t id;
 };
 
-// The non-wetting front: a priority queue of throats on (Pe, throat id).
-// Invasion percolation keeps most front throats waiting a long time (the
-// front grows like the invaded volume), so a plain binary heap of all of them
-// is dominated by cache misses. Throats are instead binned by Pe into up to
-// 4096 ordered buckets (bounds from quantiles of a sample of the entry
-// pressures); only the lowest non-empty bucket is kept as a heap, the others
-// are plain vectors, and a two-level bitmap finds the lowest non-empty bucket
-// in O(1). Pops come out in exact (Pe, id) order, as from a single heap.
+// Stable LSD radix sort on the key, 11 bits a pass, skipping the digits on
+// which all keys agree. The input is in throat-id order, so stability gives
+// the tie break by lowest throat id. O(T) passes over the array.
+void radix_sort(std::vector<KeyId>& a) {
+  if (a.size() < 2) return;
+  std::uint64_t lo = a[0].key, hi = a[0].key;
+  for (const KeyId& e : a) {
+    lo = std::min(lo, e.key);
+    hi = std::max(hi, e.key);
+  }
+  const std::uint64_t span = hi - lo;
+  std::vector<KeyId> b(a.size());
+  constexpr int kBits = 11;
+  constexpr std::size_t kRadix = std::size_t{1} << kBits;
+  std::vector<std::size_t> count(kRadix);
+  for (int shift = 0; shift < 64 && (span >> shift) != 0; shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const KeyId& e : a) ++count[((e.key - lo) >> shift) & (kRadix - 1)];
+    std::size_t sum = 0;
+    for (std::size_t& c : count) {
+      const std::size_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const KeyId& e : a) b[count[((e.key - lo) >> shift) & (kRadix - 1)]++] = e;
+    a.swap(b);
+  }
+}
+
+// The non-wetting front as a set of throat ranks (rank = position in the
+// (Pe, throat id) order): a 64-ary tree of bitmaps. Each throat enters the
+// front at most once, so a set suffices; push and pop-min cost O(log64 T)
+// word operations on a structure of T/8 bytes that stays in cache, instead of
+// the cache misses of a binary heap of (Pe, id) entries.
 template <class I>
-class BucketFront {
+class RankFront {
  public:
-  BucketFront(const double* pe, std::int64_t nt) {
-    std::vector<double> sample;
-    const std::int64_t stride = std::max<std::int64_t>(1, nt / 65536);
-    for (std::int64_t t = 0; t < nt; t += stride)
-      if (std::isfinite(pe[t])) sample.push_back(pe[t]);
-    std::sort(sample.begin(), sample.end());
-    const std::size_t nb = std::clamp<std::size_t>(sample.size() / 16, 1, 4096);
-    for (std::size_t k = 1; k < nb; ++k) {
-      const double b = sample[k * sample.size() / nb];
-      if (bounds_.empty() || b > bounds_.back()) bounds_.push_back(b);
+  explicit RankFront(std::size_t n) {
+    std::size_t words = std::max<std::size_t>(1, (n + 63) / 64);
+    for (;;) {
+      level_.emplace_back(words, 0);
+      if (words == 1) break;
+      words = (words + 63) / 64;
     }
-    buckets_.resize(bounds_.size() + 1);
-    heap_.assign(buckets_.size(), 0);
-    occ_.assign((buckets_.size() + 63) / 64, 0);
   }
-  bool empty() const { return top_ == 0; }
-  void push(FrontEntry<I> e) {
-    const std::size_t b = static_cast<std::size_t>(
-        std::upper_bound(bounds_.begin(), bounds_.end(), e.pe) - bounds_.begin());
-    auto& v = buckets_[b];
-    v.push_back(e);
-    if (heap_[b]) std::push_heap(v.begin(), v.end(), std::greater<FrontEntry<I>>());
-    occ_[b >> 6] |= std::uint64_t{1} << (b & 63);
-    top_ |= std::uint64_t{1} << (b >> 6);
+  bool empty() const { return level_.back()[0] == 0; }
+  void push(I r) {
+    std::size_t i = static_cast<std::size_t>(r);
+    for (auto& lv : level_) {
+      std::uint64_t& w = lv[i >> 6];
+      const bool was_empty = w == 0;
+      w |= std::uint64_t{1} << (i & 63);
+      if (!was_empty) return;
+      i >>= 6;
+    }
   }
-  FrontEntry<I> pop() {
-    const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(top_));
-    const std::size_t b = (w << 6) + static_cast<std::size_t>(__builtin_ctzll(occ_[w]));
-    auto& v = buckets_[b];
-    if (!heap_[b]) {
-      std::make_heap(v.begin(), v.end(), std::greater<FrontEntry<I>>());
-      heap_[b] = 1;
+  I pop() {
+    std::size_t i = 0;
+    for (std::size_t l = level_.size(); l-- > 0;)
+      i = (i << 6) + static_cast<std::size_t>(__builtin_ctzll(level_[l][i]));
+    const I r = static_cast<I>(i);
+    for (auto& lv : level_) {
+      std::uint64_t& w = lv[i >> 6];
+      w &= ~(std::uint64_t{1} << (i & 63));
+      if (w != 0) break;
+      i >>= 6;
     }
-    std::pop_heap(v.begin(), v.end(), std::greater<FrontEntry<I>>());
-    const FrontEntry<I> e = v.back();
-    v.pop_back();
-    if (v.empty()) {
-      occ_[w] &= ~(std::uint64_t{1} << (b & 63));
-      if (occ_[w] == 0) top_ &= ~(std::uint64_t{1} << w);
-      std::vector<FrontEntry<I>>().swap(v);
-    }
-    return e;
+    return r;
   }
 
  private:
-  std::vector<double> bounds_;
-  std::vector<std::vector<FrontEntry<I>>> buckets_;
-  std::vector<std::uint8_t> heap_;
-  std::vector<std::uint64_t> occ_;
-  std::uint64_t top_ = 0;
+  std::vector<std::vector<std::uint64_t>> level_;  // leaves first
 };
 
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, std::int64_t m) {
-  const Graph<I> g = build_open_graph<I>(tp, pe, nt, role, m);
+  const std::size_t mm = static_cast<std::size_t>(m);
   const I never = std::numeric_limits<I>::max();
-  auto other = [&](I t, I p) -> I {
-    return static_cast<I>(tp[2 * static_cast<std::int64_t>(t)] ^
-                          tp[2 * static_cast<std::int64_t>(t) + 1] ^ p);
-  };
 
-  // 1. Invasion percolation without trapping.
-  std::vector<I> pos(static_cast<std::size_t>(m), never);  // step of invasion
-  std::vector<std::uint8_t> nw(static_cast<std::size_t>(m), 0);
-  std::vector<I> seq;
-  std::vector<double> threshold;
-  BucketFront<I> front(pe, nt);
-  auto push_front_of = [&](I p) {
-    for (I k = g.offset[p]; k < g.offset[p + 1]; ++k) {
-      const I t = g.throat[k];
-      const I q = other(t, p);
-      if (role[q] == kInterior && !nw[q]) front.push({pe[t], t});
+  // A throat conducts (either phase) when its Pe is finite and neither end is
+  // excluded: a closed throat (Pe = inf) has no opening for any fluid. Open
+  // throats are ranked by (Pe, throat id), the order of the front.
+  std::vector<KeyId> by_rank;
+  by_rank.reserve(static_cast<std::size_t>(nt));
+  for (std::int64_t t = 0; t < nt; ++t)
+    if (std::isfinite(pe[t]) && role[tp[2 * t]] != kExcluded && role[tp[2 * t + 1]] != kExcluded)
+      by_rank.push_back({order_key(pe[t]), static_cast<std::uint64_t>(t)});
+  radix_sort(by_rank);
+  const std::size_t n_open = by_rank.size();
+  std::vector<I> rank_of(static_cast<std::size_t>(nt), never);
+  std::vector<I> ends(2 * n_open);  // the two pores of each ranked throat
+  std::vector<I> throat_of(n_open);
+  for (std::size_t r = 0; r < n_open; ++r) {
+    const std::int64_t t = static_cast<std::int64_t>(by_rank[r].id);
+    rank_of[t] = static_cast<I>(r);
+    throat_of[r] = static_cast<I>(t);
+    ends[2 * r] = static_cast<I>(tp[2 * t]);
+    ends[2 * r + 1] = static_cast<I>(tp[2 * t + 1]);
+  }
+  std::vector<KeyId>().swap(by_rank);
+
+  // Adjacency (CSR by counting sort), entries (rank, other pore) in throat-id
+  // order for each pore: the order in which trapped clusters are found
+  // depends on it.
+  std::vector<I> offset(mm + 1, 0);
+  for (std::int64_t t = 0; t < nt; ++t) {
+    if (rank_of[t] == never) continue;
+    ++offset[tp[2 * t] + 1];
+    ++offset[tp[2 * t + 1] + 1];
+  }
+  for (std::size_t p = 0; p < mm; ++p) offset[p + 1] += offset[p];
+  std::vector<I> adj(2 * static_cast<std::size_t>(offset[mm]));
+  {
+    std::vector<I> fill(offset.begin(), offset.end() - 1);
+    for (std::int64_t t = 0; t < nt; ++t) {
+      const I r = rank_of[t];
+      if (r == never) continue;
+      const I a = static_cast<I>(tp[2 * t]), b = static_cast<I>(tp[2 * t + 1]);
+      const std::size_t ka = 2 * static_cast<std::size_t>(fill[a]++);
+      const std::size_t kb = 2 * static_cast<std::size_t>(fill[b]++);
+      adj[ka] = r;
+      adj[ka + 1] = b;
+      adj[kb] = r;
+      adj[kb + 1] = a;
     }
+  }
+  std::vector<I>().swap(rank_of);
+
+  // 1. Invasion percolation without trapping. free_[p]: 1 for a wetting
+  // interior pore (can still be invaded), 0 otherwise.
+  std::vector<std::uint8_t> free_(mm);
+  for (std::size_t p = 0; p < mm; ++p) free_[p] = role[p] == kInterior;
+  std::vector<I> seq;
+  std::vector<I> thr;  // rank of the throat of each invasion
+  RankFront<I> front(n_open);
+  auto push_front_of = [&](I p) {
+    for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
+                     e = 2 * static_cast<std::size_t>(offset[p + 1]);
+         k < e; k += 2)
+      if (free_[adj[k + 1]]) front.push(adj[k]);
   };
-  for (std::int64_t p = 0; p < m; ++p)
-    if (role[p] == kNwReservoir) nw[p] = 1;
-  for (std::int64_t p = 0; p < m; ++p)
+  for (std::size_t p = 0; p < mm; ++p)
     if (role[p] == kNwReservoir) push_front_of(static_cast<I>(p));
   while (!front.empty()) {
-    const FrontEntry<I> e = front.pop();
-    const I a = static_cast<I>(tp[2 * static_cast<std::int64_t>(e.t)]);
-    const I q = nw[a] ? other(e.t, a) : a;
-    if (nw[q]) continue;
-    nw[q] = 1;
-    pos[q] = static_cast<I>(seq.size());
+    const I r = front.pop();
+    const I a = ends[2 * static_cast<std::size_t>(r)], b = ends[2 * static_cast<std::size_t>(r) + 1];
+    const I q = free_[a] ? a : b;
+    if (!free_[q]) continue;
+    free_[q] = 0;
     seq.push_back(q);
-    threshold.push_back(e.pe);
+    thr.push_back(r);
     push_front_of(q);
   }
+  std::vector<I>().swap(ends);
+  std::vector<std::uint8_t>().swap(free_);
 
   // 2. Union-find over the wetting graph (interior and wetting-reservoir
   // pores) in reverse invasion order. Before step t is undone the sets are
   // the wetting clusters right after invasion t; a cluster without a
   // wetting-reservoir pore that is joined to one by undoing invasion t was
   // cut off by invasion t. Union by size with path halving: no recursion.
-  auto wet_graph = [&](I p) { return role[p] == kInterior || role[p] == kWReservoir; };
-  std::vector<I> parent(static_cast<std::size_t>(m)), size(static_cast<std::size_t>(m), 1);
-  std::vector<I> head(static_cast<std::size_t>(m)), tail(static_cast<std::size_t>(m)),
-      next(static_cast<std::size_t>(m), never);  // member lists of the sets
-  std::vector<std::uint8_t> linked(static_cast<std::size_t>(m));
-  for (std::int64_t p = 0; p < m; ++p) {
+  // pos[p]: step of invasion, `never` for a wetting pore never invaded, -1
+  // off the wetting graph, so that "p is wetting after step s" is pos > s.
+  using S = std::make_signed_t<I>;
+  const S snever = std::numeric_limits<S>::max();
+  std::vector<S> pos(mm);
+  for (std::size_t p = 0; p < mm; ++p)
+    pos[p] = (role[p] == kInterior || role[p] == kWReservoir) ? snever : -1;
+  for (std::size_t s = 0; s < seq.size(); ++s) pos[seq[s]] = static_cast<S>(s);
+  std::vector<I> parent(mm), size(mm, 1);
+  std::vector<I> head(mm), tail(mm), next(mm, never);  // member lists of the sets
+  std::vector<std::uint8_t> linked(mm);
+  for (std::size_t p = 0; p < mm; ++p) {
     parent[p] = head[p] = tail[p] = static_cast<I>(p);
     linked[p] = role[p] == kWReservoir;
   }
@@ -182,9 +215,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     }
     return p;
   };
-  auto unite = [&](I a, I b) {
-    a = find(a);
-    b = find(b);
+  auto unite_roots = [&](I a, I b) {
     if (a == b) return;
     if (size[a] < size[b]) std::swap(a, b);
     parent[b] = a;
@@ -193,7 +224,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     next[tail[a]] = head[b];
     tail[a] = tail[b];
   };
-  std::vector<std::int64_t> cluster(static_cast<std::size_t>(m), -1);
+  std::vector<std::int64_t> cluster(mm, -1);
   std::vector<std::int64_t> cluster_step;  // -1: never linked
   auto trap = [&](I root, std::int64_t step) {
     const std::int64_t id = static_cast<std::int64_t>(cluster_step.size());
@@ -201,48 +232,56 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     for (I p = head[root]; p != never; p = next[p]) cluster[p] = id;
     linked[root] = 1;  // seen once; it joins a linked set right after
   };
-  auto alive_after = [&](I q, I step) { return wet_graph(q) && (pos[q] == never || pos[q] > step); };
 
-  for (std::int64_t p = 0; p < m; ++p) {
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (pos[p] != snever) continue;
     const I pi = static_cast<I>(p);
-    if (!wet_graph(pi) || pos[pi] != never) continue;
-    for (I k = g.offset[pi]; k < g.offset[pi + 1]; ++k) {
-      const I q = other(g.throat[k], pi);
-      if (q > pi && wet_graph(q) && pos[q] == never) unite(pi, q);
+    for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
+                     e = 2 * static_cast<std::size_t>(offset[p + 1]);
+         k < e; k += 2) {
+      const I q = adj[k + 1];
+      if (q > pi && pos[q] == snever) unite_roots(find(pi), find(q));
     }
   }
   for (std::int64_t s = static_cast<std::int64_t>(seq.size()) - 1; s >= 0; --s) {
-    const I step = static_cast<I>(s);
+    const S step = static_cast<S>(s);
     const I p = seq[s];
+    const std::size_t k0 = 2 * static_cast<std::size_t>(offset[p]),
+                      k1 = 2 * static_cast<std::size_t>(offset[p + 1]);
     bool any_linked = false;
-    for (I k = g.offset[p]; k < g.offset[p + 1] && !any_linked; ++k) {
-      const I q = other(g.throat[k], p);
-      if (alive_after(q, step) && linked[find(q)]) any_linked = true;
+    for (std::size_t k = k0; k < k1 && !any_linked; k += 2) {
+      const I q = adj[k + 1];
+      if (pos[q] > step && linked[find(q)]) any_linked = true;
     }
-    for (I k = g.offset[p]; k < g.offset[p + 1]; ++k) {
-      const I q = other(g.throat[k], p);
-      if (!alive_after(q, step)) continue;
+    for (std::size_t k = k0; k < k1; k += 2) {
+      const I q = adj[k + 1];
+      if (pos[q] <= step) continue;
       const I r = find(q);
       if (any_linked && !linked[r]) trap(r, s);
-      unite(p, r);
+      unite_roots(find(p), r);
     }
   }
   // Sets still without a link were never linked to the wetting reservoir.
-  for (std::int64_t p = 0; p < m; ++p) {
-    const I pi = static_cast<I>(p);
-    if (!wet_graph(pi)) continue;
-    const I r = find(pi);
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (pos[p] < 0) continue;
+    const I r = find(static_cast<I>(p));
     if (!linked[r]) trap(r, -1);
   }
 
-  // 3. Untrapped invasions keep their order; Pc is the running maximum.
+  // 3. Untrapped invasions keep their order; Pc is the running maximum (of
+  // the ranks, which order the entry pressures).
   DrainageEngineResult out;
-  out.invasion_pc.assign(static_cast<std::size_t>(m), kInf);
+  out.invasion_pc.assign(mm, kInf);
+  out.order.reserve(seq.size());
   double pc = 0.0;
+  std::int64_t max_rank = -1;
   for (std::size_t s = 0; s < seq.size(); ++s) {
     const I p = seq[s];
     if (cluster[p] >= 0) continue;
-    pc = std::max(pc, threshold[s]);
+    if (static_cast<std::int64_t>(thr[s]) > max_rank) {
+      max_rank = static_cast<std::int64_t>(thr[s]);
+      pc = std::max(pc, pe[throat_of[thr[s]]]);
+    }
     out.invasion_pc[p] = pc;
     out.order.push_back(p);
   }
@@ -261,7 +300,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     rename[c] = k;
     out.cluster_pc[k] = cluster_step[c] < 0 ? 0.0 : out.invasion_pc[seq[cluster_step[c]]];
   }
-  for (std::int64_t p = 0; p < m; ++p)
+  for (std::size_t p = 0; p < mm; ++p)
     if (cluster[p] >= 0) cluster[p] = rename[cluster[p]];
   out.cluster = std::move(cluster);
 
