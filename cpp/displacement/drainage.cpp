@@ -31,33 +31,66 @@ struct KeyId {
   std::uint64_t id;
 };
 
-// Stable LSD radix sort on the key, 11 bits a pass, skipping the digits on
-// which all keys agree. The input is in throat-id order, so stability gives
-// the tie break by lowest throat id. O(T) passes over the array.
+// Stable LSD radix sort of a[0, n) on the key, 11 bits a pass, skipping the
+// digits on which all keys agree; b is scratch of n entries.
+void lsd_sort(KeyId* a, KeyId* b, std::size_t n) {
+  if (n < 2) return;
+  std::uint64_t lo = a[0].key, hi = a[0].key;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = std::min(lo, a[i].key);
+    hi = std::max(hi, a[i].key);
+  }
+  const std::uint64_t span = hi - lo;
+  constexpr int kBits = 11;
+  constexpr std::size_t kRadix = std::size_t{1} << kBits;
+  std::size_t count[kRadix];
+  bool in_b = false;
+  for (int shift = 0; shift < 64 && (span >> shift) != 0; shift += kBits) {
+    std::fill(count, count + kRadix, 0);
+    for (std::size_t i = 0; i < n; ++i) ++count[((a[i].key - lo) >> shift) & (kRadix - 1)];
+    std::size_t sum = 0;
+    for (std::size_t& c : count) {
+      const std::size_t k = c;
+      c = sum;
+      sum += k;
+    }
+    for (std::size_t i = 0; i < n; ++i) b[count[((a[i].key - lo) >> shift) & (kRadix - 1)]++] = a[i];
+    std::swap(a, b);
+    in_b = !in_b;
+  }
+  if (in_b) std::copy(a, a + n, b);  // a is the scratch here: copy back
+}
+
+// Stable sort on the key (so ties keep the input order, the throat ids): one
+// scatter into 2048 buckets by the top bits of the key, then an LSD radix sort
+// of each bucket, which fits in cache. O(T), one pass over memory plus
+// in-cache passes; a skewed distribution only makes some buckets bigger.
 void radix_sort(std::vector<KeyId>& a) {
-  if (a.size() < 2) return;
+  const std::size_t n = a.size();
+  if (n < 2) return;
   std::uint64_t lo = a[0].key, hi = a[0].key;
   for (const KeyId& e : a) {
     lo = std::min(lo, e.key);
     hi = std::max(hi, e.key);
   }
   const std::uint64_t span = hi - lo;
-  std::vector<KeyId> b(a.size());
-  constexpr int kBits = 11;
-  constexpr std::size_t kRadix = std::size_t{1} << kBits;
-  std::vector<std::size_t> count(kRadix);
-  for (int shift = 0; shift < 64 && (span >> shift) != 0; shift += kBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (const KeyId& e : a) ++count[((e.key - lo) >> shift) & (kRadix - 1)];
-    std::size_t sum = 0;
-    for (std::size_t& c : count) {
-      const std::size_t n = c;
-      c = sum;
-      sum += n;
-    }
-    for (const KeyId& e : a) b[count[((e.key - lo) >> shift) & (kRadix - 1)]++] = e;
-    a.swap(b);
+  std::vector<KeyId> b(n);
+  if (span < 4096 || n < 8192) {
+    lsd_sort(a.data(), b.data(), n);
+    return;
   }
+  constexpr std::size_t kTop = 2048;
+  const int shift = 64 - __builtin_clzll(span) - 11;  // (span >> shift) < 2048
+  std::vector<std::size_t> start(kTop + 1, 0);
+  for (const KeyId& e : a) ++start[((e.key - lo) >> shift) + 1];
+  for (std::size_t k = 0; k < kTop; ++k) start[k + 1] += start[k];
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (const KeyId& e : a) b[fill[(e.key - lo) >> shift]++] = e;
+  }
+  a.swap(b);
+  for (std::size_t k = 0; k < kTop; ++k)
+    lsd_sort(a.data() + start[k], b.data() + start[k], start[k + 1] - start[k]);
 }
 
 // The non-wetting front as a set of throat ranks (rank = position in the
@@ -86,6 +119,12 @@ class RankFront {
       if (!was_empty) return;
       i >>= 6;
     }
+  }
+  I top() const {
+    std::size_t i = 0;
+    for (std::size_t l = level_.size(); l-- > 0;)
+      i = (i << 6) + static_cast<std::size_t>(__builtin_ctzll(level_[l][i]));
+    return static_cast<I>(i);
   }
   I pop() {
     std::size_t i = 0;
@@ -177,6 +216,8 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     if (role[p] == kNwReservoir) push_front_of(static_cast<I>(p));
   while (!front.empty()) {
     const I r = front.pop();
+    if (!front.empty())  // its entry is the next pop unless a lower one arrives
+      __builtin_prefetch(&ends[2 * static_cast<std::size_t>(front.top())]);
     const I a = ends[2 * static_cast<std::size_t>(r)], b = ends[2 * static_cast<std::size_t>(r) + 1];
     const I q = free_[a] ? a : b;
     if (!free_[q]) continue;

@@ -155,7 +155,7 @@ def drainage(
     entry = np.asarray(entry, dtype=np.float64)
     if entry.shape != (nt,):
         raise ValueError(f"network.entry_pressure returned shape {entry.shape}, expected ({nt},)")
-    if np.isnan(entry).any() or (entry < 0).any():
+    if not (entry >= 0).all():  # one pass: NaN fails the comparison too
         bad = np.flatnonzero(np.isnan(entry) | (entry < 0))
         raise ValueError(
             f"entry pressures of throats {bad[:8].tolist()} are NaN or negative; "
@@ -197,22 +197,23 @@ def drainage(
         sw = remaining[np.searchsorted(pcs, pc, side="right")] / total
     residual = float(remaining[-1] / total)
 
-    state = np.empty(m, dtype=np.int8)
-    state[:] = WETTING
-    state[np.isfinite(inv_pc)] = INVADED
+    # Only interior pores are ever invaded (exactly the pores of `order`) or
+    # trapped, so the state is the role's, then those two overrides.
+    state = np.array([WETTING, NW_RESERVOIR, W_RESERVOIR, EXCLUDED], dtype=np.int8)[role]
+    state[order] = INVADED
     state[cluster >= 0] = TRAPPED
-    state[role == _NW_RES] = NW_RESERVOIR
-    state[role == _W_RES] = W_RESERVOIR
-    state[role == _EXCLUDED] = EXCLUDED
 
+    # Bin 0 collects the pores of no cluster (-1); the sums of each cluster
+    # add its pores in the same (ascending) order as a masked bincount would.
     nc = cluster_pc.shape[0]
-    has = cluster >= 0
+    bins = cluster + 1
+    n_in = np.bincount(bins, minlength=nc + 1)
     trapped = TrappedClusters(
         pore_cluster=_frozen(cluster),
         pc_trap=_frozen(cluster_pc),
-        volume=_frozen(np.bincount(cluster[has], weights=volume[has], minlength=nc)),
-        counted_volume=_frozen(np.bincount(cluster[has], weights=weight[has], minlength=nc)),
-        n_pores=_frozen(np.bincount(cluster[has], minlength=nc).astype(np.int64)),
+        volume=_frozen(np.bincount(bins, weights=volume, minlength=nc + 1)[1:]),
+        counted_volume=_frozen(np.bincount(bins, weights=weight, minlength=nc + 1)[1:]),
+        n_pores=_frozen(n_in[1:].astype(np.int64)),
     )
     dbar = float(network.mean_diameter)
     t3 = time.perf_counter()

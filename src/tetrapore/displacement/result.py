@@ -65,11 +65,27 @@ class TrappedClusters:
         return int(self.pc_trap.shape[0])
 
     def pores(self, i: int) -> np.ndarray:
-        """Pore ids of cluster `i`, ascending (an O(M) scan)."""
+        """Pore ids of cluster `i`, ascending.
+
+        The first call builds an index of all clusters (O(M log M)); each call
+        then costs O(size of the cluster).
+        """
         n = len(self)
         if not -n <= int(i) < n:
             raise IndexError(f"cluster index {i} out of range: there are {n} trapped clusters")
-        return np.flatnonzero(self.pore_cluster == (int(i) % n))
+        i = int(i) % n
+        index = self.__dict__.get("_index")
+        if index is None:
+            # Pores grouped by cluster by a stable sort, so ascending within each.
+            cl = self.pore_cluster
+            members = np.flatnonzero(cl >= 0)
+            members = members[np.argsort(cl[members], kind="stable")]
+            start = np.zeros(n + 1, dtype=np.int64)
+            np.cumsum(np.bincount(cl[members], minlength=n), out=start[1:])
+            index = (members, start)
+            object.__setattr__(self, "_index", index)
+        members, start = index
+        return members[start[i] : start[i + 1]].copy()
 
     def pw(self, pn: float) -> np.ndarray:
         """Wetting pressure of each cluster, Pw = Pn - Pc_trap, in Pa.
