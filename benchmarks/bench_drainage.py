@@ -9,7 +9,10 @@ The top and bottom layers are the reservoirs, the four sides the side pores.
 Each size runs in a fresh process that loads the graph from disk, so the peak
 memory (VmHWM) is that of the drainage on top of its input arrays.
 
-    python benchmarks/bench_drainage.py [--pores 6.5e4 6.5e5 6.5e6]
+    python benchmarks/bench_drainage.py [--pores 6.5e4 6.5e5 6.5e6] [--networks NET.npz ...]
+
+``--networks`` also drains real networks saved with `PoreNetwork.save` (e.g.
+of bench_network's ``dense_packing(n)``, pores numbered along a Morton curve).
 """
 
 from __future__ import annotations
@@ -65,9 +68,13 @@ def _vm(field: str) -> float:
     return float("nan")
 
 
-def run_one(path: str) -> dict:
+def run_one(path: str, real: bool = False) -> dict:
     import tetrapore as tp
 
+    if real:
+        net = tp.PoreNetwork.load(path)
+        net.entry_pressure(0.0728, 0.0)
+        return _drain(tp, net)
     with np.load(path) as z:
         d = {k: z[k] for k in z.files}
     m, nt = d["pore_void_volume"].shape[0], d["throat_pores"].shape[0]
@@ -80,6 +87,11 @@ def run_one(path: str) -> dict:
         entry_pressure=lambda s, t: pe,
         **d,
     )
+    return _drain(tp, net)
+
+
+def _drain(tp, net) -> dict:
+    m, nt = net.n_pores, net.n_throats
     rss0 = _vm("VmRSS")
     t0 = time.perf_counter()
     r = tp.drainage(net)
@@ -89,6 +101,7 @@ def run_one(path: str) -> dict:
         "throats": nt,
         "wall_s": wall,
         "engine_s": r.timings["engine_s"],
+        "engine_us_per_pore": 1e6 * r.timings["engine_s"] / m,
         "us_per_pore": 1e6 * wall / m,
         "rss_before_mib": rss0,
         "peak_mib": _vm("VmHWM"),
@@ -101,34 +114,39 @@ def run_one(path: str) -> dict:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pores", nargs="+", type=float, default=[6.5e4, 6.5e5, 6.5e6])
+    ap.add_argument("--networks", nargs="*", default=[], help="saved PoreNetwork .npz files")
     ap.add_argument("--one", help=argparse.SUPPRESS)
+    ap.add_argument("--real", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.one:
-        print(json.dumps(run_one(args.one)))
+        print(json.dumps(run_one(args.one, args.real)))
         return 0
     print(
         f"# {platform.node()} {platform.processor() or platform.machine()}, "
         f"python {platform.python_version()}"
     )
     print(
-        "| pores | throats | drainage wall (s) | engine (s) | us/pore | RSS before (MiB) "
-        "| peak (MiB) | trapped clusters | residual Sw |"
+        "| pores | throats | drainage wall (s) | engine (s) | us/pore | engine us/pore "
+        "| RSS before (MiB) | peak (MiB) | trapped clusters | residual Sw |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
-        for mt in args.pores:
-            path = str(Path(tmp) / "g.npz")
-            np.savez(path, **make_graph(int(mt)))
+        jobs = [(None, mt) for mt in args.pores] + [(p, None) for p in args.networks]
+        for real_path, mt in jobs:
+            path = real_path or str(Path(tmp) / "g.npz")
+            if real_path is None:
+                np.savez(path, **make_graph(int(mt)))
             out = subprocess.run(
-                [sys.executable, __file__, "--one", path],
+                [sys.executable, __file__, "--one", path] + (["--real"] if real_path else []),
                 check=True,
                 capture_output=True,
                 text=True,
             ).stdout
             r = json.loads(out)
             print(
-                f"| {r['pores']:.3g} | {r['throats']:.3g} | {r['wall_s']:.3f} | "
-                f"{r['engine_s']:.3f} | {r['us_per_pore']:.3f} | {r['rss_before_mib']:.0f} | "
+                f"| {r['pores']:.3g}{' (network)' if real_path else ''} | {r['throats']:.3g} | "
+                f"{r['wall_s']:.3f} | {r['engine_s']:.3f} | {r['us_per_pore']:.3f} | "
+                f"{r['engine_us_per_pore']:.3f} | {r['rss_before_mib']:.0f} | "
                 f"{r['peak_mib']:.0f} | {r['trapped_clusters']} | {r['residual_sw']:.4f} |",
                 flush=True,
             )
