@@ -168,3 +168,55 @@ if __name__ == "__main__":
     DATA.parent.mkdir(exist_ok=True)
     np.savez_compressed(DATA, **arrays)
     print(f"wrote {DATA} ({DATA.stat().st_size} bytes, {len(arrays)} arrays)", file=sys.stderr)
+
+
+@pytest.mark.parametrize("ties", [False, True])
+def test_large_graph_without_trapping_is_plain_invasion_percolation(ties):
+    # Every interior pore has a throat to one wetting-reservoir pore, so no
+    # pore is ever trapped, and the order is invasion percolation on (Pe,
+    # throat id) with a heap, written here independently; the graph is large
+    # enough (> 8192 open throats, a wide span of Pe) for the engine's
+    # two-level sort of the entry pressures.
+    import heapq
+
+    rng = np.random.default_rng(7)
+    n = 4000  # interior pores 0..n-1, NW reservoir n, W reservoir n + 1
+    a = rng.integers(0, n, 3 * n)
+    b = (a + rng.integers(1, 30, 3 * n)) % n
+    pairs = [np.stack([a, b], 1), np.stack([np.full(5, n), rng.integers(0, n, 5)], 1)]
+    pairs.append(np.stack([np.arange(n), np.full(n, n + 1)], 1))
+    tpairs = np.ascontiguousarray(np.concatenate(pairs).astype(np.int64))
+    t = tpairs.shape[0]
+    pe = rng.integers(0, 40, t) * 50.0 if ties else rng.lognormal(7.0, 1.0, t)
+    pe[rng.random(t) < 0.05] = np.inf
+    pe[-n:] = np.where(np.isfinite(pe[-n:]), pe[-n:], 1e9)  # the links to W stay open
+    role = np.zeros(n + 2, dtype=np.uint8)
+    role[n], role[n + 1] = 1, 2
+    inv, order, cluster, _, _ = _core.primary_drainage(tpairs, pe, role)
+
+    adj = [[] for _ in range(n + 2)]
+    for k, (u, v) in enumerate(tpairs):
+        if np.isfinite(pe[k]):
+            adj[u].append((k, v))
+            adj[v].append((k, u))
+    nw = np.zeros(n + 2, bool)
+    nw[n] = True
+    heap = [(pe[k], k, v) for k, v in adj[n] if role[v] == 0]
+    heapq.heapify(heap)
+    expect, pc, expect_pc = [], 0.0, np.full(n + 2, np.inf)
+    while heap:
+        p, _, q = heapq.heappop(heap)
+        if nw[q]:
+            continue
+        nw[q] = True
+        pc = max(pc, p)
+        expect.append(q)
+        expect_pc[q] = pc
+        for k, v in adj[q]:
+            if role[v] == 0 and not nw[v]:
+                heapq.heappush(heap, (pe[k], k, v))
+    assert len(expect) > 0.5 * n
+    np.testing.assert_array_equal(order, expect)
+    np.testing.assert_array_equal(inv, expect_pc)
+    unreached = (role == 0) & ~nw
+    assert (cluster[~unreached] == -1).all()
