@@ -394,6 +394,19 @@ class EnsembleResult:
 
         return mean_curve([(r.sw, r.p_star) for r in self.runs], self.p_star_grid)
 
+    def plot(self, ax=None, experiment_csv=None):
+        """The paper's figure 5: every run's (Sw, P*) points and the mean curve
+        with one standard deviation, an experimental curve overlaid when
+        `experiment_csv` (columns sw, p_star) is given. Returns the Axes."""
+        from tetrapore.results.figures import plot_ensemble
+
+        return plot_ensemble(
+            [(r.sw, r.p_star) for r in self.runs],
+            mean=self.mean_curve(),
+            experiment_csv=experiment_csv,
+            ax=ax,
+        )
+
     def _stat(self, key):
         v = np.array([r.summary[key] for r in self.runs if r.summary[key] is not None], float)
         return (float(v.mean()), float(v.std()), len(v)) if len(v) else (None, None, 0)

@@ -33,12 +33,7 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
 
     from tetrapore.packing import read_packing
     from tetrapore.results.ensemble import drain_packing, run_dir
-    from tetrapore.results.figures import (
-        plot_ensemble,
-        plot_phase_slices,
-        plot_pressure_slice,
-        save_figure,
-    )
+    from tetrapore.results.figures import plot_phase_slices, plot_pressure_slice, save_figure
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
