@@ -41,11 +41,7 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
     out = Path(ensemble_result.out)
     case = ensemble_result.case
     paths = []
-    ax = plot_ensemble(
-        [(r.sw, r.p_star) for r in ensemble_result.runs],
-        mean=ensemble_result.mean_curve(),
-        experiment_csv=experiment_csv,
-    )
+    ax = ensemble_result.plot(experiment_csv=experiment_csv)
     ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings")
     paths += save_figure(ax.figure, out / "figure5_pstar_sw")
     plt.close(ax.figure)
