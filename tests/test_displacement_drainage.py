@@ -298,10 +298,14 @@ def test_state_at_rejects_bad_pc():
 
 
 @pytest.mark.skipif(not hasattr(tp, "PoreNetwork"), reason="needs tetrapore.PoreNetwork")
-def test_fcc_closed_sides_breakthrough_at_equilateral_window():
-    packing = tp.fcc_packing(cells=2, radius=1.0)
+@pytest.mark.parametrize("cells", [2, 3])
+def test_fcc_closed_sides_breakthrough_at_equilateral_window(cells):
+    # Every path from top to bottom crosses a window of three touching spheres.
+    packing = tp.fcc_packing(cells=cells, radius=1.0)
     network = tp.PoreNetwork.from_packing(packing)
     r = tp.drainage(network, sigma=1.0, sides="closed")
+    window = tp.entry_radius([[0, 0], [2, 0], [1, np.sqrt(3)]], [1, 1, 1]).entry_pressure(1.0)
+    assert r.breakthrough_pc == pytest.approx(window, rel=1e-6)
     assert r.breakthrough_pc == pytest.approx(11.3198, abs=1e-4)
 
 
