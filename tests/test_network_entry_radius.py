@@ -10,6 +10,7 @@ for the invariances and the continuity the physics demands.
 import doctest
 import importlib
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -473,3 +474,29 @@ def test_sigma_must_be_positive():
     t = entry_radius(EQUILATERAL, [1.0, 1.0, 1.0])
     with pytest.raises(ValueError, match="sigma"):
         t.entry_pressure(-0.07)
+
+
+# ---- regression against the stored results of the reference kernel -------------------------
+
+
+def test_kernel_reproduces_stored_reference_results():
+    """The kernel's results on 3000 stored sections equal those of the reference version.
+
+    tests/data/entry_radius_reference.npz holds 3000 random sections (three circles from
+    overlapping to gapped, at millimetre and unit scale, in both orientations; two circles on
+    a wall; one circle in a wall corner; all under random rigid motions; theta from 0 to
+    85 degrees) and the results the kernel of commit 7ee1466 gave for them. That kernel was
+    checked by the tests above; any faster version must reproduce it to round-off.
+    """
+    ref = np.load(Path(__file__).parent / "data" / "entry_radius_reference.npz")
+    out = _core.entry_radii(ref["sections"], ref["theta"], 1, True)
+    assert np.array_equal(out["status"], ref["status"])
+    assert set(np.unique(ref["status"])) == {0, 1, 2, 3, 4}
+    for name in ("r_entry", "r_inscribed", "void_area"):
+        np.testing.assert_allclose(out[name], ref[name], rtol=1e-10, atol=0, err_msg=name)
+    # A_n and the lengths: conditioned to sqrt(machine epsilon) at r_min (see above).
+    rtol = np.where(np.isin(ref["status"], (1, 3)), 1e-6, 1e-9)
+    for name in ("r_min", "area_nw", "length_nw", "length_ns"):
+        want, got = ref[name], out[name]
+        same = np.abs(got - want) <= rtol * np.abs(want)
+        assert np.all(same | (np.isnan(got) & np.isnan(want))), name
