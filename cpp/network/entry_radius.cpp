@@ -59,6 +59,44 @@ struct Section {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
+/// atan(a) for a in [0, 1]: Moshier's Cephes reduction and degree 4/5 rational
+/// minimax approximation (peak relative error 2.6e-18 before rounding), so the
+/// result is within about an ulp of the correctly rounded one. Several times
+/// faster than libm's atan2, which was a third of the kernel's time, and the
+/// same on every platform (only +, *, / and comparisons).
+inline double atan_unit(double a) {
+  double base = 0, corr = 0;
+  if (a > 0.66) {
+    base = 0.25 * kPi;
+    corr = 0.5 * 6.123233995736765886130e-17;  // pi/4 - double(pi/4)
+    a = (a - 1) / (a + 1);
+  }
+  const double z = a * a;
+  const double p =
+      (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z -
+        7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z -
+      6.485021904942025371773e1;
+  const double q =
+      ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
+        4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z +
+      1.945506571482613964425e2;
+  return base + (a + a * (z * p / q) + corr);
+}
+
+/// atan2(y, x) for finite arguments, with the signs and the exact values at the
+/// axes (0, +-pi/2, +-pi, and -pi for y = -0, x < 0) of std::atan2.
+inline double fast_atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  double t;
+  if (ax >= ay) {
+    t = ax == 0 ? 0 : atan_unit(ay / ax);
+  } else {
+    t = 0.5 * kPi - atan_unit(ax / ay);
+  }
+  if (std::signbit(x)) t = kPi - t;
+  return std::signbit(y) ? -t : t;
+}
+
 V foot(V c, V p, V n) { return c - dot(n, c - p) * n; }
 
 V line_corner(V p1, V n1, V p2, V n2) {
@@ -250,7 +288,15 @@ struct Eval {
 };
 
 /// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
+#ifdef ER_COUNT
+}  // namespace
+long g_evals = 0;
+namespace {
+#endif
 Eval evaluate(const Section& s, double r) {
+#ifdef ER_COUNT
+  ++g_evals;
+#endif
   const double delta = r * s.ct, rs = r * s.st;
   double d[3];
   for (int i = 0; i < 3; ++i)
@@ -299,7 +345,7 @@ Eval evaluate(const Section& s, double r) {
       q = m - delta * s.n[j] + rs * perp(s.n[j]);
     }
     const V pm = p - m, qm = q - m;
-    double beta = std::atan2(cross(pm, qm), dot(pm, qm));
+    double beta = fast_atan2(cross(pm, qm), dot(pm, qm));
     // A meniscus of nearly pi (a gap just bridged, theta = 0) is positive when
     // it faces the corner; atan2 alone cannot tell +pi from -pi.
     if (beta < -0.5 * kPi && cross(pm, s.w[k]) > 0) beta += 2 * kPi;
@@ -319,7 +365,7 @@ Eval evaluate(const Section& s, double r) {
     const V p = pc[i], q = qc[i];
     if (!s.line[i]) {
       const V pr = p - s.c[i], qr = q - s.c[i];
-      const double phi = std::atan2(cross(pr, qr), dot(pr, qr));
+      const double phi = fast_atan2(cross(pr, qr), dot(pr, qr));
       lns += s.R[i] * phi;
       a2 += -s.R[i] * s.R[i] * phi + cross(s.c[i], p - q);
       valid = std::min(valid, s.R[i] * phi);
@@ -520,7 +566,7 @@ double void_area(const Section& s) {
       const V mid = len > 1e-9 * R ? (dkey < 2 ? R / len : -R / len) * u : perp(b0.p);
       const V x = c + mid;
       if (!strictly_inside_polygon(s, x) || in_any_disc(s, x, i)) continue;
-      double sweep = std::atan2(cross(b0.p, b1.p), dot(b0.p, b1.p));
+      double sweep = fast_atan2(cross(b0.p, b1.p), dot(b0.p, b1.p));
       if (sweep < 0 || (sweep == 0 && dkey > 2)) sweep += 2 * kPi;
       if (dkey < 1 && sweep > kPi) sweep = 0;  // coincident ends: round-off
       a2 += -R * R * sweep + cross(c, b0.p - b1.p);
