@@ -47,6 +47,7 @@ struct Section {
   int kind[3];    // pair k = (k, k+1)
   V e[3];         // CC: unit vector c_i -> c_j
   double D[3];    // CC: centre distance
+  double inv_2D[3];  // CC: 1 / (2 D)
   double hgt[3];  // CL / LC: height of the circle's centre above the line
   V w[3];         // right of the pair's edge: from the meniscus towards its corner
   V v[3];         // LL: n_i . v = n_j . v = 1
@@ -132,20 +133,21 @@ void check_solids(const ThroatSection& s) {
   int lines = 0;
   for (int i = 0; i < 3; ++i) {
     const Solid2& a = s.solid[i];
-    const std::string who = "solid " + std::to_string(i);
+    // Built only on failure: a string per solid was a few per cent of the kernel.
+    auto who = [i] { return "solid " + std::to_string(i); };
     if (!std::isfinite(a.x) || !std::isfinite(a.y))
-      fail(who + " has a non-finite position; give finite coordinates in metres");
+      fail(who() + " has a non-finite position; give finite coordinates in metres");
     if (a.is_line) {
       ++lines;
       if (!std::isfinite(a.nx) || !std::isfinite(a.ny))
-        fail(who + " (wall) has a non-finite normal; give a finite unit normal");
-      const double len = std::hypot(a.nx, a.ny);
-      if (std::fabs(len - 1.0) > 1e-9)
-        fail(who + " (wall) normal has length " + std::to_string(len) +
+        fail(who() + " (wall) has a non-finite normal; give a finite unit normal");
+      const double len = std::sqrt(a.nx * a.nx + a.ny * a.ny);  // finite, near 1: no hypot
+      if (!(std::fabs(len - 1.0) <= 1e-9))
+        fail(who() + " (wall) normal has length " + std::to_string(len) +
              "; give a unit normal pointing into the void");
     } else {
       if (!std::isfinite(a.r) || !(a.r > 0))
-        fail(who + " (circle) radius must be finite and > 0, got " + std::to_string(a.r));
+        fail(who() + " (circle) radius must be finite and > 0, got " + std::to_string(a.r));
     }
   }
   if (lines == 3) fail("a throat section needs at least one circle; three walls were given");
@@ -154,8 +156,11 @@ void check_solids(const ThroatSection& s) {
     for (int j = i + 1; j < 3; ++j) {
       const Solid2& b = s.solid[j];
       if (!a.is_line && !b.is_line) {
-        const double d = std::hypot(b.x - a.x, b.y - a.y);
-        if (!(d > std::max(a.r, b.r)))
+        const double dx = b.x - a.x, dy = b.y - a.y, rmax = std::max(a.r, b.r);
+        // sqrt, not hypot (slower): packing coordinates in metres neither
+        // overflow nor underflow when squared.
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (!(d > rmax))
           fail("the centre of circle " + std::to_string(d < a.r ? j : i) +
                " lies inside circle " + std::to_string(d < a.r ? i : j) +
                "; such overlaps are not a valid packing, separate the spheres");
@@ -224,7 +229,7 @@ Section prepare(const ThroatSection& raw, double theta) {
     const Solid2& a = raw.solid[i];
     s.line[i] = a.is_line;
     if (a.is_line) {
-      const double len = std::hypot(a.nx, a.ny);
+      const double len = std::sqrt(a.nx * a.nx + a.ny * a.ny);
       s.n[i] = {a.nx / len, a.ny / len};
       s.p[i] = inv * (V{a.x, a.y} - shift);
     } else {
@@ -241,6 +246,7 @@ Section prepare(const ThroatSection& raw, double theta) {
       s.kind[k] = kCC;
       const V d = s.c[j] - s.c[i];
       s.D[k] = norm(d);
+      s.inv_2D[k] = 0.5 / s.D[k];
       s.e[k] = (1.0 / s.D[k]) * d;
       s.w[k] = {s.e[k].y, -s.e[k].x};
       if (s.D[k] < s.R[i] + s.R[j]) {
@@ -298,9 +304,13 @@ Eval evaluate(const Section& s, double r) {
   ++g_evals;
 #endif
   const double delta = r * s.ct, rs = r * s.st;
-  double d[3];
-  for (int i = 0; i < 3; ++i)
-    d[i] = s.line[i] ? 0 : std::sqrt(s.R[i] * s.R[i] + r * r + 2 * s.R[i] * delta);
+  // Only the squared distances d_i^2 from the grain centres to the meniscus
+  // centres are needed (no square root), and their reciprocals once each.
+  double d2[3], inv_d2[3];
+  for (int i = 0; i < 3; ++i) {
+    d2[i] = s.line[i] ? 0 : s.R[i] * s.R[i] + r * r + 2 * s.R[i] * delta;
+    inv_d2[i] = s.line[i] ? 0 : 1.0 / d2[i];
+  }
   V pc[3], qc[3];  // pc[i]: contact on solid i of meniscus (i, i+1); qc[j]: of (j-1, j)
   double a2 = 0, lnw = 0;
   for (int k = 0; k < 3; ++k) {
@@ -308,20 +318,20 @@ Eval evaluate(const Section& s, double r) {
     V m;
     switch (s.kind[k]) {
       case kCC: {
-        const double a = (d[i] * d[i] - d[j] * d[j] + s.D[k] * s.D[k]) / (2 * s.D[k]);
-        const double h = std::sqrt(std::max(0.0, d[i] * d[i] - a * a));
+        const double a = (d2[i] - d2[j] + s.D[k] * s.D[k]) * s.inv_2D[k];
+        const double h = std::sqrt(std::max(0.0, d2[i] - a * a));
         m = s.c[i] + a * s.e[k] + h * perp(s.e[k]);
         break;
       }
       case kCL: {
         const double dz = s.hgt[k] - delta;
-        const double t = std::sqrt(std::max(0.0, d[i] * d[i] - dz * dz));
+        const double t = std::sqrt(std::max(0.0, d2[i] - dz * dz));
         m = s.c[i] - dz * s.n[j] - t * perp(s.n[j]);
         break;
       }
       case kLC: {
         const double dz = s.hgt[k] - delta;
-        const double t = std::sqrt(std::max(0.0, d[j] * d[j] - dz * dz));
+        const double t = std::sqrt(std::max(0.0, d2[j] - dz * dz));
         m = s.c[j] - dz * s.n[i] + t * perp(s.n[i]);
         break;
       }
@@ -333,14 +343,16 @@ Eval evaluate(const Section& s, double r) {
     // for the second); closed forms of the circle-circle intersection.
     V p, q;
     if (!s.line[i]) {
-      const V u = (1.0 / d[i]) * (m - s.c[i]);
-      p = s.c[i] + (s.R[i] * (s.R[i] + delta) / d[i]) * u - (s.R[i] * rs / d[i]) * perp(u);
+      const V u = m - s.c[i];
+      const double g = s.R[i] * inv_d2[i];
+      p = s.c[i] + (g * (s.R[i] + delta)) * u - (g * rs) * perp(u);
     } else {
       p = m - delta * s.n[i] - rs * perp(s.n[i]);
     }
     if (!s.line[j]) {
-      const V u = (1.0 / d[j]) * (m - s.c[j]);
-      q = s.c[j] + (s.R[j] * (s.R[j] + delta) / d[j]) * u + (s.R[j] * rs / d[j]) * perp(u);
+      const V u = m - s.c[j];
+      const double g = s.R[j] * inv_d2[j];
+      q = s.c[j] + (g * (s.R[j] + delta)) * u + (g * rs) * perp(u);
     } else {
       q = m - delta * s.n[j] + rs * perp(s.n[j]);
     }
@@ -489,7 +501,57 @@ bool strictly_inside_polygon(const Section& s, V x) {
   return true;
 }
 
+/// Void area of three circles at the corners of their centres' triangle T by
+/// inclusion-exclusion, |T| - sum |T & D_i| + sum |T & D_i & D_j|, with eight
+/// atan2 at most. Valid, and used, only when every disc meets T in its corner
+/// sector (it does not reach the opposite edge), every overlap of two discs
+/// meets T in the half lens on T's side of their edge (it does not cross the
+/// other two edges) and no three discs share a point; returns false otherwise
+/// (the general construction below then handles it). These hold in dense
+/// packings for nearly all throats.
+bool void_area_three_circles(const Section& s, double* out) {
+  if (s.line[0] || s.line[1] || s.line[2]) return false;
+  const V* c = s.c;
+  const double* R = s.R;
+  const double a2 = cross(c[1] - c[0], c[2] - c[0]);  // twice |T|, > 0
+  double area = 0.5 * a2;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, l = (i + 2) % 3;
+    // Distance from c_i to the opposite edge (pair j joins c_j and c_l): a2 / D_j.
+    if (!(a2 > R[i] * s.D[j] * (1 + 1e-9))) return false;
+    const V u = c[j] - c[i], w = c[l] - c[i];
+    area -= 0.5 * R[i] * R[i] * fast_atan2(cross(u, w), dot(u, w));
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!s.has_x[k]) continue;
+    const int i = k, j = (k + 1) % 3, l = (k + 2) % 3;
+    // The half lens stays inside T when the radius of disc i along edge (i, l)
+    // misses disc j, and the radius of disc j along edge (j, l) misses disc i.
+    auto misses = [&](int from, V dir, int disc) {
+      const V f = c[disc] - c[from];
+      const double t = std::min(std::max(dot(f, dir), 0.0), R[from]);
+      const V g = f - t * dir;
+      return dot(g, g) > R[disc] * R[disc] * (1 + 1e-9);
+    };
+    if (!misses(i, -1.0 * s.e[l], j) || !misses(j, s.e[j], i)) return false;
+    const double D = s.D[k];
+    const double a0 = (R[i] * R[i] - R[j] * R[j] + D * D) * s.inv_2D[k];
+    const double h0 = std::sqrt(std::max(0.0, R[i] * R[i] - a0 * a0));
+    // No common point of three discs: neither crossing point of discs i, j in disc l.
+    for (double side : {1.0, -1.0}) {
+      const V x = c[i] + a0 * s.e[k] + (side * h0) * perp(s.e[k]) - c[l];
+      if (!(dot(x, x) > R[l] * R[l] * (1 + 1e-9))) return false;
+    }
+    area += 0.5 * (R[i] * R[i] * fast_atan2(h0, a0) + R[j] * R[j] * fast_atan2(h0, D - a0) -
+                   D * h0);
+  }
+  *out = area;
+  return true;
+}
+
 double void_area(const Section& s) {
+  double fast;
+  if (void_area_three_circles(s, &fast)) return fast;
   double a2 = 0;
   // Polygon edges, outside every disc.
   for (int k = 0; k < s.nv; ++k) {
