@@ -294,15 +294,7 @@ struct Eval {
 };
 
 /// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
-#ifdef ER_COUNT
-}  // namespace
-long g_evals = 0;
-namespace {
-#endif
 Eval evaluate(const Section& s, double r) {
-#ifdef ER_COUNT
-  ++g_evals;
-#endif
   const double delta = r * s.ct, rs = r * s.st;
   // Only the squared distances d_i^2 from the grain centres to the meniscus
   // centres are needed (no square root), and their reciprocals once each.
@@ -745,12 +737,16 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     // leave it (r_min: status 1 or 3; r_inscribed: status 2). With every pair
     // touching or overlapping, H(lo) ~ void area > 0 is known without one.
     // First guess: r_c / r_inscribed of three equal touching circles, which
-    // grows with theta.
-    const double f = std::min(0.99, 0.57 + 0.43 * (1 - s.ct));
+    // grows with theta: a quartic in x = 1 - cos(theta) through this kernel's
+    // own values for theta in [0, 62] degrees (within 5e-4; status 2 beyond).
+    // Only the number of steps depends on it, not the root.
+    const double x = 1 - s.ct;
+    const double f = std::min(
+        0.99, (((1.99324714 * x - 0.83303547) * x + 0.75327839) * x + 0.3226274) * x + 0.57105031);
     double a = lo, b = r_ins;
     bool a_known = r_min == 0, b_known = false;
     double g_lo = std::numeric_limits<double>::quiet_NaN();  // validity at lo, if known
-    double r = lo + f * (r_ins - lo);
+    double r = std::max(f * r_ins, lo + 0.01 * (r_ins - lo));
     Eval ev = evaluate(s, r);
     rc = -1;
     status = 0;
@@ -779,8 +775,15 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     update(h);
     for (int it = 0; it < 100 && rc < 0; ++it) {
       double rn = ev.area / (ev.lnw + ev.lns * s.ct);
-      // The Newton step is the error of r: stop when it is round-off.
-      if (std::fabs(rn - r) <= 1e-12 * r || b - a <= tol) {
+      // The Newton step rn - r is the error of r, and the error of rn is
+      // about its square (below 1e-21 relative here): take rn as the root.
+      // This saves the evaluation that would only confirm it; the NW domain
+      // described is the one at r, within 1e-11 relative of r_entry.
+      if (std::fabs(rn - r) <= 1e-11 * r) {
+        rc = rn;
+        break;
+      }
+      if (b - a <= tol) {
         rc = r;
         break;
       }
