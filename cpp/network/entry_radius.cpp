@@ -60,17 +60,21 @@ struct Section {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
-/// atan(a) for a in [0, 1]: Moshier's Cephes reduction and degree 4/5 rational
-/// minimax approximation (peak relative error 2.6e-18 before rounding), so the
-/// result is within about an ulp of the correctly rounded one. Several times
-/// faster than libm's atan2, which was a third of the kernel's time, and the
-/// same on every platform (only +, *, / and comparisons).
-inline double atan_unit(double a) {
-  double base = 0, corr = 0;
-  if (a > 0.66) {
+/// atan(lo / hi) for 0 <= lo <= hi, hi > 0: Moshier's Cephes reduction and
+/// degree 4/5 rational minimax approximation (peak relative error 2.6e-18
+/// before rounding), so the result is within about an ulp of the correctly
+/// rounded one. Several times faster than libm's atan2, which was a third of
+/// the kernel's time, and the same on every platform (only +, *, / and
+/// comparisons).
+inline double atan_ratio(double lo, double hi) {
+  double base = 0, corr = 0, a;
+  if (lo > 0.66 * hi) {
+    // atan(t) = pi/4 + atan((t - 1) / (t + 1)), in one division.
     base = 0.25 * kPi;
     corr = 0.5 * 6.123233995736765886130e-17;  // pi/4 - double(pi/4)
-    a = (a - 1) / (a + 1);
+    a = (lo - hi) / (lo + hi);
+  } else {
+    a = lo / hi;
   }
   const double z = a * a;
   const double p =
@@ -90,9 +94,9 @@ inline double fast_atan2(double y, double x) {
   const double ax = std::fabs(x), ay = std::fabs(y);
   double t;
   if (ax >= ay) {
-    t = ax == 0 ? 0 : atan_unit(ay / ax);
+    t = ax == 0 ? 0 : atan_ratio(ay, ax);
   } else {
-    t = 0.5 * kPi - atan_unit(ax / ay);
+    t = 0.5 * kPi - atan_ratio(ax, ay);
   }
   if (std::signbit(x)) t = kPi - t;
   return std::signbit(y) ? -t : t;
@@ -721,7 +725,7 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
   double rc;
   int status;
   Eval ev_out{};
-  bool have_ev = false;  // ev_out already holds the NW domain at rc
+  bool have_ev = false;  // ev_out already holds the NW domain at rc (status 0: within 1e-11)
   if (r_min >= r_ins) {
     rc = r_ins;
     status = 3;
@@ -739,7 +743,9 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     // First guess: r_c / r_inscribed of three equal touching circles, which
     // grows with theta: a quartic in x = 1 - cos(theta) through this kernel's
     // own values for theta in [0, 62] degrees (within 5e-4; status 2 beyond).
-    // Only the number of steps depends on it, not the root.
+    // Only the number of steps depends on it (3.3 evaluations a section on
+    // average in dense packings), not the root. When gaps are open, starting
+    // at f r_inscribed rather than above r_min keeps the guess as good.
     const double x = 1 - s.ct;
     const double f = std::min(
         0.99, (((1.99324714 * x - 0.83303547) * x + 0.75327839) * x + 0.3226274) * x + 0.57105031);

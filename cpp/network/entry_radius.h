@@ -66,7 +66,9 @@ struct EntryRadius {
                        // bridged by a meniscus (m): the lower bound
   double void_area;    // area of the section polygon not covered by solid (m^2), overlaps once
   double area_nw, length_nw, length_ns;  // A_n (m^2), L_nw (m), L_ns (m) at r_entry
-                                         // (NaN for status 3)
+                                         // (status 0: at the last Newton iterate,
+                                         // within 1e-11 relative of r_entry; NaN
+                                         // for status 3)
   int status;  // 0 root inside the bracket; 1 clamped to r_min; 2 clamped to the upper
                // bound; 3 no bridged valid radius; 4 closed section, r_entry = 0 (see above)
 };
@@ -77,7 +79,8 @@ struct EntryRadius {
 /// @throws std::invalid_argument for non-finite values, radius <= 0, a circle centre inside
 ///         another circle or behind a wall, a wall normal not of unit length, theta outside
 ///         [0, pi/2), a clockwise or degenerate polygon, or three walls.
-/// Cost: O(1), about 1 microsecond.
+/// Cost: O(1), about 0.5 to 0.7 microseconds for a three-circle section of a
+/// dense packing (benchmarks/results/entry_radius.md).
 EntryRadius entry_radius(const ThroatSection& section, double theta);
 
 /// The same section with its solids in counter-clockwise order (solids 1 and 2
