@@ -415,6 +415,41 @@ def test_void_area_against_monte_carlo():
     assert abs(t.void_area - est) < 4 * err
 
 
+def _monte_carlo_void(centres, radii, n, rng):
+    """Void area of the triangle of `centres` outside the discs, and its standard error."""
+    lo, hi = centres.min(0), centres.max(0)
+    pts = rng.uniform(lo, hi, size=(n, 2))
+    tri = centres if cross2(centres[1] - centres[0], centres[2] - centres[0]) > 0 else centres[::-1]
+    inside = np.ones(n, bool)
+    for k in range(3):
+        a, b = tri[k], tri[(k + 1) % 3]
+        inside &= cross2(b - a, pts - a) > 0
+    for c, r in zip(centres, radii, strict=True):
+        inside &= np.sum((pts - c) ** 2, axis=1) > r * r
+    box = np.prod(hi - lo)
+    p = inside.mean()
+    return p * box, math.sqrt(p * (1 - p) / n) * box
+
+
+def test_void_area_continuous_as_a_circle_crosses_the_opposite_edge():
+    # Circle 2 grows through the long edge c0-c1 (at distance 1 from it, R2 = 1), which
+    # turns its part of the triangle from a corner sector into a sector cut by that edge.
+    centres = np.array([[0.0, 0.0], [4.0, 0.0], [2.0, 1.0]])
+    r2 = np.linspace(0.8, 1.3, 501)
+    sec = sections_from_circles(
+        np.repeat(centres[None], r2.size, 0), np.column_stack([np.full((r2.size, 2), 0.5), r2])
+    )
+    area = _core.entry_radii(sec, np.zeros(r2.size), 1, True)["void_area"]
+    # dA/dR2 = -(length of circle 2's arc on the void boundary), at most R2 * (angle at c2).
+    angle2 = math.pi - 2 * math.atan2(1.0, 2.0)
+    assert np.all(np.diff(area) <= 1e-15)
+    assert np.all(-np.diff(area) <= r2[1:] * angle2 * (r2[1] - r2[0]) * (1 + 1e-9))
+    rng = np.random.default_rng(5)
+    for k in (100, 400):  # R2 = 0.9 (corner sector) and 1.2 (cut by the edge)
+        est, err = _monte_carlo_void(centres, [0.5, 0.5, r2[k]], 200_000, rng)
+        assert abs(area[k] - est) < 4 * err
+
+
 # ---- bad input --------------------------------------------------------------------------------
 
 

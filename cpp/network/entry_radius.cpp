@@ -510,14 +510,11 @@ bool void_area_three_circles(const Section& s, double* out) {
   const V* c = s.c;
   const double* R = s.R;
   const double a2 = cross(c[1] - c[0], c[2] - c[0]);  // twice |T|, > 0
-  double area = 0.5 * a2;
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3, l = (i + 2) % 3;
-    // Distance from c_i to the opposite edge (pair j joins c_j and c_l): a2 / D_j.
-    if (!(a2 > R[i] * s.D[j] * (1 + 1e-9))) return false;
-    const V u = c[j] - c[i], w = c[l] - c[i];
-    area -= 0.5 * R[i] * R[i] * fast_atan2(cross(u, w), dot(u, w));
-  }
+  // All conditions first, so that a section that fails them costs no atan2.
+  // Distance from c_i to the opposite edge (pair i+1 joins c_{i+1}, c_{i+2}): a2 / D_{i+1}.
+  for (int i = 0; i < 3; ++i)
+    if (!(a2 > R[i] * s.D[(i + 1) % 3] * (1 + 1e-9))) return false;
+  double a0[3], h0[3];
   for (int k = 0; k < 3; ++k) {
     if (!s.has_x[k]) continue;
     const int i = k, j = (k + 1) % 3, l = (k + 2) % 3;
@@ -531,15 +528,24 @@ bool void_area_three_circles(const Section& s, double* out) {
     };
     if (!misses(i, -1.0 * s.e[l], j) || !misses(j, s.e[j], i)) return false;
     const double D = s.D[k];
-    const double a0 = (R[i] * R[i] - R[j] * R[j] + D * D) * s.inv_2D[k];
-    const double h0 = std::sqrt(std::max(0.0, R[i] * R[i] - a0 * a0));
+    a0[k] = (R[i] * R[i] - R[j] * R[j] + D * D) * s.inv_2D[k];
+    h0[k] = std::sqrt(std::max(0.0, R[i] * R[i] - a0[k] * a0[k]));
     // No common point of three discs: neither crossing point of discs i, j in disc l.
     for (double side : {1.0, -1.0}) {
-      const V x = c[i] + a0 * s.e[k] + (side * h0) * perp(s.e[k]) - c[l];
+      const V x = c[i] + a0[k] * s.e[k] + (side * h0[k]) * perp(s.e[k]) - c[l];
       if (!(dot(x, x) > R[l] * R[l] * (1 + 1e-9))) return false;
     }
-    area += 0.5 * (R[i] * R[i] * fast_atan2(h0, a0) + R[j] * R[j] * fast_atan2(h0, D - a0) -
-                   D * h0);
+  }
+  double area = 0.5 * a2;
+  for (int i = 0; i < 3; ++i) {
+    const V u = c[(i + 1) % 3] - c[i], w = c[(i + 2) % 3] - c[i];
+    area -= 0.5 * R[i] * R[i] * fast_atan2(cross(u, w), dot(u, w));
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!s.has_x[k]) continue;
+    const int i = k, j = (k + 1) % 3;
+    area += 0.5 * (R[i] * R[i] * fast_atan2(h0[k], a0[k]) +
+                   R[j] * R[j] * fast_atan2(h0[k], s.D[k] - a0[k]) - s.D[k] * h0[k]);
   }
   *out = area;
   return true;
