@@ -10,6 +10,7 @@ for the invariances and the continuity the physics demands.
 import doctest
 import importlib
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -414,6 +415,41 @@ def test_void_area_against_monte_carlo():
     assert abs(t.void_area - est) < 4 * err
 
 
+def _monte_carlo_void(centres, radii, n, rng):
+    """Void area of the triangle of `centres` outside the discs, and its standard error."""
+    lo, hi = centres.min(0), centres.max(0)
+    pts = rng.uniform(lo, hi, size=(n, 2))
+    tri = centres if cross2(centres[1] - centres[0], centres[2] - centres[0]) > 0 else centres[::-1]
+    inside = np.ones(n, bool)
+    for k in range(3):
+        a, b = tri[k], tri[(k + 1) % 3]
+        inside &= cross2(b - a, pts - a) > 0
+    for c, r in zip(centres, radii, strict=True):
+        inside &= np.sum((pts - c) ** 2, axis=1) > r * r
+    box = np.prod(hi - lo)
+    p = inside.mean()
+    return p * box, math.sqrt(p * (1 - p) / n) * box
+
+
+def test_void_area_continuous_as_a_circle_crosses_the_opposite_edge():
+    # Circle 2 grows through the long edge c0-c1 (at distance 1 from it, R2 = 1), which
+    # turns its part of the triangle from a corner sector into a sector cut by that edge.
+    centres = np.array([[0.0, 0.0], [4.0, 0.0], [2.0, 1.0]])
+    r2 = np.linspace(0.8, 1.3, 501)
+    sec = sections_from_circles(
+        np.repeat(centres[None], r2.size, 0), np.column_stack([np.full((r2.size, 2), 0.5), r2])
+    )
+    area = _core.entry_radii(sec, np.zeros(r2.size), 1, True)["void_area"]
+    # dA/dR2 = -(length of circle 2's arc on the void boundary), at most R2 * (angle at c2).
+    angle2 = math.pi - 2 * math.atan2(1.0, 2.0)
+    assert np.all(np.diff(area) <= 1e-15)
+    assert np.all(-np.diff(area) <= r2[1:] * angle2 * (r2[1] - r2[0]) * (1 + 1e-9))
+    rng = np.random.default_rng(5)
+    for k in (100, 400):  # R2 = 0.9 (corner sector) and 1.2 (cut by the edge)
+        est, err = _monte_carlo_void(centres, [0.5, 0.5, r2[k]], 200_000, rng)
+        assert abs(area[k] - est) < 4 * err
+
+
 # ---- bad input --------------------------------------------------------------------------------
 
 
@@ -473,3 +509,29 @@ def test_sigma_must_be_positive():
     t = entry_radius(EQUILATERAL, [1.0, 1.0, 1.0])
     with pytest.raises(ValueError, match="sigma"):
         t.entry_pressure(-0.07)
+
+
+# ---- regression against the stored results of the reference kernel -------------------------
+
+
+def test_kernel_reproduces_stored_reference_results():
+    """The kernel's results on 3000 stored sections equal those of the reference version.
+
+    tests/data/entry_radius_reference.npz holds 3000 random sections (three circles from
+    overlapping to gapped, at millimetre and unit scale, in both orientations; two circles on
+    a wall; one circle in a wall corner; all under random rigid motions; theta from 0 to
+    85 degrees) and the results the kernel of commit 7ee1466 gave for them. That kernel was
+    checked by the tests above; any faster version must reproduce it to round-off.
+    """
+    ref = np.load(Path(__file__).parent / "data" / "entry_radius_reference.npz")
+    out = _core.entry_radii(ref["sections"], ref["theta"], 1, True)
+    assert np.array_equal(out["status"], ref["status"])
+    assert set(np.unique(ref["status"])) == {0, 1, 2, 3, 4}
+    for name in ("r_entry", "r_inscribed", "void_area"):
+        np.testing.assert_allclose(out[name], ref[name], rtol=1e-10, atol=0, err_msg=name)
+    # A_n and the lengths: conditioned to sqrt(machine epsilon) at r_min (see above).
+    rtol = np.where(np.isin(ref["status"], (1, 3)), 1e-6, 1e-9)
+    for name in ("r_min", "area_nw", "length_nw", "length_ns"):
+        want, got = ref[name], out[name]
+        same = np.abs(got - want) <= rtol * np.abs(want)
+        assert np.all(same | (np.isnan(got) & np.isnan(want))), name

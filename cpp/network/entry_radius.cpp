@@ -47,6 +47,7 @@ struct Section {
   int kind[3];    // pair k = (k, k+1)
   V e[3];         // CC: unit vector c_i -> c_j
   double D[3];    // CC: centre distance
+  double inv_2D[3];  // CC: 1 / (2 D)
   double hgt[3];  // CL / LC: height of the circle's centre above the line
   V w[3];         // right of the pair's edge: from the meniscus towards its corner
   V v[3];         // LL: n_i . v = n_j . v = 1
@@ -58,6 +59,48 @@ struct Section {
 };
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+
+/// atan(lo / hi) for 0 <= lo <= hi, hi > 0: Moshier's Cephes reduction and
+/// degree 4/5 rational minimax approximation (peak relative error 2.6e-18
+/// before rounding), so the result is within about an ulp of the correctly
+/// rounded one. Several times faster than libm's atan2, which was a third of
+/// the kernel's time, and the same on every platform (only +, *, / and
+/// comparisons).
+inline double atan_ratio(double lo, double hi) {
+  double base = 0, corr = 0, a;
+  if (lo > 0.66 * hi) {
+    // atan(t) = pi/4 + atan((t - 1) / (t + 1)), in one division.
+    base = 0.25 * kPi;
+    corr = 0.5 * 6.123233995736765886130e-17;  // pi/4 - double(pi/4)
+    a = (lo - hi) / (lo + hi);
+  } else {
+    a = lo / hi;
+  }
+  const double z = a * a;
+  const double p =
+      (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z -
+        7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z -
+      6.485021904942025371773e1;
+  const double q =
+      ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
+        4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z +
+      1.945506571482613964425e2;
+  return base + (a + a * (z * p / q) + corr);
+}
+
+/// atan2(y, x) for finite arguments, with the signs and the exact values at the
+/// axes (0, +-pi/2, +-pi, and -pi for y = -0, x < 0) of std::atan2.
+inline double fast_atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  double t;
+  if (ax >= ay) {
+    t = ax == 0 ? 0 : atan_ratio(ay, ax);
+  } else {
+    t = 0.5 * kPi - atan_ratio(ax, ay);
+  }
+  if (std::signbit(x)) t = kPi - t;
+  return std::signbit(y) ? -t : t;
+}
 
 V foot(V c, V p, V n) { return c - dot(n, c - p) * n; }
 
@@ -94,20 +137,21 @@ void check_solids(const ThroatSection& s) {
   int lines = 0;
   for (int i = 0; i < 3; ++i) {
     const Solid2& a = s.solid[i];
-    const std::string who = "solid " + std::to_string(i);
+    // Built only on failure: a string per solid was a few per cent of the kernel.
+    auto who = [i] { return "solid " + std::to_string(i); };
     if (!std::isfinite(a.x) || !std::isfinite(a.y))
-      fail(who + " has a non-finite position; give finite coordinates in metres");
+      fail(who() + " has a non-finite position; give finite coordinates in metres");
     if (a.is_line) {
       ++lines;
       if (!std::isfinite(a.nx) || !std::isfinite(a.ny))
-        fail(who + " (wall) has a non-finite normal; give a finite unit normal");
-      const double len = std::hypot(a.nx, a.ny);
-      if (std::fabs(len - 1.0) > 1e-9)
-        fail(who + " (wall) normal has length " + std::to_string(len) +
+        fail(who() + " (wall) has a non-finite normal; give a finite unit normal");
+      const double len = std::sqrt(a.nx * a.nx + a.ny * a.ny);  // finite, near 1: no hypot
+      if (!(std::fabs(len - 1.0) <= 1e-9))
+        fail(who() + " (wall) normal has length " + std::to_string(len) +
              "; give a unit normal pointing into the void");
     } else {
       if (!std::isfinite(a.r) || !(a.r > 0))
-        fail(who + " (circle) radius must be finite and > 0, got " + std::to_string(a.r));
+        fail(who() + " (circle) radius must be finite and > 0, got " + std::to_string(a.r));
     }
   }
   if (lines == 3) fail("a throat section needs at least one circle; three walls were given");
@@ -116,8 +160,11 @@ void check_solids(const ThroatSection& s) {
     for (int j = i + 1; j < 3; ++j) {
       const Solid2& b = s.solid[j];
       if (!a.is_line && !b.is_line) {
-        const double d = std::hypot(b.x - a.x, b.y - a.y);
-        if (!(d > std::max(a.r, b.r)))
+        const double dx = b.x - a.x, dy = b.y - a.y, rmax = std::max(a.r, b.r);
+        // sqrt, not hypot (slower): packing coordinates in metres neither
+        // overflow nor underflow when squared.
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (!(d > rmax))
           fail("the centre of circle " + std::to_string(d < a.r ? j : i) +
                " lies inside circle " + std::to_string(d < a.r ? i : j) +
                "; such overlaps are not a valid packing, separate the spheres");
@@ -186,7 +233,7 @@ Section prepare(const ThroatSection& raw, double theta) {
     const Solid2& a = raw.solid[i];
     s.line[i] = a.is_line;
     if (a.is_line) {
-      const double len = std::hypot(a.nx, a.ny);
+      const double len = std::sqrt(a.nx * a.nx + a.ny * a.ny);
       s.n[i] = {a.nx / len, a.ny / len};
       s.p[i] = inv * (V{a.x, a.y} - shift);
     } else {
@@ -203,6 +250,7 @@ Section prepare(const ThroatSection& raw, double theta) {
       s.kind[k] = kCC;
       const V d = s.c[j] - s.c[i];
       s.D[k] = norm(d);
+      s.inv_2D[k] = 0.5 / s.D[k];
       s.e[k] = (1.0 / s.D[k]) * d;
       s.w[k] = {s.e[k].y, -s.e[k].x};
       if (s.D[k] < s.R[i] + s.R[j]) {
@@ -252,9 +300,13 @@ struct Eval {
 /// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
 Eval evaluate(const Section& s, double r) {
   const double delta = r * s.ct, rs = r * s.st;
-  double d[3];
-  for (int i = 0; i < 3; ++i)
-    d[i] = s.line[i] ? 0 : std::sqrt(s.R[i] * s.R[i] + r * r + 2 * s.R[i] * delta);
+  // Only the squared distances d_i^2 from the grain centres to the meniscus
+  // centres are needed (no square root), and their reciprocals once each.
+  double d2[3], inv_d2[3];
+  for (int i = 0; i < 3; ++i) {
+    d2[i] = s.line[i] ? 0 : s.R[i] * s.R[i] + r * r + 2 * s.R[i] * delta;
+    inv_d2[i] = s.line[i] ? 0 : 1.0 / d2[i];
+  }
   V pc[3], qc[3];  // pc[i]: contact on solid i of meniscus (i, i+1); qc[j]: of (j-1, j)
   double a2 = 0, lnw = 0;
   for (int k = 0; k < 3; ++k) {
@@ -262,20 +314,20 @@ Eval evaluate(const Section& s, double r) {
     V m;
     switch (s.kind[k]) {
       case kCC: {
-        const double a = (d[i] * d[i] - d[j] * d[j] + s.D[k] * s.D[k]) / (2 * s.D[k]);
-        const double h = std::sqrt(std::max(0.0, d[i] * d[i] - a * a));
+        const double a = (d2[i] - d2[j] + s.D[k] * s.D[k]) * s.inv_2D[k];
+        const double h = std::sqrt(std::max(0.0, d2[i] - a * a));
         m = s.c[i] + a * s.e[k] + h * perp(s.e[k]);
         break;
       }
       case kCL: {
         const double dz = s.hgt[k] - delta;
-        const double t = std::sqrt(std::max(0.0, d[i] * d[i] - dz * dz));
+        const double t = std::sqrt(std::max(0.0, d2[i] - dz * dz));
         m = s.c[i] - dz * s.n[j] - t * perp(s.n[j]);
         break;
       }
       case kLC: {
         const double dz = s.hgt[k] - delta;
-        const double t = std::sqrt(std::max(0.0, d[j] * d[j] - dz * dz));
+        const double t = std::sqrt(std::max(0.0, d2[j] - dz * dz));
         m = s.c[j] - dz * s.n[i] + t * perp(s.n[i]);
         break;
       }
@@ -287,19 +339,21 @@ Eval evaluate(const Section& s, double r) {
     // for the second); closed forms of the circle-circle intersection.
     V p, q;
     if (!s.line[i]) {
-      const V u = (1.0 / d[i]) * (m - s.c[i]);
-      p = s.c[i] + (s.R[i] * (s.R[i] + delta) / d[i]) * u - (s.R[i] * rs / d[i]) * perp(u);
+      const V u = m - s.c[i];
+      const double g = s.R[i] * inv_d2[i];
+      p = s.c[i] + (g * (s.R[i] + delta)) * u - (g * rs) * perp(u);
     } else {
       p = m - delta * s.n[i] - rs * perp(s.n[i]);
     }
     if (!s.line[j]) {
-      const V u = (1.0 / d[j]) * (m - s.c[j]);
-      q = s.c[j] + (s.R[j] * (s.R[j] + delta) / d[j]) * u + (s.R[j] * rs / d[j]) * perp(u);
+      const V u = m - s.c[j];
+      const double g = s.R[j] * inv_d2[j];
+      q = s.c[j] + (g * (s.R[j] + delta)) * u + (g * rs) * perp(u);
     } else {
       q = m - delta * s.n[j] + rs * perp(s.n[j]);
     }
     const V pm = p - m, qm = q - m;
-    double beta = std::atan2(cross(pm, qm), dot(pm, qm));
+    double beta = fast_atan2(cross(pm, qm), dot(pm, qm));
     // A meniscus of nearly pi (a gap just bridged, theta = 0) is positive when
     // it faces the corner; atan2 alone cannot tell +pi from -pi.
     if (beta < -0.5 * kPi && cross(pm, s.w[k]) > 0) beta += 2 * kPi;
@@ -319,7 +373,7 @@ Eval evaluate(const Section& s, double r) {
     const V p = pc[i], q = qc[i];
     if (!s.line[i]) {
       const V pr = p - s.c[i], qr = q - s.c[i];
-      const double phi = std::atan2(cross(pr, qr), dot(pr, qr));
+      const double phi = fast_atan2(cross(pr, qr), dot(pr, qr));
       lns += s.R[i] * phi;
       a2 += -s.R[i] * s.R[i] * phi + cross(s.c[i], p - q);
       valid = std::min(valid, s.R[i] * phi);
@@ -443,7 +497,63 @@ bool strictly_inside_polygon(const Section& s, V x) {
   return true;
 }
 
+/// Void area of three circles at the corners of their centres' triangle T by
+/// inclusion-exclusion, |T| - sum |T & D_i| + sum |T & D_i & D_j|, with eight
+/// atan2 at most. Valid, and used, only when every disc meets T in its corner
+/// sector (it does not reach the opposite edge), every overlap of two discs
+/// meets T in the half lens on T's side of their edge (it does not cross the
+/// other two edges) and no three discs share a point; returns false otherwise
+/// (the general construction below then handles it). These hold in dense
+/// packings for nearly all throats.
+bool void_area_three_circles(const Section& s, double* out) {
+  if (s.line[0] || s.line[1] || s.line[2]) return false;
+  const V* c = s.c;
+  const double* R = s.R;
+  const double a2 = cross(c[1] - c[0], c[2] - c[0]);  // twice |T|, > 0
+  // All conditions first, so that a section that fails them costs no atan2.
+  // Distance from c_i to the opposite edge (pair i+1 joins c_{i+1}, c_{i+2}): a2 / D_{i+1}.
+  for (int i = 0; i < 3; ++i)
+    if (!(a2 > R[i] * s.D[(i + 1) % 3] * (1 + 1e-9))) return false;
+  double a0[3], h0[3];
+  for (int k = 0; k < 3; ++k) {
+    if (!s.has_x[k]) continue;
+    const int i = k, j = (k + 1) % 3, l = (k + 2) % 3;
+    // The half lens stays inside T when the radius of disc i along edge (i, l)
+    // misses disc j, and the radius of disc j along edge (j, l) misses disc i.
+    auto misses = [&](int from, V dir, int disc) {
+      const V f = c[disc] - c[from];
+      const double t = std::min(std::max(dot(f, dir), 0.0), R[from]);
+      const V g = f - t * dir;
+      return dot(g, g) > R[disc] * R[disc] * (1 + 1e-9);
+    };
+    if (!misses(i, -1.0 * s.e[l], j) || !misses(j, s.e[j], i)) return false;
+    const double D = s.D[k];
+    a0[k] = (R[i] * R[i] - R[j] * R[j] + D * D) * s.inv_2D[k];
+    h0[k] = std::sqrt(std::max(0.0, R[i] * R[i] - a0[k] * a0[k]));
+    // No common point of three discs: neither crossing point of discs i, j in disc l.
+    for (double side : {1.0, -1.0}) {
+      const V x = c[i] + a0[k] * s.e[k] + (side * h0[k]) * perp(s.e[k]) - c[l];
+      if (!(dot(x, x) > R[l] * R[l] * (1 + 1e-9))) return false;
+    }
+  }
+  double area = 0.5 * a2;
+  for (int i = 0; i < 3; ++i) {
+    const V u = c[(i + 1) % 3] - c[i], w = c[(i + 2) % 3] - c[i];
+    area -= 0.5 * R[i] * R[i] * fast_atan2(cross(u, w), dot(u, w));
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!s.has_x[k]) continue;
+    const int i = k, j = (k + 1) % 3;
+    area += 0.5 * (R[i] * R[i] * fast_atan2(h0[k], a0[k]) +
+                   R[j] * R[j] * fast_atan2(h0[k], s.D[k] - a0[k]) - s.D[k] * h0[k]);
+  }
+  *out = area;
+  return true;
+}
+
 double void_area(const Section& s) {
+  double fast;
+  if (void_area_three_circles(s, &fast)) return fast;
   double a2 = 0;
   // Polygon edges, outside every disc.
   for (int k = 0; k < s.nv; ++k) {
@@ -520,7 +630,7 @@ double void_area(const Section& s) {
       const V mid = len > 1e-9 * R ? (dkey < 2 ? R / len : -R / len) * u : perp(b0.p);
       const V x = c + mid;
       if (!strictly_inside_polygon(s, x) || in_any_disc(s, x, i)) continue;
-      double sweep = std::atan2(cross(b0.p, b1.p), dot(b0.p, b1.p));
+      double sweep = fast_atan2(cross(b0.p, b1.p), dot(b0.p, b1.p));
       if (sweep < 0 || (sweep == 0 && dkey > 2)) sweep += 2 * kPi;
       if (dkey < 1 && sweep > kPi) sweep = 0;  // coincident ends: round-off
       a2 += -R * R * sweep + cross(c, b0.p - b1.p);
@@ -621,7 +731,7 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
   double rc;
   int status;
   Eval ev_out{};
-  bool have_ev = false;  // ev_out already holds the NW domain at rc
+  bool have_ev = false;  // ev_out already holds the NW domain at rc (status 0: within 1e-11)
   if (r_min >= r_ins) {
     rc = r_ins;
     status = 3;
@@ -637,12 +747,18 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     // leave it (r_min: status 1 or 3; r_inscribed: status 2). With every pair
     // touching or overlapping, H(lo) ~ void area > 0 is known without one.
     // First guess: r_c / r_inscribed of three equal touching circles, which
-    // grows with theta.
-    const double f = std::min(0.99, 0.57 + 0.43 * (1 - s.ct));
+    // grows with theta: a quartic in x = 1 - cos(theta) through this kernel's
+    // own values for theta in [0, 62] degrees (within 5e-4; status 2 beyond).
+    // Only the number of steps depends on it (3.3 evaluations a section on
+    // average in dense packings), not the root. When gaps are open, starting
+    // at f r_inscribed rather than above r_min keeps the guess as good.
+    const double x = 1 - s.ct;
+    const double f = std::min(
+        0.99, (((1.99324714 * x - 0.83303547) * x + 0.75327839) * x + 0.3226274) * x + 0.57105031);
     double a = lo, b = r_ins;
     bool a_known = r_min == 0, b_known = false;
     double g_lo = std::numeric_limits<double>::quiet_NaN();  // validity at lo, if known
-    double r = lo + f * (r_ins - lo);
+    double r = std::max(f * r_ins, lo + 0.01 * (r_ins - lo));
     Eval ev = evaluate(s, r);
     rc = -1;
     status = 0;
@@ -671,8 +787,15 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     update(h);
     for (int it = 0; it < 100 && rc < 0; ++it) {
       double rn = ev.area / (ev.lnw + ev.lns * s.ct);
-      // The Newton step is the error of r: stop when it is round-off.
-      if (std::fabs(rn - r) <= 1e-12 * r || b - a <= tol) {
+      // The Newton step rn - r is the error of r, and the error of rn is
+      // about its square (below 1e-21 relative here): take rn as the root.
+      // This saves the evaluation that would only confirm it; the NW domain
+      // described is the one at r, within 1e-11 relative of r_entry.
+      if (std::fabs(rn - r) <= 1e-11 * r) {
+        rc = rn;
+        break;
+      }
+      if (b - a <= tol) {
         rc = r;
         break;
       }
