@@ -30,6 +30,7 @@ add_library(tetrapore_core STATIC
   cpp/network/ball_polyhedron.cpp
   cpp/network/pore_geometry.cpp
   cpp/network/throat_geometry.cpp
+  cpp/network/network_topology.cpp
   cpp/network/entry_radius.cpp
   cpp/displacement/drainage.cpp
   cpp/packing/dem.cpp)

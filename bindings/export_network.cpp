@@ -3,10 +3,12 @@
 #include <nanobind/ndarray.h>
 
 #include <cstring>
+#include <stdexcept>
 
 #include "arrays.h"
 #include "cgal/regular_triangulation.h"
 #include "network/pore_geometry.h"
+#include "network/network_topology.h"
 #include "network/throat_geometry.h"
 
 namespace nb = nanobind;
@@ -81,6 +83,21 @@ nb::tuple throat_geometry(CPoints centres, CDoubles radii, CBox box,
                         to_numpy(std::move(g.r_entry), {t}));
 }
 
+nb::tuple network_topology(CCells cells, CCells neighbours) {
+  const std::size_t m = cells.shape(0);
+  if (neighbours.shape(0) != m) throw std::invalid_argument("cells and neighbours differ in length");
+  tetrapore::NetworkTopology t;
+  {
+    nb::gil_scoped_release release;
+    t = tetrapore::network_topology(as_cells(cells), as_cells(neighbours),
+                                    static_cast<std::int64_t>(m));
+  }
+  const std::size_t n = t.throat_pores.size() / 2;
+  return nb::make_tuple(to_numpy(std::move(t.throat_pores), {n, 2}),
+                        to_numpy(std::move(t.throat_vertices), {n, 3}),
+                        to_numpy(std::move(t.pore_walls), {m}));
+}
+
 }  // namespace
 
 void export_network(nb::module_& m) {
@@ -91,6 +108,8 @@ void export_network(nb::module_& m) {
   m.def("pore_geometry", &pore_geometry, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("cells"), nb::arg("threads") = 0,
         "Per cell: region volume (M,), void volume (M,), region centroid (M,3), is_pore (M,) uint8.");
+  m.def("network_topology", &network_topology, nb::arg("cells"), nb::arg("neighbours"),
+        "Throats (T,2) and their facet vertices (T,3), and pore wall bits (M,) uint8.");
   m.def("throat_geometry", &throat_geometry, nb::arg("centres"), nb::arg("radii"),
         nb::arg("box"), nb::arg("facets"), nb::arg("theta"), nb::arg("threads") = 0,
         "Per facet (T,3): void area (T,), inscribed radius (T,), MS-P entry radius (T,); "

@@ -133,32 +133,21 @@ class PoreNetwork:
 
         # Cells that bound nothing in the box (only walls) are not pores.
         keep = is_pore.astype(bool)
-        new_id = np.full(len(cells) + 1, -1, dtype=np.int64)  # last slot maps -1 -> -1
-        new_id[np.nonzero(keep)[0]] = np.arange(int(keep.sum()))
-        cells, neighbours = cells[keep], new_id[neighbours[keep]]
-        m = len(cells)
-        owner = np.repeat(np.arange(m), 4)
-        other = neighbours.ravel()
-        facet = (other > owner).nonzero()[0]
-        throat_pores = np.column_stack([owner[facet], other[facet]])
-        # The facet opposite vertex k holds the other three vertices, in order.
-        opposite = facet % 4
-        keep_cols = np.array([[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]])[opposite]
-        throat_vertices = np.ascontiguousarray(
-            np.take_along_axis(cells[owner[facet]], keep_cols, axis=1)
-        )
+        if not keep.all():
+            new_id = np.full(len(cells) + 1, -1, dtype=np.int64)  # last slot maps -1 -> -1
+            new_id[np.nonzero(keep)[0]] = np.arange(int(keep.sum()))
+            cells, neighbours = cells[keep], new_id[neighbours[keep]]
+            region, void, centroid = region[keep], void[keep], centroid[keep]
+        throat_pores, throat_vertices, walls = _core.network_topology(cells, neighbours)
         area, r_in, r_entry = _core.throat_geometry(c, r, box, throat_vertices, theta, threads)
         t3 = time.perf_counter()
 
-        walls = np.zeros(m, dtype=np.uint8)
-        for code in range(1, 7):
-            walls |= np.any(cells == -code, axis=1).astype(np.uint8) << (code - 1)
         arrays = {
             "pore_vertices": cells,
             "pore_neighbours": neighbours,
-            "pore_region_volume": region[keep],
-            "pore_void_volume": void[keep],
-            "pore_centroid": centroid[keep],
+            "pore_region_volume": region,
+            "pore_void_volume": void,
+            "pore_centroid": centroid,
             "pore_walls": walls,
             "throat_pores": throat_pores,
             "throat_vertices": throat_vertices,
