@@ -10,6 +10,7 @@ Each size runs in a fresh process that loads the graph from disk, so the peak
 memory (VmHWM) is that of the drainage on top of its input arrays.
 
     python benchmarks/bench_drainage.py [--pores 6.5e4 6.5e5 6.5e6] [--networks NET.npz ...]
+                                        [--spheres 1e5 1e6]
 
 ``--networks`` also drains real networks saved with `PoreNetwork.save` (e.g.
 of bench_network's ``dense_packing(n)``, pores numbered along a Morton curve).
@@ -72,7 +73,13 @@ def run_one(path: str, real: bool = False) -> dict:
     import tetrapore as tp
 
     if real:
-        net = tp.PoreNetwork.load(path)
+        if path.startswith("spheres:"):
+            sys.path.insert(0, str(Path(__file__).parent))
+            from bench_network import dense_packing
+
+            net = tp.PoreNetwork.from_packing(dense_packing(int(float(path[8:]))))
+        else:
+            net = tp.PoreNetwork.load(path)
         net.entry_pressure(0.0728, 0.0)
         return _drain(tp, net)
     with np.load(path) as z:
@@ -115,6 +122,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pores", nargs="+", type=float, default=[6.5e4, 6.5e5, 6.5e6])
     ap.add_argument("--networks", nargs="*", default=[], help="saved PoreNetwork .npz files")
+    ap.add_argument(
+        "--spheres",
+        nargs="*",
+        type=float,
+        default=[],
+        help="also drain the networks of bench_network's dense packings of N spheres",
+    )
     ap.add_argument("--one", help=argparse.SUPPRESS)
     ap.add_argument("--real", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -132,6 +146,7 @@ def main(argv=None):
     print("|---|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         jobs = [(None, mt) for mt in args.pores] + [(p, None) for p in args.networks]
+        jobs += [(f"spheres:{n:g}", None) for n in args.spheres]
         for real_path, mt in jobs:
             path = real_path or str(Path(tmp) / "g.npz")
             if real_path is None:
