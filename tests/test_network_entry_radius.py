@@ -394,27 +394,6 @@ def test_pressure_continuous_and_monotone_as_a_gap_opens(deg):
 # ---- void area -------------------------------------------------------------------------------
 
 
-def test_void_area_against_monte_carlo():
-    rng = np.random.default_rng(99)
-    centres = np.array([[0.0, 0.0], [1.7, 0.2], [0.6, 1.6]])
-    radii = np.array([1.0, 0.85, 0.9])  # every pair overlaps
-    t = entry_radius(centres, radii)
-    n = 400_000
-    lo, hi = centres.min(0), centres.max(0)
-    pts = rng.uniform(lo, hi, size=(n, 2))
-    tri = centres if cross2(centres[1] - centres[0], centres[2] - centres[0]) > 0 else centres[::-1]
-    inside = np.ones(n, bool)
-    for k in range(3):
-        a, b = tri[k], tri[(k + 1) % 3]
-        inside &= cross2(b - a, pts - a) > 0
-    for c, r in zip(centres, radii, strict=True):
-        inside &= np.sum((pts - c) ** 2, axis=1) > r * r
-    box = np.prod(hi - lo)
-    p = inside.mean()
-    est, err = p * box, math.sqrt(p * (1 - p) / n) * box
-    assert abs(t.void_area - est) < 4 * err
-
-
 def _monte_carlo_void(centres, radii, n, rng):
     """Void area of the triangle of `centres` outside the discs, and its standard error."""
     lo, hi = centres.min(0), centres.max(0)
@@ -429,6 +408,14 @@ def _monte_carlo_void(centres, radii, n, rng):
     box = np.prod(hi - lo)
     p = inside.mean()
     return p * box, math.sqrt(p * (1 - p) / n) * box
+
+
+def test_void_area_against_monte_carlo():
+    rng = np.random.default_rng(99)
+    centres = np.array([[0.0, 0.0], [1.7, 0.2], [0.6, 1.6]])
+    radii = np.array([1.0, 0.85, 0.9])  # every pair overlaps
+    est, err = _monte_carlo_void(centres, radii, 400_000, rng)
+    assert abs(entry_radius(centres, radii).void_area - est) < 4 * err
 
 
 def test_void_area_continuous_as_a_circle_crosses_the_opposite_edge():
