@@ -19,9 +19,6 @@ constexpr int wall_axis(std::int64_t code) { return static_cast<int>((-code - 1)
 constexpr int wall_side(std::int64_t code) { return static_cast<int>((-code - 1) % 2); }
 constexpr bool is_wall(std::int64_t vertex) { return vertex < 0; }
 
-/// Outward unit normal component of a wall along its axis (-1 low, +1 high).
-constexpr double wall_outward(std::int64_t code) { return wall_side(code) == 0 ? -1.0 : 1.0; }
-
 /// Signed distance from coordinate x (along the wall's axis) into the box.
 inline double wall_depth(const Box& box, std::int64_t code, const double* p) {
   const int a = wall_axis(code);

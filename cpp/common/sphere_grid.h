@@ -12,7 +12,7 @@ class SphereGrid {
  public:
   /// Cells of side `cell` (m) over the bounding box of the centres; the grid
   /// is capped at about 8 cells a sphere so memory stays O(N).
-  SphereGrid(const double* centres, std::int64_t n, double cell) : centres_(centres) {
+  SphereGrid(const double* centres, std::int64_t n, double cell) {
     for (int a = 0; a < 3; ++a) lo_[a] = hi_[a] = n > 0 ? centres[a] : 0.0;
     for (std::int64_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a) {
@@ -56,10 +56,6 @@ class SphereGrid {
         }
   }
 
-  /// Grid coordinate of sphere i along axis a.
-  std::int64_t cell_of(std::int64_t i, int a) const { return coord(centres_[3 * i + a], a); }
-  std::int64_t dim(int a) const { return dims_[a]; }
-
  private:
   std::int64_t coord(double x, int a) const {
     const double c = std::floor((x - lo_[a]) * inv_[a]);
@@ -70,7 +66,6 @@ class SphereGrid {
     return (z * dims_[1] + y) * dims_[0] + x;
   }
 
-  const double* centres_;
   double lo_[3], hi_[3], inv_[3];
   std::int64_t dims_[3];
   std::vector<std::int64_t> start_, order_;
