@@ -193,3 +193,25 @@ def test_tiny_packings_work(n):
     net, region_err, void_err = closure(packing)
     assert net.n_pores > 0 and net.n_throats > 0
     assert abs(region_err) < 1e-9 and abs(void_err) < 1e-9
+
+
+def test_spheres_crossing_the_walls():
+    # Spheres allowed to cross a wall by up to 5 % of their radius: the exact
+    # solid of the pore regions (clipped by the wall planes) must equal the
+    # packing's solid volume (sphere minus cap beyond each wall, minus lenses).
+    rng = np.random.default_rng(21)
+    packing = random_packing(200, rng, overlap=1.05)
+    c, r = packing.centres.copy(), packing.radii.copy()
+    lo, hi = packing.box
+    near = np.argsort(np.minimum(c - lo, hi - c).min(axis=1))[:25]
+    for i in near:  # push each near-wall sphere so that it crosses its nearest wall by 4 %
+        axis = np.argmin(np.minimum(c[i] - lo, hi - c[i]))
+        low = c[i, axis] - lo[axis] < hi[axis] - c[i, axis]
+        c[i, axis] = lo[axis] + 0.96 * r[i] if low else hi[axis] - 0.96 * r[i]
+    crossing = tp.Packing(c, r, packing.box)
+    net = tp.PoreNetwork.from_packing(crossing)
+    box = crossing.box_volume
+    assert abs(net.pore_region_volume.sum() / box - 1) < 1e-9
+    solid_exact = box - net.pore_void_volume.sum()
+    assert solid_exact == pytest.approx(crossing.solid_volume, rel=1e-9)
+    assert crossing.solid_volume < 4 / 3 * np.pi * np.sum(r**3)  # the caps were cut off
