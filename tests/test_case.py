@@ -13,6 +13,7 @@ def test_shipped_example_parses():
     case = Case.from_toml(ROOT / "examples" / "culligan2004.toml")
     assert case.runs == 100 and case.packing.psd == "culligan2004"
     assert case.packing.porosity == 0.41 and case.packing.box == 7.0e-3
+    assert case.packing.start_friction == 0.15
     assert case.drainage.sides == "open" and case.drainage.window_side == 5.0e-3
     assert case.drainage.sigma == 0.0728 and case.drainage.theta_deg == 0.0
     # The central 5 mm cube of a 7 mm box.
@@ -40,6 +41,7 @@ BASE = {"packing": {"n": 50}}
         ({"packing": {"n": 50, "box": 1e-3}}, r"packing: give exactly one of n"),
         ({"packing": {}}, r"packing: give exactly one of n"),
         ({"packing": {"box": -1.0}}, r"packing\.box: must be > 0"),
+        ({"packing": {"n": 5, "start_friction": -0.1}}, r"packing\.start_friction: must be >= 0"),
         ({"packing": {"box": [0, 0, 0, 1]}}, r"packing\.box: must be 6 numbers"),
         ({"packing": {"n": 5, "psd": 3}}, r"packing\.psd: must be a built-in name"),
         ({"packing": {"n": 5, "psd": [[1.0, 1e-3]]}}, r"packing\.psd: must be 3 numbers"),

@@ -13,6 +13,7 @@ key says ``_deg``)::
     box = 7.0e-3            # cube side (m), or [x0, y0, z0, x1, y1, z1]; or give n instead
     # n = 800
     # friction = 0.3        # friction restored at the end of the DEM (optional)
+    # start_friction = 0.5  # friction at the start of the DEM's friction decrease (optional)
     # file = "pack.txt"     # read this packing instead of generating (runs must be 1)
 
     [drainage]
@@ -52,6 +53,7 @@ class PackingSpec:
     n: int | None = None
     box: float | tuple | None = None
     friction: float | None = None
+    start_friction: float | None = None
     file: str | None = None
 
 
@@ -135,7 +137,7 @@ def _drop_none(d):
 
 
 _TOP = {"name", "runs", "seed", "packing", "drainage", "output"}
-_PACKING = {"psd", "porosity", "n", "box", "friction", "file"}
+_PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
 _DRAINAGE = {"sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures"}
 _OUTPUT = {"p_star_grid"}
 
@@ -216,6 +218,9 @@ def _parse(data: dict, source: str) -> Case:
     friction = p.get("friction")
     if friction is not None:
         friction = number("packing.friction", friction, low=0)
+    start_friction = p.get("start_friction")
+    if start_friction is not None:
+        start_friction = number("packing.start_friction", start_friction, low=0)
 
     d = table(data.get("drainage", {}), "drainage", _DRAINAGE)
     sides = d.get("sides", "open")
@@ -259,7 +264,15 @@ def _parse(data: dict, source: str) -> Case:
         name=name,
         runs=runs,
         seed=seed,
-        packing=PackingSpec(psd=psd, porosity=porosity, n=n, box=box, friction=friction, file=file),
+        packing=PackingSpec(
+            psd=psd,
+            porosity=porosity,
+            n=n,
+            box=box,
+            friction=friction,
+            start_friction=start_friction,
+            file=file,
+        ),
         drainage=DrainageSpec(
             sides=sides,
             window=window,

@@ -53,6 +53,7 @@ def make_packing(case: Case, index: int):
         d = 2.0 * packing.radii
         return packing, float(np.sum(d**4) / np.sum(d**3))
     psd = NAMED[p.psd] if isinstance(p.psd, str) else GrainSizeDistribution(p.psd)
+    options = {} if p.start_friction is None else {"start_friction": p.start_friction}
     packing = generate_packing(
         psd,
         p.porosity,
@@ -62,6 +63,7 @@ def make_packing(case: Case, index: int):
         friction=p.friction,
         threads=1,
         progress=False,
+        **options,
     )
     return packing, psd.mean_diameter
 
