@@ -90,3 +90,16 @@ def test_cli_network(tmp_path, capsys):
     bad.write_text("1 2 3\n")
     assert main(["network", str(bad)]) == 1
     assert "needs 4 numbers" in capsys.readouterr().err
+
+
+def test_chunked_geometry_is_identical_and_shows_progress(monkeypatch, capsys):
+    from tetrapore.network import network as network_module
+
+    packing = random_packing(300, np.random.default_rng(8), overlap=1.03)
+    whole = tp.PoreNetwork.from_packing(packing, progress=False)
+    monkeypatch.setattr(network_module._Stages, "CHUNK", 97)  # many small chunks
+    chunked = tp.PoreNetwork.from_packing(packing, progress=True)
+    for name in network_module._ARRAYS:
+        np.testing.assert_array_equal(getattr(whole, name), getattr(chunked, name))
+    err = capsys.readouterr().err
+    assert "triangulating 300 spheres" in err and "throats" in err

@@ -9,6 +9,7 @@ Mayer-Stowe-Princen entry radius of its cross-section (SPEC 4.3).
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -97,7 +98,13 @@ class PoreNetwork:
     # -- construction -------------------------------------------------------
     @classmethod
     def from_packing(
-        cls, packing: Packing, *, theta: float = 0.0, degrees: bool = False, threads: int = 0
+        cls,
+        packing: Packing,
+        *,
+        theta: float = 0.0,
+        degrees: bool = False,
+        threads: int = 0,
+        progress: bool | None = None,
     ) -> PoreNetwork:
         """Build the network of a packing.
 
@@ -113,11 +120,16 @@ class PoreNetwork:
         threads : int, optional
             Worker threads for the geometry (0: all cores). The results do not
             depend on it.
+        progress : bool, optional
+            Show the progress of the geometry passes (tqdm if installed, else
+            lines on stderr); by default for packings of more than 1e5 spheres.
 
         Notes
         -----
         Triangulation O(N log N) (CGAL, sequential, spatially sorted), pore
-        geometry and throats O(N), memory O(N).
+        geometry and throats O(N), memory O(N). The geometry runs in chunks, so
+        Ctrl-C stops it within a chunk (one to two seconds); the triangulation
+        itself (about 7 s for 1e6 spheres) runs to its end first.
         """
         if not isinstance(packing, Packing):
             raise TypeError(f"from_packing needs a tetrapore.Packing, got {type(packing).__name__}")
@@ -125,10 +137,15 @@ class PoreNetwork:
         threads = check_threads(threads)
         box = np.ascontiguousarray(packing.box)
         c, r = packing.centres, packing.radii
+        bar = _Stages(packing.n > 100_000 if progress is None else bool(progress))
         t0 = time.perf_counter()
+        bar.say(f"triangulating {packing.n} spheres")
         cells, neighbours, hidden = _core.regular_triangulation(c, r, box)
         t1 = time.perf_counter()
-        region, void, centroid, is_pore = _core.pore_geometry(c, r, box, cells, threads)
+        parts = bar.chunks(
+            len(cells), "pores", lambda a, b: _core.pore_geometry(c, r, box, cells[a:b], threads)
+        )
+        region, void, centroid, is_pore = (np.concatenate(x) for x in zip(*parts, strict=True))
         t2 = time.perf_counter()
 
         # Cells that bound nothing in the box (only walls) are not pores.
@@ -139,7 +156,12 @@ class PoreNetwork:
             cells, neighbours = cells[keep], new_id[neighbours[keep]]
             region, void, centroid = region[keep], void[keep], centroid[keep]
         throat_pores, throat_vertices, walls = _core.network_topology(cells, neighbours)
-        area, r_in, r_entry = _core.throat_geometry(c, r, box, throat_vertices, theta, threads)
+        parts = bar.chunks(
+            len(throat_vertices),
+            "throats",
+            lambda a, b: _core.throat_geometry(c, r, box, throat_vertices[a:b], theta, threads),
+        )
+        area, r_in, r_entry = (np.concatenate(x) for x in zip(*parts, strict=True))
         t3 = time.perf_counter()
 
         arrays = {
@@ -274,6 +296,41 @@ class PoreNetwork:
         with np.load(Path(path)) as data:
             packing = Packing(data["centres"], data["radii"], data["box"])
             return cls(packing, {name: data[name] for name in _ARRAYS}, float(data["theta"]))
+
+
+class _Stages:
+    """Progress of the network build: a bar per geometry pass, run in chunks
+    so that Ctrl-C (KeyboardInterrupt) gets through between them."""
+
+    CHUNK = 4_000_000  # items a call: one to two seconds of work (each call rebuilds a grid)
+
+    def __init__(self, enabled: bool):
+        self.enabled, self.bar = enabled, None
+
+    def say(self, text: str) -> None:
+        if self.enabled:
+            print(f"network: {text}", file=sys.stderr, flush=True)
+
+    def chunks(self, n: int, what: str, work) -> list:
+        bar = None
+        if self.enabled:
+            try:
+                from tqdm import tqdm
+
+                bar = tqdm(total=n, desc=f"network {what}", unit=what[:-1], unit_scale=True)
+            except ImportError:
+                self.say(f"{what}: {n}")
+        out = []
+        try:
+            for a in range(0, max(n, 1), self.CHUNK):
+                b = min(n, a + self.CHUNK)
+                out.append(work(a, b))
+                if bar is not None:
+                    bar.update(b - a)
+        finally:
+            if bar is not None:
+                bar.close()
+        return out
 
 
 _ARRAYS = (
