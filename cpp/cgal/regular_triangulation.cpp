@@ -84,7 +84,9 @@ RegularTriangulation regular_triangulation(const double* centres, const double* 
   // Number the cells along a Morton curve of their spheres' mean centre: CGAL's
   // own order is scattered by memory reuse, and every later pass (volumes,
   // throats, drainage) walks neighbouring cells. O(M log M) for the sort.
-  std::vector<std::pair<std::uint64_t, Rt::Cell_handle>> order;
+  std::vector<Rt::Cell_handle> handles;
+  handles.reserve(rt.number_of_finite_cells());
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> order;  // (Morton key, CGAL order)
   order.reserve(rt.number_of_finite_cells());
   double scale[3];
   for (int a = 0; a < 3; ++a) scale[a] = ((1u << 21) - 1) / std::max(box.hi[a] - box.lo[a], 1e-300);
@@ -102,13 +104,13 @@ RegularTriangulation regular_triangulation(const double* centres, const double* 
       const double q = real ? (mean[a] / real - box.lo[a]) * scale[a] : 0.0;
       key |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0))) << a;
     }
-    order.emplace_back(key, c);
+    order.emplace_back(key, handles.size());
+    handles.push_back(c);
   }
-  // Ties keep CGAL's order (stable), so the numbering is deterministic.
-  std::stable_sort(order.begin(), order.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  // Ties are broken by CGAL's order, so the numbering is deterministic.
+  std::sort(order.begin(), order.end());
   std::int64_t index = 0;
-  for (auto& entry : order) entry.second->info() = index++;
+  for (auto& entry : order) handles[entry.second]->info() = index++;
   out.cells.resize(static_cast<std::size_t>(index));
   out.neighbours.resize(static_cast<std::size_t>(index));
   for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
