@@ -6,6 +6,7 @@ any array reaches the compiled core (which expects C-contiguous float64).
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -45,6 +46,25 @@ def positive_number(value, name: str, *, allow_zero: bool = False) -> float:
         bound = ">= 0" if allow_zero else "> 0"
         raise ValueError(f"{name} must be finite and {bound}, got {value!r}")
     return v
+
+
+def contact_angle(theta, *, degrees: bool = False) -> float:
+    """A contact angle in radians, checked to be in [0, 90) degrees.
+
+    The angle is measured through the wetting phase; 90 degrees or more
+    would make the "wetting" phase non-wetting, which primary drainage
+    (and the MS-P entry condition) does not describe.
+    """
+    if isinstance(theta, bool) or not isinstance(theta, numbers.Real):
+        raise ValueError(f"theta must be a real number, got {theta!r}")
+    value = math.radians(theta) if degrees else float(theta)
+    if not (math.isfinite(value) and 0.0 <= value < math.pi / 2):
+        unit = "degrees" if degrees else "radians, [0, pi/2)"
+        raise ValueError(
+            f"theta must be a contact angle in [0, 90) degrees ({unit}), got {theta!r}"
+            + ("" if degrees else "; pass an angle in degrees through math.radians")
+        )
+    return value
 
 
 def check_threads(threads) -> int:

@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import as_float_array, positive_number
+from tetrapore._validation import as_float_array, contact_angle, positive_number
 from tetrapore.displacement.result import (
     EXCLUDED,
     INVADED,
@@ -103,7 +103,7 @@ def drainage(
     """
     t0 = time.perf_counter()
     sigma = positive_number(sigma, "sigma (N/m)")
-    theta = _check_theta(theta)
+    theta = contact_angle(theta)
     sides = _check_choice(sides, "sides", ("open", "closed"))
     inlet = _check_choice(inlet, "inlet", ("high", "low"))
     if isinstance(axis, str):
@@ -241,18 +241,6 @@ def drainage(
         timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
         network=network,
     )
-
-
-def _check_theta(theta) -> float:
-    if isinstance(theta, bool) or not isinstance(theta, numbers.Real):
-        raise TypeError(f"theta must be a real number in radians, got {theta!r}")
-    theta = float(theta)
-    if not (0.0 <= theta < math.pi / 2):
-        raise ValueError(
-            f"theta must be in [0, pi/2) radians for a drainage (wetting phase displaced), "
-            f"got {theta!r}; convert degrees with math.radians"
-        )
-    return theta
 
 
 def _check_choice(value, name, choices):

@@ -47,13 +47,12 @@ microsecond per section, any number of threads with identical results).
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import as_float_array, positive_number
+from tetrapore._validation import as_float_array, contact_angle, positive_number
 
 __all__ = ["STATUS", "ThroatEntry", "entry_radius"]
 
@@ -210,7 +209,7 @@ def entry_radius(centres, radii, *, walls=(), theta=0.0, degrees=False) -> Throa
                 f"got shapes {point.shape} and {normal.shape}"
             )
         solids[0, k + w] = [1.0, point[0], point[1], 0.0, normal[0], normal[1]]
-    theta = _theta(theta, degrees)
+    theta = contact_angle(theta, degrees=degrees)
     out = _core.entry_radii(solids, np.array([theta]), 1, True)
     return ThroatEntry(
         **{name: float(out[name][0]) for name in _FLOAT_FIELDS}, status=int(out["status"][0])
@@ -226,16 +225,3 @@ _FLOAT_FIELDS = (
     "length_nw",
     "length_ns",
 )
-
-
-def _theta(theta, degrees: bool) -> float:
-    if isinstance(theta, bool) or not isinstance(theta, numbers.Real):
-        raise ValueError(f"theta must be a real number, got {theta!r}")
-    value = math.radians(theta) if degrees else float(theta)
-    if not (math.isfinite(value) and 0.0 <= value < math.pi / 2):
-        unit = "degrees, in [0, 90)" if degrees else "radians, in [0, pi/2)"
-        raise ValueError(
-            f"theta must be a contact angle in {unit}, got {theta!r}"
-            + ("" if degrees else " (pass degrees=True for an angle in degrees)")
-        )
-    return value

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import check_threads, positive_number
+from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.packing import Packing
 
 #: Wall codes used in `pore_vertices` and `throat_vertices` (negative ids).
@@ -32,17 +32,6 @@ def wall_bit(wall: str) -> int:
         return 1 << (-WALLS[wall] - 1)
     except KeyError:
         raise ValueError(f"unknown wall {wall!r}; use one of {', '.join(WALLS)}") from None
-
-
-def _theta_radians(theta, degrees: bool) -> float:
-    t = float(np.radians(theta) if degrees else theta)
-    if not np.isfinite(t) or not 0.0 <= t < np.pi / 2:
-        unit = "degrees" if degrees else "radians"
-        raise ValueError(
-            f"contact angle theta must be in [0, 90) degrees, got {theta!r} {unit}; "
-            "drainage needs a wetting phase (theta < 90 degrees)"
-        )
-    return t
 
 
 class PoreNetwork:
@@ -133,7 +122,7 @@ class PoreNetwork:
         """
         if not isinstance(packing, Packing):
             raise TypeError(f"from_packing needs a tetrapore.Packing, got {type(packing).__name__}")
-        theta = _theta_radians(theta, degrees)
+        theta = contact_angle(theta, degrees=degrees)
         threads = check_threads(threads)
         box = np.ascontiguousarray(packing.box)
         c, r = packing.centres, packing.radii
@@ -219,7 +208,7 @@ class PoreNetwork:
 
     def entry_radius(self, theta: float = 0.0, *, degrees: bool = False, threads: int = 0):
         """(T,) MS-P entry radii (m) at contact angle theta (radians unless degrees)."""
-        theta = _theta_radians(theta, degrees)
+        theta = contact_angle(theta, degrees=degrees)
         if theta == self.theta:
             return self.throat_entry_radius
         return _core.throat_geometry(
