@@ -7,16 +7,6 @@
 namespace tetrapore {
 namespace {
 
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline Vec3 axpy(double s, const Vec3& x, const Vec3& y) {
-  return {s * x[0] + y[0], s * x[1] + y[1], s * x[2] + y[2]};
-}
-inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-
 // Ball(0, R) intersected with the pyramid from the origin over the right
 // triangle F = (0,0,h), H = (d,0,h), X = (d,t,h), with h >= 0, d > 0, t >= 0.
 // In polar coordinates (s, phi) about F, the pyramid's column over a base

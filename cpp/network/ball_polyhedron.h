@@ -7,11 +7,9 @@
 // the ball (inside, cut by several faces, outside), so it holds for flat
 // tetrahedra whose spheres reach the opposite face.
 #pragma once
-#include <array>
+#include "common/vec3.h"
 
 namespace tetrapore {
-
-using Vec3 = std::array<double, 3>;
 
 /// A small convex polyhedron: vertices and outward-oriented face loops.
 struct Polyhedron {

@@ -9,9 +9,6 @@
 namespace tetrapore {
 namespace {
 
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 inline Vec3 point(const double* centres, std::int64_t i) {
   return {centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]};
 }
