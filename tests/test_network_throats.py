@@ -61,6 +61,8 @@ def test_walls_are_vertices_and_flags(fcc_net):
     for name, code in tp.network.WALLS.items():
         np.testing.assert_array_equal(fcc_net.touches(name), np.any(v == code, axis=1))
     assert fcc_net.touches("zmax").any() and fcc_net.touches("zmin").any()
+    # Dbar of P*, the mass-weighted mean diameter: 2R for equal spheres.
+    assert fcc_net.mean_diameter == pytest.approx(2.0, rel=1e-15)
     with pytest.raises(ValueError, match="unknown wall"):
         fcc_net.touches("top")
 
