@@ -1,9 +1,13 @@
 """The drainage engine against a literal brute-force simulation.
 
-The reference below invades one pore at a time (lowest entry pressure on the
-non-wetting front first, ties by lowest throat id) and redoes a breadth-first
+The reference below invades one event at a time and redoes a breadth-first
 search for the wetting clusters linked to the wetting reservoir after every
-single invasion: the definition of SPEC 5.2-5.3 taken word for word, O(N^2).
+single event: the definition of SPEC 5.2-5.3 with the tie rule of
+docs/model.md taken word for word, O(N^2). An event: the lowest threshold
+level among the throats of the non-wetting front, and every front throat of
+that level drains its pore, all at once. Levels: the sorted entry pressures
+split wherever two neighbours differ by more than tie_rtol of the larger;
+a level's pressure is its largest member.
 """
 
 from collections import deque
@@ -17,6 +21,25 @@ import tetrapore as tp
 from tetrapore.displacement import INVADED, TRAPPED
 
 INT, NW, W, EXC = 0, 1, 2, 3
+TIE_RTOL = 1e-9
+
+
+def threshold_levels(pe, rtol=TIE_RTOL):
+    """(level index, level pressure) of every throat; -1 and inf where Pe is inf."""
+    finite = np.isfinite(pe)
+    values = np.unique(pe[finite])
+    index, top, levels = [], [], -1
+    for k, v in enumerate(values):
+        if k == 0 or v - values[k - 1] > rtol * v:
+            levels += 1
+            top.append(v)
+        top[-1] = v
+        index.append(levels)
+    index = np.asarray(index, dtype=np.int64)
+    level = np.full(pe.shape[0], -1)
+    level[finite] = index[np.searchsorted(values, pe[finite])]
+    pressure = np.where(finite, np.asarray([*top, np.inf])[level], np.inf)
+    return level, pressure
 
 
 @dataclass
@@ -45,7 +68,12 @@ class FakeNetwork:
 
 
 def random_network(seed, m=300, k=4, ties=False):
-    """Random geometric graph in the unit cube (k nearest neighbours)."""
+    """Random geometric graph in the unit cube (k nearest neighbours).
+
+    ties: False, continuous entry pressures; True, exact ties (four values);
+    "near", the same four values each off by up to 1e-12 relative (ties of
+    one cause computed along different paths of round-off).
+    """
     rng = np.random.default_rng(seed)
     x = rng.random((m, 3))
     _, nb = cKDTree(x).query(x, k + 1)
@@ -54,6 +82,8 @@ def random_network(seed, m=300, k=4, ties=False):
     rng.shuffle(throats)
     t = throats.shape[0]
     pe = rng.integers(1, 5, t).astype(float) if ties else rng.uniform(100.0, 1000.0, t)
+    if ties == "near":
+        pe *= 1 + rng.uniform(-1e-12, 1e-12, t)
     pe[rng.random(t) < 0.05] = np.inf
     walls = np.zeros(m, dtype=np.uint8)
     for a in range(3):
@@ -81,6 +111,8 @@ class Brute:
         r = self.role
         self.open = np.isfinite(net.pe) & (r[self.a] != EXC) & (r[self.b] != EXC)
         self.pe = net.pe
+        # Levels of the thresholds that take part: open throats only.
+        self.level, self.level_pc = threshold_levels(np.where(self.open, net.pe, np.inf))
         self.adj = [[] for _ in range(net.n_pores)]
         for t in np.flatnonzero(self.open):
             self.adj[self.a[t]].append(self.b[t])
@@ -107,14 +139,16 @@ class Brute:
         target = np.where(ok_b, b, a)
         return ok_a | ok_b, target
 
-    def invade_one(self, linked, limit):
+    def invade_event(self, linked, limit):
+        """Every front throat of the lowest level drains its pore, all at once."""
         mask, target = self.candidates(linked)
-        mask &= self.pe <= limit
+        mask &= self.level_pc <= limit
         if not mask.any():
             return None
-        t = np.flatnonzero(mask)[np.argmin(self.pe[mask])]  # first = lowest id on ties
-        self.nw[target[t]] = True
-        return target[t], self.pe[t]
+        lowest = self.level[mask].min()
+        pores = np.unique(target[mask & (self.level == lowest)])
+        self.nw[pores] = True
+        return pores, self.level_pc[mask][self.level[mask] == lowest][0]
 
 
 def brute_continuous(net, sides):
@@ -128,12 +162,12 @@ def brute_continuous(net, sides):
     to_w = br.open & (br.role[br.a] == W) | br.open & (br.role[br.b] == W)
     while True:
         mask, _ = br.candidates(linked)
-        e1 = br.pe[mask].min() if mask.any() else np.inf
+        e1 = br.level_pc[mask].min() if mask.any() else np.inf
         nw_to_w = to_w & (br.nw[br.a] | br.nw[br.b])
-        e2 = br.pe[nw_to_w].min() if nw_to_w.any() else np.inf
+        e2 = br.level_pc[nw_to_w].min() if nw_to_w.any() else np.inf
         if np.isinf(bt) and np.isfinite(e2) and e2 <= e1:
             bt = max(pc, e2)
-        got = br.invade_one(linked, np.inf)
+        got = br.invade_event(linked, np.inf)
         if got is None:
             break
         q, pe = got
@@ -152,7 +186,7 @@ def brute_stepped(net, sides, pressures):
     for p in pressures:
         while True:
             linked = br.linked()
-            if br.invade_one(linked, p) is None:
+            if br.invade_event(linked, p) is None:
                 break
         trapped = (br.role == INT) & ~br.nw & ~linked
         states.append((br.nw & (br.role == INT), trapped))
@@ -165,7 +199,7 @@ def sw_of(net, res, nw_interior):
 
 
 CASES = [(s, sides, ties) for s in range(4) for sides in ("open", "closed") for ties in (False,)]
-CASES += [(10, "open", True), (11, "closed", True)]
+CASES += [(10, "open", True), (11, "closed", True), (12, "open", "near"), (13, "closed", "near")]
 
 
 @pytest.mark.parametrize(("seed", "sides", "ties"), CASES)
@@ -215,7 +249,8 @@ def test_continuous_matches_bruteforce(seed, sides, ties):
 
 
 @pytest.mark.parametrize(
-    ("seed", "sides", "ties"), [(20, "open", False), (21, "closed", False), (22, "open", True)]
+    ("seed", "sides", "ties"),
+    [(20, "open", False), (21, "closed", False), (22, "open", True), (23, "closed", "near")],
 )
 def test_stepped_every_threshold_matches_bruteforce(seed, sides, ties):
     net = random_network(seed, m=160, ties=ties)
@@ -234,3 +269,62 @@ def test_stepped_every_threshold_matches_bruteforce(seed, sides, ties):
     at = np.searchsorted(pressures, cont.pc)
     np.testing.assert_array_equal(pressures[at], cont.pc)
     np.testing.assert_allclose(stepped.sw[at], cont.sw, rtol=0, atol=1e-12)
+
+
+def relabelled(net, seed):
+    """The same graph with pores and throats renumbered and throat ends swapped."""
+    rng = np.random.default_rng(seed)
+    m, t = net.n_pores, net.n_throats
+    new_of_old = rng.permutation(m)
+    old_of_new = np.argsort(new_of_old)
+    throat_perm = rng.permutation(t)
+    pairs = new_of_old[net.throat_pores[throat_perm]]
+    flip = rng.random(t) < 0.5
+    pairs[flip] = pairs[flip, ::-1]
+    return (
+        FakeNetwork(
+            np.ascontiguousarray(pairs),
+            net.pe[throat_perm],
+            net.pore_void_volume[old_of_new],
+            net.pore_centroid[old_of_new],
+            net.pore_walls[old_of_new],
+            net.box,
+        ),
+        new_of_old,
+    )
+
+
+@pytest.mark.parametrize(("seed", "ties"), [(30, True), (31, "near"), (32, False)])
+@pytest.mark.parametrize("sides", ["open", "closed"])
+def test_numbering_does_not_change_the_drainage(seed, ties, sides):
+    # The tie rule is a property of the set of thresholds: renumbering pores
+    # and throats gives the same state, invasion Pc and trapping Pc of every
+    # pore, the same curve and the same breakthrough.
+    net = random_network(seed, ties=ties)
+    ref = tp.drainage(net, sides=sides)
+    assert len(ref.trapped) >= 2 and (ref.state == INVADED).sum() > 50
+    for k in range(3):
+        other, new_of_old = relabelled(net, 100 * seed + k)
+        got = tp.drainage(other, sides=sides)
+        np.testing.assert_array_equal(got.state[new_of_old], ref.state)
+        np.testing.assert_array_equal(got.invasion_pc[new_of_old], ref.invasion_pc)
+        cl_ref, cl_got = ref.trapped.pore_cluster, got.trapped.pore_cluster[new_of_old]
+        np.testing.assert_array_equal(cl_got >= 0, cl_ref >= 0)
+        trapped = cl_ref >= 0
+        np.testing.assert_array_equal(
+            got.trapped.pc_trap[cl_got[trapped]], ref.trapped.pc_trap[cl_ref[trapped]]
+        )
+        np.testing.assert_array_equal(got.pc, ref.pc)
+        np.testing.assert_allclose(got.sw, ref.sw, rtol=0, atol=1e-14)
+        assert got.breakthrough_pc == ref.breakthrough_pc
+
+
+def test_levels_join_round_off_and_split_real_differences():
+    # Thresholds 1e-12 apart are one level (at the larger), 1e-6 apart are two;
+    # a chain of close values is one level even when its ends are further apart.
+    pe = np.array([100.0, 100.0 * (1 + 1e-12), 100.0 * (1 + 1e-6), 200.0, np.inf])
+    level, pressure = threshold_levels(pe)
+    np.testing.assert_array_equal(level, [0, 0, 1, 2, -1])
+    np.testing.assert_array_equal(pressure, [pe[1], pe[1], pe[2], 200.0, np.inf])
+    chain = 100.0 * (1 + 0.8e-9 * np.arange(5))
+    assert (threshold_levels(chain)[0] == 0).all()

@@ -1,13 +1,16 @@
 """The drainage engine and its Python front against stored reference output.
 
 ``tests/data/drainage_reference.npz`` holds the full output of the engine and
-of `tetrapore.drainage` as they were before the speed work (the binary-heap /
-bucket-front engine at commit 7ee1466), on a few random graphs built below:
-with ties in the entry pressures, closed throats, zero entry pressures,
-parallel throats, excluded pores and both reservoirs. Any faster engine must
-reproduce it exactly: same invasion order (ties by lowest throat id), same
-trapped clusters and their numbering, same curve. Regenerate only from that
-reference engine: ``python tests/test_displacement_reference.py``.
+of `tetrapore.drainage` on a few random graphs built below: with ties in the
+entry pressures, closed throats, zero entry pressures, parallel throats,
+excluded pores and both reservoirs. The cases without ties (0 and 3) are as
+the engine gave them before the speed work (the binary-heap engine at commit
+7ee1466); the cases with ties were written again when the tie rule became
+one event per threshold level (docs/model.md), after the engine had matched
+the brute-force reference on them (tested below). Any rewrite of the engine
+must reproduce the file exactly: same invasion order, same trapped clusters
+and their numbering, same curve. Regenerate only after such a match:
+``python tests/test_displacement_reference.py``.
 """
 
 from __future__ import annotations
@@ -20,7 +23,10 @@ import numpy as np
 import pytest
 
 import tetrapore as tp
+from test_displacement_bruteforce import FakeNetwork, brute_continuous, roles, threshold_levels
 from tetrapore import _core
+from tetrapore.displacement import TRAPPED
+from tetrapore.displacement.drainage import TIE_RTOL
 
 DATA = Path(__file__).parent / "data" / "drainage_reference.npz"
 
@@ -95,7 +101,7 @@ def outputs(case):
     """Every array the engine and the front produce, by name."""
     tpairs, pe, *_ = graph(*case)
     out = {}
-    inv, order, cl, cpc, bt = _core.primary_drainage(tpairs, pe, engine_roles(case))
+    inv, order, cl, cpc, bt = _core.primary_drainage(tpairs, pe, engine_roles(case), TIE_RTOL)
     out.update(engine_inv=inv, engine_order=order, engine_cluster=cl, engine_cluster_pc=cpc)
     out["engine_bt"] = np.array([bt])
     net = network(case)
@@ -170,13 +176,28 @@ if __name__ == "__main__":
     print(f"wrote {DATA} ({DATA.stat().st_size} bytes, {len(arrays)} arrays)", file=sys.stderr)
 
 
+@pytest.mark.parametrize("i", [1, 2, 4])
+def test_cases_with_ties_match_bruteforce(i):
+    # The stored tie cases are what the literal event-by-event simulation gives.
+    tpairs, pe, vol, x, walls = graph(*CASES[i])
+    net = FakeNetwork(tpairs, pe, vol, x, walls, np.array([[0.0] * 3, [1.0] * 3]))
+    for sides in ("open", "closed"):
+        res = tp.drainage(net, sides=sides)
+        inv, trap, bt, _ = brute_continuous(net, sides)
+        interior = roles(net, sides) == 0
+        np.testing.assert_array_equal(res.invasion_pc, np.where(interior, inv, np.inf))
+        np.testing.assert_array_equal(res.state == TRAPPED, ~np.isnan(trap))
+        assert res.breakthrough_pc == bt
+
+
 @pytest.mark.parametrize("ties", [False, True])
 def test_large_graph_without_trapping_is_plain_invasion_percolation(ties):
     # Every interior pore has a throat to one wetting-reservoir pore, so no
-    # pore is ever trapped, and the order is invasion percolation on (Pe,
-    # throat id) with a heap, written here independently; the graph is large
-    # enough (> 8192 open throats, a wide span of Pe) for the engine's
-    # two-level sort of the entry pressures.
+    # pore is ever trapped, and the order is invasion percolation by events
+    # (every front throat of the lowest threshold level at once, pores in
+    # (Pe, throat id) order within an event) with a heap, written here
+    # independently; the graph is large enough (> 8192 open throats, a wide
+    # span of Pe) for the engine's two-level sort of the entry pressures.
     import heapq
 
     rng = np.random.default_rng(7)
@@ -192,7 +213,7 @@ def test_large_graph_without_trapping_is_plain_invasion_percolation(ties):
     pe[-n:] = np.where(np.isfinite(pe[-n:]), pe[-n:], 1e9)  # the links to W stay open
     role = np.zeros(n + 2, dtype=np.uint8)
     role[n], role[n + 1] = 1, 2
-    inv, order, cluster, _, _ = _core.primary_drainage(tpairs, pe, role)
+    inv, order, cluster, _, _ = _core.primary_drainage(tpairs, pe, role, TIE_RTOL)
 
     adj = [[] for _ in range(n + 2)]
     for k, (u, v) in enumerate(tpairs):
@@ -201,20 +222,24 @@ def test_large_graph_without_trapping_is_plain_invasion_percolation(ties):
             adj[v].append((k, u))
     nw = np.zeros(n + 2, bool)
     nw[n] = True
-    heap = [(pe[k], k, v) for k, v in adj[n] if role[v] == 0]
+    level, level_pc = threshold_levels(pe)
+    heap = [(level[k], pe[k], k, v) for k, v in adj[n] if role[v] == 0]
     heapq.heapify(heap)
     expect, pc, expect_pc = [], 0.0, np.full(n + 2, np.inf)
     while heap:
-        p, _, q = heapq.heappop(heap)
-        if nw[q]:
-            continue
-        nw[q] = True
-        pc = max(pc, p)
-        expect.append(q)
-        expect_pc[q] = pc
-        for k, v in adj[q]:
-            if role[v] == 0 and not nw[v]:
-                heapq.heappush(heap, (pe[k], k, v))
+        lowest, event = heap[0][0], []
+        while heap and heap[0][0] == lowest:
+            *_, k, q = heapq.heappop(heap)
+            if not nw[q]:
+                nw[q] = True
+                event.append(q)
+                pc = max(pc, level_pc[k])
+        for q in event:
+            expect.append(q)
+            expect_pc[q] = pc
+            for k, v in adj[q]:
+                if role[v] == 0 and not nw[v]:
+                    heapq.heappush(heap, (level[k], pe[k], k, v))
     assert len(expect) > 0.5 * n
     np.testing.assert_array_equal(order, expect)
     np.testing.assert_array_equal(inv, expect_pc)

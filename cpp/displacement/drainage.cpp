@@ -146,13 +146,14 @@ class RankFront {
 
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
-                         const std::uint8_t* role, std::int64_t m) {
+                         const std::uint8_t* role, std::int64_t m, double tie_rtol) {
   const std::size_t mm = static_cast<std::size_t>(m);
   const I never = std::numeric_limits<I>::max();
 
   // A throat conducts (either phase) when its Pe is finite and neither end is
   // excluded: a closed throat (Pe = inf) has no opening for any fluid. Open
-  // throats are ranked by (Pe, throat id), the order of the front.
+  // throats are ranked by (Pe, throat id); the rank only orders the front,
+  // the physics sees levels (below).
   std::vector<KeyId> by_rank;
   by_rank.reserve(static_cast<std::size_t>(nt));
   for (std::int64_t t = 0; t < nt; ++t)
@@ -171,6 +172,27 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     ends[2 * r + 1] = static_cast<I>(tp[2 * t + 1]);
   }
   std::vector<KeyId>().swap(by_rank);
+
+  // Threshold levels: the sorted entry pressures split wherever two
+  // neighbours differ by more than tie_rtol of the larger one. Thresholds of
+  // one level are one threshold (equal causes, or equal to round-off); the
+  // level's pressure is its largest member, so that no pore ever drains
+  // below its own throat's entry pressure. The split is a property of the
+  // set of values alone: labels do not enter it, and relative differences
+  // do not change with the length unit.
+  std::vector<I> level_of(n_open);
+  std::vector<I> level_end;      // one past the last rank of each level
+  std::vector<double> level_pc;  // Pa
+  for (std::size_t r = 0; r < n_open; ++r) {
+    const double v = pe[throat_of[r]];
+    if (r == 0 || v - level_pc.back() > tie_rtol * v) {
+      level_end.push_back(0);
+      level_pc.push_back(v);
+    }
+    level_pc.back() = v;  // ascending: the last member is the largest
+    level_end.back() = static_cast<I>(r + 1);
+    level_of[r] = static_cast<I>(level_end.size() - 1);
+  }
 
   // Adjacency (CSR by counting sort), entries (rank, other pore) in throat-id
   // order for each pore: the order in which trapped clusters are found
@@ -199,12 +221,15 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   }
   std::vector<I>().swap(rank_of);
 
-  // 1. Invasion percolation without trapping. free_[p]: 1 for a wetting
-  // interior pore (can still be invaded), 0 otherwise.
+  // 1. Invasion percolation without trapping, one event at a time: all the
+  // throats of the lowest level that are on the front now drain their
+  // pores together; throats that these pores expose join later events (of
+  // the same level or above). free_[p]: 1 for a wetting interior pore (can
+  // still be invaded), 0 otherwise. seq[ev_start[e] .. ev_start[e + 1]) are
+  // the pores of event e, in rank order of their throats.
   std::vector<std::uint8_t> free_(mm);
   for (std::size_t p = 0; p < mm; ++p) free_[p] = role[p] == kInterior;
-  std::vector<I> seq;
-  std::vector<I> thr;  // rank of the throat of each invasion
+  std::vector<I> seq, ev_start, ev_level;
   RankFront<I> front(n_open);
   auto push_front_of = [&](I p) {
     for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
@@ -215,36 +240,50 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   for (std::size_t p = 0; p < mm; ++p)
     if (role[p] == kNwReservoir) push_front_of(static_cast<I>(p));
   while (!front.empty()) {
-    const I r = front.pop();
-    if (!front.empty())  // its entry is the next pop unless a lower one arrives
-      __builtin_prefetch(&ends[2 * static_cast<std::size_t>(front.top())]);
-    const I a = ends[2 * static_cast<std::size_t>(r)], b = ends[2 * static_cast<std::size_t>(r) + 1];
-    const I q = free_[a] ? a : b;
-    if (!free_[q]) continue;
-    free_[q] = 0;
-    seq.push_back(q);
-    thr.push_back(r);
-    push_front_of(q);
+    const I level = level_of[front.top()];
+    const I end = level_end[level];
+    const std::size_t first = seq.size();
+    while (!front.empty() && front.top() < end) {
+      const I r = front.pop();
+      if (!front.empty())  // its entry is most likely the next one read
+        __builtin_prefetch(&ends[2 * static_cast<std::size_t>(front.top())]);
+      const I a = ends[2 * static_cast<std::size_t>(r)];
+      const I b = ends[2 * static_cast<std::size_t>(r) + 1];
+      const I q = free_[a] ? a : b;
+      if (!free_[q]) continue;  // both ends drained already
+      free_[q] = 0;
+      seq.push_back(q);
+    }
+    if (seq.size() == first) continue;
+    ev_start.push_back(static_cast<I>(first));
+    ev_level.push_back(level);
+    for (std::size_t k = first; k < seq.size(); ++k) push_front_of(seq[k]);
   }
+  const std::size_t n_events = ev_start.size();
+  ev_start.push_back(static_cast<I>(seq.size()));
   std::vector<I>().swap(ends);
   std::vector<std::uint8_t>().swap(free_);
 
   // 2. Union-find over the wetting graph (interior and wetting-reservoir
-  // pores) in reverse invasion order. Before step t is undone the sets are
-  // the wetting clusters right after invasion t; a cluster without a
-  // wetting-reservoir pore that is joined to one by undoing invasion t was
-  // cut off by invasion t. Union by size with path halving: no recursion.
-  // pos[p]: step of invasion, `never` for a wetting pore never invaded, -1
-  // off the wetting graph, so that "p is wetting after step s" is pos > s.
+  // pores) in reverse event order. Before event e is undone the sets are the
+  // wetting clusters right after it; a cluster without a wetting-reservoir
+  // pore that undoing e joins to one was cut off by event e. Union by size
+  // with path halving: no recursion. pos[p]: event of invasion, `never` for
+  // a wetting pore never invaded, -1 off the wetting graph, so that "p is
+  // wetting after event e" is pos > e.
   using S = std::make_signed_t<I>;
   const S snever = std::numeric_limits<S>::max();
   std::vector<S> pos(mm);
   for (std::size_t p = 0; p < mm; ++p)
     pos[p] = (role[p] == kInterior || role[p] == kWReservoir) ? snever : -1;
-  for (std::size_t s = 0; s < seq.size(); ++s) pos[seq[s]] = static_cast<S>(s);
+  for (std::size_t e = 0; e < n_events; ++e)
+    for (I k = ev_start[e]; k < ev_start[e + 1]; ++k) pos[seq[k]] = static_cast<S>(e);
+  // Member lists of the sets are only ever concatenated, so the members of a
+  // set stay one contiguous run head..tail of the list after later unions.
   std::vector<I> parent(mm), size(mm, 1);
-  std::vector<I> head(mm), tail(mm), next(mm, never);  // member lists of the sets
+  std::vector<I> head(mm), tail(mm), next(mm, never);
   std::vector<std::uint8_t> linked(mm);
+  std::vector<S> seen(mm, -1);  // event at which a set was last recorded
   for (std::size_t p = 0; p < mm; ++p) {
     parent[p] = head[p] = tail[p] = static_cast<I>(p);
     linked[p] = role[p] == kWReservoir;
@@ -256,7 +295,9 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     }
     return p;
   };
-  auto unite_roots = [&](I a, I b) {
+  auto unite = [&](I a, I b) {
+    a = find(a);
+    b = find(b);
     if (a == b) return;
     if (size[a] < size[b]) std::swap(a, b);
     parent[b] = a;
@@ -266,89 +307,104 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     tail[a] = tail[b];
   };
   std::vector<std::int64_t> cluster(mm, -1);
-  std::vector<std::int64_t> cluster_step;  // -1: never linked
-  auto trap = [&](I root, std::int64_t step) {
-    const std::int64_t id = static_cast<std::int64_t>(cluster_step.size());
-    cluster_step.push_back(step);
-    for (I p = head[root]; p != never; p = next[p]) cluster[p] = id;
-    linked[root] = 1;  // seen once; it joins a linked set right after
+  std::vector<std::int64_t> cluster_event;  // -1: never linked
+  auto trap = [&](I first, I last, std::int64_t event) {
+    const std::int64_t id = static_cast<std::int64_t>(cluster_event.size());
+    cluster_event.push_back(event);
+    for (I p = first;; p = next[p]) {
+      cluster[p] = id;
+      if (p == last) break;
+    }
+  };
+  auto for_wetting_after = [&](I p, S e, auto&& f) {
+    for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
+                     k1 = 2 * static_cast<std::size_t>(offset[p + 1]);
+         k < k1; k += 2)
+      if (pos[adj[k + 1]] > e) f(adj[k + 1]);
   };
 
-  for (std::size_t p = 0; p < mm; ++p) {
-    if (pos[p] != snever) continue;
-    const I pi = static_cast<I>(p);
-    for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
-                     e = 2 * static_cast<std::size_t>(offset[p + 1]);
-         k < e; k += 2) {
-      const I q = adj[k + 1];
-      if (q > pi && pos[q] == snever) unite_roots(find(pi), find(q));
-    }
-  }
-  for (std::int64_t s = static_cast<std::int64_t>(seq.size()) - 1; s >= 0; --s) {
-    const S step = static_cast<S>(s);
-    const I p = seq[s];
-    const std::size_t k0 = 2 * static_cast<std::size_t>(offset[p]),
-                      k1 = 2 * static_cast<std::size_t>(offset[p + 1]);
-    bool any_linked = false;
-    for (std::size_t k = k0; k < k1 && !any_linked; k += 2) {
-      const I q = adj[k + 1];
-      if (pos[q] > step && linked[find(q)]) any_linked = true;
-    }
-    for (std::size_t k = k0; k < k1; k += 2) {
-      const I q = adj[k + 1];
-      if (pos[q] <= step) continue;
-      const I r = find(q);
-      if (any_linked && !linked[r]) trap(r, s);
-      unite_roots(find(p), r);
-    }
+  for (std::size_t p = 0; p < mm; ++p)
+    if (pos[p] == snever)
+      for_wetting_after(static_cast<I>(p), snever - 1, [&](I q) {
+        if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
+      });
+  struct Segment {
+    I root, first, last;
+  };
+  std::vector<Segment> touched;
+  for (std::size_t ev = n_events; ev-- > 0;) {
+    const S e = static_cast<S>(ev);
+    const I k0 = ev_start[ev], k1 = ev_start[ev + 1];
+    // The wetting clusters around the event without a link, before undoing it.
+    touched.clear();
+    for (I k = k0; k < k1; ++k)
+      for_wetting_after(seq[k], e, [&](I q) {
+        const I r = find(q);
+        if (!linked[r] && seen[r] != e) {
+          seen[r] = e;
+          touched.push_back({r, head[r], tail[r]});
+        }
+      });
+    // Undo the event: its pores are wetting again, joined to each other and
+    // to their wetting neighbours.
+    for (I k = k0; k < k1; ++k) for_wetting_after(seq[k], e - 1, [&](I q) { unite(seq[k], q); });
+    for (const Segment& s : touched)
+      if (linked[find(s.root)]) trap(s.first, s.last, e);
   }
   // Sets still without a link were never linked to the wetting reservoir.
   for (std::size_t p = 0; p < mm; ++p) {
     if (pos[p] < 0) continue;
     const I r = find(static_cast<I>(p));
-    if (!linked[r]) trap(r, -1);
+    if (linked[r]) continue;
+    trap(head[r], tail[r], -1);
+    linked[r] = 1;  // trapped once
   }
 
-  // 3. Untrapped invasions keep their order; Pc is the running maximum (of
-  // the ranks, which order the entry pressures).
+  // 3. Events with an untrapped pore happen, in their order; Pc is the
+  // running maximum of their levels' pressures.
   DrainageEngineResult out;
   out.invasion_pc.assign(mm, kInf);
   out.order.reserve(seq.size());
+  std::vector<double> event_pc(n_events, kInf);
   double pc = 0.0;
-  std::int64_t max_rank = -1;
-  for (std::size_t s = 0; s < seq.size(); ++s) {
-    const I p = seq[s];
-    if (cluster[p] >= 0) continue;
-    if (static_cast<std::int64_t>(thr[s]) > max_rank) {
-      max_rank = static_cast<std::int64_t>(thr[s]);
-      pc = std::max(pc, pe[throat_of[thr[s]]]);
+  for (std::size_t ev = 0; ev < n_events; ++ev) {
+    bool happens = false;
+    for (I k = ev_start[ev]; k < ev_start[ev + 1] && !happens; ++k) happens = cluster[seq[k]] < 0;
+    if (!happens) continue;
+    pc = std::max(pc, level_pc[ev_level[ev]]);
+    event_pc[ev] = pc;
+    for (I k = ev_start[ev]; k < ev_start[ev + 1]; ++k) {
+      const I p = seq[k];
+      if (cluster[p] >= 0) continue;
+      out.invasion_pc[p] = pc;
+      out.order.push_back(p);
     }
-    out.invasion_pc[p] = pc;
-    out.order.push_back(p);
   }
 
   // Clusters renumbered chronologically (never-linked ones first); within one
-  // step in the order they were found, which is deterministic.
-  const std::int64_t nc = static_cast<std::int64_t>(cluster_step.size());
+  // event in the order they were found, which is deterministic.
+  const std::int64_t nc = static_cast<std::int64_t>(cluster_event.size());
   std::vector<std::int64_t> by_time(static_cast<std::size_t>(nc));
   for (std::int64_t c = 0; c < nc; ++c) by_time[c] = c;
-  std::stable_sort(by_time.begin(), by_time.end(),
-                   [&](std::int64_t a, std::int64_t b) { return cluster_step[a] < cluster_step[b]; });
+  std::stable_sort(by_time.begin(), by_time.end(), [&](std::int64_t a, std::int64_t b) {
+    return cluster_event[a] < cluster_event[b];
+  });
   std::vector<std::int64_t> rename(static_cast<std::size_t>(nc));
   out.cluster_pc.resize(static_cast<std::size_t>(nc));
   for (std::int64_t k = 0; k < nc; ++k) {
     const std::int64_t c = by_time[k];
     rename[c] = k;
-    out.cluster_pc[k] = cluster_step[c] < 0 ? 0.0 : out.invasion_pc[seq[cluster_step[c]]];
+    out.cluster_pc[k] = cluster_event[c] < 0 ? 0.0 : event_pc[cluster_event[c]];
   }
   for (std::size_t p = 0; p < mm; ++p)
     if (cluster[p] >= 0) cluster[p] = rename[cluster[p]];
   out.cluster = std::move(cluster);
 
-  // Breakthrough: the non-wetting phase reaches a wetting-reservoir pore.
+  // Breakthrough: the non-wetting phase reaches a wetting-reservoir pore
+  // through an open throat, at its level's pressure.
   double bt = kInf;
-  for (std::int64_t t = 0; t < nt; ++t) {
-    if (!std::isfinite(pe[t])) continue;
+  for (std::size_t r = 0; r < n_open; ++r) {
+    const std::int64_t t = throat_of[r];
     for (int side = 0; side < 2; ++side) {
       const std::int64_t u = tp[2 * t + side], w = tp[2 * t + 1 - side];
       if (role[w] != kWReservoir) continue;
@@ -360,7 +416,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
       } else {
         continue;
       }
-      bt = std::min(bt, std::max(pu, pe[t]));
+      bt = std::min(bt, std::max(pu, level_pc[level_of[r]]));
     }
   }
   out.breakthrough_pc = bt;
@@ -371,8 +427,12 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 
 DrainageEngineResult primary_drainage(const std::int64_t* throat_pores, const double* entry_pc,
                                       std::int64_t n_throats, const std::uint8_t* role,
-                                      std::int64_t n_pores) {
+                                      std::int64_t n_pores, double tie_rtol) {
   if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
+  if (!(tie_rtol >= 0 && tie_rtol < 1e-3))
+    throw std::invalid_argument("tie_rtol must be in [0, 1e-3) (a relative difference of entry "
+                                "pressures below which they are one threshold), got " +
+                                std::to_string(tie_rtol));
   for (std::int64_t p = 0; p < n_pores; ++p)
     if (role[p] > kExcluded)
       throw std::invalid_argument("pore " + std::to_string(p) + " has role code " +
@@ -392,8 +452,8 @@ DrainageEngineResult primary_drainage(const std::int64_t* throat_pores, const do
   }
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
-    return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, n_pores);
-  return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, n_pores);
+    return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, n_pores, tie_rtol);
+  return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, n_pores, tie_rtol);
 }
 
 }  // namespace tetrapore

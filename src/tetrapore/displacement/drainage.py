@@ -27,6 +27,9 @@ _INTERIOR, _NW_RES, _W_RES, _EXCLUDED = 0, 1, 2, 3
 
 _AXES = {0: 0, 1: 1, 2: 2, "x": 0, "y": 1, "z": 2}
 
+#: Default relative tolerance of equal thresholds (see `drainage`, docs/model.md).
+TIE_RTOL = 1e-9
+
 
 def drainage(
     network,
@@ -40,6 +43,7 @@ def drainage(
     steps: int | None = None,
     axis=2,
     inlet: str = "high",
+    tie_rtol: float = TIE_RTOL,
 ) -> DrainageResult:
     """Primary drainage of a wetting-saturated pore network, with trapping.
 
@@ -49,10 +53,13 @@ def drainage(
     state never changes and whose volume is not counted. Pc = Pn - Pw is
     raised from 0 with Pw fixed. A wetting pore linked to the wetting
     reservoir by wetting pores drains when one of its throats leads to a
-    non-wetting pore and has entry pressure <= Pc; within a Haines jump pores
-    drain one at a time, lowest entry pressure on the front first (ties by
-    lowest throat id), and trapping applies after every single invasion.
-    The cost is O(N log N) in the number of pores N.
+    non-wetting pore and has entry pressure <= Pc. Within a Haines jump the
+    lowest threshold on the front goes first; entry pressures within
+    `tie_rtol` of each other are one threshold, and all the front throats of
+    that threshold drain their pores together as one event; trapping applies
+    after every event. The answer does not depend on how pores, throats or
+    spheres are numbered, nor on the length unit. The cost is O(N log N) in
+    the number of pores N.
 
     Parameters
     ----------
@@ -90,6 +97,14 @@ def drainage(
         the top). A pore touching both inlet and outlet walls is an inlet
         (non-wetting reservoir) pore; the reservoirs then meet from the start
         and the breakthrough pressure is 0.
+    tie_rtol : float
+        Relative tolerance of equal thresholds, in [0, 1e-3). The sorted
+        entry pressures split into levels wherever two neighbours differ by
+        more than ``tie_rtol`` times the larger; a level is one threshold,
+        at the pressure of its largest member (so no pore drains below its
+        own throat's entry pressure). The default, 1e-9, is far above the
+        round-off of the MS-P solution (about 1e-12, more after large
+        translations) and far below any physical resolution.
 
     Returns
     -------
@@ -112,6 +127,7 @@ def drainage(
         raise ValueError(f"axis must be 0, 1, 2 or 'x', 'y', 'z', got {axis!r}")
     axis = _AXES[axis]
     mode, pressures, steps = _check_mode(continuous, pressures, steps)
+    tie_rtol = _check_tie_rtol(tie_rtol)
 
     m, nt, throats, volume, centroid, walls = _read_network(network)
     win = _check_window(window)
@@ -164,7 +180,9 @@ def drainage(
     entry = np.ascontiguousarray(entry)
     t1 = time.perf_counter()
 
-    inv_pc, order, cluster, cluster_pc, breakthrough = _core.primary_drainage(throats, entry, role)
+    inv_pc, order, cluster, cluster_pc, breakthrough = _core.primary_drainage(
+        throats, entry, role, tie_rtol
+    )
     t2 = time.perf_counter()
     if (at_in & at_out).any():
         breakthrough = 0.0
@@ -241,6 +259,18 @@ def drainage(
         timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
         network=network,
     )
+
+
+def _check_tie_rtol(value):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"tie_rtol must be a number in [0, 1e-3), got {value!r}") from None
+    if not 0.0 <= v < 1e-3:
+        raise ValueError(
+            f"tie_rtol must be in [0, 1e-3) (relative difference of equal thresholds), got {v!r}"
+        )
+    return v
 
 
 def _check_choice(value, name, choices):
