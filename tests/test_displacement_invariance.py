@@ -1,0 +1,118 @@
+"""The same physical problem gives the same drainage however it is written.
+
+On DEM packings (where 15 to 46 % of the throats share their entry pressure
+with another, through the gap rule): renumbering the spheres, translating by
+1 m, changing the length unit (x 1e-3, x 1e3), mirroring and exchanging axes
+(draining along the matching axis) give the same final state of every pore,
+the same residual saturation, and invasion and breakthrough pressures that
+scale with 1 / length. Pores are matched across the two networks by their
+vertices (spheres and walls mapped by the transformation), never by number.
+"""
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+
+N_PACKINGS = 20
+# Pressures scale exactly but for round-off (MS-P to ~1e-12, more after a 1 m shift).
+PC_RTOL = 1e-9
+
+
+@pytest.fixture(scope="module")
+def packings():
+    return [
+        tp.generate_packing(
+            "culligan2004", 0.45, n=250, seed=seed, start_friction=0.15, progress=False
+        )
+        for seed in range(N_PACKINGS)
+    ]
+
+
+def _identity_walls():
+    return {w: w for w in range(-6, 0)}
+
+
+def transformations(packing, rng):
+    """(name, packing, sphere map new -> old, wall map new -> old, length factor, axis, inlet)."""
+    c, r, box = packing.centres, packing.radii, packing.box
+    n = c.shape[0]
+    ident = np.arange(n)
+    walls = _identity_walls()
+    out = []
+    perm = rng.permutation(n)
+    out.append(("permuted", tp.Packing(c[perm], r[perm], box), perm, walls, 1.0, "z", "high"))
+    out.append(("shifted 1 m", tp.Packing(c + 1.0, r, box + 1.0), ident, walls, 1.0, "z", "high"))
+    for s in (1e-3, 1e3):
+        scaled = tp.Packing(c * s, r * s, box * s)
+        out.append((f"scaled {s:g}", scaled, ident, walls, s, "z", "high"))
+    mx = c.copy()
+    mx[:, 0] = box[0, 0] + box[1, 0] - c[:, 0]
+    out.append(
+        ("mirrored x", tp.Packing(mx, r, box), ident, {**walls, -1: -2, -2: -1}, 1.0, "z", "high")
+    )
+    mz = c.copy()
+    mz[:, 2] = box[0, 2] + box[1, 2] - c[:, 2]
+    # Upside down, the non-wetting phase comes from the (new) bottom.
+    out.append(
+        ("mirrored z", tp.Packing(mz, r, box), ident, {**walls, -5: -6, -6: -5}, 1.0, "z", "low")
+    )
+    sw = [2, 1, 0]
+    out.append(
+        (
+            "x and z exchanged",
+            tp.Packing(c[:, sw], r, box[:, sw]),
+            ident,
+            {**walls, -1: -5, -2: -6, -5: -1, -6: -2},
+            1.0,
+            "x",
+            "high",
+        )
+    )
+    return out
+
+
+def pore_keys(network, sphere_map, wall_map):
+    """Each pore's vertices in the original packing's numbering, as a sorted tuple."""
+    v = network.pore_vertices
+    walls = np.array([wall_map[w] for w in range(-6, 0)])
+    mapped = np.where(v >= 0, sphere_map[np.maximum(v, 0)], walls[np.clip(v + 6, 0, 5)])
+    return [tuple(row) for row in np.sort(mapped, axis=1)]
+
+
+def test_drainage_is_invariant_on_dem_packings(packings):
+    rng = np.random.default_rng(2026)
+    n_tied = []
+    for k, packing in enumerate(packings):
+        net = tp.PoreNetwork.from_packing(packing)
+        pe = net.entry_pressure(0.0728, 0.0)
+        finite = np.sort(pe[np.isfinite(pe)])
+        n_tied.append(np.mean(np.isclose(finite[1:], finite[:-1], rtol=1e-12, atol=0)))
+        keys = pore_keys(net, np.arange(packing.n), _identity_walls())
+        ref = {sides: tp.drainage(net, sides=sides) for sides in ("open", "closed")}
+        for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
+            onet = tp.PoreNetwork.from_packing(other)
+            okeys = pore_keys(onet, smap, wmap)
+            where = {key: i for i, key in enumerate(okeys)}
+            assert sorted(where) == sorted(keys), f"packing {k}, {name}: other pores"
+            idx = np.array([where[key] for key in keys])
+            for sides, res in ref.items():
+                got = tp.drainage(onet, sides=sides, axis=axis, inlet=inlet)
+                what = f"packing {k}, {name}, {sides} sides"
+                np.testing.assert_array_equal(got.state[idx], res.state, err_msg=what)
+                assert got.residual_sw == pytest.approx(res.residual_sw, abs=1e-12), what
+                np.testing.assert_allclose(
+                    got.invasion_pc[idx] * scale, res.invasion_pc, rtol=PC_RTOL, err_msg=what
+                )
+                assert got.breakthrough_pc * scale == pytest.approx(
+                    res.breakthrough_pc, rel=PC_RTOL
+                ), what
+                trapped = res.trapped.pore_cluster >= 0
+                np.testing.assert_allclose(
+                    got.trapped.pc_trap[got.trapped.pore_cluster[idx][trapped]] * scale,
+                    res.trapped.pc_trap[res.trapped.pore_cluster[trapped]],
+                    rtol=PC_RTOL,
+                    err_msg=what,
+                )
+    # The check has teeth only if the packings are full of tied thresholds.
+    assert np.median(n_tied) > 0.05
