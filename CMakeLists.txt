@@ -32,6 +32,9 @@ add_library(tetrapore_core STATIC
   cpp/network/throat_geometry.cpp
   cpp/network/network_topology.cpp
   cpp/network/entry_radius.cpp
+  cpp/displacement/threshold_graph.cpp
+  cpp/displacement/invasion_events.cpp
+  cpp/displacement/reverse_trapping.cpp
   cpp/displacement/drainage.cpp
   cpp/packing/dem.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)

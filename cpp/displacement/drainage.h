@@ -30,15 +30,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace tetrapore {
+#include "displacement/pore_roles.h"
 
-/// Role of a pore in the drainage.
-enum PoreRole : std::uint8_t {
-  kInterior = 0,      ///< can be invaded or trapped
-  kNwReservoir = 1,   ///< linked to the non-wetting reservoir: always non-wetting
-  kWReservoir = 2,    ///< linked to the wetting reservoir: always wetting, never invaded
-  kExcluded = 3,      ///< takes no part: neither conducts, nor is invaded, nor counted
-};
+namespace tetrapore {
 
 struct DrainageEngineResult {
   /// (M) equilibrium Pc at which each pore is invaded; +inf if never

@@ -1,0 +1,128 @@
+// Invasion percolation by threshold levels on a bitmap front.
+#include "displacement/invasion_events.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace tetrapore {
+namespace {
+
+// The non-wetting front as a set of throat ranks (rank = position in the
+// (Pe, throat id) order): a 64-ary tree of bitmaps. Each throat enters the
+// front at most once, so a set suffices; push and pop-min cost O(log64 T)
+// word operations on a structure of T/8 bytes that stays in cache, instead of
+// the cache misses of a binary heap of (Pe, id) entries.
+template <class I>
+class RankFront {
+ public:
+  explicit RankFront(std::size_t n) {
+    std::size_t words = std::max<std::size_t>(1, (n + 63) / 64);
+    for (;;) {
+      level_.emplace_back(words, 0);
+      if (words == 1) break;
+      words = (words + 63) / 64;
+    }
+  }
+  bool empty() const { return level_.back()[0] == 0; }
+  void push(I r) {
+    std::size_t i = static_cast<std::size_t>(r);
+    for (auto& lv : level_) {
+      std::uint64_t& w = lv[i >> 6];
+      const bool was_empty = w == 0;
+      w |= std::uint64_t{1} << (i & 63);
+      if (!was_empty) return;
+      i >>= 6;
+    }
+  }
+  I top() const {
+    std::size_t i = 0;
+    for (std::size_t l = level_.size(); l-- > 0;)
+      i = (i << 6) + static_cast<std::size_t>(__builtin_ctzll(level_[l][i]));
+    return static_cast<I>(i);
+  }
+  I pop() {
+    std::size_t i = 0;
+    for (std::size_t l = level_.size(); l-- > 0;)
+      i = (i << 6) + static_cast<std::size_t>(__builtin_ctzll(level_[l][i]));
+    const I r = static_cast<I>(i);
+    for (auto& lv : level_) {
+      std::uint64_t& w = lv[i >> 6];
+      w &= ~(std::uint64_t{1} << (i & 63));
+      if (w != 0) break;
+      i >>= 6;
+    }
+    return r;
+  }
+
+ private:
+  std::vector<std::vector<std::uint64_t>> level_;  // leaves first
+};
+
+}  // namespace
+
+template <class I>
+InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+                                  const std::vector<I>& sources) {
+  InvasionEvents<I> ev;
+  RankFront<I> front(g.n_open);
+  auto push_front_of = [&](I p) {
+    g.for_each_throat(p, [&](I r, I q) {
+      if (free[q]) front.push(r);
+    });
+  };
+  for (I p : sources) push_front_of(p);
+  std::vector<I>& seq = ev.pores;
+  while (!front.empty()) {
+    const I level = g.level_of[front.top()];
+    const I end = g.level_end[level];
+    const std::size_t first = seq.size();
+    while (!front.empty() && front.top() < end) {
+      const I r = front.pop();
+      if (!front.empty())  // its entry is most likely the next one read
+        __builtin_prefetch(&g.ends[2 * static_cast<std::size_t>(front.top())]);
+      const I a = g.ends[2 * static_cast<std::size_t>(r)];
+      const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
+      const I q = free[a] ? a : b;
+      if (!free[q]) continue;  // both ends invaded already
+      free[q] = 0;
+      seq.push_back(q);
+    }
+    if (seq.size() == first) continue;
+    ev.start.push_back(static_cast<I>(first));
+    ev.level.push_back(level);
+    for (std::size_t k = first; k < seq.size(); ++k) push_front_of(seq[k]);
+  }
+  ev.start.push_back(static_cast<I>(seq.size()));
+  return ev;
+}
+
+template <class I>
+std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                                     const std::vector<std::int64_t>& cluster) {
+  std::vector<double> pc(ev.count(), std::numeric_limits<double>::infinity());
+  double running = 0.0;
+  for (std::size_t e = 0; e < ev.count(); ++e) {
+    bool happens = false;
+    for (I k = ev.start[e]; k < ev.start[e + 1] && !happens; ++k)
+      happens = cluster[ev.pores[k]] < 0;
+    if (!happens) continue;
+    running = std::max(running, g.level_pc[ev.level[e]]);
+    pc[e] = running;
+  }
+  return pc;
+}
+
+template InvasionEvents<std::int32_t> invasion_events(const ThresholdGraph<std::int32_t>&,
+                                                      std::vector<std::uint8_t>&,
+                                                      const std::vector<std::int32_t>&);
+template InvasionEvents<std::int64_t> invasion_events(const ThresholdGraph<std::int64_t>&,
+                                                      std::vector<std::uint8_t>&,
+                                                      const std::vector<std::int64_t>&);
+template std::vector<double> running_event_pc(const ThresholdGraph<std::int32_t>&,
+                                              const InvasionEvents<std::int32_t>&,
+                                              const std::vector<std::int64_t>&);
+template std::vector<double> running_event_pc(const ThresholdGraph<std::int64_t>&,
+                                              const InvasionEvents<std::int64_t>&,
+                                              const std::vector<std::int64_t>&);
+
+}  // namespace tetrapore

@@ -1,0 +1,38 @@
+// Invasion percolation by threshold levels, without trapping, and the
+// running extreme of the threshold over the events that happen.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "displacement/threshold_graph.h"
+
+namespace tetrapore {
+
+/// Events of an invasion: pores[start[e] .. start[e + 1]) are the pores that
+/// event e invades, in rank order of their throats; level[e] its level.
+template <class I>
+struct InvasionEvents {
+  std::vector<I> pores, start, level;
+  std::size_t count() const { return level.size(); }
+};
+
+/// Invasion percolation without trapping, one event at a time: all the
+/// throats of the lowest level on the front at that moment invade their
+/// pores together; the throats these pores expose join later events (of the
+/// same level or above). O(T log64 T) on a bitmap front of throat ranks.
+/// @param[in]     g        the ranked graph
+/// @param[in,out] free     #M flags, 1 for a pore the invading phase may take;
+///                         cleared as pores are invaded
+/// @param[in]     sources  pores of the invading phase the front starts from
+template <class I>
+InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+                                  const std::vector<I>& sources);
+
+/// Pressure of each event that happens (one of its pores has cluster -1,
+/// i.e. is not trapped): the running maximum of the pressures of the levels
+/// of the events that happen up to it; +inf for the others (Pa).
+template <class I>
+std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                                     const std::vector<std::int64_t>& cluster);
+
+}  // namespace tetrapore

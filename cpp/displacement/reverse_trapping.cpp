@@ -1,0 +1,135 @@
+// Reverse union-find over the defending phase: see reverse_trapping.h.
+#include "displacement/reverse_trapping.h"
+
+#include <algorithm>
+#include <limits>
+#include <type_traits>
+
+namespace tetrapore {
+
+template <class I>
+Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                          const std::uint8_t* defending, const std::uint8_t* reservoir) {
+  const std::size_t mm = g.offset.size() - 1;
+  const I never = std::numeric_limits<I>::max();
+  const std::size_t n_events = ev.count();
+  // pos[p]: event of invasion, `snever` for a defending pore never invaded,
+  // -1 off the defending graph, so that "p defends after event e" is pos > e.
+  using S = std::make_signed_t<I>;
+  const S snever = std::numeric_limits<S>::max();
+  std::vector<S> pos(mm);
+  for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
+  for (std::size_t e = 0; e < n_events; ++e)
+    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) pos[ev.pores[k]] = static_cast<S>(e);
+
+  // Union by size with path halving: no recursion. Member lists of the sets
+  // are only ever concatenated, so the members of a set stay one contiguous
+  // run head..tail of the list after later unions.
+  std::vector<I> parent(mm), size(mm, 1);
+  std::vector<I> head(mm), tail(mm), next(mm, never);
+  std::vector<std::uint8_t> linked(mm);
+  std::vector<S> seen(mm, -1);  // event at which a set was last recorded
+  for (std::size_t p = 0; p < mm; ++p) {
+    parent[p] = head[p] = tail[p] = static_cast<I>(p);
+    linked[p] = reservoir[p];
+  }
+  auto find = [&](I p) {
+    while (parent[p] != p) {
+      parent[p] = parent[parent[p]];
+      p = parent[p];
+    }
+    return p;
+  };
+  auto unite = [&](I a, I b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (size[a] < size[b]) std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+    linked[a] = linked[a] | linked[b];
+    next[tail[a]] = head[b];
+    tail[a] = tail[b];
+  };
+  Trapping out;
+  out.cluster.assign(mm, -1);
+  std::vector<std::int64_t> found_event;  // in the order found
+  auto trap = [&](I first, I last, std::int64_t event) {
+    const std::int64_t id = static_cast<std::int64_t>(found_event.size());
+    found_event.push_back(event);
+    for (I p = first;; p = next[p]) {
+      out.cluster[p] = id;
+      if (p == last) break;
+    }
+  };
+  auto for_defending_after = [&](I p, S e, auto&& f) {
+    g.for_each_throat(p, [&](I, I q) {
+      if (pos[q] > e) f(q);
+    });
+  };
+
+  for (std::size_t p = 0; p < mm; ++p)
+    if (pos[p] == snever)
+      for_defending_after(static_cast<I>(p), snever - 1, [&](I q) {
+        if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
+      });
+  struct Segment {
+    I root, first, last;
+  };
+  std::vector<Segment> touched;
+  for (std::size_t k = n_events; k-- > 0;) {
+    const S e = static_cast<S>(k);
+    const I k0 = ev.start[k], k1 = ev.start[k + 1];
+    // The defending clusters around the event without a link, before undoing it.
+    touched.clear();
+    for (I i = k0; i < k1; ++i)
+      for_defending_after(ev.pores[i], e, [&](I q) {
+        const I r = find(q);
+        if (!linked[r] && seen[r] != e) {
+          seen[r] = e;
+          touched.push_back({r, head[r], tail[r]});
+        }
+      });
+    // Undo the event: its pores defend again, joined to each other and to
+    // their defending neighbours.
+    for (I i = k0; i < k1; ++i)
+      for_defending_after(ev.pores[i], e - 1, [&](I q) { unite(ev.pores[i], q); });
+    for (const Segment& s : touched)
+      if (linked[find(s.root)]) trap(s.first, s.last, e);
+  }
+  // Sets still without a link were never linked to a defending reservoir.
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (pos[p] < 0) continue;
+    const I r = find(static_cast<I>(p));
+    if (linked[r]) continue;
+    trap(head[r], tail[r], -1);
+    linked[r] = 1;  // trapped once
+  }
+
+  // Clusters renumbered chronologically (never-linked ones first); within one
+  // event in the order they were found, which is deterministic.
+  const std::int64_t nc = static_cast<std::int64_t>(found_event.size());
+  std::vector<std::int64_t> by_time(static_cast<std::size_t>(nc));
+  for (std::int64_t c = 0; c < nc; ++c) by_time[c] = c;
+  std::stable_sort(by_time.begin(), by_time.end(), [&](std::int64_t a, std::int64_t b) {
+    return found_event[a] < found_event[b];
+  });
+  std::vector<std::int64_t> rename(static_cast<std::size_t>(nc));
+  out.cluster_event.resize(static_cast<std::size_t>(nc));
+  for (std::int64_t k = 0; k < nc; ++k) {
+    rename[by_time[k]] = k;
+    out.cluster_event[k] = found_event[by_time[k]];
+  }
+  for (std::int64_t& c : out.cluster)
+    if (c >= 0) c = rename[c];
+  return out;
+}
+
+template Trapping reverse_trapping(const ThresholdGraph<std::int32_t>&,
+                                   const InvasionEvents<std::int32_t>&, const std::uint8_t*,
+                                   const std::uint8_t*);
+template Trapping reverse_trapping(const ThresholdGraph<std::int64_t>&,
+                                   const InvasionEvents<std::int64_t>&, const std::uint8_t*,
+                                   const std::uint8_t*);
+
+}  // namespace tetrapore

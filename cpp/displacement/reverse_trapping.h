@@ -1,0 +1,39 @@
+// Trapping of the defending phase of a displacement by union-find in reverse
+// event order.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "displacement/invasion_events.h"
+#include "displacement/threshold_graph.h"
+
+namespace tetrapore {
+
+struct Trapping {
+  /// (M) trapped cluster of each pore, -1 if not trapped. Clusters are
+  /// numbered in the order they were cut off (never-linked ones first);
+  /// clusters cut off by one event in the deterministic order found.
+  std::vector<std::int64_t> cluster;
+  /// (C) event that cut each cluster off, -1 for clusters never linked.
+  std::vector<std::int64_t> cluster_event;
+};
+
+/// The defending phase is trapped where no path of defending pores (through
+/// open throats) links it to a defending reservoir pore. With the events of
+/// an invasion computed without trapping, one pass of union-find in reverse
+/// event order finds, for every defending cluster, the event at which it lost
+/// its last link: before event e is undone the sets are the defending
+/// clusters right after it, and a set without a link that undoing e joins to
+/// one was cut off by e. A trapped pore cannot be the source of an invasion
+/// of an untrapped pore, so the invasion events restricted to untrapped
+/// pores are those of the invasion with trapping. O((M + T) alpha(M)).
+/// @param[in] g          the ranked graph the events were computed on
+/// @param[in] ev         the events of the invasion without trapping
+/// @param[in] defending  #M flags: 1 for a pore of the defending phase at the start
+///                       (every pore of ev is one)
+/// @param[in] reservoir  #M flags: 1 for a defending-reservoir pore (never invaded)
+template <class I>
+Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                          const std::uint8_t* defending, const std::uint8_t* reservoir);
+
+}  // namespace tetrapore

@@ -1,0 +1,45 @@
+// The pore graph of a displacement, its throats ranked by threshold and
+// grouped into threshold levels (the tie rule of docs/model.md).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace tetrapore {
+
+/// Open throats ranked by (threshold, throat id), their levels and the
+/// adjacency of the pores. I is the index type: 32-bit whenever the ids fit,
+/// which halves the memory traffic on large networks.
+template <class I>
+struct ThresholdGraph {
+  std::size_t n_open = 0;       ///< throats that take part
+  std::vector<I> throat_of;     ///< (n_open) throat id of each rank
+  std::vector<I> ends;          ///< (2 n_open) the two pores of each rank
+  std::vector<I> level_of;      ///< (n_open) level of each rank
+  std::vector<I> level_end;     ///< (L) one past the last rank of each level
+  std::vector<double> level_pc; ///< (L) pressure of each level: its largest threshold (Pa)
+  std::vector<I> offset;        ///< (M + 1) CSR offsets into adj, in pairs
+  std::vector<I> adj;           ///< (2 sum deg) (rank, other pore), in throat-id order per pore
+
+  /// Calls f(rank, other pore) for every open throat of pore p.
+  template <class F>
+  void for_each_throat(I p, F&& f) const {
+    for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
+                     e = 2 * static_cast<std::size_t>(offset[p + 1]);
+         k < e; k += 2)
+      f(adj[k], adj[k + 1]);
+  }
+};
+
+/// Ranks the throats that take part (finite threshold, neither end in
+/// `excluded`) and splits the sorted thresholds into levels wherever two
+/// neighbours differ by more than tie_rtol of the larger. O(T) sorting (radix)
+/// plus O(M + T) for the adjacency.
+/// @param[in] throat_pores  #T by 2 pore ids, checked by the caller
+/// @param[in] threshold     #T thresholds, >= 0 (inf: closed), Pa
+/// @param[in] excluded      #M flags, 1 for a pore that takes no part
+template <class I>
+ThresholdGraph<I> threshold_graph(const std::int64_t* throat_pores, const double* threshold,
+                                  std::int64_t n_throats, const std::uint8_t* excluded,
+                                  std::int64_t n_pores, double tie_rtol);
+
+}  // namespace tetrapore
