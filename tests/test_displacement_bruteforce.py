@@ -105,8 +105,8 @@ def roles(net, sides):
 
 
 class Brute:
-    def __init__(self, net, sides):
-        self.role = roles(net, sides)
+    def __init__(self, net, sides, role=None):
+        self.role = roles(net, sides) if role is None else role
         self.a, self.b = net.throat_pores.T
         r = self.role
         self.open = np.isfinite(net.pe) & (r[self.a] != EXC) & (r[self.b] != EXC)
@@ -151,8 +151,8 @@ class Brute:
         return pores, self.level_pc[mask][self.level[mask] == lowest][0]
 
 
-def brute_continuous(net, sides):
-    br = Brute(net, sides)
+def brute_continuous(net, sides, role=None):
+    br = Brute(net, sides, role)
     m = net.n_pores
     inv = np.full(m, np.inf)
     trap = np.full(m, np.nan)
@@ -328,3 +328,51 @@ def test_levels_join_round_off_and_split_real_differences():
     np.testing.assert_array_equal(pressure, [pe[1], pe[1], pe[2], 200.0, np.inf])
     chain = 100.0 * (1 + 0.8e-9 * np.arange(5))
     assert (threshold_levels(chain)[0] == 0).all()
+
+
+def test_boundary_masks_are_an_input():
+    # A partial inlet (only the top pores of one half, as when only some
+    # pores of the top layer meet the non-wetting phase), an outlet in the
+    # other half of the bottom and excluded pores anywhere: the engine
+    # follows the masks, as the literal simulation with the same roles does.
+    net = random_network(40, ties=True)
+    x, w = net.pore_centroid, net.pore_walls
+    rng = np.random.default_rng(40)
+    nw_res = ((w & 32) != 0) & (x[:, 0] < 0.5)
+    w_res = ((w & 16) != 0) & (x[:, 0] > 0.3) & ~nw_res
+    excluded = (rng.random(net.n_pores) < 0.05) & ~nw_res & ~w_res
+    bc = tp.BoundaryConditions(nw_res, w_res, excluded)
+    res = tp.drainage(net, boundary=bc)
+    role = np.select([nw_res, w_res, excluded], [NW, W, EXC], INT)
+    inv, trap, bt, _ = brute_continuous(net, "open", role)
+    np.testing.assert_array_equal(res.invasion_pc, np.where(role == INT, inv, np.inf))
+    np.testing.assert_array_equal(res.state == TRAPPED, ~np.isnan(trap))
+    assert res.breakthrough_pc == bt
+    assert (res.state == INVADED).sum() > 20 and len(res.trapped) >= 1
+    # The masks from the walls are what sides, axis and inlet build.
+    for sides in ("open", "closed"):
+        walls = tp.BoundaryConditions.from_walls(net, axis="z", inlet="high", sides=sides)
+        a, b = tp.drainage(net, boundary=walls), tp.drainage(net, sides=sides)
+        np.testing.assert_array_equal(a.state, b.state)
+        np.testing.assert_array_equal(a.invasion_pc, b.invasion_pc)
+
+
+def test_boundary_masks_are_checked():
+    net = random_network(41)
+    top, bottom = (net.pore_walls & 32) != 0, (net.pore_walls & 16) != 0
+    none = np.zeros(net.n_pores, bool)
+    with pytest.raises(ValueError, match="both nw_reservoir and w_reservoir"):
+        tp.BoundaryConditions(top, top, none)
+    with pytest.raises(ValueError, match="one flag a pore"):
+        tp.BoundaryConditions(top, bottom[:-1], none)
+    with pytest.raises(ValueError, match="boolean"):
+        tp.BoundaryConditions(top.astype(int), bottom, none)
+    with pytest.raises(ValueError, match="inlet is empty"):
+        tp.BoundaryConditions(none, bottom, none)
+    bc = tp.BoundaryConditions(top & ~bottom, bottom & ~top, none)
+    with pytest.raises(ValueError, match="either boundary or sides"):
+        tp.drainage(net, boundary=bc, sides="closed")
+    ten = np.arange(10)
+    small = tp.BoundaryConditions(ten == 0, ten == 1, ten > 8)
+    with pytest.raises(ValueError, match="masks of 10 pores for a network of 300"):
+        tp.drainage(net, boundary=small)

@@ -13,7 +13,7 @@ code (the fronts that take angles say which unit they accept).
 """
 
 from tetrapore.case import Case, CaseError
-from tetrapore.displacement import DrainageResult, TrappedClusters, drainage
+from tetrapore.displacement import BoundaryConditions, DrainageResult, TrappedClusters, drainage
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -32,6 +32,7 @@ from tetrapore.results.ensemble import EnsembleResult, ensemble
 __version__ = "0.1.0"
 
 __all__ = [
+    "BoundaryConditions",
     "Case",
     "CaseError",
     "DrainageResult",

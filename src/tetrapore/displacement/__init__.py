@@ -1,6 +1,7 @@
 """Step 3 of the pipeline: quasi-static displacement of the fluids (primary drainage)."""
 
-from tetrapore.displacement.drainage import drainage
+from tetrapore.displacement.boundary import BoundaryConditions
+from tetrapore.displacement.drainage import TIE_RTOL, drainage
 from tetrapore.displacement.result import (
     EXCLUDED,
     INVADED,
@@ -18,9 +19,11 @@ __all__ = [
     "INVADED",
     "NW_RESERVOIR",
     "STATE_NAMES",
+    "TIE_RTOL",
     "TRAPPED",
     "WETTING",
     "W_RESERVOIR",
+    "BoundaryConditions",
     "DrainageResult",
     "TrappedClusters",
     "drainage",

@@ -10,6 +10,7 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import as_float_array, contact_angle, positive_number
+from tetrapore.displacement.boundary import BoundaryConditions
 from tetrapore.displacement.result import (
     EXCLUDED,
     INVADED,
@@ -22,11 +23,6 @@ from tetrapore.displacement.result import (
     _frozen,
 )
 
-# Pore roles of the compiled engine (cpp/displacement/drainage.h).
-_INTERIOR, _NW_RES, _W_RES, _EXCLUDED = 0, 1, 2, 3
-
-_AXES = {0: 0, 1: 1, 2: 2, "x": 0, "y": 1, "z": 2}
-
 #: Default relative tolerance of equal thresholds (see `drainage`, docs/model.md).
 TIE_RTOL = 1e-9
 
@@ -35,14 +31,15 @@ def drainage(
     network,
     sigma: float = 0.0728,
     theta: float = 0.0,
-    sides: str = "open",
+    sides: str | None = None,
     pressures=None,
     window=None,
     *,
     continuous: bool | None = None,
     steps: int | None = None,
-    axis=2,
-    inlet: str = "high",
+    axis=None,
+    inlet: str | None = None,
+    boundary: BoundaryConditions | None = None,
     tie_rtol: float = TIE_RTOL,
 ) -> DrainageResult:
     """Primary drainage of a wetting-saturated pore network, with trapping.
@@ -73,9 +70,9 @@ def drainage(
     theta : float
         Contact angle through the wetting phase, in radians, in [0, pi/2).
     sides : {"open", "closed"}
-        Open: side pores are ordinary pores (invaded, counted). Closed: pores
-        touching any of the four side walls (and not reservoir pores) neither
-        conduct, nor drain, nor count.
+        Open (the default): side pores are ordinary pores (invaded, counted).
+        Closed: pores touching any of the four side walls (and not reservoir
+        pores) neither conduct, nor drain, nor count.
     pressures : (K,) array_like of float, optional
         Stepped mode at these capillary pressures (Pa, >= 0, strictly
         increasing).
@@ -119,120 +116,25 @@ def drainage(
     t0 = time.perf_counter()
     sigma = positive_number(sigma, "sigma (N/m)")
     theta = contact_angle(theta)
-    sides = _check_choice(sides, "sides", ("open", "closed"))
-    inlet = _check_choice(inlet, "inlet", ("high", "low"))
-    if isinstance(axis, str):
-        axis = axis.lower()
-    if isinstance(axis, bool) or axis not in _AXES:
-        raise ValueError(f"axis must be 0, 1, 2 or 'x', 'y', 'z', got {axis!r}")
-    axis = _AXES[axis]
     mode, pressures, steps = _check_mode(continuous, pressures, steps)
     tie_rtol = _check_tie_rtol(tie_rtol)
-
-    m, nt, throats, volume, centroid, walls = _read_network(network)
+    m, nt, throats, volume, centroid = _read_network(network)
+    bc = _boundary(network, m, boundary, sides, axis, inlet)
     win = _check_window(window)
-
-    # Roles from the walls.
-    hi_bit, lo_bit = 1 << (2 * axis + 1), 1 << (2 * axis)
-    in_bit, out_bit = (hi_bit, lo_bit) if inlet == "high" else (lo_bit, hi_bit)
-    side_mask = 0x3F & ~(hi_bit | lo_bit)
-    at_in = (walls & in_bit) != 0
-    at_out = (walls & out_bit) != 0
-    role = np.full(m, _INTERIOR, dtype=np.uint8)
-    role[at_out] = _W_RES
-    role[at_in] = _NW_RES  # the inlet wins for a pore touching both
-    if sides == "closed":
-        role[((walls & side_mask) != 0) & (role == _INTERIOR)] = _EXCLUDED
-    name = f"{'xyz'[axis]}-{inlet}"
-    if not at_in.any():
-        raise ValueError(
-            f"no pore touches the inlet wall ({name}): the network has no non-wetting "
-            "reservoir; check pore_walls or choose another axis/inlet"
-        )
-    if not (role == _W_RES).any():
-        raise ValueError(
-            "no pore touches the outlet wall (opposite the inlet) without also touching "
-            "the inlet: the network has no wetting reservoir; check pore_walls"
-        )
-    counted = role == _INTERIOR
-    if win is not None:
-        lo, hi = np.array(win[:3]), np.array(win[3:])
-        counted &= np.all((centroid >= lo) & (centroid <= hi), axis=1)
-    weight = np.where(counted, volume, 0.0)
-    if not counted.any() or not weight.sum() > 0:
-        where = "inside the window" if win is not None else "outside the reservoirs"
-        raise ValueError(
-            f"no pore with void volume > 0 is counted in Sw ({where}, "
-            f"{'closed' if sides == 'closed' else 'open'} sides): Sw is undefined; "
-            "enlarge the window or check the network"
-        )
-
-    entry = network.entry_pressure(sigma, theta)
-    entry = np.asarray(entry, dtype=np.float64)
-    if entry.shape != (nt,):
-        raise ValueError(f"network.entry_pressure returned shape {entry.shape}, expected ({nt},)")
-    if not (entry >= 0).all():  # one pass: NaN fails the comparison too
-        bad = np.flatnonzero(np.isnan(entry) | (entry < 0))
-        raise ValueError(
-            f"entry pressures of throats {bad[:8].tolist()} are NaN or negative; "
-            "they must be >= 0 Pa (inf for closed throats)"
-        )
-    entry = np.ascontiguousarray(entry)
+    role = bc.roles()
+    counted, weight = _counted(bc, volume, centroid, win)
+    entry = _entry_pressures(network, sigma, theta, nt)
     t1 = time.perf_counter()
 
     inv_pc, order, cluster, cluster_pc, breakthrough = _core.primary_drainage(
         throats, entry, role, tie_rtol
     )
     t2 = time.perf_counter()
-    if (at_in & at_out).any():
+    if bc.reservoirs_meet:
         breakthrough = 0.0
-
-    # Wetting volume left after each invasion of the order, as tail sums of
-    # non-negative terms: monotone and within [0, 1] without any clipping.
-    drained_w = weight[order]
-    never = float(weight[~np.isfinite(inv_pc)].sum())
-    tail = np.zeros(order.shape[0] + 1)
-    tail[:-1] = np.cumsum(drained_w[::-1])[::-1]
-    remaining = never + tail
-    total = remaining[0]
-    pcs = inv_pc[order]
-
-    if mode == "continuous":
-        if pcs.shape[0]:
-            ends = np.flatnonzero(np.append(pcs[1:] != pcs[:-1], True)) + 1
-        else:
-            ends = np.zeros(0, dtype=np.int64)
-        pc = pcs[ends - 1]
-        sw = remaining[ends] / total
-        if pc.shape[0] == 0 or pc[0] > 0:
-            pc = np.concatenate(([0.0], pc))
-            sw = np.concatenate(([1.0], sw))
-    else:
-        if pressures is None:
-            end = float(pcs[-1]) if pcs.shape[0] else 0.0
-            pressures = np.linspace(0.0, end, steps + 1)
-        pc = np.asarray(pressures, dtype=np.float64)
-        sw = remaining[np.searchsorted(pcs, pc, side="right")] / total
-    residual = float(remaining[-1] / total)
-
-    # Only interior pores are ever invaded (exactly the pores of `order`) or
-    # trapped, so the state is the role's, then those two overrides.
-    state = np.array([WETTING, NW_RESERVOIR, W_RESERVOIR, EXCLUDED], dtype=np.int8)[role]
-    state[order] = INVADED
-    state[cluster >= 0] = TRAPPED
-
-    # Bin 0 collects the pores of no cluster (-1); the sums of each cluster
-    # add its pores in the same (ascending) order as a masked bincount would.
-    nc = cluster_pc.shape[0]
-    bins = cluster + 1
-    n_in = np.bincount(bins, minlength=nc + 1)
-    trapped = TrappedClusters(
-        pore_cluster=_frozen(cluster),
-        pc_trap=_frozen(cluster_pc),
-        volume=_frozen(np.bincount(bins, weights=volume, minlength=nc + 1)[1:]),
-        counted_volume=_frozen(np.bincount(bins, weights=weight, minlength=nc + 1)[1:]),
-        n_pores=_frozen(n_in[1:].astype(np.int64)),
-    )
+    pc, sw, residual = _curve(mode, pressures, steps, inv_pc, order, weight)
+    state = _states(role, order, cluster)
+    trapped = _clusters(cluster, cluster_pc, volume, weight)
     dbar = float(network.mean_diameter)
     t3 = time.perf_counter()
     return DrainageResult(
@@ -250,14 +152,124 @@ def drainage(
         sigma=sigma,
         theta=theta,
         mean_diameter=dbar,
-        sides=sides,
+        sides=bc.sides if bc.sides is not None else "custom",
         window=win,
-        axis=axis,
-        inlet=inlet,
+        axis=bc.axis,
+        inlet=bc.inlet,
         n_pores=m,
         n_throats=nt,
         timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
         network=network,
+    )
+
+
+def _boundary(network, m, boundary, sides, axis, inlet) -> BoundaryConditions:
+    if boundary is None:
+        return BoundaryConditions.from_walls(
+            network,
+            axis=2 if axis is None else axis,
+            inlet="high" if inlet is None else inlet,
+            sides="open" if sides is None else sides,
+        )
+    if not isinstance(boundary, BoundaryConditions):
+        raise TypeError(
+            f"boundary must be a tetrapore.BoundaryConditions, got {type(boundary).__name__}"
+        )
+    given = [k for k, v in (("sides", sides), ("axis", axis), ("inlet", inlet)) if v is not None]
+    if given:
+        raise ValueError(
+            f"give either boundary or {', '.join(given)}: boundary already says which pores "
+            "are reservoirs and which are excluded"
+        )
+    if boundary.n_pores != m:
+        raise ValueError(
+            f"boundary has masks of {boundary.n_pores} pores for a network of {m} pores"
+        )
+    return boundary
+
+
+def _counted(bc, volume, centroid, win):
+    """Pores counted in Sw (interior pores, inside the window by their centroid)
+    and their void volumes as weights (0 for the others)."""
+    counted = bc.interior
+    if win is not None:
+        lo, hi = np.array(win[:3]), np.array(win[3:])
+        counted &= np.all((centroid >= lo) & (centroid <= hi), axis=1)
+    weight = np.where(counted, volume, 0.0)
+    if not counted.any() or not weight.sum() > 0:
+        where = "inside the window" if win is not None else "outside the reservoirs"
+        raise ValueError(
+            f"no pore with void volume > 0 is counted in Sw ({where}, "
+            f"{bc.sides or 'custom'} sides): Sw is undefined; "
+            "enlarge the window or check the network"
+        )
+    return counted, weight
+
+
+def _entry_pressures(network, sigma, theta, nt):
+    entry = np.asarray(network.entry_pressure(sigma, theta), dtype=np.float64)
+    if entry.shape != (nt,):
+        raise ValueError(f"network.entry_pressure returned shape {entry.shape}, expected ({nt},)")
+    if not (entry >= 0).all():  # one pass: NaN fails the comparison too
+        bad = np.flatnonzero(np.isnan(entry) | (entry < 0))
+        raise ValueError(
+            f"entry pressures of throats {bad[:8].tolist()} are NaN or negative; "
+            "they must be >= 0 Pa (inf for closed throats)"
+        )
+    return np.ascontiguousarray(entry)
+
+
+def _curve(mode, pressures, steps, inv_pc, order, weight):
+    """(Pc, Sw, residual Sw) of the drainage from the engine's invasion order."""
+    # Wetting volume left after each invasion of the order, as tail sums of
+    # non-negative terms: monotone and within [0, 1] without any clipping.
+    drained_w = weight[order]
+    never = float(weight[~np.isfinite(inv_pc)].sum())
+    tail = np.zeros(order.shape[0] + 1)
+    tail[:-1] = np.cumsum(drained_w[::-1])[::-1]
+    remaining = never + tail
+    total = remaining[0]
+    pcs = inv_pc[order]
+    if mode == "continuous":
+        if pcs.shape[0]:
+            ends = np.flatnonzero(np.append(pcs[1:] != pcs[:-1], True)) + 1
+        else:
+            ends = np.zeros(0, dtype=np.int64)
+        pc = pcs[ends - 1]
+        sw = remaining[ends] / total
+        if pc.shape[0] == 0 or pc[0] > 0:
+            pc = np.concatenate(([0.0], pc))
+            sw = np.concatenate(([1.0], sw))
+    else:
+        if pressures is None:
+            end = float(pcs[-1]) if pcs.shape[0] else 0.0
+            pressures = np.linspace(0.0, end, steps + 1)
+        pc = np.asarray(pressures, dtype=np.float64)
+        sw = remaining[np.searchsorted(pcs, pc, side="right")] / total
+    return pc, sw, float(remaining[-1] / total)
+
+
+def _states(role, order, cluster):
+    # Only interior pores are ever invaded (exactly the pores of `order`) or
+    # trapped, so the state is the role's, then those two overrides.
+    state = np.array([WETTING, NW_RESERVOIR, W_RESERVOIR, EXCLUDED], dtype=np.int8)[role]
+    state[order] = INVADED
+    state[cluster >= 0] = TRAPPED
+    return state
+
+
+def _clusters(cluster, cluster_pc, volume, weight):
+    # Bin 0 collects the pores of no cluster (-1); the sums of each cluster
+    # add its pores in the same (ascending) order as a masked bincount would.
+    nc = cluster_pc.shape[0]
+    bins = cluster + 1
+    n_in = np.bincount(bins, minlength=nc + 1)
+    return TrappedClusters(
+        pore_cluster=_frozen(cluster),
+        pc_trap=_frozen(cluster_pc),
+        volume=_frozen(np.bincount(bins, weights=volume, minlength=nc + 1)[1:]),
+        counted_volume=_frozen(np.bincount(bins, weights=weight, minlength=nc + 1)[1:]),
+        n_pores=_frozen(n_in[1:].astype(np.int64)),
     )
 
 
@@ -271,12 +283,6 @@ def _check_tie_rtol(value):
             f"tie_rtol must be in [0, 1e-3) (relative difference of equal thresholds), got {v!r}"
         )
     return v
-
-
-def _check_choice(value, name, choices):
-    if value not in choices:
-        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
-    return value
 
 
 def _check_mode(continuous, pressures, steps):
@@ -374,6 +380,5 @@ def _read_network(network):
     walls = np.asarray(network.pore_walls)
     if walls.shape != (m,):
         raise ValueError(f"pore_walls must have shape ({m},), got {walls.shape}")
-    walls = walls.astype(np.uint8)
     positive_number(float(network.mean_diameter), "network.mean_diameter (m)")
-    return m, nt, throats, volume, centroid, walls
+    return m, nt, throats, volume, centroid
