@@ -18,6 +18,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 import tetrapore as tp
+from tetrapore import _core
 from tetrapore.displacement import INVADED, TRAPPED
 
 INT, NW, W, EXC = 0, 1, 2, 3
@@ -376,3 +377,94 @@ def test_boundary_masks_are_checked():
     small = tp.BoundaryConditions(ten == 0, ten == 1, ten > 8)
     with pytest.raises(ValueError, match="masks of 10 pores for a network of 300"):
         tp.drainage(net, boundary=small)
+
+
+def brute_from_state(net, role, nw0):
+    """Drainage from an initial state, literally: after every event a search
+    for the wetting pores linked to the wetting reservoir and for the
+    non-wetting pores linked to the non-wetting reservoir (a cut-off
+    non-wetting cluster joins as soon as it touches the linked phase)."""
+    a, b = net.throat_pores.T
+    m = net.n_pores
+    open_ = np.isfinite(net.pe) & (role[a] != EXC) & (role[b] != EXC)
+    nw = (role == NW) | ((role == INT) & nw0)
+    level, level_pc = threshold_levels(np.where(open_, net.pe, np.inf))
+    adj = [[] for _ in range(m)]
+    for t in np.flatnonzero(open_):
+        adj[a[t]].append(b[t])
+        adj[b[t]].append(a[t])
+
+    def reach(member, seed):
+        seen = seed & member
+        queue = deque(np.flatnonzero(seen))
+        while queue:
+            p = queue.popleft()
+            for q in adj[p]:
+                if member[q] and not seen[q]:
+                    seen[q] = True
+                    queue.append(q)
+        return seen
+
+    inv = np.full(m, np.inf)
+    trap = np.full(m, np.nan)
+    pc = 0.0
+    cut_off = nw0 & ~reach(nw, role == NW)
+    while True:
+        linked_nw = reach(nw, role == NW)
+        newly = linked_nw & np.isinf(inv) & cut_off
+        inv[newly] = pc  # reconnected
+        linked_w = reach(~nw & (role != EXC), role == W)
+        cut = (role == INT) & ~nw & ~linked_w & np.isnan(trap)
+        trap[cut] = pc
+        ok_b = open_ & linked_nw[a] & linked_w[b] & (role[b] == INT)
+        ok_a = open_ & linked_nw[b] & linked_w[a] & (role[a] == INT)
+        cand = ok_a | ok_b
+        if not cand.any():
+            break
+        lowest = level[cand].min()
+        pick = cand & (level == lowest)
+        pc = max(pc, level_pc[pick][0])
+        pores = np.unique(np.where(ok_b, b, a)[pick])
+        nw[pores] = True
+        inv[pores] = pc
+    still_nw = cut_off & np.isinf(inv)
+    return inv, trap, still_nw
+
+
+def initial_state(net, seed, role):
+    """Non-wetting patches: balls around random pores, some touching the inlet."""
+    rng = np.random.default_rng(seed)
+    x = net.pore_centroid
+    nw0 = np.zeros(net.n_pores, bool)
+    for c in rng.integers(0, net.n_pores, 12):
+        nw0 |= np.linalg.norm(x - x[c], axis=1) < rng.uniform(0.05, 0.15)
+    return nw0 & (role == INT)
+
+
+@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("ties", [False, True])
+def test_drainage_from_any_state_matches_bruteforce(seed, ties):
+    net = random_network(50 + seed, ties=ties)
+    role = roles(net, "open" if seed % 2 else "closed").astype(np.uint8)
+    nw0 = initial_state(net, seed, role)
+    out = _core.drainage(net.throat_pores, net.pe, role, nw0.astype(np.uint8), TIE_RTOL)
+    inv, trap, still_nw = brute_from_state(net, role, nw0)
+    np.testing.assert_array_equal(out["invasion_pc"], inv)
+    trapped = ~np.isnan(trap)
+    np.testing.assert_array_equal(out["cluster"] >= 0, trapped)
+    np.testing.assert_array_equal(out["cluster_pc"][out["cluster"][trapped]], trap[trapped])
+    np.testing.assert_array_equal(out["nw_cluster"] >= 0, still_nw)
+    # The state has what makes the check worth doing.
+    assert nw0.sum() > 5 and trapped.sum() > 0
+    reconnected = nw0 & np.isfinite(inv)
+    assert reconnected.any() or still_nw.any()
+
+
+def test_primary_drainage_is_drainage_from_the_wetting_state():
+    net = random_network(60, ties=True)
+    role = roles(net, "open").astype(np.uint8)
+    none = np.zeros(net.n_pores, np.uint8)
+    a = _core.drainage(net.throat_pores, net.pe, role, None, TIE_RTOL)
+    b = _core.drainage(net.throat_pores, net.pe, role, none, TIE_RTOL)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)

@@ -101,7 +101,10 @@ def outputs(case):
     """Every array the engine and the front produce, by name."""
     tpairs, pe, *_ = graph(*case)
     out = {}
-    inv, order, cl, cpc, bt = _core.primary_drainage(tpairs, pe, engine_roles(case), TIE_RTOL)
+    r = _core.drainage(tpairs, pe, engine_roles(case), None, TIE_RTOL)
+    inv, order, cl, cpc, bt = (
+        r[k] for k in ("invasion_pc", "order", "cluster", "cluster_pc", "breakthrough_pc")
+    )
     out.update(engine_inv=inv, engine_order=order, engine_cluster=cl, engine_cluster_pc=cpc)
     out["engine_bt"] = np.array([bt])
     net = network(case)
@@ -213,7 +216,8 @@ def test_large_graph_without_trapping_is_plain_invasion_percolation(ties):
     pe[-n:] = np.where(np.isfinite(pe[-n:]), pe[-n:], 1e9)  # the links to W stay open
     role = np.zeros(n + 2, dtype=np.uint8)
     role[n], role[n + 1] = 1, 2
-    inv, order, cluster, _, _ = _core.primary_drainage(tpairs, pe, role, TIE_RTOL)
+    r = _core.drainage(tpairs, pe, role, None, TIE_RTOL)
+    inv, order, cluster = r["invasion_pc"], r["order"], r["cluster"]
 
     adj = [[] for _ in range(n + 2)]
     for k, (u, v) in enumerate(tpairs):

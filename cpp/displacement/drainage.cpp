@@ -1,4 +1,4 @@
-// Primary drainage with trapping: the engine parts composed. See drainage.h
+// Drainage with trapping from any initial state: the engine parts composed. See drainage.h
 // for the model and the method.
 #include "displacement/drainage.h"
 
@@ -15,25 +15,84 @@
 namespace tetrapore {
 namespace {
 
+// Reconnection makes one more case for the method of reverse trapping: the
+// invasion without trapping may drain a pore that is in fact trapped and,
+// through it, reach a cut-off non-wetting cluster that the true invasion
+// never reaches from there. Everything up to the first such event is exact
+// (trapping at an event depends only on the pores drained before it), so
+// every pore trapped by then is barred from invasion and the invasion is run
+// again. Each pass bars at least one pore: the cost is O(K (M + T) log T) for
+// K passes; K = 1 for a primary drainage and whenever no trapped wetting pore
+// borders a cut-off non-wetting cluster, and it stays small (a few) on random
+// graphs with many cut-off clusters (tests/test_displacement_bruteforce.py).
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
-                         const std::uint8_t* role, std::int64_t m, double tie_rtol) {
+                         const std::uint8_t* role, const std::uint8_t* initial_nw,
+                         std::int64_t m, double tie_rtol) {
   const std::size_t mm = static_cast<std::size_t>(m);
-  std::vector<std::uint8_t> excluded(mm), free(mm), wetting(mm), w_reservoir(mm);
-  std::vector<I> sources;
+  std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
+  bool any_nw = false;
   for (std::size_t p = 0; p < mm; ++p) {
     excluded[p] = role[p] == kExcluded;
-    free[p] = role[p] == kInterior;
-    wetting[p] = role[p] == kInterior || role[p] == kWReservoir;
-    w_reservoir[p] = role[p] == kWReservoir;
-    if (role[p] == kNwReservoir) sources.push_back(static_cast<I>(p));
+    nw_res[p] = role[p] == kNwReservoir;
+    nw[p] = nw_res[p] || (role[p] == kInterior && initial_nw && initial_nw[p]);
+    w_res[p] = role[p] == kWReservoir;
+    wetting[p] = w_res[p] || (role[p] == kInterior && !nw[p]);
+    any_nw = any_nw || (role[p] == kInterior && nw[p]);
   }
   const ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol);
-  const InvasionEvents<I> ev = invasion_events(g, free, sources);
-  Trapping trapping = reverse_trapping(g, ev, wetting.data(), w_reservoir.data());
+  const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
+  const std::vector<std::uint8_t> w_linked = reached_from(g, wetting.data(), w_res.data());
+  std::vector<I> sources;
+  std::vector<std::uint8_t> may_invade(mm), cut_off_nw(mm);
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (nw_linked[p]) sources.push_back(static_cast<I>(p));
+    cut_off_nw[p] = nw[p] && !nw_linked[p];
+    may_invade[p] = role[p] == kInterior && ((wetting[p] && w_linked[p]) || cut_off_nw[p]);
+  }
+
+  InvasionEvents<I> ev;
+  Trapping trapping;
+  int passes = 0;
+  for (;;) {
+    ++passes;
+    std::vector<std::uint8_t> free = may_invade;
+    ev = invasion_events(g, free, sources, any_nw ? cut_off_nw.data() : nullptr);
+    trapping = reverse_trapping(g, ev, wetting.data(), w_res.data());
+    if (!any_nw) break;
+    // The first event that drains a trapped pore next to a cut-off
+    // non-wetting pore not yet reconnected. Trapping up to that event is
+    // exact, so every pore trapped by then is barred, and the invasion runs
+    // again.
+    const I never = std::numeric_limits<I>::max();
+    std::vector<I> event_of(mm, never);
+    for (std::size_t e = 0; e < ev.count(); ++e)
+      for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) event_of[ev.pores[k]] = static_cast<I>(e);
+    std::int64_t first_bad = -1;
+    for (std::size_t e = 0; e < ev.count() && first_bad < 0; ++e)
+      for (I k = ev.start[e]; k < ev.start[e + 1] && first_bad < 0; ++k) {
+        const I p = ev.pores[k];
+        if (trapping.cluster[p] < 0) continue;
+        g.for_each_throat(p, [&](I, I q) {
+          if (cut_off_nw[q] && event_of[q] >= static_cast<I>(e))
+            first_bad = static_cast<std::int64_t>(e);
+        });
+      }
+    bool barred = false;
+    if (first_bad >= 0)
+      for (std::size_t p = 0; p < mm; ++p) {
+        const std::int64_t c = trapping.cluster[p];
+        if (c >= 0 && may_invade[p] && trapping.cluster_event[c] <= first_bad) {
+          may_invade[p] = 0;
+          barred = true;
+        }
+      }
+    if (!barred) break;
+  }
   const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster);
 
   DrainageEngineResult out;
+  out.passes = passes;
   out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
   for (std::size_t e = 0; e < ev.count(); ++e)
@@ -47,8 +106,13 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   for (std::int64_t e : trapping.cluster_event) out.cluster_pc.push_back(e < 0 ? 0.0 : event_pc[e]);
   out.cluster = std::move(trapping.cluster);
 
-  // Breakthrough: the non-wetting phase reaches a wetting-reservoir pore
-  // through an open throat, at its level's pressure.
+  // Non-wetting clusters still cut off: components of the cut-off pores never reconnected.
+  std::vector<std::uint8_t> still(mm);
+  for (std::size_t p = 0; p < mm; ++p) still[p] = cut_off_nw[p] && !std::isfinite(out.invasion_pc[p]);
+  out.n_nw_clusters = label_components(g, still.data(), out.nw_cluster);
+
+  // Breakthrough: the linked non-wetting phase reaches a wetting-reservoir
+  // pore through an open throat, at its level's pressure.
   double bt = std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < g.n_open; ++r) {
     const std::int64_t t = g.throat_of[r];
@@ -56,7 +120,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
       const std::int64_t u = tp[2 * t + side], w = tp[2 * t + 1 - side];
       if (role[w] != kWReservoir) continue;
       double pu;
-      if (role[u] == kNwReservoir) {
+      if (nw_linked[u]) {
         pu = 0.0;
       } else if (role[u] == kInterior && std::isfinite(out.invasion_pc[u])) {
         pu = out.invasion_pc[u];
@@ -72,9 +136,10 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 
 }  // namespace
 
-DrainageEngineResult primary_drainage(const std::int64_t* throat_pores, const double* entry_pc,
-                                      std::int64_t n_throats, const std::uint8_t* role,
-                                      std::int64_t n_pores, double tie_rtol) {
+DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
+                              std::int64_t n_throats, const std::uint8_t* role,
+                              const std::uint8_t* initial_nw, std::int64_t n_pores,
+                              double tie_rtol) {
   if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
   if (!(tie_rtol >= 0 && tie_rtol < 1e-3))
     throw std::invalid_argument("tie_rtol must be in [0, 1e-3) (a relative difference of entry "
@@ -99,8 +164,10 @@ DrainageEngineResult primary_drainage(const std::int64_t* throat_pores, const do
   }
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
-    return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, n_pores, tie_rtol);
-  return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, n_pores, tie_rtol);
+    return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, n_pores,
+                             tie_rtol);
+  return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, n_pores,
+                           tie_rtol);
 }
 
 }  // namespace tetrapore

@@ -1,9 +1,17 @@
-// Quasi-static primary drainage with exact trapping on a plain pore graph.
+// Quasi-static drainage with exact trapping on a plain pore graph.
 //
-// The model (SPEC 5): the graph starts full of the wetting phase; the
+// The model (SPEC 5): the graph starts full of the wetting phase (primary
+// drainage), or in any state (secondary drainage: docs/model.md); the
 // capillary pressure Pc is raised from 0; a wetting pore that is still linked
 // to the wetting reservoir by a path of wetting pores is invaded when one of
 // its throats leads to a non-wetting pore and has entry pressure Pe <= Pc.
+//
+// Initial state: non-wetting pores linked to the non-wetting reservoir by
+// non-wetting pores are where the front starts; a non-wetting cluster cut off
+// from it keeps its volume (incompressible) and cannot advance, until the
+// advancing phase drains a pore next to it: then the cluster joins it at once
+// (reconnection, no threshold: both sides hold the same phase). Wetting pores
+// cut off from the wetting reservoir at the start are trapped from the start.
 //
 // Simultaneous events (the tie rule, docs/model.md): the sorted entry
 // pressures form levels, split wherever two neighbours differ by more than
@@ -35,37 +43,51 @@
 namespace tetrapore {
 
 struct DrainageEngineResult {
-  /// (M) equilibrium Pc at which each pore is invaded; +inf if never
-  /// (reservoir, excluded, trapped or unreachable pores).
+  /// (M) equilibrium Pc at which each pore joined the non-wetting phase linked
+  /// to its reservoir: drained (wetting at the start), or reconnected (a
+  /// non-wetting pore cut off at the start, met by the advancing phase); +inf
+  /// if never (reservoir, excluded, trapped or unreachable pores).
   std::vector<double> invasion_pc;
-  /// Invaded pores in invasion order (Haines jumps are runs of equal invasion_pc;
+  /// Those pores in invasion order (Haines jumps are runs of equal invasion_pc;
   /// within one event, pores in the order of their throats' (Pe, id)).
   std::vector<std::int64_t> order;
-  /// (M) index of the trapped cluster of each pore, -1 if not trapped.
+  /// (M) index of the trapped wetting cluster of each pore, -1 if not trapped.
   std::vector<std::int64_t> cluster;
-  /// (C) Pc at which each cluster was cut off from the wetting reservoir
-  /// (0 for clusters without a link from the start). Clusters are numbered in
-  /// the order they were trapped (never-linked ones first); clusters cut off by
-  /// the same event keep the deterministic order in which they were found.
+  /// (C) Pc at which each wetting cluster was cut off from the wetting
+  /// reservoir (0 for clusters without a link from the start). Clusters are
+  /// numbered in the order they were trapped (never-linked ones first);
+  /// clusters cut off by the same event keep the deterministic order in which
+  /// they were found.
   std::vector<double> cluster_pc;
+  /// (M) non-wetting cluster still cut off from its reservoir at the end
+  /// (numbered by lowest pore id), -1 for the other pores.
+  std::vector<std::int64_t> nw_cluster;
+  std::int64_t n_nw_clusters = 0;
   /// First Pc at which the non-wetting phase could enter a wetting-reservoir
-  /// pore: min over throats (u, w), w a wetting-reservoir pore, u non-wetting,
-  /// of max(Pc at which u became non-wetting, pressure of the level of Pe(u, w));
-  /// +inf if never.
+  /// pore: min over throats (u, w), w a wetting-reservoir pore, u non-wetting
+  /// and linked, of max(Pc at which u became so, pressure of the level of
+  /// Pe(u, w)); +inf if never.
   double breakthrough_pc = 0.0;
+  /// Passes of invasion and trapping (1 unless a trapped wetting pore bordered a
+  /// cut-off non-wetting cluster: see drainage.cpp).
+  int passes = 0;
 };
 
-/// Primary drainage with trapping.
+/// Drainage with trapping from any initial state.
 /// @param[in] throat_pores  #T by 2 pore ids (0 <= id < n_pores)
 /// @param[in] entry_pc      #T entry pressures in Pa (>= 0; +inf: closed throat,
 ///                          which conducts neither phase)
 /// @param[in] role          #M PoreRole codes
+/// @param[in] initial_nw    #M flags, 1 for an interior pore that holds the
+///                          non-wetting phase at the start (nullptr: none, the
+///                          primary drainage); flags of other pores are ignored
 /// @param[in] tie_rtol      relative difference of entry pressures at or below
 ///                          which two thresholds are one (in [0, 1e-3))
 /// @throws std::invalid_argument on ids out of range, NaN or negative Pe, bad roles,
 ///         tie_rtol out of range.
-DrainageEngineResult primary_drainage(const std::int64_t* throat_pores, const double* entry_pc,
-                                      std::int64_t n_throats, const std::uint8_t* role,
-                                      std::int64_t n_pores, double tie_rtol);
+DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
+                              std::int64_t n_throats, const std::uint8_t* role,
+                              const std::uint8_t* initial_nw, std::int64_t n_pores,
+                              double tie_rtol);
 
 }  // namespace tetrapore

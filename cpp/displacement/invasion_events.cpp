@@ -62,7 +62,7 @@ class RankFront {
 
 template <class I>
 InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
-                                  const std::vector<I>& sources) {
+                                  const std::vector<I>& sources, const std::uint8_t* joins) {
   InvasionEvents<I> ev;
   RankFront<I> front(g.n_open);
   auto push_front_of = [&](I p) {
@@ -88,6 +88,14 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
       seq.push_back(q);
     }
     if (seq.size() == first) continue;
+    if (joins)  // breadth-first over the clusters met: seq grows as it goes
+      for (std::size_t k = first; k < seq.size(); ++k)
+        g.for_each_throat(seq[k], [&](I, I q) {
+          if (joins[q] && free[q]) {
+            free[q] = 0;
+            seq.push_back(q);
+          }
+        });
     ev.start.push_back(static_cast<I>(first));
     ev.level.push_back(level);
     for (std::size_t k = first; k < seq.size(); ++k) push_front_of(seq[k]);
@@ -114,10 +122,12 @@ std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionE
 
 template InvasionEvents<std::int32_t> invasion_events(const ThresholdGraph<std::int32_t>&,
                                                       std::vector<std::uint8_t>&,
-                                                      const std::vector<std::int32_t>&);
+                                                      const std::vector<std::int32_t>&,
+                                                      const std::uint8_t*);
 template InvasionEvents<std::int64_t> invasion_events(const ThresholdGraph<std::int64_t>&,
                                                       std::vector<std::uint8_t>&,
-                                                      const std::vector<std::int64_t>&);
+                                                      const std::vector<std::int64_t>&,
+                                                      const std::uint8_t*);
 template std::vector<double> running_event_pc(const ThresholdGraph<std::int32_t>&,
                                               const InvasionEvents<std::int32_t>&,
                                               const std::vector<std::int64_t>&);

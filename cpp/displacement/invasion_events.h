@@ -19,14 +19,19 @@ struct InvasionEvents {
 /// Invasion percolation without trapping, one event at a time: all the
 /// throats of the lowest level on the front at that moment invade their
 /// pores together; the throats these pores expose join later events (of the
-/// same level or above). O(T log64 T) on a bitmap front of throat ranks.
+/// same level or above). A pore of `joins` (the invading phase already there,
+/// cut off from its reservoir) joins in the event that invades a neighbour,
+/// with its whole cluster: no threshold, both sides hold the same phase.
+/// O(T log64 T) on a bitmap front of throat ranks.
 /// @param[in]     g        the ranked graph
 /// @param[in,out] free     #M flags, 1 for a pore the invading phase may take;
 ///                         cleared as pores are invaded
 /// @param[in]     sources  pores of the invading phase the front starts from
+/// @param[in]     joins    #M flags, or nullptr for none; a pore of `joins`
+///                         must be free to join
 template <class I>
 InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
-                                  const std::vector<I>& sources);
+                                  const std::vector<I>& sources, const std::uint8_t* joins);
 
 /// Pressure of each event that happens (one of its pores has cluster -1,
 /// i.e. is not trapped): the running maximum of the pressures of the levels

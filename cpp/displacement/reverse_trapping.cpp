@@ -19,8 +19,11 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   const S snever = std::numeric_limits<S>::max();
   std::vector<S> pos(mm);
   for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
+  // Pores of the invading phase that an event merely joins (see
+  // invasion_events) are not on the defending graph: they keep pos -1.
   for (std::size_t e = 0; e < n_events; ++e)
-    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) pos[ev.pores[k]] = static_cast<S>(e);
+    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k)
+      if (defending[ev.pores[k]]) pos[ev.pores[k]] = static_cast<S>(e);
 
   // Union by size with path halving: no recursion. Member lists of the sets
   // are only ever concatenated, so the members of a set stay one contiguous
@@ -82,7 +85,8 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     const I k0 = ev.start[k], k1 = ev.start[k + 1];
     // The defending clusters around the event without a link, before undoing it.
     touched.clear();
-    for (I i = k0; i < k1; ++i)
+    for (I i = k0; i < k1; ++i) {
+      if (pos[ev.pores[i]] != e) continue;  // joined, not invaded
       for_defending_after(ev.pores[i], e, [&](I q) {
         const I r = find(q);
         if (!linked[r] && seen[r] != e) {
@@ -90,10 +94,12 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
           touched.push_back({r, head[r], tail[r]});
         }
       });
+    }
     // Undo the event: its pores defend again, joined to each other and to
     // their defending neighbours.
     for (I i = k0; i < k1; ++i)
-      for_defending_after(ev.pores[i], e - 1, [&](I q) { unite(ev.pores[i], q); });
+      if (pos[ev.pores[i]] == e)
+        for_defending_after(ev.pores[i], e - 1, [&](I q) { unite(ev.pores[i], q); });
     for (const Segment& s : touched)
       if (linked[find(s.root)]) trap(s.first, s.last, e);
   }

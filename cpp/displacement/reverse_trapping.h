@@ -29,8 +29,9 @@ struct Trapping {
 /// pores are those of the invasion with trapping. O((M + T) alpha(M)).
 /// @param[in] g          the ranked graph the events were computed on
 /// @param[in] ev         the events of the invasion without trapping
-/// @param[in] defending  #M flags: 1 for a pore of the defending phase at the start
-///                       (every pore of ev is one)
+/// @param[in] defending  #M flags: 1 for a pore of the defending phase at the start;
+///                       the pores of ev that are not (clusters of the invading
+///                       phase that an event joins) take no part
 /// @param[in] reservoir  #M flags: 1 for a defending-reservoir pore (never invaded)
 template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,

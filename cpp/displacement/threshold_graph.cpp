@@ -159,6 +159,58 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
   return g;
 }
 
+template <class I>
+std::vector<std::uint8_t> reached_from(const ThresholdGraph<I>& g, const std::uint8_t* member,
+                                       const std::uint8_t* seed) {
+  const std::size_t mm = g.offset.size() - 1;
+  std::vector<std::uint8_t> reached(mm, 0);
+  std::vector<I> queue;
+  for (std::size_t p = 0; p < mm; ++p)
+    if (seed[p] && member[p]) {
+      reached[p] = 1;
+      queue.push_back(static_cast<I>(p));
+    }
+  for (std::size_t k = 0; k < queue.size(); ++k)
+    g.for_each_throat(queue[k], [&](I, I q) {
+      if (member[q] && !reached[q]) {
+        reached[q] = 1;
+        queue.push_back(q);
+      }
+    });
+  return reached;
+}
+
+template <class I>
+std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* member,
+                              std::vector<std::int64_t>& label) {
+  const std::size_t mm = g.offset.size() - 1;
+  label.assign(mm, -1);
+  std::int64_t n = 0;
+  std::vector<I> queue;
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (!member[p] || label[p] >= 0) continue;
+    label[p] = n;
+    queue.assign(1, static_cast<I>(p));
+    for (std::size_t k = 0; k < queue.size(); ++k)
+      g.for_each_throat(queue[k], [&](I, I q) {
+        if (member[q] && label[q] < 0) {
+          label[q] = n;
+          queue.push_back(q);
+        }
+      });
+    ++n;
+  }
+  return n;
+}
+
+template std::int64_t label_components(const ThresholdGraph<std::int32_t>&, const std::uint8_t*,
+                                       std::vector<std::int64_t>&);
+template std::int64_t label_components(const ThresholdGraph<std::int64_t>&, const std::uint8_t*,
+                                       std::vector<std::int64_t>&);
+template std::vector<std::uint8_t> reached_from(const ThresholdGraph<std::int32_t>&,
+                                                const std::uint8_t*, const std::uint8_t*);
+template std::vector<std::uint8_t> reached_from(const ThresholdGraph<std::int64_t>&,
+                                                const std::uint8_t*, const std::uint8_t*);
 template ThresholdGraph<std::int32_t> threshold_graph(const std::int64_t*, const double*,
                                                       std::int64_t, const std::uint8_t*,
                                                       std::int64_t, double);

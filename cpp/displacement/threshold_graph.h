@@ -30,6 +30,20 @@ struct ThresholdGraph {
   }
 };
 
+/// Flags of the pores of `member` joined to a pore of `seed` (itself a
+/// member) by a path of member pores through open throats. O(M + T), one
+/// breadth-first pass.
+template <class I>
+std::vector<std::uint8_t> reached_from(const ThresholdGraph<I>& g, const std::uint8_t* member,
+                                       const std::uint8_t* seed);
+
+/// Connected components of the pores of `member` through open throats:
+/// label (numbered by lowest pore id) of each member pore, -1 for the
+/// others; returns the number of components. O(M + T).
+template <class I>
+std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* member,
+                              std::vector<std::int64_t>& label);
+
 /// Ranks the throats that take part (finite threshold, neither end in
 /// `excluded`) and splits the sorted thresholds into levels wherever two
 /// neighbours differ by more than tie_rtol of the larger. O(T) sorting (radix)

@@ -126,9 +126,11 @@ def drainage(
     entry = _entry_pressures(network, sigma, theta, nt)
     t1 = time.perf_counter()
 
-    inv_pc, order, cluster, cluster_pc, breakthrough = _core.primary_drainage(
-        throats, entry, role, tie_rtol
+    out = _core.drainage(throats, entry, role, None, tie_rtol)
+    inv_pc, order, cluster, cluster_pc = (
+        out[k] for k in ("invasion_pc", "order", "cluster", "cluster_pc")
     )
+    breakthrough = out["breakthrough_pc"]
     t2 = time.perf_counter()
     if bc.reservoirs_meet:
         breakthrough = 0.0
