@@ -7,6 +7,7 @@
 #include <string>
 
 #include "arrays.h"
+#include "checks.h"
 #include "common/parallel_for.h"
 #include "network/entry_radius.h"
 
@@ -15,14 +16,25 @@ using namespace tetrapore_bindings;
 
 namespace {
 
-using CSections = nb::ndarray<const double, nb::shape<-1, 3, 6>, nb::c_contig, nb::device::cpu>;
-
-nb::dict entry_radii(CSections solids, CDoubles theta, int threads, bool reorient) {
-  const std::int64_t t = static_cast<std::int64_t>(solids.shape(0));
-  if (static_cast<std::int64_t>(theta.shape(0)) != t)
-    throw std::invalid_argument("theta must have one value per section (" + std::to_string(t) +
-                                "), got " + std::to_string(theta.shape(0)));
-  if (threads < 0) throw std::invalid_argument("threads must be 0 (all cores) or positive");
+nb::dict entry_radii(nb::handle solids_obj, nb::handle theta_obj, int threads, bool reorient) {
+  const char* fn = "entry_radii";
+  const Doubles solids(fn, "solids", solids_obj, {-1, 3, 6}, "(T, 3, 6)");
+  const Doubles theta(fn, "theta", theta_obj, {-1}, "(T,)");
+  const std::int64_t t = solids.rows();
+  if (theta.rows() != t)
+    fail(fn, "theta must have one value per section (" + std::to_string(t) + "), got " +
+                 std::to_string(theta.rows()));
+  require_threads(fn, threads);
+  require_finite(solids);
+  for (std::int64_t k = 0; k < t; ++k) {
+    require_contact_angle(fn, ("theta[" + std::to_string(k) + "]").c_str(), theta[k]);
+    for (int i = 0; i < 3; ++i) {
+      const double flag = solids[18 * k + 6 * i];
+      if (flag != 0.0 && flag != 1.0)
+        fail(fn, "solids[" + std::to_string(k) + ", " + std::to_string(i) + ", 0] = " +
+                     num(flag) + ": is_line must be 0 (circle) or 1 (wall line)");
+    }
+  }
   std::vector<double> r_entry(t), r_ins(t), r_min(t), area(t), a_nw(t), l_nw(t), l_ns(t);
   std::vector<std::int64_t> status(t);
   const double* in = solids.data();
@@ -75,7 +87,7 @@ nb::dict entry_radii(CSections solids, CDoubles theta, int threads, bool reorien
 }  // namespace
 
 void export_entry_radius(nb::module_& m) {
-  m.def("entry_radii", &entry_radii, nb::arg("solids"), nb::arg("theta"),
+  m.def("entry_radii", &entry_radii, nb::arg("solids").none(), nb::arg("theta").none(),
         nb::arg("threads") = 1, nb::arg("reorient") = true,
         "MS-P entry radii of T throat sections. solids (T,3,6) rows [is_line, x, y, r, nx, ny] "
         "(m), theta (T,) radians -> dict of (T,) arrays r_entry, r_inscribed, r_min, "

@@ -2,13 +2,16 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
+#include <array>
+#include <cstdint>
 #include <cstring>
-#include <stdexcept>
+#include <string>
 
 #include "arrays.h"
 #include "cgal/regular_triangulation.h"
-#include "network/pore_geometry.h"
+#include "checks.h"
 #include "network/network_topology.h"
+#include "network/pore_geometry.h"
 #include "network/throat_geometry.h"
 
 namespace nb = nanobind;
@@ -16,47 +19,44 @@ using namespace tetrapore_bindings;
 
 namespace {
 
-tetrapore::Box make_box(const nb::ndarray<const double, nb::shape<2, 3>, nb::c_contig, nb::device::cpu>& b) {
-  tetrapore::Box box;
-  for (int a = 0; a < 3; ++a) {
-    box.lo[a] = b(0, a);
-    box.hi[a] = b(1, a);
-  }
-  return box;
+const std::array<std::int64_t, 4>* as_cells(const Ints& cells) {
+  static_assert(sizeof(std::array<std::int64_t, 4>) == 4 * sizeof(std::int64_t));
+  return reinterpret_cast<const std::array<std::int64_t, 4>*>(cells.data());
 }
 
-nb::tuple triangulate(CPoints centres, CDoubles radii,
-                      nb::ndarray<const double, nb::shape<2, 3>, nb::c_contig, nb::device::cpu> box) {
-  const std::int64_t n = static_cast<std::int64_t>(centres.shape(0));
+nb::tuple triangulate(nb::handle centres, nb::handle radii, nb::handle box) {
+  const char* fn = "regular_triangulation";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
   tetrapore::RegularTriangulation rt;
   {
     nb::gil_scoped_release release;
-    rt = tetrapore::regular_triangulation(centres.data(), radii.data(), n, make_box(box));
+    rt = tetrapore::regular_triangulation(s.centres.data(), s.radii.data(), s.n, b);
   }
   const std::size_t m = rt.cells.size();
   std::vector<std::int64_t> cells(4 * m), nbrs(4 * m);
   std::memcpy(cells.data(), rt.cells.data(), sizeof(std::int64_t) * 4 * m);
   std::memcpy(nbrs.data(), rt.neighbours.data(), sizeof(std::int64_t) * 4 * m);
   return nb::make_tuple(to_numpy(std::move(cells), {m, 4}), to_numpy(std::move(nbrs), {m, 4}),
-                        to_numpy(std::move(rt.hidden), {static_cast<std::size_t>(n)}));
+                        to_numpy(std::move(rt.hidden), {static_cast<std::size_t>(s.n)}));
 }
 
-using CCells = nb::ndarray<const std::int64_t, nb::shape<-1, 4>, nb::c_contig, nb::device::cpu>;
-using CBox = nb::ndarray<const double, nb::shape<2, 3>, nb::c_contig, nb::device::cpu>;
-
-const std::array<std::int64_t, 4>* as_cells(const CCells& cells) {
-  static_assert(sizeof(std::array<std::int64_t, 4>) == 4 * sizeof(std::int64_t));
-  return reinterpret_cast<const std::array<std::int64_t, 4>*>(cells.data());
-}
-
-nb::tuple pore_geometry(CPoints centres, CDoubles radii, CBox box, CCells cells, int threads) {
-  const std::size_t m = cells.shape(0);
+nb::tuple pore_geometry(nb::handle centres, nb::handle radii, nb::handle box, nb::handle cells,
+                        int threads) {
+  const char* fn = "pore_geometry";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
+  require_vertices(c, s.n, "cell");
+  require_threads(fn, threads);
+  const std::size_t m = static_cast<std::size_t>(c.rows());
   tetrapore::PoreGeometry g;
   {
     nb::gil_scoped_release release;
-    g = tetrapore::pore_geometry(centres.data(), radii.data(),
-                                 static_cast<std::int64_t>(centres.shape(0)), make_box(box),
-                                 as_cells(cells), static_cast<std::int64_t>(m), threads);
+    g = tetrapore::pore_geometry(s.centres.data(), s.radii.data(), s.n, b, as_cells(c),
+                                 c.rows(), threads);
   }
   return nb::make_tuple(to_numpy(std::move(g.region_volume), {m}),
                         to_numpy(std::move(g.void_volume), {m}),
@@ -64,54 +64,103 @@ nb::tuple pore_geometry(CPoints centres, CDoubles radii, CBox box, CCells cells,
                         to_numpy(std::move(g.is_pore), {m}));
 }
 
-nb::tuple throat_geometry(CPoints centres, CDoubles radii, CBox box,
-                          nb::ndarray<const std::int64_t, nb::shape<-1, 3>, nb::c_contig,
-                                      nb::device::cpu> facets,
-                          double theta, int threads) {
+nb::tuple throat_geometry(nb::handle centres, nb::handle radii, nb::handle box,
+                          nb::handle facets, double theta, int threads) {
+  const char* fn = "throat_geometry";
   static_assert(sizeof(std::array<std::int64_t, 3>) == 3 * sizeof(std::int64_t));
-  const std::size_t t = facets.shape(0);
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints f(fn, "facets", facets, {-1, 3}, "(T, 3)");
+  require_vertices(f, s.n, "facet");
+  require_contact_angle(fn, "theta", theta);
+  require_threads(fn, threads);
+  const std::size_t t = static_cast<std::size_t>(f.rows());
   tetrapore::ThroatGeometry g;
   {
     nb::gil_scoped_release release;
     g = tetrapore::throat_geometry(
-        centres.data(), radii.data(), make_box(box),
-        reinterpret_cast<const std::array<std::int64_t, 3>*>(facets.data()),
-        static_cast<std::int64_t>(t), theta, threads);
+        s.centres.data(), s.radii.data(), b,
+        reinterpret_cast<const std::array<std::int64_t, 3>*>(f.data()), f.rows(), theta, threads);
   }
   return nb::make_tuple(to_numpy(std::move(g.void_area), {t}),
                         to_numpy(std::move(g.r_inscribed), {t}),
                         to_numpy(std::move(g.r_entry), {t}));
 }
 
-nb::tuple network_topology(CCells cells, CCells neighbours) {
-  const std::size_t m = cells.shape(0);
-  if (neighbours.shape(0) != m) throw std::invalid_argument("cells and neighbours differ in length");
+// The neighbour relation must be that of a triangulation: symmetric, and two
+// neighbours share the facet opposite the vertex that names the neighbour,
+// so that each throat's vertices are the facet of both its pores.
+void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs) {
+  const std::int64_t m = cells.rows();
+  for (std::int64_t c = 0; c < m; ++c)
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t d = nbrs[4 * c + k];
+      if (d < 0) continue;
+      const std::string where = "neighbours[" + std::to_string(c) + ", " + std::to_string(k) +
+                                "] = " + std::to_string(d);
+      if (d == c) fail(fn, where + ": a cell is not its own neighbour");
+      int back = 0;
+      for (int j = 0; j < 4; ++j) back += nbrs[4 * d + j] == c;
+      if (back != 1)
+        fail(fn, where + " but neighbours[" + std::to_string(d) + "] does not list cell " +
+                     std::to_string(c) + " exactly once: neighbours must be symmetric");
+      for (int j = 0; j < 4; ++j) {
+        if (j == k) continue;
+        bool shared = false;
+        for (int i = 0; i < 4; ++i) shared = shared || cells[4 * d + i] == cells[4 * c + j];
+        if (!shared)
+          fail(fn, where + " but cell " + std::to_string(d) + " does not hold vertex " +
+                       std::to_string(cells[4 * c + j]) +
+                       " of the facet they share: pass the cells and neighbours of one "
+                       "triangulation");
+      }
+    }
+}
+
+nb::tuple network_topology(nb::handle cells, nb::handle neighbours) {
+  const char* fn = "network_topology";
+  const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
+  const Ints nb_(fn, "neighbours", neighbours, {-1, 4}, "(M, 4)");
+  const std::int64_t m = c.rows();
+  if (nb_.rows() != m)
+    fail(fn, "cells has " + std::to_string(m) + " rows but neighbours has " +
+                 std::to_string(nb_.rows()) + ": give one row of neighbours per cell");
+  require_ids(c, -6, INT64_MAX, "a sphere index (>= 0) or a wall code (-6 to -1)");
+  require_distinct_rows(c, "cell");
+  require_ids(nb_, -1, m - 1,
+              "a cell index (0 to M-1 = " + std::to_string(m - 1) + ") or -1 for none");
+  require_neighbours(fn, c, nb_);
   tetrapore::NetworkTopology t;
   {
     nb::gil_scoped_release release;
-    t = tetrapore::network_topology(as_cells(cells), as_cells(neighbours),
-                                    static_cast<std::int64_t>(m));
+    t = tetrapore::network_topology(as_cells(c), as_cells(nb_), m);
   }
   const std::size_t n = t.throat_pores.size() / 2;
   return nb::make_tuple(to_numpy(std::move(t.throat_pores), {n, 2}),
                         to_numpy(std::move(t.throat_vertices), {n, 3}),
-                        to_numpy(std::move(t.pore_walls), {m}));
+                        to_numpy(std::move(t.pore_walls), {static_cast<std::size_t>(m)}));
 }
 
 }  // namespace
 
 void export_network(nb::module_& m) {
-  m.def("regular_triangulation", &triangulate, nb::arg("centres"), nb::arg("radii"),
-        nb::arg("box"),
-        "Regular triangulation with six wall vertices -> (cells (M,4), neighbours (M,4), "
+  m.def("regular_triangulation", &triangulate, nb::arg("centres").none(),
+        nb::arg("radii").none(), nb::arg("box").none(),
+        "Regular triangulation with six wall vertices. centres (N,3) float64 in the box, "
+        "radii (N,) float64 > 0, box (2,3) float64 (m) -> (cells (M,4), neighbours (M,4), "
         "hidden (N,) uint8).");
-  m.def("pore_geometry", &pore_geometry, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
-        nb::arg("cells"), nb::arg("threads") = 0,
-        "Per cell: region volume (M,), void volume (M,), region centroid (M,3), is_pore (M,) uint8.");
-  m.def("network_topology", &network_topology, nb::arg("cells"), nb::arg("neighbours"),
-        "Throats (T,2) and their facet vertices (T,3), and pore wall bits (M,) uint8.");
-  m.def("throat_geometry", &throat_geometry, nb::arg("centres"), nb::arg("radii"),
-        nb::arg("box"), nb::arg("facets"), nb::arg("theta"), nb::arg("threads") = 0,
-        "Per facet (T,3): void area (T,), inscribed radius (T,), MS-P entry radius (T,); "
-        "theta in radians.");
+  m.def("pore_geometry", &pore_geometry, nb::arg("centres").none(), nb::arg("radii").none(),
+        nb::arg("box").none(), nb::arg("cells").none(), nb::arg("threads") = 0,
+        "Per cell (M,4) int64 of sphere ids and wall codes: region volume (M,), void volume "
+        "(M,), region centroid (M,3), is_pore (M,) uint8. threads 0: all cores.");
+  m.def("network_topology", &network_topology, nb::arg("cells").none(),
+        nb::arg("neighbours").none(),
+        "Throats (T,2) and their facet vertices (T,3), and pore wall bits (M,) uint8, of "
+        "cells (M,4) and neighbours (M,4) int64 of one triangulation.");
+  m.def("throat_geometry", &throat_geometry, nb::arg("centres").none(), nb::arg("radii").none(),
+        nb::arg("box").none(), nb::arg("facets").none(), nb::arg("theta"),
+        nb::arg("threads") = 0,
+        "Per facet (T,3) int64: void area (T,), inscribed radius (T,), MS-P entry radius (T,); "
+        "theta in radians, [0, pi/2). threads 0: all cores.");
 }

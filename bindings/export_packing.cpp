@@ -2,12 +2,19 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/function.h>
+#include <nanobind/stl/string.h>
 
 #include <Python.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
+#include <string>
 
 #include "arrays.h"
+#include "checks.h"
 #include "packing/dem.h"
 #include "packing/overlaps.h"
 
@@ -16,50 +23,123 @@ using namespace tetrapore_bindings;
 
 namespace {
 
-nb::ndarray<nb::numpy, std::int64_t> overlapping_pairs(CPoints centres, CDoubles radii,
+nb::ndarray<nb::numpy, std::int64_t> overlapping_pairs(nb::handle centres, nb::handle radii,
                                                        double slack) {
+  const char* fn = "overlapping_pairs";
+  const Spheres s(fn, centres, radii, 0);
+  require_finite(fn, "slack", slack);
+  // A search radius far beyond the spheres would list O(N^2) pairs.
+  double rmax = 0.0;
+  for (std::int64_t i = 0; i < s.n; ++i) rmax = std::max(rmax, s.radii[i]);
+  if (s.n > 0 && std::abs(slack) > rmax)
+    fail(fn, "slack = " + num(slack) + " m exceeds the largest radius " + num(rmax) +
+                 " m: it is a contact tolerance, keep |slack| <= max radius");
   std::vector<std::int64_t> pairs;
   {
     nb::gil_scoped_release release;
-    pairs = tetrapore::overlapping_pairs(centres.data(), radii.data(),
-                                         static_cast<std::int64_t>(centres.shape(0)), slack);
+    pairs = tetrapore::overlapping_pairs(s.centres.data(), s.radii.data(), s.n, slack);
   }
   const std::size_t p = pairs.size() / 2;
   return to_numpy(std::move(pairs), {p, 2});
 }
 
-nb::dict dem_refd(CDoubles radii, CDoubles lo, CDoubles hi, nb::dict options,
-                  nb::object progress) {
-  if (lo.shape(0) != 3 || hi.shape(0) != 3)
-    throw std::invalid_argument("lo and hi must have 3 entries each");
+// Reads `options` into DemParams: only known keys, each of the right type and
+// in range (the kernel checks the physical constants itself).
+tetrapore::DemParams dem_params(nb::dict options) {
+  const char* fn = "dem_refd";
   tetrapore::DemParams p;
-  auto get = [&](const char* key, double& dst) {
-    if (options.contains(key)) dst = nb::cast<double>(options[key]);
+  struct Real {
+    const char* key;
+    double* dst;
+    double lo, hi;  // open interval unless the bound is infinite
+    bool closed_lo;
   };
-  get("young", p.young);
-  get("density", p.density);
-  get("kt_ratio", p.kt_ratio);
-  get("damping", p.damping);
-  get("start_friction", p.start_friction);
-  get("final_friction", p.final_friction);
-  get("target_porosity", p.target_porosity);
-  get("porosity_tol", p.porosity_tol);
-  get("friction_factor", p.friction_factor);
-  get("fine_friction_factor", p.fine_friction_factor);
-  get("min_friction", p.min_friction);
-  get("initial_fraction", p.initial_fraction);
-  get("grow_overlap", p.grow_overlap);
-  get("unbalanced_tol", p.unbalanced_tol);
-  get("jam_tol", p.jam_tol);
-  get("max_growth", p.max_growth);
-  get("dt_factor", p.dt_factor);
-  if (options.contains("max_steps")) p.max_steps = nb::cast<std::int64_t>(options["max_steps"]);
-  if (options.contains("settle_steps"))
-    p.settle_steps = nb::cast<std::int64_t>(options["settle_steps"]);
-  if (options.contains("seed")) p.seed = nb::cast<std::uint64_t>(options["seed"]);
-  if (options.contains("threads")) p.threads = nb::cast<int>(options["threads"]);
-  if (options.contains("parallel_min"))
-    p.parallel_min = nb::cast<std::int64_t>(options["parallel_min"]);
+  const double inf = std::numeric_limits<double>::infinity();
+  const Real reals[] = {
+      {"young", &p.young, 0, inf, false},
+      {"density", &p.density, 0, inf, false},
+      {"kt_ratio", &p.kt_ratio, 0, inf, true},
+      {"damping", &p.damping, 0, 1, true},
+      {"start_friction", &p.start_friction, 0, inf, true},
+      {"final_friction", &p.final_friction, -inf, inf, false},
+      {"target_porosity", &p.target_porosity, 0, 1, false},
+      {"porosity_tol", &p.porosity_tol, 0, 1, true},
+      {"friction_factor", &p.friction_factor, 0, 1, false},
+      {"fine_friction_factor", &p.fine_friction_factor, 0, 1, false},
+      {"min_friction", &p.min_friction, 0, inf, true},
+      {"initial_fraction", &p.initial_fraction, 0, 0.35, false},
+      {"grow_overlap", &p.grow_overlap, 0, inf, false},
+      {"unbalanced_tol", &p.unbalanced_tol, 0, inf, false},
+      {"jam_tol", &p.jam_tol, 0, inf, false},
+      {"max_growth", &p.max_growth, 0, inf, false},
+      {"dt_factor", &p.dt_factor, 0, 0.5, false},
+  };
+  struct Count {
+    const char* key;
+    std::int64_t* dst;
+    std::int64_t lo;
+  };
+  std::int64_t threads = p.threads;
+  const Count counts[] = {{"max_steps", &p.max_steps, 0},
+                          {"settle_steps", &p.settle_steps, 1},
+                          {"parallel_min", &p.parallel_min, 0},
+                          {"threads", &threads, 0}};
+  std::string known;
+  for (const Real& r : reals) known += std::string(known.empty() ? "" : ", ") + r.key;
+  for (const Count& c : counts) known += std::string(", ") + c.key;
+  known += ", seed";
+  for (auto [key, value] : options) {
+    std::string name;
+    if (!nb::try_cast(key, name)) fail(fn, "options keys must be strings");
+    bool found = false;
+    for (const Real& r : reals) {
+      if (name != r.key) continue;
+      found = true;
+      double v;
+      if (!nb::try_cast(value, v) || !std::isfinite(v) || !(r.closed_lo ? v >= r.lo : v > r.lo) ||
+          !(r.hi == inf || v < r.hi))
+        fail(fn, "options['" + name + "'] must be a finite number in " + (r.closed_lo ? "[" : "(") +
+                     num(r.lo) + ", " + num(r.hi) + "), got " +
+                     nb::str(value).c_str());
+      *r.dst = v;
+    }
+    for (const Count& c : counts) {
+      if (name != c.key) continue;
+      found = true;
+      std::int64_t v;
+      if (!nb::try_cast(value, v) || v < c.lo || (c.dst == &threads && v > INT32_MAX))
+        fail(fn, "options['" + name + "'] must be an integer >= " + std::to_string(c.lo) +
+                     ", got " + nb::str(value).c_str());
+      *c.dst = v;
+    }
+    if (name == "seed") {
+      found = true;
+      if (!nb::try_cast(value, p.seed, false))
+        fail(fn, std::string("options['seed'] must be an integer in [0, 2**64), got ") +
+                     nb::str(value).c_str());
+    }
+    if (!found) fail(fn, "unknown option '" + name + "'; known options: " + known);
+  }
+  p.threads = static_cast<int>(threads);
+  return p;
+}
+
+nb::dict dem_refd(nb::handle radii_obj, nb::handle lo_obj, nb::handle hi_obj, nb::dict options,
+                  nb::object progress) {
+  const char* fn = "dem_refd";
+  const Doubles radii(fn, "radii", radii_obj, {-1}, "(N,)");
+  require_positive(radii, "m");
+  const Doubles lo(fn, "lo", lo_obj, {3}, "(3,)");
+  const Doubles hi(fn, "hi", hi_obj, {3}, "(3,)");
+  require_finite(lo);
+  require_finite(hi);
+  for (int a = 0; a < 3; ++a)
+    if (!(hi[a] > lo[a]))
+      fail(fn, "the box needs lo < hi on every axis (m); axis " + std::to_string(a) + " has lo " +
+                   num(lo[a]) + " and hi " + num(hi[a]));
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    fail(fn, "progress must be None or a callable");
+  const tetrapore::DemParams p = dem_params(options);
 
   // The callback takes the GIL, checks for Ctrl-C and calls the Python
   // progress function; any Python exception stops the C++ loop and is
@@ -79,7 +159,7 @@ nb::dict dem_refd(CDoubles radii, CDoubles lo, CDoubles hi, nb::dict options,
     return true;
   };
   tetrapore::DemResult r;
-  const std::int64_t n = static_cast<std::int64_t>(radii.shape(0));
+  const std::int64_t n = radii.rows();
   {
     nb::gil_scoped_release release;
     r = tetrapore::dem_refd(radii.data(), n, lo.data(), hi.data(), p, cb, 0.2);
@@ -105,9 +185,12 @@ nb::dict dem_refd(CDoubles radii, CDoubles lo, CDoubles hi, nb::dict options,
 }  // namespace
 
 void export_packing(nb::module_& m) {
-  m.def("overlapping_pairs", &overlapping_pairs, nb::arg("centres"), nb::arg("radii"),
-        nb::arg("slack") = 0.0, "Pairs (P,2) i<j with |ci-cj| < ri+rj+slack, sorted by (i, j).");
-  m.def("dem_refd", &dem_refd, nb::arg("radii"), nb::arg("lo"), nb::arg("hi"),
+  m.def("overlapping_pairs", &overlapping_pairs, nb::arg("centres").none(),
+        nb::arg("radii").none(), nb::arg("slack") = 0.0,
+        "Pairs (P,2) i<j with |ci-cj| < ri+rj+slack, sorted by (i, j); centres (N,3), radii "
+        "(N,) float64 (m), |slack| <= max radius.");
+  m.def("dem_refd", &dem_refd, nb::arg("radii").none(), nb::arg("lo").none(),
+        nb::arg("hi").none(),
         nb::arg("options"), nb::arg("progress").none(),
         "REFD DEM packing of spheres of final radii in the box lo..hi (m); returns a dict.");
 }

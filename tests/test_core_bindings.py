@@ -1,0 +1,362 @@
+"""Every function of the compiled core checks its arguments (issue 8, section 3).
+
+Bad arrays (wrong shape, length, dtype, non-arrays, NaN, ids out of range)
+raise ValueError naming the function and the argument, before the kernel
+reads any of them. A scalar of the wrong Python type (a string for theta) is
+refused by nanobind itself with a TypeError that shows the expected signature.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from tetrapore import _core
+
+# The drainage kernel's binding has its own tests (tests/test_displacement_*).
+NOT_HERE = {"primary_drainage"}
+
+
+@pytest.fixture(scope="module")
+def net():
+    p = tp.fcc_packing(2, radius=0.5e-3)
+    c, r, box = p.centres, p.radii, np.ascontiguousarray(p.box)
+    cells, nbrs, _ = _core.regular_triangulation(c, r, box)
+    facets = _core.network_topology(cells, nbrs)[1]
+    return {"c": c, "r": r, "box": box, "cells": cells, "nbrs": nbrs, "facets": facets}
+
+
+def _with(a, index, value, dtype=None):
+    out = np.array(a, dtype=dtype)
+    out[index] = value
+    return out
+
+
+def _swap_first_neighbours(nbrs):
+    """Neighbours still symmetric but across the wrong facets."""
+    out = nbrs.copy()
+    row = int(np.nonzero((out[:, 0] >= 0) & (out[:, 1] >= 0))[0][0])
+    out[row, [0, 1]] = out[row, [1, 0]]
+    return out
+
+
+def _self_neighbour(nbrs):
+    out = nbrs.copy()
+    out[0, 0] = 0
+    return out
+
+
+def _asymmetric(nbrs):
+    out = nbrs.copy()
+    row = int(np.nonzero(out[:, 0] >= 0)[0][0])
+    out[row, 0] = (out[row, 0] + 1) % len(out)
+    return out
+
+
+def _sections(t=2):
+    """Three touching unit circles (m), a valid section."""
+    s = np.zeros((t, 3, 6))
+    for i, (x, y) in enumerate([(0.0, 0.0), (2.0, 0.0), (1.0, math.sqrt(3.0))]):
+        s[:, i, 1:4] = (x, y, 1.0)
+    return s
+
+
+def _dem_args(**options):
+    return (np.full(8, 1e-4), np.zeros(3), np.full(3, 1e-3), options, None)
+
+
+# name -> list of (id, callable building the call's arguments from `net`, match)
+CASES = {
+    "regular_triangulation": [
+        ("radii-too-few", lambda n: (n["c"], n["r"][:3], n["box"]), r"radii has 3 entries"),
+        ("centres-float32", lambda n: (n["c"].astype(np.float32), n["r"], n["box"]), "float64"),
+        ("centres-int", lambda n: (n["c"].astype(np.int64), n["r"], n["box"]), "float64"),
+        ("centres-list", lambda n: (n["c"].tolist(), n["r"], n["box"]), "got list"),
+        ("centres-none", lambda n: (None, n["r"], n["box"]), "centres must be a numpy"),
+        ("centres-2-columns", lambda n: (n["c"][:, :2], n["r"], n["box"]), r"shape \(N, 3\)"),
+        ("centres-1d", lambda n: (n["c"].ravel(), n["r"], n["box"]), r"shape \(N, 3\)"),
+        (
+            "centres-nan",
+            lambda n: (_with(n["c"], (5, 1), np.nan), n["r"], n["box"]),
+            r"centres\[5, 1\] is nan",
+        ),
+        ("radii-inf", lambda n: (n["c"], _with(n["r"], 2, np.inf), n["box"]), r"radii\[2\]"),
+        ("radii-negative", lambda n: (n["c"], _with(n["r"], 0, -1e-3), n["box"]), "> 0"),
+        ("radii-zero", lambda n: (n["c"], _with(n["r"], 0, 0.0), n["box"]), "> 0"),
+        ("no-spheres", lambda n: (np.zeros((0, 3)), np.zeros(0), n["box"]), "at least 1"),
+        ("box-shape", lambda n: (n["c"], n["r"], n["box"].ravel()), r"box must have shape"),
+        (
+            "box-flat",
+            lambda n: (n["c"], n["r"], _with(n["box"], (1, 2), n["box"][0, 2])),
+            "min < max",
+        ),
+        ("box-nan", lambda n: (n["c"], n["r"], _with(n["box"], (0, 0), np.nan)), r"box\[0, 0\]"),
+        (
+            "centre-outside",
+            lambda n: (_with(n["c"], (3, 0), 1.0), n["r"], n["box"]),
+            "sphere 3 lies outside the box",
+        ),
+    ],
+    "pore_geometry": [
+        ("radii-too-few", lambda n: (n["c"], n["r"][:-1], n["box"], n["cells"]), "one radius"),
+        (
+            "cells-int32",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"].astype(np.int32)),
+            "cells must be a numpy int64",
+        ),
+        (
+            "cells-float",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"].astype(float)),
+            "got dtype float64",
+        ),
+        (
+            "cells-3-columns",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"][:, :3]),
+            r"shape \(M, 4\)",
+        ),
+        (
+            "cells-id-too-big",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["cells"], (7, 2), len(n["r"]))),
+            r"cells\[7, 2\] = 63 is out of range",
+        ),
+        (
+            "cells-wall-code",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["cells"], (0, 0), -7)),
+            "out of range",
+        ),
+        (
+            "cells-repeat",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["cells"], (4, 1), n["cells"][4, 0])),
+            "row 4 repeats vertex",
+        ),
+        (
+            "centres-nan",
+            lambda n: (_with(n["c"], (0, 0), np.nan), n["r"], n["box"], n["cells"]),
+            "nan",
+        ),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["cells"], -1), "threads = -1"),
+    ],
+    "network_topology": [
+        ("neighbours-short", lambda n: (n["cells"], n["nbrs"][:-1]), "one row of neighbours"),
+        ("neighbours-int32", lambda n: (n["cells"], n["nbrs"].astype(np.int32)), "int64"),
+        (
+            "neighbours-too-big",
+            lambda n: (n["cells"], _with(n["nbrs"], (2, 3), len(n["nbrs"]))),
+            r"neighbours\[2, 3\] = \d+ is out of range",
+        ),
+        (
+            "neighbours-negative",
+            lambda n: (n["cells"], _with(n["nbrs"], (2, 3), -2)),
+            "out of range",
+        ),
+        ("neighbours-asymmetric", lambda n: (n["cells"], _asymmetric(n["nbrs"])), "symmetric"),
+        ("neighbours-self", lambda n: (n["cells"], _self_neighbour(n["nbrs"])), "own neighbour"),
+        (
+            "neighbours-wrong-facet",
+            lambda n: (n["cells"], _swap_first_neighbours(n["nbrs"])),
+            "does not hold vertex",
+        ),
+        ("cells-wall-code", lambda n: (_with(n["cells"], (1, 1), -9), n["nbrs"]), "out of range"),
+        (
+            "cells-repeat",
+            lambda n: (_with(n["cells"], (1, 1), n["cells"][1, 0]), n["nbrs"]),
+            "repeats vertex",
+        ),
+        ("cells-list", lambda n: (n["cells"].tolist(), n["nbrs"]), "got list"),
+    ],
+    "throat_geometry": [
+        (
+            "facets-4-columns",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"], 0.0),
+            r"shape \(T, 3\)",
+        ),
+        (
+            "facets-int32",
+            lambda n: (n["c"], n["r"], n["box"], n["facets"].astype(np.int32), 0.0),
+            "int64",
+        ),
+        (
+            "facets-id-too-big",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["facets"], (9, 0), 10**9), 0.0),
+            r"facets\[9, 0\] = 1000000000 is out of range",
+        ),
+        (
+            "facets-repeat",
+            lambda n: (
+                n["c"],
+                n["r"],
+                n["box"],
+                _with(n["facets"], (0, 2), n["facets"][0, 1]),
+                0.0,
+            ),
+            "repeats vertex",
+        ),
+        ("theta-nan", lambda n: (n["c"], n["r"], n["box"], n["facets"], math.nan), "contact angle"),
+        (
+            "theta-negative",
+            lambda n: (n["c"], n["r"], n["box"], n["facets"], -0.1),
+            "contact angle",
+        ),
+        (
+            "theta-right-angle",
+            lambda n: (n["c"], n["r"], n["box"], n["facets"], math.pi / 2),
+            "contact angle",
+        ),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, -2), "threads = -2"),
+        (
+            "radii-too-many",
+            lambda n: (n["c"], np.append(n["r"], 1e-3), n["box"], n["facets"], 0.0),
+            "one radius per centre",
+        ),
+    ],
+    "overlapping_pairs": [
+        ("radii-too-few", lambda n: (n["c"], n["r"][:3]), "radii has 3 entries"),
+        ("centres-2-columns", lambda n: (n["c"][:, :2], n["r"]), r"shape \(N, 3\)"),
+        ("centres-nan", lambda n: (_with(n["c"], (1, 2), np.nan), n["r"]), "nan"),
+        ("radii-negative", lambda n: (n["c"], _with(n["r"], 1, -1.0)), "> 0"),
+        ("radii-float32", lambda n: (n["c"], n["r"].astype(np.float32)), "float64"),
+        ("slack-nan", lambda n: (n["c"], n["r"], math.nan), "slack = nan"),
+        ("slack-huge", lambda n: (n["c"], n["r"], 1.0), "contact tolerance"),
+    ],
+    "dem_refd": [
+        ("radii-nan", lambda n: (np.array([1e-4, np.nan]), *_dem_args()[1:]), r"radii\[1\]"),
+        ("radii-int", lambda n: (np.array([1, 2]), *_dem_args()[1:]), "float64"),
+        ("radii-2d", lambda n: (np.full((2, 2), 1e-4), *_dem_args()[1:]), r"shape \(N,\)"),
+        (
+            "lo-2-entries",
+            lambda n: (_dem_args()[0], np.zeros(2), *_dem_args()[2:]),
+            r"lo must have shape \(3,\)",
+        ),
+        (
+            "hi-inf",
+            lambda n: (*_dem_args()[:2], np.array([1e-3, np.inf, 1e-3]), *_dem_args()[3:]),
+            r"hi\[1\]",
+        ),
+        ("box-flat", lambda n: (*_dem_args()[:2], np.zeros(3), *_dem_args()[3:]), "lo < hi"),
+        ("unknown-option", lambda n: _dem_args(youngs=1e8), "unknown option 'youngs'"),
+        ("threads-float", lambda n: _dem_args(threads=1.5), r"options\['threads'\]"),
+        ("threads-negative", lambda n: _dem_args(threads=-1), r"options\['threads'\]"),
+        ("max-steps-negative", lambda n: _dem_args(max_steps=-5), r"options\['max_steps'\]"),
+        ("damping-nan", lambda n: _dem_args(damping=math.nan), r"options\['damping'\]"),
+        ("porosity-one", lambda n: _dem_args(target_porosity=1.0), "target_porosity"),
+        ("seed-negative", lambda n: _dem_args(seed=-1), r"options\['seed'\]"),
+        ("young-text", lambda n: _dem_args(young="hard"), r"options\['young'\]"),
+        ("progress-not-callable", lambda n: (*_dem_args()[:4], 3), "progress must be"),
+    ],
+    "entry_radii": [
+        ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
+        ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
+        ("theta-too-few", lambda n: (_sections(), np.zeros(1)), "one value per section"),
+        ("theta-int", lambda n: (_sections(), np.zeros(2, dtype=np.int64)), "float64"),
+        (
+            "solids-nan",
+            lambda n: (_with(_sections(), (1, 2, 3), np.nan), np.zeros(2)),
+            r"solids\[1, 15\] is nan",
+        ),
+        ("theta-nan", lambda n: (_sections(), np.array([0.0, np.nan])), r"theta\[1\]"),
+        ("is-line-half", lambda n: (_with(_sections(), (0, 1, 0), 0.5), np.zeros(2)), "is_line"),
+        ("threads", lambda n: (_sections(), np.zeros(2), -1), "threads = -1"),
+    ],
+}
+
+
+def test_every_core_function_is_covered():
+    public = {name for name in dir(_core) if not name.startswith("_")}
+    assert public - NOT_HERE == set(CASES), (
+        "a _core function without argument-check cases here: add them to CASES"
+    )
+
+
+@pytest.mark.parametrize(
+    "name, args, match",
+    [
+        pytest.param(name, args, match, id=f"{name}-{case}")
+        for name, cases in CASES.items()
+        for case, args, match in cases
+    ],
+)
+def test_bad_arguments_raise_value_error(net, name, args, match):
+    with pytest.raises(ValueError, match=match) as err:
+        getattr(_core, name)(*args(net))
+    assert str(err.value).startswith(f"{name}: ")
+
+
+def test_the_cases_are_valid_without_their_fault(net):
+    """The arguments the cases spoil are themselves accepted (a case tests one fault)."""
+    c, r, box = net["c"], net["r"], net["box"]
+    _core.regular_triangulation(c, r, box)
+    _core.pore_geometry(c, r, box, net["cells"], 1)
+    _core.network_topology(net["cells"], net["nbrs"])
+    _core.throat_geometry(c, r, box, net["facets"], 0.3, 1)
+    _core.overlapping_pairs(c, r, 0.0)
+    _core.entry_radii(_sections(), np.zeros(2), 1, True)
+    out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
+    assert out["steps"] == 0
+
+
+def test_three_radii_for_2000_centres(rng):
+    """The report of issue 8: it used to read out of bounds and return varying cells."""
+    c = rng.uniform(0, 1, (2000, 3))
+    with pytest.raises(ValueError, match="radii has 3 entries but centres has 2000 rows"):
+        _core.regular_triangulation(c, np.full(3, 0.01), np.array([[0, 0, 0], [1, 1, 1.0]]))
+
+
+def test_strided_and_read_only_arrays_give_the_same_results(net):
+    """Any strides are accepted (copied); the result equals that of the contiguous input."""
+    c, r, box = net["c"], net["r"], net["box"]
+    wide = np.zeros((len(c), 6))
+    wide[:, ::2] = c
+    strided = wide[:, ::2]
+    assert not strided.flags.c_contiguous
+    ro = r.copy()
+    ro.setflags(write=False)
+    for a, b in zip(
+        _core.regular_triangulation(strided, ro, box),
+        _core.regular_triangulation(c, r, box),
+        strict=True,
+    ):
+        np.testing.assert_array_equal(a, b)
+    cells_f = np.asfortranarray(net["cells"])
+    for a, b in zip(
+        _core.pore_geometry(c, r, box, cells_f, 1),
+        _core.pore_geometry(c, r, box, net["cells"], 1),
+        strict=True,
+    ):
+        np.testing.assert_array_equal(a, b)
+    rev = net["facets"][::-1]
+    got = _core.throat_geometry(c, r, box, rev, 0.2, 1)[2]
+    want = _core.throat_geometry(c, r, box, net["facets"], 0.2, 1)[2]
+    np.testing.assert_array_equal(got, want[::-1])
+
+
+def test_empty_inputs_are_valid(net):
+    c, r, box = net["c"], net["r"], net["box"]
+    geometry = _core.pore_geometry(c, r, box, np.zeros((0, 4), np.int64))
+    assert [a.shape for a in geometry] == [(0,), (0,), (0, 3), (0,)]
+    assert _core.throat_geometry(c, r, box, np.zeros((0, 3), np.int64), 0.0)[0].shape == (0,)
+    pores, vertices, walls = _core.network_topology(
+        np.zeros((0, 4), np.int64), np.zeros((0, 4), np.int64)
+    )
+    assert pores.shape == (0, 2) and vertices.shape == (0, 3) and walls.shape == (0,)
+    assert _core.overlapping_pairs(np.zeros((0, 3)), np.zeros(0)).shape == (0, 2)
+    assert _core.entry_radii(np.zeros((0, 3, 6)), np.zeros(0))["r_entry"].shape == (0,)
+
+
+def test_scalar_of_wrong_type_is_a_type_error_naming_the_parameter(net):
+    with pytest.raises(TypeError, match="theta: float"):
+        _core.throat_geometry(net["c"], net["r"], net["box"], net["facets"], "0.1")
+
+
+def test_random_in_range_cells_never_crash(net, rng):
+    """Ids in range but cells that are no triangulation's: numbers or a ValueError, no crash."""
+    c, r, box = net["c"], net["r"], net["box"]
+    ids = np.arange(-6, len(r))
+    for _ in range(200):
+        cells = np.array([rng.choice(ids, 4, replace=False) for _ in range(8)])
+        region, void, centroid, _ = _core.pore_geometry(c, r, box, cells, 1)
+        assert np.all(void >= 0) and np.all(np.isfinite(centroid)) and np.all(np.isfinite(region))
+        try:
+            _core.throat_geometry(c, r, box, np.ascontiguousarray(cells[:, :3]), 0.3, 1)
+        except ValueError:
+            pass  # a section with no tangent circle (the kernel's own check)
