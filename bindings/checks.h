@@ -155,7 +155,7 @@ using Ints = ArrayArg<std::int64_t>;
 inline void require_finite(const Doubles& a) {
   for (std::int64_t k = 0; k < a.size(); ++k)
     if (!std::isfinite(a[k]))
-      fail(a.fn(), a.at(k) + " is " + std::to_string(a[k]) +
+      fail(a.fn(), a.at(k) + " is " + num(a[k]) +
                        ": every value must be a finite number; remove or correct it");
 }
 

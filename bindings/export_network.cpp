@@ -97,20 +97,23 @@ void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs) {
     for (int k = 0; k < 4; ++k) {
       const std::int64_t d = nbrs[4 * c + k];
       if (d < 0) continue;
-      const std::string where = "neighbours[" + std::to_string(c) + ", " + std::to_string(k) +
-                                "] = " + std::to_string(d);
-      if (d == c) fail(fn, where + ": a cell is not its own neighbour");
+      // Built only on failure: this loop runs over every facet.
+      auto where = [&] {
+        return "neighbours[" + std::to_string(c) + ", " + std::to_string(k) + "] = " +
+               std::to_string(d);
+      };
+      if (d == c) fail(fn, where() + ": a cell is not its own neighbour");
       int back = 0;
       for (int j = 0; j < 4; ++j) back += nbrs[4 * d + j] == c;
       if (back != 1)
-        fail(fn, where + " but neighbours[" + std::to_string(d) + "] does not list cell " +
+        fail(fn, where() + " but neighbours[" + std::to_string(d) + "] does not list cell " +
                      std::to_string(c) + " exactly once: neighbours must be symmetric");
       for (int j = 0; j < 4; ++j) {
         if (j == k) continue;
         bool shared = false;
         for (int i = 0; i < 4; ++i) shared = shared || cells[4 * d + i] == cells[4 * c + j];
         if (!shared)
-          fail(fn, where + " but cell " + std::to_string(d) + " does not hold vertex " +
+          fail(fn, where() + " but cell " + std::to_string(d) + " does not hold vertex " +
                        std::to_string(cells[4 * c + j]) +
                        " of the facet they share: pass the cells and neighbours of one "
                        "triangulation");

@@ -9,6 +9,8 @@ Mayer-Stowe-Princen entry radius of its cross-section (SPEC 4.3).
 
 from __future__ import annotations
 
+import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -16,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import check_threads, contact_angle, positive_number
+from tetrapore._validation import _list, check_threads, contact_angle, positive_number
 from tetrapore.packing import Packing
 
 #: Wall codes used in `pore_vertices` and `throat_vertices` (negative ids).
@@ -267,24 +269,307 @@ class PoreNetwork:
         )
 
     def save(self, path) -> Path:
-        """Write every array (and the packing) to a compressed ``.npz`` file."""
+        """Write the network and its packing to a compressed ``.npz`` file; returns the path.
+
+        Every array, the contact angle, the timings and the whole packing
+        (centres, radii, box in metres, `wall_tolerance`, metadata as JSON)
+        are kept, with the file format version `FORMAT_VERSION`, so that
+        `load` gives back an equal network. The file is written under a
+        temporary name and renamed, so a failed write leaves no partial file.
+
+        Raises
+        ------
+        ValueError
+            When the packing metadata cannot be written as JSON.
+        """
         path = Path(path)
-        np.savez_compressed(
-            path,
-            centres=self.packing.centres,
-            radii=self.packing.radii,
-            box=self.packing.box,
-            theta=self.theta,
+        fields = {
+            "format": np.array(_FORMAT_NAME),
+            "format_version": np.array(FORMAT_VERSION, dtype=np.int64),
+            "centres": self.packing.centres,
+            "radii": self.packing.radii,
+            "box": self.packing.box,
+            "wall_tolerance": np.array(self.packing.wall_tolerance, dtype=np.float64),
+            "packing_metadata": np.array(_to_json(self.packing.metadata, "packing metadata")),
+            "theta": np.array(self.theta, dtype=np.float64),
+            "timings": np.array(_to_json(self.timings, "timings")),
             **{name: getattr(self, name) for name in _ARRAYS},
-        )
+        }
+        partial = path.with_name(path.name + ".partial")
+        try:
+            with open(partial, "wb") as f:  # a file object: numpy adds no ".npz"
+                np.savez_compressed(f, **fields)
+            os.replace(partial, path)
+        finally:
+            partial.unlink(missing_ok=True)
         return path
 
     @classmethod
     def load(cls, path) -> PoreNetwork:
-        """Read a network written by `save`."""
-        with np.load(Path(path)) as data:
-            packing = Packing(data["centres"], data["radii"], data["box"])
-            return cls(packing, {name: data[name] for name in _ARRAYS}, float(data["theta"]))
+        """Read a network written by `save`, checking everything in it.
+
+        Raises
+        ------
+        NetworkFileError
+            When the file is not a network file, was written by another format
+            version, or any array is missing, damaged, of the wrong dtype or
+            shape, out of range or inconsistent with the others; the message
+            names the file and the array.
+        OSError
+            When the file cannot be opened (missing, no permission).
+
+        Notes
+        -----
+        The checks cost O(N + M): dtypes, shapes, finiteness and ranges, the
+        regions tiling the box, and the throats rebuilt from the pores and
+        their neighbours (`_core.network_topology`) and compared.
+        """
+        path = Path(path)
+        data = _read_npz(path)
+        _check_format(path, data)
+        packing = _packing_from(path, data)
+        theta = _scalar(path, data, "theta")
+        try:
+            theta = contact_angle(theta)
+        except ValueError as exc:
+            raise NetworkFileError(f"{path}: array 'theta': {exc}") from None
+        timings = _from_json(path, data, "timings")
+        arrays = _checked_arrays(path, data, packing.n, packing.box)
+        return cls(packing, arrays, theta, timings)
+
+
+class NetworkFileError(ValueError):
+    """A network file that cannot be read: the message names the file, the array and why."""
+
+
+#: Version of the `PoreNetwork.save` file format; `load` reads only this one.
+FORMAT_VERSION = 1
+_FORMAT_NAME = "tetrapore.PoreNetwork"
+
+# dtype and shape of every array of a network file; N spheres, M pores, T throats.
+_SPEC = {
+    "centres": (np.float64, ("N", 3)),
+    "radii": (np.float64, ("N",)),
+    "box": (np.float64, (2, 3)),
+    "hidden": (np.bool_, ("N",)),
+    "pore_vertices": (np.int64, ("M", 4)),
+    "pore_neighbours": (np.int64, ("M", 4)),
+    "pore_region_volume": (np.float64, ("M",)),
+    "pore_void_volume": (np.float64, ("M",)),
+    "pore_centroid": (np.float64, ("M", 3)),
+    "pore_walls": (np.uint8, ("M",)),
+    "throat_pores": (np.int64, ("T", 2)),
+    "throat_vertices": (np.int64, ("T", 3)),
+    "throat_area": (np.float64, ("T",)),
+    "throat_inscribed_radius": (np.float64, ("T",)),
+    "throat_entry_radius": (np.float64, ("T",)),
+}
+# The array whose length defines each size.
+_SIZE_FROM = {"N": "radii", "M": "pore_vertices", "T": "throat_pores"}
+# Quantities that are finite and >= 0 (m, m^2, m^3).
+_NON_NEGATIVE = (
+    "pore_region_volume",
+    "pore_void_volume",
+    "throat_area",
+    "throat_inscribed_radius",
+    "throat_entry_radius",
+)
+# Every array of a file: the network's, the packing's and the scalars.
+_KEYS = {
+    *_SPEC,
+    "format",
+    "format_version",
+    "wall_tolerance",
+    "packing_metadata",
+    "theta",
+    "timings",
+}
+_REBUILD = "the file is damaged or not from PoreNetwork.save; rebuild it from its packing"
+
+
+def _to_json(value: dict, what: str) -> str:
+    try:
+        return json.dumps(value, sort_keys=True)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(
+            f"{what} cannot be saved: {exc}; keep it to JSON types (dict, list, str, numbers)"
+        ) from None
+
+
+def _read_npz(path: Path) -> dict:
+    """Every array of the file, read in full (so that damage shows here)."""
+    if path.is_dir():
+        raise NetworkFileError(f"{path}: is a folder; give the network file (.npz) in it")
+    with open(path, "rb") as f:  # a missing or unreadable file: Python's own OSError
+        if f.read(4) not in (b"PK\x03\x04", b"PK\x05\x06"):
+            raise NetworkFileError(f"{path}: not a network file (.npz, a zip archive); {_REBUILD}")
+        f.seek(0)
+        try:
+            # Our own file object: np.load leaks the file it opens when the zip is damaged.
+            with np.load(f, allow_pickle=False) as npz:
+                data = {name: npz[name] for name in npz.files}
+        # Damaged zip and .npy headers fail in many ways (BadZipFile, zlib.error,
+        # NotImplementedError for an unknown compression, RuntimeError for a flag
+        # read as encryption, struct.error, MemoryError for an absurd shape...):
+        # each means the same to the user, and nothing has been done with the data.
+        except Exception as exc:
+            raise NetworkFileError(
+                f"{path}: cannot be read as a network file (.npz): {type(exc).__name__}: {exc}; "
+                f"{_REBUILD}"
+            ) from None
+    for name, value in data.items():
+        if not isinstance(value, np.ndarray):  # a zip member that is no .npy array
+            raise NetworkFileError(f"{path}: {name!r} is not an array; {_REBUILD}")
+        if name not in _KEYS:
+            raise NetworkFileError(
+                f"{path}: unexpected array {name!r} (not in format {FORMAT_VERSION}); {_REBUILD}"
+            )
+    return data
+
+
+def _array(path: Path, data: dict, name: str) -> np.ndarray:
+    if name not in data:
+        raise NetworkFileError(f"{path}: array {name!r} is missing; {_REBUILD}")
+    return data[name]
+
+
+def _scalar(path: Path, data: dict, name: str):
+    value = _array(path, data, name)
+    if value.shape != ():
+        raise NetworkFileError(f"{path}: array {name!r} must be a scalar, got shape {value.shape}")
+    return value.item()
+
+
+def _check_format(path: Path, data: dict) -> None:
+    kind = _scalar(path, data, "format") if "format" in data else None
+    if kind != _FORMAT_NAME:
+        raise NetworkFileError(
+            f"{path}: not a tetrapore network file (no format {_FORMAT_NAME!r}); networks "
+            "saved before format versions existed must be rebuilt from their packing"
+        )
+    version = _scalar(path, data, "format_version")
+    if isinstance(version, bool) or not isinstance(version, int):
+        raise NetworkFileError(
+            f"{path}: array 'format_version' must be an integer, got {version!r}; {_REBUILD}"
+        )
+    if version != FORMAT_VERSION:
+        raise NetworkFileError(
+            f"{path}: format version {version} (array 'format_version'), but this tetrapore "
+            f"reads version {FORMAT_VERSION}; use the tetrapore that wrote it, or rebuild the "
+            "network from its packing"
+        )
+
+
+def _from_json(path: Path, data: dict, name: str) -> dict:
+    text = _scalar(path, data, name)
+    try:
+        value = json.loads(text) if isinstance(text, str) else None
+    except ValueError:
+        value = None
+    if not isinstance(value, dict):
+        raise NetworkFileError(f"{path}: array {name!r} must hold a JSON object; {_REBUILD}")
+    return value
+
+
+def _packing_from(path: Path, data: dict) -> Packing:
+    arrays = {name: _typed(path, data, name) for name in ("centres", "radii", "box")}
+    tolerance = _scalar(path, data, "wall_tolerance")
+    metadata = _from_json(path, data, "packing_metadata")
+    try:
+        return Packing(**arrays, metadata=metadata, wall_tolerance=tolerance)
+    except (TypeError, ValueError) as exc:
+        raise NetworkFileError(
+            f"{path}: the packing (arrays centres, radii, box, wall_tolerance) is invalid: {exc}"
+        ) from None
+
+
+def _typed(path: Path, data: dict, name: str, sizes: dict | None = None) -> np.ndarray:
+    """The array `name`, checked against its dtype and shape in `_SPEC`."""
+    value = _array(path, data, name)
+    dtype, shape = _SPEC[name]
+    want = tuple((sizes or {}).get(d, d) for d in shape)
+    fits = value.ndim == len(want) and all(
+        isinstance(w, str) or s == w for s, w in zip(value.shape, want, strict=True)
+    )
+    if value.dtype != dtype or not fits:
+        dims = ", ".join(str(d) for d in shape) + ("," if len(shape) == 1 else "")
+        known = ", ".join(
+            f"{k} = {v} (the length of {_SIZE_FROM[k]!r})"
+            for k, v in (sizes or {}).items()
+            if k in shape
+        )
+        raise NetworkFileError(
+            f"{path}: array {name!r} must be {np.dtype(dtype).name} of shape ({dims})"
+            f"{f' with {known}' if known else ''}, got {value.dtype} of shape {value.shape}; "
+            f"{_REBUILD}"
+        )
+    if value.dtype == np.float64 and not np.isfinite(value).all():
+        raise NetworkFileError(f"{path}: array {name!r} has NaN or infinite values; {_REBUILD}")
+    return np.ascontiguousarray(value)
+
+
+def _check_geometry(path: Path, arrays: dict, box: np.ndarray) -> None:
+    """Invariants of the pore regions: they tile the box, their centroids lie in it and
+    each holds at most its own volume of void (to round-off, 1e-9 of the box)."""
+    region, void = arrays["pore_region_volume"], arrays["pore_void_volume"]
+    box_volume = float(np.prod(box[1] - box[0]))
+    if abs(region.sum() - box_volume) > 1e-9 * box_volume:
+        raise NetworkFileError(
+            f"{path}: array 'pore_region_volume' sums to {region.sum():.12g} m^3, but the "
+            f"regions tile the box of {box_volume:.12g} m^3; {_REBUILD}"
+        )
+    if (void > region + 1e-9 * box_volume / max(len(region), 1)).any():
+        raise NetworkFileError(
+            f"{path}: array 'pore_void_volume' exceeds 'pore_region_volume'; {_REBUILD}"
+        )
+    margin = 1e-9 * (box[1] - box[0])
+    centroid = arrays["pore_centroid"]
+    if ((centroid < box[0] - margin) | (centroid > box[1] + margin)).any():
+        raise NetworkFileError(f"{path}: array 'pore_centroid' lies outside the box; {_REBUILD}")
+
+
+def _checked_arrays(path: Path, data: dict, n: int, box: np.ndarray) -> dict:
+    """The network's arrays, each checked, and checked against each other."""
+    sizes = {"N": n}
+    sizes["M"] = len(_array(path, data, "pore_vertices"))
+    sizes["T"] = len(_array(path, data, "throat_pores"))
+    arrays = {name: _typed(path, data, name, sizes) for name in _ARRAYS}
+    for name in _NON_NEGATIVE:
+        if (arrays[name] < 0).any():
+            raise NetworkFileError(f"{path}: array {name!r} has negative values; {_REBUILD}")
+    _check_geometry(path, arrays, box)
+    cells, neighbours = arrays["pore_vertices"], arrays["pore_neighbours"]
+    _in_range(path, "pore_vertices", cells, -6, n - 1)
+    try:
+        # Checks the ids and the neighbour relation, and rebuilds the throats.
+        derived = _core.network_topology(cells, neighbours)
+    except ValueError as exc:
+        raise NetworkFileError(
+            f"{path}: arrays 'pore_vertices' and 'pore_neighbours' do not form a "
+            f"triangulation: {exc}; {_REBUILD}"
+        ) from None
+    for name, value in zip(("throat_pores", "throat_vertices", "pore_walls"), derived, strict=True):
+        if not np.array_equal(arrays[name], value):
+            raise NetworkFileError(
+                f"{path}: array {name!r} does not match 'pore_vertices' and 'pore_neighbours'; "
+                f"{_REBUILD}"
+            )
+    vertex = np.zeros(n, dtype=bool)
+    vertex[cells[cells >= 0]] = True
+    if (arrays["hidden"] & vertex).any():
+        raise NetworkFileError(
+            f"{path}: array 'hidden' marks spheres that are pore vertices; {_REBUILD}"
+        )
+    return arrays
+
+
+def _in_range(path: Path, name: str, ids: np.ndarray, lo: int, hi: int) -> None:
+    bad = np.unique(np.nonzero((ids < lo) | (ids > hi))[0])
+    if len(bad):
+        raise NetworkFileError(
+            f"{path}: array {name!r} has ids out of range {lo}..{hi} in rows {_list(bad)}; "
+            f"{_REBUILD}"
+        )
 
 
 class _Stages:

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import _list, as_float_array
+from tetrapore._validation import _list, as_float_array, positive_number
 
 #: Default largest crossing of a wall, as a fraction of the sphere's radius.
 WALL_TOLERANCE = 0.05
@@ -43,7 +43,8 @@ class Packing:
     metadata : dict, optional
         Provenance (generator, parameters, seed...), saved with the file.
     wall_tolerance : float, optional
-        Largest allowed crossing of a wall, as a fraction of the radius.
+        Largest allowed crossing of a wall, as a fraction of the radius, in
+        [0, 1] (a centre must stay in the box); kept as an attribute.
 
     Raises
     ------
@@ -67,12 +68,14 @@ class Packing:
             box = as_float_array(box, "box", ndim=2, width=3)
         except (TypeError, ValueError) as exc:
             raise PackingError(str(exc)) from None
+        wall_tolerance = _wall_tolerance(wall_tolerance)
         _check(centres, radii, box, wall_tolerance)
         centres.setflags(write=False)
         radii.setflags(write=False)
         box.setflags(write=False)
         self._centres, self._radii, self._box = centres, radii, box
         self.metadata = dict(metadata or {})
+        self._wall_tolerance = wall_tolerance
         self._pairs = None
 
     # -- data ---------------------------------------------------------------
@@ -90,6 +93,11 @@ class Packing:
     def box(self) -> np.ndarray:
         """(2, 3) float64, read-only: ``[lo, hi]`` corners of the box (m)."""
         return self._box
+
+    @property
+    def wall_tolerance(self) -> float:
+        """Largest crossing of a wall this packing was checked against (fraction of the radius)."""
+        return self._wall_tolerance
 
     @property
     def n(self) -> int:
@@ -187,6 +195,19 @@ def lens_volume(r1, r2, d):
     with np.errstate(invalid="ignore", divide="ignore"):
         v = np.pi * h**2 * (d**2 + 2 * d * (r1 + r2) - 3 * (r1 - r2) ** 2) / (12 * d)
     return np.where(h > 0, v, 0.0)
+
+
+def _wall_tolerance(value) -> float:
+    try:
+        value = positive_number(value, "wall_tolerance", allow_zero=True)
+    except (TypeError, ValueError) as exc:
+        raise PackingError(str(exc)) from None
+    if value > 1:
+        raise PackingError(
+            f"wall_tolerance must be at most 1 (a fraction of the radius; a centre on the wall "
+            f"crosses it by one radius), got {value:g}"
+        )
+    return value
 
 
 def _check(centres, radii, box, wall_tolerance) -> None:
