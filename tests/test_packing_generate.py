@@ -134,6 +134,8 @@ def test_ctrl_c_stops_the_loop_cleanly():
         ({"porosity": 0.40}, ValueError, "exactly one of n"),
         ({"porosity": -0.1, "n": 10}, ValueError, "porosity"),
         ({"porosity": 0.40, "box": 1e-4}, ValueError, "holds no grain"),
+        ({"porosity": 0.40, "n": 10, "max_steps": -1}, ValueError, "max_steps must be"),
+        ({"porosity": 0.40, "n": 10, "max_steps": 2.5}, ValueError, "max_steps must be"),
     ],
 )
 def test_impossible_requests_fail_at_once(kwargs, error, match):

@@ -263,6 +263,8 @@ def generate_packing(
     if phi >= 1:
         raise ValueError(f"porosity must be < 1, got {porosity!r}")
     threads = check_threads(threads)
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+        raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
     if (n is None) == (box is None):
         raise ValueError("give exactly one of n (the box follows) and box (n follows)")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
