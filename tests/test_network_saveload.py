@@ -13,8 +13,8 @@ import pytest
 
 import tetrapore as tp
 from packings import random_packing
+from tetrapore.network import FORMAT_VERSION, NetworkFileError
 from tetrapore.network import network as network_module
-from tetrapore.network.network import FORMAT_VERSION, NetworkFileError
 
 R = 0.5e-3
 
@@ -195,6 +195,34 @@ def test_fuzz_spoilt_arrays_are_refused_naming_the_array(tmp_path, saved):
         name = case.split("-")[0]
         if name in arrays:
             assert name in message, (case, message)
+
+
+def test_fuzz_random_values_load_with_a_clear_error_or_work(tmp_path, saved):
+    """One entry of one array set to a random value: refused, or a network whose entry
+    pressures compute (an in-range id or a plausible number cannot be told from the truth)."""
+    _, _, arrays = saved
+    rng = np.random.default_rng(99)
+    n = len(arrays["radii"])
+    names = [k for k, v in arrays.items() if v.ndim > 0]
+    outcomes = {"refused": 0, "loaded": 0}
+    for _ in range(200):
+        name = names[int(rng.integers(len(names)))]
+        value = arrays[name].copy()
+        flat = value.reshape(-1)
+        k = int(rng.integers(len(flat)))
+        if value.dtype == np.float64:
+            flat[k] = rng.choice([np.nan, np.inf, -np.inf, 0.0, 1e300, -1e-3, flat[k] * 1.001])
+        elif value.dtype == np.bool_:
+            flat[k] = not flat[k]
+        else:
+            new = int(rng.integers(-8, n + 8))
+            flat[k] = new % 256 if value.dtype == np.uint8 else new
+        path = _write(tmp_path, dict(arrays, **{name: value}), "random.npz")
+        net = load_or_clear_error(path)
+        outcomes["refused" if net is None else "loaded"] += 1
+        if net is not None:
+            assert "PoreNetwork" in net.summary()
+    assert outcomes["refused"] > outcomes["loaded"] > 0
 
 
 def test_fuzz_truncated_and_flipped_files(tmp_path, saved):
