@@ -69,9 +69,13 @@ class ArrayArg {
                              shape_text;
     const std::string fix = std::string("; convert with np.asarray(") + name + ", dtype=np." +
                             dtype_name<T>() + ")";
-    if (!nb::try_cast(obj, array_, false))
-      fail(fn, std::string(name) + " must be " + want + ", got " +
-                   nb::type_name(obj.type()).c_str() + fix);
+    if (!nb::try_cast(obj, array_, false)) {
+      // An array numpy holds but DLPack cannot pass (object, byte-swapped): name its dtype.
+      const nb::object dtype = nb::getattr(obj, "dtype", nb::none());
+      const std::string got = dtype.is_none() ? std::string(nb::type_name(obj.type()).c_str())
+                                              : std::string("dtype ") + nb::str(dtype).c_str();
+      fail(fn, std::string(name) + " must be " + want + ", got " + got + fix);
+    }
     if (array_.dtype() != nb::dtype<T>())
       fail(fn, std::string(name) + " must be " + want + ", got dtype " + describe(array_.dtype()) +
                    fix);

@@ -73,6 +73,8 @@ CASES = {
         ("centres-float32", lambda n: (n["c"].astype(np.float32), n["r"], n["box"]), "float64"),
         ("centres-int", lambda n: (n["c"].astype(np.int64), n["r"], n["box"]), "float64"),
         ("centres-list", lambda n: (n["c"].tolist(), n["r"], n["box"]), "got list"),
+        ("centres-object", lambda n: (n["c"].astype(object), n["r"], n["box"]), "dtype object"),
+        ("centres-big-endian", lambda n: (n["c"].astype(">f8"), n["r"], n["box"]), "dtype >f8"),
         ("centres-none", lambda n: (None, n["r"], n["box"]), "centres must be a numpy"),
         ("centres-2-columns", lambda n: (n["c"][:, :2], n["r"], n["box"]), r"shape \(N, 3\)"),
         ("centres-1d", lambda n: (n["c"].ravel(), n["r"], n["box"]), r"shape \(N, 3\)"),
