@@ -51,28 +51,28 @@ tetrapore::DemParams dem_params(nb::dict options) {
   struct Real {
     const char* key;
     double* dst;
-    double lo, hi;  // open interval unless the bound is infinite
-    bool closed_lo;
+    double lo, hi;
+    bool lo_closed, hi_closed;  // whether lo (hi) itself is allowed
   };
   const double inf = std::numeric_limits<double>::infinity();
   const Real reals[] = {
-      {"young", &p.young, 0, inf, false},
-      {"density", &p.density, 0, inf, false},
-      {"kt_ratio", &p.kt_ratio, 0, inf, true},
-      {"damping", &p.damping, 0, 1, true},
-      {"start_friction", &p.start_friction, 0, inf, true},
-      {"final_friction", &p.final_friction, -inf, inf, false},
-      {"target_porosity", &p.target_porosity, 0, 1, false},
-      {"porosity_tol", &p.porosity_tol, 0, 1, true},
-      {"friction_factor", &p.friction_factor, 0, 1, false},
-      {"fine_friction_factor", &p.fine_friction_factor, 0, 1, false},
-      {"min_friction", &p.min_friction, 0, inf, true},
-      {"initial_fraction", &p.initial_fraction, 0, 0.35, false},
-      {"grow_overlap", &p.grow_overlap, 0, inf, false},
-      {"unbalanced_tol", &p.unbalanced_tol, 0, inf, false},
-      {"jam_tol", &p.jam_tol, 0, inf, false},
-      {"max_growth", &p.max_growth, 0, inf, false},
-      {"dt_factor", &p.dt_factor, 0, 0.5, false},
+      {"young", &p.young, 0, inf, false, false},
+      {"density", &p.density, 0, inf, false, false},
+      {"kt_ratio", &p.kt_ratio, 0, inf, true, false},
+      {"damping", &p.damping, 0, 1, true, false},
+      {"start_friction", &p.start_friction, 0, inf, true, false},
+      {"final_friction", &p.final_friction, -inf, inf, false, false},  // < 0: keep the reached
+      {"target_porosity", &p.target_porosity, 0, 1, false, false},
+      {"porosity_tol", &p.porosity_tol, 0, 1, true, false},
+      {"friction_factor", &p.friction_factor, 0, 1, false, false},
+      {"fine_friction_factor", &p.fine_friction_factor, 0, 1, false, false},
+      {"min_friction", &p.min_friction, 0, inf, true, false},
+      {"initial_fraction", &p.initial_fraction, 0, 0.35, false, false},
+      {"grow_overlap", &p.grow_overlap, 0, inf, false, false},
+      {"unbalanced_tol", &p.unbalanced_tol, 0, inf, false, false},
+      {"jam_tol", &p.jam_tol, 0, inf, false, false},
+      {"max_growth", &p.max_growth, 0, inf, false, false},
+      {"dt_factor", &p.dt_factor, 0, 0.5, false, true},
   };
   struct Count {
     const char* key;
@@ -96,11 +96,12 @@ tetrapore::DemParams dem_params(nb::dict options) {
       if (name != r.key) continue;
       found = true;
       double v;
-      if (!nb::try_cast(value, v) || !std::isfinite(v) || !(r.closed_lo ? v >= r.lo : v > r.lo) ||
-          !(r.hi == inf || v < r.hi))
-        fail(fn, "options['" + name + "'] must be a finite number in " + (r.closed_lo ? "[" : "(") +
-                     num(r.lo) + ", " + num(r.hi) + "), got " +
-                     nb::str(value).c_str());
+      const bool ok = nb::try_cast(value, v) && std::isfinite(v) &&
+                      (r.lo_closed ? v >= r.lo : v > r.lo) && (r.hi_closed ? v <= r.hi : v < r.hi);
+      if (!ok)
+        fail(fn, "options['" + name + "'] must be a finite number in " +
+                     (r.lo_closed ? "[" : "(") + num(r.lo) + ", " + num(r.hi) +
+                     (r.hi_closed ? "]" : ")") + ", got " + nb::str(value).c_str());
       *r.dst = v;
     }
     for (const Count& c : counts) {
@@ -114,7 +115,7 @@ tetrapore::DemParams dem_params(nb::dict options) {
     }
     if (name == "seed") {
       found = true;
-      if (!nb::try_cast(value, p.seed, false))
+      if (!nb::try_cast(value, p.seed))
         fail(fn, std::string("options['seed'] must be an integer in [0, 2**64), got ") +
                      nb::str(value).c_str());
     }
