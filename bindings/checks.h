@@ -109,11 +109,15 @@ class ArrayArg {
   const char* fn() const { return fn_; }
   const char* name() const { return name_; }
 
-  /// "name[i]" or "name[i, j]" for flat index k.
+  /// "name[i]", "name[i, j]"... for flat index k.
   std::string at(std::int64_t k) const {
-    if (shape_.size() == 1) return std::string(name_) + "[" + std::to_string(k) + "]";
-    return std::string(name_) + "[" + std::to_string(k / width()) + ", " +
-           std::to_string(k % width()) + "]";
+    std::string index;
+    for (std::size_t d = shape_.size(); d-- > 0;) {
+      const std::int64_t n = shape_[d] > 0 ? shape_[d] : 1;
+      index = std::to_string(k % n) + (index.empty() ? "" : ", ") + index;
+      k /= n;
+    }
+    return std::string(name_) + "[" + index + "]";
   }
 
  private:

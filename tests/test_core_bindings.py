@@ -254,7 +254,7 @@ CASES = {
         (
             "solids-nan",
             lambda n: (_with(_sections(), (1, 2, 3), np.nan), np.zeros(2)),
-            r"solids\[1, 15\] is nan",
+            r"solids\[1, 2, 3\] is nan",
         ),
         ("theta-nan", lambda n: (_sections(), np.array([0.0, np.nan])), r"theta\[1\]"),
         ("is-line-half", lambda n: (_with(_sections(), (0, 1, 0), 0.5), np.zeros(2)), "is_line"),
