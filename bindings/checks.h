@@ -43,6 +43,8 @@ template <>
 inline const char* dtype_name<double>() { return "float64"; }
 template <>
 inline const char* dtype_name<std::int64_t>() { return "int64"; }
+template <>
+inline const char* dtype_name<std::uint8_t>() { return "uint8"; }
 
 inline std::string describe(const nb::dlpack::dtype& d) {
   const char* kind = "unknown";
@@ -158,6 +160,7 @@ class ArrayArg {
 
 using Doubles = ArrayArg<double>;
 using Ints = ArrayArg<std::int64_t>;
+using Bytes = ArrayArg<std::uint8_t>;
 
 /// Every value finite.
 inline void require_finite(const Doubles& a) {

@@ -1,13 +1,13 @@
 // Bindings of the displacement kernels: drainage with trapping.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
-#include <nanobind/stl/optional.h>
 
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "arrays.h"
+#include "checks.h"
 #include "displacement/drainage.h"
 
 namespace nb = nanobind;
@@ -15,27 +15,33 @@ using namespace tetrapore_bindings;
 
 namespace {
 
-using CPairs = nb::ndarray<const std::int64_t, nb::shape<-1, 2>, nb::c_contig, nb::device::cpu>;
-using CFlags = nb::ndarray<const std::uint8_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
-
-nb::dict drainage(CPairs throat_pores, CDoubles entry_pc, CFlags role,
-                  std::optional<CFlags> initial_nw, double tie_rtol) {
-  const std::int64_t nt = static_cast<std::int64_t>(throat_pores.shape(0));
-  const std::int64_t m = static_cast<std::int64_t>(role.shape(0));
-  if (static_cast<std::int64_t>(entry_pc.shape(0)) != nt)
-    throw std::invalid_argument("entry_pc has " + std::to_string(entry_pc.shape(0)) +
-                                " values for " + std::to_string(nt) +
-                                " throats; give one entry pressure (Pa) per throat");
-  if (initial_nw && static_cast<std::int64_t>(initial_nw->shape(0)) != m)
-    throw std::invalid_argument("initial_nw has " + std::to_string(initial_nw->shape(0)) +
-                                " flags for " + std::to_string(m) +
-                                " pores; give one flag a pore (1: non-wetting at the start)");
+nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::handle role_obj,
+                  nb::handle initial_nw_obj, double tie_rtol) {
+  constexpr const char* fn = "drainage";
+  const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
+  const Doubles entry_pc(fn, "entry_pc", entry_pc_obj, {-1}, "(T,)");
+  const Bytes role(fn, "role", role_obj, {-1}, "(M,)");
+  const std::int64_t nt = throat_pores.rows(), m = role.rows();
+  if (entry_pc.rows() != nt)
+    fail(fn, "entry_pc has " + std::to_string(entry_pc.rows()) + " values for " +
+                 std::to_string(nt) + " throats; give one entry pressure (Pa) per throat");
+  std::optional<Bytes> initial_nw;
+  if (!initial_nw_obj.is_none()) {
+    initial_nw.emplace(fn, "initial_nw", initial_nw_obj, std::initializer_list<std::int64_t>{-1},
+                       "(M,)");
+    if (initial_nw->rows() != m)
+      fail(fn, "initial_nw has " + std::to_string(initial_nw->rows()) + " flags for " +
+                   std::to_string(m) + " pores; give one flag a pore (1: non-wetting at the start)");
+  }
+  // Ids, roles, entry pressures and tie_rtol are checked by the kernel.
   const std::uint8_t* nw = initial_nw ? initial_nw->data() : nullptr;
   tetrapore::DrainageEngineResult r;
-  {
+  try {
     nb::gil_scoped_release release;
     r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, m,
                             tie_rtol);
+  } catch (const std::invalid_argument& e) {
+    fail(fn, e.what());
   }
   const std::size_t mm = static_cast<std::size_t>(m);
   const std::size_t n_order = r.order.size(), n_clusters = r.cluster_pc.size();

@@ -14,8 +14,7 @@ import pytest
 import tetrapore as tp
 from tetrapore import _core
 
-# The drainage kernel's binding has its own tests (tests/test_displacement_*).
-NOT_HERE = {"primary_drainage"}
+NOT_HERE = set()
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +59,19 @@ def _sections(t=2):
     for i, (x, y) in enumerate([(0.0, 0.0), (2.0, 0.0), (1.0, math.sqrt(3.0))]):
         s[:, i, 1:4] = (x, y, 1.0)
     return s
+
+
+def _graph(**change):
+    """A chain inlet - pore - pore - outlet: throat_pores, entry_pc, role, initial_nw, tie_rtol."""
+    args = {
+        "tp": np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64),
+        "pe": np.array([1.0, 2.0, 3.0]),
+        "role": np.array([1, 0, 0, 2], dtype=np.uint8),
+        "nw": None,
+        "rtol": 1e-9,
+    }
+    args.update(change)
+    return tuple(args.values())
 
 
 def _dem_args(**options):
@@ -246,6 +258,28 @@ CASES = {
         ("young-text", lambda n: _dem_args(young="hard"), r"options\['young'\]"),
         ("progress-not-callable", lambda n: (*_dem_args()[:4], 3), "progress must be"),
     ],
+    "drainage": [
+        ("throat-pores-int32", lambda n: _graph(tp=_graph()[0].astype(np.int32)), "int64"),
+        ("throat-pores-3-columns", lambda n: _graph(tp=np.zeros((3, 3), np.int64)), r"\(T, 2\)"),
+        ("entry-pc-too-few", lambda n: _graph(pe=np.ones(2)), "one entry pressure"),
+        ("entry-pc-float32", lambda n: _graph(pe=np.ones(3, np.float32)), "float64"),
+        ("entry-pc-nan", lambda n: _graph(pe=np.array([1.0, np.nan, 1.0])), "NaN or negative"),
+        ("entry-pc-negative", lambda n: _graph(pe=np.array([1.0, -1.0, 1.0])), "NaN or negative"),
+        ("role-int64", lambda n: _graph(role=np.array([1, 0, 0, 2])), "uint8"),
+        ("role-code", lambda n: _graph(role=np.array([1, 0, 7, 2], np.uint8)), "role code 7"),
+        (
+            "id-out-of-range",
+            lambda n: _graph(tp=np.array([[0, 1], [1, 2], [2, 4]], np.int64)),
+            "outside",
+        ),
+        ("self-throat", lambda n: _graph(tp=np.array([[0, 1], [1, 1], [2, 3]])), "itself"),
+        ("initial-too-few", lambda n: _graph(nw=np.zeros(3, np.uint8)), "one flag a pore"),
+        ("initial-bool", lambda n: _graph(nw=np.zeros(4, bool)), "uint8"),
+        ("initial-flag-2", lambda n: _graph(nw=np.array([0, 2, 0, 0], np.uint8)), "0 .wetting"),
+        ("tie-rtol-nan", lambda n: _graph(rtol=math.nan), "tie_rtol"),
+        ("tie-rtol-big", lambda n: _graph(rtol=0.5), "tie_rtol"),
+        ("role-list", lambda n: _graph(role=[1, 0, 0, 2]), "got list"),
+    ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
         ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
@@ -295,6 +329,9 @@ def test_the_cases_are_valid_without_their_fault(net):
     _core.entry_radii(_sections(), np.zeros(2), 1, True)
     out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
     assert out["steps"] == 0
+    out = _core.drainage(*_graph())
+    assert out["breakthrough_pc"] == 3.0
+    _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))
 
 
 def test_three_radii_for_2000_centres(rng):

@@ -145,10 +145,15 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
     throw std::invalid_argument("tie_rtol must be in [0, 1e-3) (a relative difference of entry "
                                 "pressures below which they are one threshold), got " +
                                 std::to_string(tie_rtol));
-  for (std::int64_t p = 0; p < n_pores; ++p)
+  for (std::int64_t p = 0; p < n_pores; ++p) {
     if (role[p] > kExcluded)
       throw std::invalid_argument("pore " + std::to_string(p) + " has role code " +
                                   std::to_string(role[p]) + "; valid codes are 0, 1, 2, 3");
+    if (initial_nw && initial_nw[p] > 1)
+      throw std::invalid_argument("initial_nw[" + std::to_string(p) + "] = " +
+                                  std::to_string(initial_nw[p]) +
+                                  "; flags are 0 (wetting) or 1 (non-wetting)");
+  }
   for (std::int64_t t = 0; t < n_throats; ++t) {
     const std::int64_t a = throat_pores[2 * t], b = throat_pores[2 * t + 1];
     if (a < 0 || b < 0 || a >= n_pores || b >= n_pores)
