@@ -89,6 +89,10 @@ def test_files_read_back_with_meshio(drained, tmp_path):
     pn = float(res.pc[len(res.pc) // 2])
     paths = tp.results.vtk.write_vtk(tmp_path / "sub" / "run.vtu", net, res, pn=pn)
     assert {p.name for p in paths.values()} == {"run_spheres.vtu", "run_pores.vtu", "run.vtm"}
+    # Written under temporary names and renamed: nothing else is left in the folder.
+    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == sorted(
+        p.name for p in paths.values()
+    )
     sph = meshio.read(paths["spheres"])
     assert len(sph.points) == net.packing.n
     assert np.array_equal(sph.points, net.packing.centres)
@@ -119,12 +123,10 @@ def test_files_read_back_with_meshio(drained, tmp_path):
     state = res.state_at(pn)
     assert np.array_equal(a["phase"], state)
     assert np.array_equal(a["void_volume"], net.pore_void_volume)
-    # No inf anywhere: never-drained pores have NaN invasion Pc and is_invaded 0.
-    for v in a.values():
-        assert not np.isinf(v).any()
+    # Never-drained pores: +inf invasion Pc, as in the result itself, and is_invaded 0.
     never = ~np.isfinite(res.invasion_pc)
-    assert np.isnan(a["invasion_pc"][never]).all()
-    assert np.array_equal(a["invasion_pc"][~never], res.invasion_pc[~never])
+    assert never.any() and np.isposinf(a["invasion_pc"][never]).all()
+    assert np.array_equal(a["invasion_pc"], res.invasion_pc)
     assert np.array_equal(a["is_invaded"], (state == INVADED).astype(int))
     # Phase pressures: Pn in the non-wetting phase, 0 in the reservoir-linked
     # wetting phase, Pn - Pc_trap in each trapped cluster, NaN when excluded.
@@ -138,6 +140,7 @@ def test_files_read_back_with_meshio(drained, tmp_path):
     assert np.isnan(a["pw"][state == EXCLUDED]).all() and (state == EXCLUDED).any()
     vtm = paths["multiblock"].read_text()
     assert "run_spheres.vtu" in vtm and "run_pores.vtu" in vtm
+    assert "0 wetting, 1 invaded, 2 trapped" in vtm  # the phase codes are named
 
 
 def test_network_only_and_errors(drained, tmp_path):

@@ -14,7 +14,8 @@ key says ``_deg``)::
     # n = 800
     # friction = 0.3        # friction restored at the end of the DEM (optional)
     # start_friction = 0.5  # friction at the start of the DEM's friction decrease (optional)
-    # file = "pack.txt"     # read this packing instead of generating (runs must be 1)
+    # file = "pack.txt"     # read this packing instead of generating (runs must be 1:
+    #                       # drainage is deterministic, so every run would be the same)
 
     [drainage]
     sides = "open"          # or "closed"
@@ -55,6 +56,12 @@ class PackingSpec:
     friction: float | None = None
     start_friction: float | None = None
     file: str | None = None
+
+    def distribution(self):
+        """The `GrainSizeDistribution` of `psd` (a built-in name or classes in m)."""
+        from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
+
+        return NAMED[self.psd] if isinstance(self.psd, str) else GrainSizeDistribution(self.psd)
 
 
 @dataclass(frozen=True)
@@ -136,6 +143,12 @@ def _drop_none(d):
     return d
 
 
+#: Why an ensemble of a packing file is refused.
+RUNS_WITH_FILE = (
+    "must be 1 when packing.file gives the packing: the drainage is deterministic, so "
+    "every run would repeat the same numbers (a spread of 0 that says nothing)"
+)
+
 _TOP = {"name", "runs", "seed", "packing", "drainage", "output"}
 _PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
 _DRAINAGE = {"sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures"}
@@ -192,14 +205,29 @@ def _parse(data: dict, source: str) -> Case:
         for row in psd:
             rows.append(numbers_list("packing.psd", row, 3))
         psd = tuple(rows)
+        from tetrapore.packing.grain_size import GrainSizeDistribution
+
+        try:
+            GrainSizeDistribution(psd)
+        except (TypeError, ValueError) as exc:
+            raise err("packing.psd", str(exc)) from None
     elif not isinstance(psd, str):
         raise err("packing.psd", "must be a built-in name or a list of [fraction, dmin, dmax]")
+    else:
+        from tetrapore.packing.grain_size import NAMED
+
+        if psd not in NAMED:
+            raise err(
+                "packing.psd",
+                f"unknown distribution {psd!r}; built-in: {', '.join(sorted(NAMED))} "
+                "(or give [[mass_fraction, dmin, dmax], ...] in m)",
+            )
     file = p.get("file")
     if file is not None:
         if not isinstance(file, str):
             raise err("packing.file", f"must be a path string, got {file!r}")
         if runs != 1:
-            raise err("runs", "must be 1 when packing.file gives the packing")
+            raise err("runs", RUNS_WITH_FILE)
         if {"n", "box"} & set(p):
             raise err("packing.file", "cannot be combined with packing.n or packing.box")
     elif ("n" in p) == ("box" in p):

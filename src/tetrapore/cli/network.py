@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+from tetrapore.cli import at_least, contact_angle_deg, positive
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser(
@@ -11,22 +15,30 @@ def add_parser(sub) -> None:
         "metres) and print counts, porosities and entry-pressure percentiles (Pa and P*).",
     )
     p.add_argument("packing", help="packing file: '# box ...' line, then 'x y z r' lines (m)")
-    p.add_argument("--sigma", type=float, default=0.0728, help="interfacial tension, N/m")
+    p.add_argument("--sigma", type=positive, default=0.0728, help="interfacial tension, N/m")
     p.add_argument(
         "--theta-deg",
-        type=float,
+        type=contact_angle_deg,
         default=0.0,
-        help="contact angle through the wetting phase, degrees (default 0)",
+        help="contact angle through the wetting phase, degrees in [0, 90) (default 0)",
     )
-    p.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
+    p.add_argument("--threads", type=at_least(0), default=0, help="worker threads (0: all cores)")
     p.add_argument("--out", metavar="FILE.npz", help="write every network array to FILE.npz")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
     import tetrapore as tp
+    from tetrapore._files import writable_folder
+    from tetrapore.budget import check_spheres
 
+    if args.out:
+        out = Path(args.out)
+        if out.is_dir():
+            raise IsADirectoryError(f"--out {out} is a folder: give a file name, e.g. net.npz")
+        writable_folder(out.parent, "folder of --out")
     packing = tp.read_packing(args.packing)
+    check_spheres(packing.n)
     net = tp.PoreNetwork.from_packing(
         packing, theta=args.theta_deg, degrees=True, threads=args.threads
     )

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
+
+from tetrapore.cli import at_least, fraction, positive
 
 
 def add_parser(subparsers) -> None:
@@ -15,25 +18,29 @@ def add_parser(subparsers) -> None:
         ),
     )
     p.add_argument("--psd", default="culligan2004", help="built-in distribution (culligan2004)")
-    p.add_argument("--porosity", type=float, required=True, help="target porosity of the box")
+    p.add_argument("--porosity", type=fraction, required=True, help="target porosity of the box")
     size = p.add_mutually_exclusive_group(required=True)
-    size.add_argument("--n", type=int, help="number of spheres (the cubic box side follows)")
+    size.add_argument(
+        "--n", type=at_least(1), help="number of spheres (the cubic box side follows)"
+    )
     size.add_argument(
         "--box",
-        type=float,
+        type=positive,
         nargs="+",
         metavar="L",
         help="cube side L, or X0 Y0 Z0 X1 Y1 Z1 (m); the number of spheres follows",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--friction", type=float, default=None, help="friction restored at the end")
-    p.add_argument("--threads", type=int, default=0, help="worker threads (0: all cores)")
+    p.add_argument("--seed", type=at_least(0), default=0, help="random seed (default 0)")
+    p.add_argument("--friction", type=positive, default=None, help="friction restored at the end")
+    p.add_argument("--threads", type=at_least(0), default=0, help="worker threads (0: all cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("-o", "--output", required=True, help="output file (text, SPEC 2 format)")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    from tetrapore._files import writable_folder
+    from tetrapore.budget import check_packing
     from tetrapore.packing.generate import generate_packing
 
     box = None
@@ -41,6 +48,11 @@ def run(args) -> int:
         if len(args.box) not in (1, 6):
             raise ValueError("--box takes a side L or six numbers X0 Y0 Z0 X1 Y1 Z1 (m)")
         box = args.box[0] if len(args.box) == 1 else args.box
+    out = Path(args.output)
+    if out.is_dir():
+        raise IsADirectoryError(f"output {out} is a folder: give a file name, e.g. {out}/pack.txt")
+    writable_folder(out.parent, "folder of the output file")
+    check_packing(args.psd, args.porosity, n=args.n, box=box)
     packing = generate_packing(
         args.psd,
         args.porosity,
@@ -51,7 +63,7 @@ def run(args) -> int:
         threads=args.threads,
         progress=not args.quiet,
     )
-    path = packing.save(args.output)
+    path = packing.save(out)
     rep = packing.metadata["dem"]
     print(
         f"{path}: {packing.n} spheres, box porosity {rep['porosity_box']:.4f}, inner window "

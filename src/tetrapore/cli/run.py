@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from tetrapore.cli import at_least
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser(
         "run",
         help="run the ensemble of a TOML case file (resumable)",
         description="Pack, network and drain every run of CASE.toml, saving each finished run "
-        "at once; rerunning the same command skips the finished runs.",
+        "at once; rerunning the same command skips the finished runs and recomputes damaged "
+        "ones.",
     )
     p.add_argument("case", help="TOML case file (see examples/culligan2004.toml)")
     add_ensemble_options(p)
@@ -17,8 +20,10 @@ def add_parser(sub) -> None:
 
 def add_ensemble_options(p) -> None:
     p.add_argument("-o", "--out", help="output folder (default results/<case name>)")
-    p.add_argument("--runs", type=int, help="number of runs (default: the case's)")
-    p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    p.add_argument("--runs", type=at_least(1), help="number of runs (default: the case's)")
+    p.add_argument(
+        "--workers", type=at_least(1), help="local worker processes (default: all cores)"
+    )
     p.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786")
     p.add_argument(
         "--experiment",
@@ -33,7 +38,10 @@ def run_case(case, args) -> int:
     from pathlib import Path
 
     from tetrapore.results.ensemble import ensemble
+    from tetrapore.results.figures import read_experiment_csv
 
+    if args.experiment is not None and not args.no_figures:
+        read_experiment_csv(args.experiment)  # a bad file fails now, not after the runs
     out = Path(args.out or Path("results") / case.name)
     result = ensemble(
         case,

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
+import zipfile
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -146,7 +149,11 @@ class DrainageResult:
         Wall times in seconds of the stages.
     network : PoreNetwork or None
         The network drained (kept so that `to_vtk` and the slice plots need
-        no other argument); None for a result built without one.
+        no other argument); None for a result built without one or loaded
+        from a file.
+    provenance : dict
+        Where the result came from (JSON-friendly); `save` adds the
+        tetrapore version and the packing's metadata.
     """
 
     pc: np.ndarray
@@ -171,6 +178,7 @@ class DrainageResult:
     n_throats: int
     timings: dict = field(default_factory=dict)
     network: object = field(default=None, repr=False)
+    provenance: dict = field(default_factory=dict)
 
     @property
     def breakthrough_p_star(self) -> float:
@@ -207,15 +215,113 @@ class DrainageResult:
             for row in zip(self.pc, self.p_star, self.sw, strict=True):
                 w.writerow([repr(float(v)) for v in row])
 
-    def to_dataframe(self):
-        """The curve as a pandas DataFrame (columns pc_pa, p_star, sw)."""
+    def pore_table(self) -> dict:
+        """The per-pore arrays by name, as every per-pore output writes them.
+
+        ``pore_id``; ``state`` (codes of `STATE_NAMES`); ``invasion_pc`` (Pa,
+        +inf for a pore that never drains); ``counted``; ``pore_volume``
+        (m^3); ``cluster`` (trapped cluster index, -1 for none).
+        """
+        return {
+            "pore_id": np.arange(self.n_pores, dtype=np.int64),
+            "state": self.state,
+            "invasion_pc": self.invasion_pc,
+            "counted": self.counted,
+            "pore_volume": self.pore_volume,
+            "cluster": self.trapped.pore_cluster,
+        }
+
+    def to_dataframe(self, *, pores: bool = False):
+        """The curve (columns pc_pa, p_star, sw) as a pandas DataFrame, or with
+        `pores` the per-pore table of `pore_table` (one row a pore)."""
         try:
             import pandas as pd
         except ImportError:
             raise ImportError(
                 "to_dataframe needs pandas: pip install pandas (or use to_csv)"
             ) from None
+        if pores:
+            return pd.DataFrame(self.pore_table())
         return pd.DataFrame({"pc_pa": self.pc, "p_star": self.p_star, "sw": self.sw})
+
+    def save(self, path) -> Path:
+        """Write everything but the network to one ``.npz`` file; returns its path.
+
+        The curve, the per-pore arrays, the trapped clusters, the parameters
+        and the provenance (tetrapore version, packing metadata), with a
+        format version that `DrainageResult.load` checks. The file is written
+        whole or not at all.
+        """
+        from tetrapore import __version__
+        from tetrapore._files import atomic_path
+
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_name(path.name + ".npz")
+        provenance = {"tetrapore_version": __version__, **self.provenance}
+        packing = getattr(self.network, "packing", None)
+        if packing is not None and "packing" not in provenance:
+            provenance["packing"] = dict(packing.metadata)
+        meta = {
+            "format": _FORMAT,
+            "version": _VERSION,
+            "mode": self.mode,
+            "sides": self.sides,
+            "inlet": self.inlet,
+            "axis": int(self.axis),
+            "window": None if self.window is None else [float(v) for v in self.window],
+            "n_pores": int(self.n_pores),
+            "n_throats": int(self.n_throats),
+            "timings": {k: float(v) for k, v in self.timings.items()},
+            "provenance": provenance,
+            "phase_codes": {str(k): v for k, v in STATE_NAMES.items()},
+        }
+        t = self.trapped
+        arrays = {
+            "pc": self.pc,
+            "p_star": self.p_star,
+            "sw": self.sw,
+            "invasion_pc": self.invasion_pc,
+            "state": self.state,
+            "counted": self.counted,
+            "pore_volume": self.pore_volume,
+            "pore_cluster": t.pore_cluster,
+            "cluster_pc_trap": t.pc_trap,
+            "cluster_volume": t.volume,
+            "cluster_counted_volume": t.counted_volume,
+            "cluster_n_pores": t.n_pores,
+            "scalars": np.array(
+                [self.breakthrough_pc, self.residual_sw, self.sigma, self.theta, self.mean_diameter]
+            ),
+        }
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as f:
+                np.savez_compressed(f, meta=np.array(json.dumps(meta)), **arrays)
+        return path
+
+    @classmethod
+    def load(cls, path) -> DrainageResult:
+        """Read a result written by `DrainageResult.save`, checking everything.
+
+        Raises
+        ------
+        ValueError
+            Not such a file, another format version, or any array missing,
+            of the wrong dtype or length, or out of range (the message names
+            the file and the array). The loaded result has no network: pass
+            one (`PoreNetwork.load`) to `to_vtk` and the slice plots.
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"drainage result {path} does not exist")
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                data = {k: z[k] for k in z.files}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            raise ValueError(
+                f"{path} is not a readable DrainageResult file (.npz): {exc}"
+            ) from None
+        return _from_arrays(data, path)
 
     def plot(self, ax=None, dimensionless: bool = True):
         """Plot Pc (or P* when `dimensionless`) against Sw; returns the Axes."""
@@ -291,3 +397,138 @@ class DrainageResult:
             f"points={self.pc.shape[0]}, breakthrough_pc={self.breakthrough_pc:.6g}, "
             f"residual_sw={self.residual_sw:.6g}, trapped_clusters={len(self.trapped)})"
         )
+
+
+_FORMAT = "tetrapore.DrainageResult"
+_VERSION = 1
+_FLOAT, _INT, _BOOL, _CODE = "f", "i", "b", "state"
+
+# Array name -> (kind, length key): "M" per pore, "K" per curve point, "C" per cluster.
+_ARRAYS = {
+    "pc": (_FLOAT, "K"),
+    "p_star": (_FLOAT, "K"),
+    "sw": (_FLOAT, "K"),
+    "invasion_pc": (_FLOAT, "M"),
+    "state": (_CODE, "M"),
+    "counted": (_BOOL, "M"),
+    "pore_volume": (_FLOAT, "M"),
+    "pore_cluster": (_INT, "M"),
+    "cluster_pc_trap": (_FLOAT, "C"),
+    "cluster_volume": (_FLOAT, "C"),
+    "cluster_counted_volume": (_FLOAT, "C"),
+    "cluster_n_pores": (_INT, "C"),
+}
+
+
+def _from_arrays(data: dict, path) -> DrainageResult:
+    """Check the arrays of a saved result and build it; errors name `path`."""
+
+    def bad(what):
+        return ValueError(f"{path}: {what}; the file is damaged or not a DrainageResult")
+
+    meta = _read_meta(data, path, bad)
+    missing = sorted((set(_ARRAYS) | {"scalars"}) - set(data))
+    if missing:
+        raise bad(f"arrays {', '.join(missing)} are missing")
+    lengths = {"M": meta["n_pores"], "K": len(data["pc"]), "C": len(data["cluster_pc_trap"])}
+    out = {}
+    for name, (kind, length) in _ARRAYS.items():
+        a = data[name]
+        if a.ndim != 1 or len(a) != lengths[length]:
+            raise bad(f"array {name} has shape {a.shape}, expected ({lengths[length]},)")
+        if kind == _FLOAT and a.dtype != np.float64:
+            raise bad(f"array {name} has dtype {a.dtype}, expected float64")
+        if kind == _INT and a.dtype != np.int64:
+            raise bad(f"array {name} has dtype {a.dtype}, expected int64")
+        if kind == _BOOL and a.dtype != np.bool_:
+            raise bad(f"array {name} has dtype {a.dtype}, expected bool")
+        if kind == _CODE and (
+            a.dtype != np.int8 or a.min(initial=0) < 0 or a.max(initial=0) >= len(STATE_NAMES)
+        ):
+            raise bad(f"array {name} must hold int8 codes 0..{len(STATE_NAMES) - 1}")
+        out[name] = _frozen(a)
+    nc = lengths["C"]
+    cl = out["pore_cluster"]
+    if cl.min(initial=0) < -1 or cl.max(initial=-1) >= nc:
+        raise bad(f"pore_cluster has ids outside [-1, {nc})")
+    if np.isnan(out["invasion_pc"]).any() or (out["invasion_pc"] < 0).any():
+        raise bad("invasion_pc has NaN or negative values")
+    sw = out["sw"]
+    if len(sw) == 0 or not (np.isfinite(sw).all() and sw.min() >= 0 and sw.max() <= 1):
+        raise bad("the curve's sw is empty or outside [0, 1]")
+    scalars = data["scalars"]
+    if scalars.shape != (5,) or scalars.dtype != np.float64:
+        raise bad(f"array scalars has shape {scalars.shape}, expected (5,) float64")
+    breakthrough, residual, sigma, theta, dbar = (float(v) for v in scalars)
+    if not (sigma > 0 and dbar > 0 and 0 <= residual <= 1 and breakthrough >= 0):
+        raise bad("sigma, mean diameter, residual Sw or breakthrough out of range")
+    trapped = TrappedClusters(
+        pore_cluster=cl,
+        pc_trap=out["cluster_pc_trap"],
+        volume=out["cluster_volume"],
+        counted_volume=out["cluster_counted_volume"],
+        n_pores=out["cluster_n_pores"],
+    )
+    window = meta["window"]
+    return DrainageResult(
+        pc=out["pc"],
+        p_star=out["p_star"],
+        sw=sw,
+        mode=meta["mode"],
+        breakthrough_pc=breakthrough,
+        residual_sw=residual,
+        invasion_pc=out["invasion_pc"],
+        state=out["state"],
+        counted=out["counted"],
+        pore_volume=out["pore_volume"],
+        trapped=trapped,
+        sigma=sigma,
+        theta=theta,
+        mean_diameter=dbar,
+        sides=meta["sides"],
+        window=None if window is None else tuple(float(v) for v in window),
+        axis=meta["axis"],
+        inlet=meta["inlet"],
+        n_pores=meta["n_pores"],
+        n_throats=meta["n_throats"],
+        timings=dict(meta["timings"]),
+        provenance=dict(meta["provenance"]),
+    )
+
+
+def _read_meta(data: dict, path, bad) -> dict:
+    if "meta" not in data or data["meta"].shape != () or data["meta"].dtype.kind != "U":
+        raise bad("no meta record")
+    try:
+        meta = json.loads(str(data["meta"]))
+    except json.JSONDecodeError as exc:
+        raise bad(f"the meta record is not valid JSON ({exc})") from None
+    if not isinstance(meta, dict) or meta.get("format") != _FORMAT:
+        raise bad(f"the meta record does not name the format {_FORMAT!r}")
+    if meta.get("version") != _VERSION:
+        raise ValueError(
+            f"{path}: DrainageResult format version {meta.get('version')!r}; this tetrapore "
+            f"reads version {_VERSION}: load it with the tetrapore that wrote it"
+        )
+    checks = {
+        "mode": lambda v: v in ("continuous", "stepped"),
+        "sides": lambda v: v in ("open", "closed"),
+        "inlet": lambda v: v in ("high", "low"),
+        "axis": lambda v: v in (0, 1, 2) and not isinstance(v, bool),
+        "n_pores": lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0,
+        "n_throats": lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0,
+        "window": lambda v: (
+            v is None
+            or (
+                isinstance(v, list)
+                and len(v) == 6
+                and all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)
+            )
+        ),
+        "timings": lambda v: isinstance(v, dict),
+        "provenance": lambda v: isinstance(v, dict),
+    }
+    for key, ok in checks.items():
+        if key not in meta or not ok(meta[key]):
+            raise bad(f"meta entry {key!r} is missing or invalid: {meta.get(key)!r}")
+    return meta

@@ -1,4 +1,5 @@
-"""Reading packing files: tetrapore's text format and plain four-column files."""
+"""Reading packing files: tetrapore's text format, plain four-column files and
+YADE's ``SpherePack.save()`` files (a fifth column, the clump id)."""
 
 from __future__ import annotations
 
@@ -14,11 +15,22 @@ from tetrapore.packing.packing import Packing, PackingError, PackingWarning
 def read_packing(path, **kwargs) -> Packing:
     """Read a packing from a text file (lengths in metres).
 
-    The format (SPEC 2): comment lines begin with ``#``; a line
+    The format (SPEC 2): comment lines begin with ``#``; one line
     ``# box xmin ymin zmin xmax ymax zmax`` gives the box; every other line
     is one sphere, ``x y z r`` (whitespace or commas). A file without a box
     line (as YADE exports) is read with the box taken as the spheres'
     bounding box, with a `PackingWarning`.
+
+    YADE's ``SpherePack.save()`` files are read too: their lines may carry a
+    fifth column, the clump id (an integer, -1 for a sphere in no clump).
+    A clump's spheres are still spheres for the pore space, so the id is
+    checked and then dropped; ``metadata["yade_clumps"]`` counts the clumps.
+    A periodic ``SpherePack`` (``##PERIODIC::`` line) is refused: tetrapore's
+    box has walls.
+
+    The file is UTF-8, with or without a byte-order mark; bytes that are
+    not UTF-8 are accepted in comments (a Latin-1 author name, say) and are
+    an error, naming the line, anywhere else.
 
     Parameters
     ----------
@@ -31,42 +43,60 @@ def read_packing(path, **kwargs) -> Packing:
     ------
     PackingError
         Missing, empty or malformed file (the message gives the line number),
-        or an invalid packing.
+        or an invalid packing (the message gives the 0-based sphere index and
+        the file line of the spheres at fault).
     """
     path = Path(path)
-    if not path.is_file():
-        raise PackingError(f"packing file {path} does not exist")
-    try:
-        text = path.read_text()
-    except UnicodeDecodeError:
-        raise PackingError(
-            f"{path} is not a text file; tetrapore reads 'x y z r' text lines"
-        ) from None
-    box, metadata, rows = None, {}, []
+    text = _read_text(path)
+    box, box_line, metadata, rows, lines, clumps = None, None, {}, [], [], set()
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
         if not stripped:
             continue
         if stripped.startswith("#"):
             words = stripped[1:].split(None, 1)
-            if words and words[0] == "box":
+            key = words[0] if words else ""
+            if key == "box":
+                if box_line is not None:
+                    raise PackingError(
+                        f"{path}:{number}: a second box line (the first is line {box_line}); "
+                        "keep one '# box xmin ymin zmin xmax ymax zmax' line"
+                    )
                 box = _numbers(words[1] if len(words) > 1 else "", 6, path, number, "box line")
-                box = box.reshape(2, 3)
-            elif words and words[0] == "meta" and len(words) > 1:
+                box, box_line = box.reshape(2, 3), number
+            elif key == "meta" and len(words) > 1:
                 try:
                     metadata = json.loads(words[1])
                 except json.JSONDecodeError as exc:
                     raise PackingError(
                         f"{path}:{number}: meta line is not valid JSON ({exc})"
                     ) from None
+            elif key.startswith("#PERIODIC"):
+                raise PackingError(
+                    f"{path}:{number}: a periodic YADE packing; tetrapore needs a box with "
+                    "walls: save the packing without periodicity, with a '# box' line"
+                )
             continue
-        rows.append(_numbers(stripped, 4, path, number, "sphere line 'x y z r'"))
+        fields = stripped.replace(",", " ").split()
+        if len(fields) == 5:
+            clumps.add(_clump_id(fields[4], path, number, stripped))
+            fields = fields[:4]
+        rows.append(_numbers(" ".join(fields), 4, path, number, "sphere line 'x y z r'", stripped))
+        lines.append(number)
     if not rows:
         raise PackingError(f"{path} holds no spheres: expected lines 'x y z r' (metres)")
     data = np.array(rows)
+    bad = np.flatnonzero(~np.isfinite(data).all(axis=1))
+    if len(bad):
+        raise PackingError(
+            f"{path}: NaN or infinite numbers on {_where(bad, lines)}; correct those lines"
+        )
     centres, radii = data[:, :3], data[:, 3]
+    clumps.discard(-1)
+    if clumps:
+        metadata = {**metadata, "yade_clumps": len(clumps)}
     if box is None:
-        if np.all(np.isfinite(data)) and np.all(radii > 0):
+        if np.all(radii > 0):
             box = np.array([(centres - radii[:, None]).min(0), (centres + radii[:, None]).max(0)])
         else:
             box = np.array([[-np.inf] * 3, [np.inf] * 3])
@@ -76,18 +106,56 @@ def read_packing(path, **kwargs) -> Packing:
             PackingWarning,
             stacklevel=2,
         )
-    return Packing(centres, radii, box, metadata=metadata, **kwargs)
+    try:
+        return Packing(centres, radii, box, metadata=metadata, **kwargs)
+    except PackingError as exc:
+        if exc.spheres is None:
+            raise PackingError(f"{path}: {exc}") from None
+        raise PackingError(f"{path}: {exc} [{_where(exc.spheres, lines)}]") from None
 
 
-def _numbers(text: str, count: int, path, number: int, what: str) -> np.ndarray:
+def _read_text(path: Path) -> str:
+    if path.is_dir():
+        raise PackingError(f"{path} is a folder, not a packing file: give the file inside it")
+    if not path.is_file():
+        raise PackingError(f"packing file {path} does not exist")
+    data = path.read_bytes()
+    if b"\0" in data:
+        raise PackingError(f"{path} is not a text file; tetrapore reads 'x y z r' text lines")
+    # Undecodable bytes become U+FFFD: harmless in a comment, not a number elsewhere.
+    return data.decode("utf-8-sig", errors="replace")
+
+
+def _where(indices, lines, limit: int = 5) -> str:
+    """'sphere 3 (line 7), ...': 0-based indices and the file lines they came from."""
+    shown = ", ".join(f"sphere {i} (line {lines[i]})" for i in indices[:limit])
+    more = f" and {len(indices) - limit} more" if len(indices) > limit else ""
+    return shown + more
+
+
+def _clump_id(field: str, path, number: int, text: str) -> int:
+    try:
+        value = float(field)
+    except ValueError:
+        value = None
+    if value is None or not value.is_integer() or value < -1:
+        raise PackingError(
+            f"{path}:{number}: the fifth column (YADE clump id) must be an integer >= -1, "
+            f"got {field!r}: {text!r}"
+        )
+    return int(value)
+
+
+def _numbers(text: str, count: int, path, number: int, what: str, shown=None) -> np.ndarray:
+    shown = text if shown is None else shown
     fields = text.replace(",", " ").split()
     if len(fields) != count:
         raise PackingError(
-            f"{path}:{number}: {what} needs {count} numbers, found {len(fields)}: {text!r}"
+            f"{path}:{number}: {what} needs {count} numbers, found {len(fields)}: {shown!r}"
         )
     try:
         return np.array([float(f) for f in fields])
     except ValueError:
         raise PackingError(
-            f"{path}:{number}: {what} has a field that is not a number: {text!r}"
+            f"{path}:{number}: {what} has a field that is not a number: {shown!r}"
         ) from None

@@ -21,7 +21,18 @@ WALL_TOLERANCE = 0.05
 
 
 class PackingError(ValueError):
-    """A packing or packing file that cannot be used; the message says why and how to fix it."""
+    """A packing or packing file that cannot be used; the message says why and how to fix it.
+
+    Attributes
+    ----------
+    spheres : (K,) int ndarray or None
+        0-based indices of the spheres at fault, when the fault is theirs
+        (so that a file reader can name their lines).
+    """
+
+    def __init__(self, message, spheres=None):
+        super().__init__(message)
+        self.spheres = None if spheres is None else np.asarray(spheres, dtype=np.int64)
 
 
 class PackingWarning(UserWarning):
@@ -156,7 +167,10 @@ class Packing:
         lines.append("# x y z r")
         data = np.column_stack([self._centres, self._radii])
         lines.extend(" ".join(f"{v:.17g}" for v in row) for row in data)
-        path.write_text("\n".join(lines) + "\n")
+        from tetrapore._files import atomic_path
+
+        with atomic_path(path) as tmp:
+            tmp.write_text("\n".join(lines) + "\n")
         return path
 
     # -- display ------------------------------------------------------------
@@ -205,13 +219,15 @@ def _check(centres, radii, box, wall_tolerance) -> None:
     if len(bad):
         raise PackingError(
             f"radii must be > 0 (metres); spheres {_list(bad)} have radius "
-            f"{_list_values(radii[bad])}"
+            f"{_list_values(radii[bad])}",
+            spheres=bad,
         )
     outside = np.nonzero(np.any((centres < lo) | (centres > hi), axis=1))[0]
     if len(outside):
         raise PackingError(
             f"spheres {_list(outside)} have their centres outside the box {box.tolist()}; "
-            "enlarge the box or remove them"
+            "enlarge the box or remove them",
+            spheres=outside,
         )
     depth = np.minimum(centres - lo, hi - centres).min(axis=1)
     crossing = np.nonzero(radii - depth > wall_tolerance * radii)[0]
@@ -220,7 +236,8 @@ def _check(centres, radii, box, wall_tolerance) -> None:
         raise PackingError(
             f"spheres {_list(crossing)} cross a wall by more than {wall_tolerance:g} of their "
             f"radius (sphere {worst}: {radii[worst] - depth[worst]:.3g} m of radius "
-            f"{radii[worst]:.3g} m); move them inside or enlarge the box"
+            f"{radii[worst]:.3g} m); move them inside or enlarge the box",
+            spheres=crossing,
         )
     pairs = _core.overlapping_pairs(centres, radii, 0.0)
     if len(pairs):
@@ -232,7 +249,8 @@ def _check(centres, radii, box, wall_tolerance) -> None:
             more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
             raise PackingError(
                 f"the centre of a sphere lies inside another for pairs {shown}{more}; "
-                "the regular triangulation needs |ci - cj| > max(ri, rj): separate or merge them"
+                "the regular triangulation needs |ci - cj| > max(ri, rj): separate or merge them",
+                spheres=np.unique(bad),
             )
 
 

@@ -26,7 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from tetrapore.case import Case
+from tetrapore._files import atomic_path, sha256
+from tetrapore.budget import check_ensemble
+from tetrapore.case import RUNS_WITH_FILE, Case, CaseError
 
 
 def case_key(case: Case) -> str:
@@ -45,14 +47,13 @@ def make_packing(case: Case, index: int):
     """
     import tetrapore as tp
     from tetrapore.packing.generate import generate_packing
-    from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
 
     p = case.packing
     if p.file is not None:
         packing = tp.read_packing(p.file)
         d = 2.0 * packing.radii
         return packing, float(np.sum(d**4) / np.sum(d**3))
-    psd = NAMED[p.psd] if isinstance(p.psd, str) else GrainSizeDistribution(p.psd)
+    psd = p.distribution()
     options = {} if p.start_friction is None else {"start_friction": p.start_friction}
     packing = generate_packing(
         psd,
@@ -162,48 +163,105 @@ def run_dir(out: Path, index: int) -> Path:
 
 
 def _save_run(out: Path, record: dict) -> RunRecord:
+    """Write a run's files, each whole or not at all, the summary last with the
+    checksums and row count of the others (how a resume tells a damaged run)."""
     from tetrapore.packing import Packing
 
     s = record["summary"]
     folder = run_dir(out, s["index"])
     folder.mkdir(parents=True, exist_ok=True)
     if record["curve"] is None:
-        _write_summary(folder, s)
+        _write_json(folder / "summary.json", s)
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     centres, radii, box, meta = record["packing"]
     Packing(centres, radii, box, metadata=meta).save(folder / "packing.txt")
     curve = record["curve"]
-    np.savetxt(
-        folder / "curve.csv",
-        curve,
-        delimiter=",",
-        header="pc_pa,p_star,sw",
-        comments="",
-        fmt="%.17g",
-    )
-    _write_summary(folder, s)
+    with atomic_path(folder / "curve.csv") as tmp:
+        np.savetxt(tmp, curve, delimiter=",", header=CURVE_HEADER, comments="", fmt="%.17g")
+    s = {
+        **s,
+        "files": {
+            "packing.txt": {"sha256": sha256(folder / "packing.txt")},
+            "curve.csv": {"sha256": sha256(folder / "curve.csv"), "rows": len(curve)},
+        },
+    }
+    _write_json(folder / "summary.json", s)
     return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy())
 
 
-def _write_summary(folder: Path, summary: dict) -> None:
-    tmp = folder / "summary.json.tmp"
-    tmp.write_text(json.dumps(summary, indent=2))
-    os.replace(tmp, folder / "summary.json")  # atomic: the run is done only when this exists
+CURVE_HEADER = "pc_pa,p_star,sw"
+
+
+def _write_json(path: Path, data: dict) -> None:
+    with atomic_path(path) as tmp:  # a run is done only when its summary exists whole
+        tmp.write_text(json.dumps(data, indent=2))
+
+
+class DamagedRun(Exception):
+    """A run folder whose files do not match its summary; the message says which."""
 
 
 def _load_run(folder: Path, key: str) -> RunRecord | None:
+    """The finished run in `folder`, None if there is none.
+
+    Raises `DamagedRun` (to be recomputed) for a summary that is not valid
+    JSON or files that are missing or differ from the checksums and row
+    count of the summary, and `ValueError` for a run of another case.
+    """
     path = folder / "summary.json"
     if not path.is_file():
         return None
-    s = json.loads(path.read_text())
+    try:
+        s = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise DamagedRun(f"{path} is not valid JSON ({exc})") from None
+    if not isinstance(s, dict):
+        raise DamagedRun(f"{path} is not a run summary")
     if s.get("case_key") != key:
         raise ValueError(
             f"{folder} holds a run of another case; give another output folder or delete it"
         )
     if "failed" in s:
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
+    files = s.get("files")
+    if not isinstance(files, dict) or set(files) != {"packing.txt", "curve.csv"}:
+        raise DamagedRun(f"{path} lists no checksums of the run's files")
+    for name, want in files.items():
+        f = folder / name
+        if not f.is_file():
+            raise DamagedRun(f"{f} is missing")
+        if not isinstance(want, dict) or sha256(f) != want.get("sha256"):
+            raise DamagedRun(f"{f} differs from the checksum in {path.name} (changed or cut)")
     curve = np.loadtxt(folder / "curve.csv", delimiter=",", skiprows=1, ndmin=2)
+    if curve.shape != (files["curve.csv"].get("rows"), 3):
+        raise DamagedRun(
+            f"{folder / 'curve.csv'} has {curve.shape[0]} rows, the summary says "
+            f"{files['curve.csv'].get('rows')}"
+        )
     return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2])
+
+
+def _prepare_out(out: Path, case: Case) -> None:
+    """Check that `out` is this case's folder (or a new one) before writing anything,
+    then record the case in ``out/case.json``."""
+    from tetrapore._files import writable_folder
+
+    record = out / "case.json"
+    if record.exists():
+        try:
+            previous = Case.from_dict(json.loads(record.read_text()))
+        except (ValueError, UnicodeDecodeError) as exc:
+            raise ValueError(
+                f"{record} is not a readable case ({exc}); give another output folder, or "
+                "delete the file if the folder is this case's"
+            ) from None
+        if case_key(previous) != case_key(case):
+            raise ValueError(
+                f"{out} holds the runs of another case ({previous.name!r}); give another "
+                "output folder (-o) or delete that one"
+            )
+    writable_folder(out, create=True)
+    _write_json(record, case.to_dict())
 
 
 def ensemble(
@@ -245,16 +303,35 @@ def ensemble(
     runs = case.runs if runs is None else int(runs)
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
+    if runs > 1 and case.packing.file is not None:
+        raise CaseError(f"{runs} runs: {RUNS_WITH_FILE}")
+    if workers is not None and (isinstance(workers, bool) or int(workers) < 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    n_workers = 1 if scheduler is not None else min(workers or _cores(), runs)
+    plan = check_ensemble(case, runs, n_workers, out)
+    _prepare_out(out, case)
     key = case_key(case)
-    (out / "case.json").write_text(json.dumps(case.to_dict(), indent=2))
-    done = {}
+    done, damaged = {}, {}
     for i in range(runs):
-        rec = _load_run(run_dir(out, i), key)
+        try:
+            rec = _load_run(run_dir(out, i), key)
+        except DamagedRun as exc:
+            damaged[i] = str(exc)
+            (run_dir(out, i) / "summary.json").unlink()  # until recomputed, not done
+            continue
         if rec is not None:
             done[i] = rec
     todo = [i for i in range(runs) if i not in done]
+    if progress:
+        for why in damaged.values():
+            print(f"ensemble: recomputing a damaged run: {why}", file=sys.stderr)
+        if todo:
+            print(
+                f"ensemble: {len(todo)} runs of about {plan['spheres']:,} spheres to compute, "
+                f"about {plan['duration']} on {n_workers} workers",
+                file=sys.stderr,
+            )
     bar = _Bar(runs, len(done), progress)
     case_dict = case.to_dict()
     try:
@@ -265,7 +342,9 @@ def ensemble(
                 _on_processes(workers, case_dict, todo, out, done, bar)
     finally:
         bar.close()
-    result = EnsembleResult(case, [done[i] for i in range(runs)], out, reused=runs - len(todo))
+    result = EnsembleResult(
+        case, [done[i] for i in range(runs)], out, reused=runs - len(todo), damaged=damaged
+    )
     result.save()
     return result
 
@@ -279,8 +358,12 @@ def _run_star(job):
     return run_one(*job)
 
 
+def _cores() -> int:
+    return len(os.sched_getaffinity(0))
+
+
 def _on_processes(workers, case_dict, todo, out, done, bar):
-    workers = min(workers or len(os.sched_getaffinity(0)), len(todo))
+    workers = min(workers or _cores(), len(todo))
     if workers == 1:
         for i in todo:
             done[i] = _save_run(out, run_one(case_dict, i))
@@ -367,10 +450,13 @@ class EnsembleResult:
         The output folder.
     reused : int
         Runs found finished in `out` and not recomputed.
+    damaged : dict
+        Runs found damaged in `out` (run index -> what was wrong), recomputed.
     """
 
-    def __init__(self, case: Case, runs: list, out: Path, reused: int = 0):
+    def __init__(self, case: Case, runs: list, out: Path, reused: int = 0, damaged=None):
         self.case, self.out, self.reused = case, Path(out), reused
+        self.damaged = dict(damaged or {})
         self.runs = [r for r in runs if "failed" not in r.summary]
         self.failed = [r for r in runs if "failed" in r.summary]
         if not self.runs:
@@ -432,21 +518,23 @@ class EnsembleResult:
         head["case"] = self.case.name
         head["reused_runs"] = self.reused
         head["failed_runs"] = {r.index: r.summary["failed"] for r in self.failed}
-        (self.out / "summary.json").write_text(json.dumps(head, indent=2))
-        with open(self.out / "points.csv", "w", newline="") as f:
+        head["recomputed_damaged_runs"] = self.damaged
+        _write_json(self.out / "summary.json", head)
+        with atomic_path(self.out / "points.csv") as tmp, open(tmp, "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["run", "sw", "p_star"])
             for i, sw, ps in self.points:
                 w.writerow([int(i), repr(float(sw)), repr(float(ps))])
         grid, mean, std = self.mean_curve()
-        np.savetxt(
-            self.out / "mean_curve.csv",
-            np.column_stack([grid, mean, std]),
-            delimiter=",",
-            header="p_star,sw_mean,sw_std",
-            comments="",
-            fmt="%.10g",
-        )
+        with atomic_path(self.out / "mean_curve.csv") as tmp:
+            np.savetxt(
+                tmp,
+                np.column_stack([grid, mean, std]),
+                delimiter=",",
+                header="p_star,sw_mean,sw_std",
+                comments="",
+                fmt="%.10g",
+            )
 
     def summary(self) -> str:
         h = self.headline()
@@ -454,14 +542,18 @@ class EnsembleResult:
         def fmt(m, s):
             return "n/a" if m is None else f"{m:.4g} +- {s:.2g}"
 
-        return (
-            f"ensemble {self.case.name}: {h['runs']} runs ({self.reused} reused) in {self.out}\n"
-            f"  breakthrough P* {fmt(h['breakthrough_p_star_mean'], h['breakthrough_p_star_std'])}"
-            f" ({h['runs_with_breakthrough']} runs broke through)\n"
-            f"  residual Sw {fmt(h['residual_sw_mean'], h['residual_sw_std'])}"
-        ) + (
-            f"\n  {len(self.failed)} runs failed, e.g. run {self.failed[0].index}: "
-            f"{self.failed[0].summary['failed']}"
-            if self.failed
-            else ""
-        )
+        bt = fmt(h["breakthrough_p_star_mean"], h["breakthrough_p_star_std"])
+        lines = [
+            f"ensemble {self.case.name}: {h['runs']} runs ({self.reused} reused) in {self.out}",
+            f"  breakthrough P* {bt} ({h['runs_with_breakthrough']} runs broke through)",
+            f"  residual Sw {fmt(h['residual_sw_mean'], h['residual_sw_std'])}",
+        ]
+        if self.damaged:
+            runs = ", ".join(f"run {i}" for i in sorted(self.damaged))
+            lines.append(f"  {len(self.damaged)} damaged runs recomputed: {runs}")
+        if self.failed:
+            lines.append(
+                f"  {len(self.failed)} runs failed, e.g. run {self.failed[0].index}: "
+                f"{self.failed[0].summary['failed']}"
+            )
+        return "\n".join(lines)

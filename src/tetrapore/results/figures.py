@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tetrapore._files import atomic_path
 from tetrapore.displacement.result import (
     EXCLUDED,
     INVADED,
@@ -81,7 +82,10 @@ def _new_figure(width, height, ncols=1):
 def save_figure(fig, path_without_suffix, *, dpi: int = 200) -> tuple[Path, Path]:
     """Save a figure as ``<path>.png`` (at `dpi`) and ``<path>.pdf``; returns both paths.
 
-    A ``.png`` or ``.pdf`` suffix on the path is dropped. The figure keeps
+    A ``.png`` or ``.pdf`` suffix on the path is dropped. Each file is
+    written under a temporary name and renamed when complete, so a failed
+    write (full disk) raises `OSError` naming the file and leaves no partial
+    file. The figure keeps
     its size (no tight bounding box), so the PNG is exactly figsize * dpi
     pixels.
     """
@@ -94,8 +98,11 @@ def save_figure(fig, path_without_suffix, *, dpi: int = 200) -> tuple[Path, Path
         raise ValueError(f"dpi must be an integer >= 10, got {dpi!r}")
     stem.parent.mkdir(parents=True, exist_ok=True)
     png, pdf = stem.with_suffix(".png"), stem.with_suffix(".pdf")
-    fig.savefig(png, dpi=int(dpi))
-    fig.savefig(pdf)
+    # Each file whole or not at all: a full disk leaves no truncated PDF.
+    with atomic_path(png) as tmp:
+        fig.savefig(tmp, dpi=int(dpi), format="png")
+    with atomic_path(pdf) as tmp:
+        fig.savefig(tmp, format="pdf")
     return png, pdf
 
 

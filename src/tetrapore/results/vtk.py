@@ -21,9 +21,13 @@
     A multiblock file naming both, so that opening it in ParaView loads the
     two blocks at once.
 
-ParaView does not show inf (it breaks colour ranges and thresholds), so no
-array holds inf: a pore that never drains has ``invasion_pc`` NaN (shown in
-the NaN colour, skipped by Threshold) and ``is_invaded`` 0.
+A pore that never drains has ``invasion_pc`` +inf, the value it has in
+`DrainageResult.invasion_pc` and in every other output (see docs/model.md),
+and ``is_invaded`` 0; a Threshold on ``invasion_pc`` below any finite value
+leaves it out. For a colour map of ``invasion_pc``, set a custom range (or
+threshold on ``is_invaded`` first): an automatic range would reach inf.
+The ``.vtm`` file names the ``phase`` codes in a comment. Each file is
+written whole or not at all (temporary name, then renamed).
 """
 
 from __future__ import annotations
@@ -33,9 +37,11 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from tetrapore._files import atomic_path
 from tetrapore.displacement.result import (
     INVADED,
     NW_RESERVOIR,
+    STATE_NAMES,
     TRAPPED,
     W_RESERVOIR,
     WETTING,
@@ -140,7 +146,7 @@ def pore_arrays(network, result, pn=None) -> dict:
     -------
     dict of (M,) arrays
         ``pore_id``; ``phase`` (state code at Pn, see
-        `tetrapore.displacement.STATE_NAMES`); ``invasion_pc`` (Pa, NaN for
+        `tetrapore.displacement.STATE_NAMES`); ``invasion_pc`` (Pa, +inf for
         a pore that never drains); ``is_invaded`` (1 when drained at Pn);
         ``cluster`` (trapped-cluster id at Pn, -1 if none); ``pw`` (Pa: the
         phase pressure, Pn in non-wetting pores, 0 in wetting pores linked to
@@ -164,7 +170,7 @@ def pore_arrays(network, result, pn=None) -> dict:
     return {
         "pore_id": np.arange(m, dtype=np.int64),
         "phase": state.astype(np.int32),
-        "invasion_pc": np.where(np.isfinite(inv), inv, np.nan),
+        "invasion_pc": inv,
         "is_invaded": (state == INVADED).astype(np.int32),
         "cluster": cluster,
         "pw": phase_pressure(result, pn, state),
@@ -255,15 +261,19 @@ def write_vtk(path, network, result=None, *, pn=None, binary=True) -> dict:
     sphere_path = stem.with_name(stem.name + "_spheres.vtu")
     pore_path = stem.with_name(stem.name + "_pores.vtu")
     vtm_path = stem.with_name(stem.name + ".vtm")
-    meshio.write(sphere_path, spheres, file_format="vtu", binary=bool(binary))
-    meshio.write(pore_path, pores, file_format="vtu", binary=bool(binary))
-    vtm_path.write_text(
-        '<?xml version="1.0"?>\n'
-        '<VTKFile type="vtkMultiBlockDataSet" version="1.0">\n'
-        "  <vtkMultiBlockDataSet>\n"
-        f'    <DataSet index="0" name="spheres" file={quoteattr(sphere_path.name)}/>\n'
-        f'    <DataSet index="1" name="pores" file={quoteattr(pore_path.name)}/>\n'
-        "  </vtkMultiBlockDataSet>\n"
-        "</VTKFile>\n"
-    )
+    for target, mesh in ((sphere_path, spheres), (pore_path, pores)):
+        with atomic_path(target) as tmp:
+            meshio.write(tmp, mesh, file_format="vtu", binary=bool(binary))
+    codes = ", ".join(f"{k} {v}" for k, v in STATE_NAMES.items())
+    with atomic_path(vtm_path) as tmp:
+        tmp.write_text(
+            '<?xml version="1.0"?>\n'
+            '<VTKFile type="vtkMultiBlockDataSet" version="1.0">\n'
+            f"  <!-- pore array 'phase' codes: {codes} -->\n"
+            "  <vtkMultiBlockDataSet>\n"
+            f'    <DataSet index="0" name="spheres" file={quoteattr(sphere_path.name)}/>\n'
+            f'    <DataSet index="1" name="pores" file={quoteattr(pore_path.name)}/>\n'
+            "  </vtkMultiBlockDataSet>\n"
+            "</VTKFile>\n"
+        )
     return {"spheres": sphere_path, "pores": pore_path, "multiblock": vtm_path}
