@@ -3,6 +3,7 @@ and resumable after a kill."""
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -76,9 +77,53 @@ def test_rerun_reuses_finished_runs(tmp_path, reference):
 
 def test_other_case_in_the_same_folder_is_refused(tmp_path):
     ensemble(SMALL, runs=1, workers=1, out=tmp_path, progress=False)
+    before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
     other = {**SMALL, "seed": 12}
     with pytest.raises(ValueError, match="another case"):
         ensemble(other, runs=1, workers=1, out=tmp_path, progress=False)
+    # Nothing in the folder changed, case.json included.
+    assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
+
+
+def test_damaged_runs_are_recomputed_and_only_they(tmp_path, reference):
+    out = tmp_path / "out"
+    shutil.copytree(reference.out, out)
+    stamp = (run_dir(out, 0) / "summary.json").stat().st_mtime_ns
+    summary1 = run_dir(out, 1) / "summary.json"
+    summary1.write_text(summary1.read_text()[:100])  # cut mid-way: not JSON
+    (run_dir(out, 2) / "curve.csv").unlink()
+    curve3 = run_dir(out, 3) / "curve.csv"
+    lines = curve3.read_text().splitlines(keepends=True)
+    curve3.write_text("".join(lines[: len(lines) // 2]))  # cut at a line boundary
+    resumed = ensemble(SMALL, workers=1, out=out, progress=False)
+    assert resumed.reused == 1 and sorted(resumed.damaged) == [1, 2, 3]
+    assert "summary.json is not valid JSON" in resumed.damaged[1]
+    assert "curve.csv is missing" in resumed.damaged[2]
+    assert "differs from the checksum" in resumed.damaged[3]
+    assert "3 damaged runs recomputed: run 1, run 2, run 3" in resumed.summary()
+    assert (run_dir(out, 0) / "summary.json").stat().st_mtime_ns == stamp
+    _same(resumed, reference)
+    head = json.loads((out / "summary.json").read_text())
+    assert sorted(head["recomputed_damaged_runs"]) == ["1", "2", "3"]
+    # The recomputed files hold what their summaries say: the next resume reuses all.
+    assert ensemble(SMALL, workers=1, out=out, progress=False).reused == 4
+
+
+def test_a_checksum_cannot_hide_a_row_count_mismatch(tmp_path, reference):
+    # A summary edited to match a cut curve's checksum still disagrees on the rows.
+    out = tmp_path / "out"
+    shutil.copytree(reference.out, out)
+    from tetrapore._files import sha256
+
+    folder = run_dir(out, 0)
+    lines = (folder / "curve.csv").read_text().splitlines(keepends=True)
+    (folder / "curve.csv").write_text("".join(lines[:-1]))
+    s = json.loads((folder / "summary.json").read_text())
+    s["files"]["curve.csv"]["sha256"] = sha256(folder / "curve.csv")
+    (folder / "summary.json").write_text(json.dumps(s))
+    resumed = ensemble(SMALL, runs=1, workers=1, out=out, progress=False)
+    assert "rows, the summary says" in resumed.damaged[0]
+    _same(resumed, ensemble(SMALL, runs=1, workers=1, out=out, progress=False))
 
 
 def test_dask_local_cluster_gives_the_same_results(tmp_path, reference):

@@ -125,17 +125,18 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
         n = check_packing(p.distribution(), p.porosity, n=p.n, box=p.box, workers=workers)
     check_spheres(n, workers=workers)
     grid = int(case.p_star_grid[2])
-    held = runs * (n * POINTS_PER_SPHERE * 3 * 8 + 2_000) + 8 * grid * (runs + 4)
+    per_run = n * POINTS_PER_SPHERE * 3 * 8 + 2_000  # a run's curve and summary
+    held = runs * per_run + 8 * grid * (runs + 4)  # the curves, then the mean over the grid
     have = MEMORY_SHARE * total_memory() - workers * (BYTES_PER_PROCESS + n * BYTES_PER_SPHERE)
     if held > have:
-        fit_runs = int(max(0, have - 32 * grid) // (n * POINTS_PER_SPHERE * 24 + 2_000 + 8 * grid))
-        fit_grid = int(
-            max(0, have - runs * (n * POINTS_PER_SPHERE * 24 + 2_000)) // (8 * (runs + 4))
-        )
+        fit_runs = int(max(0, have - 32 * grid) // (per_run + 8 * grid))
+        fit_grid = int(max(0, have - runs * per_run) // (8 * (runs + 4)))
+        fixes = [f"at most {fit_runs:,} runs"] if fit_runs >= 1 else []
+        fixes += [f"at most {fit_grid:,} P* grid points"] if fit_grid >= 2 else []
         raise BudgetError(
-            f"{runs:,} runs of {n:,} spheres with a P* grid of {grid:,} points need about "
+            f"{runs:,} run(s) of {n:,} spheres with a P* grid of {grid:,} points need about "
             f"{_gb(held)} of memory for their curves; this machine has {_gb(total_memory())}: "
-            f"use at most {fit_runs:,} runs or at most {fit_grid:,} grid points"
+            f"use {' or '.join(fixes) or 'fewer runs and grid points'}"
         )
     disk = runs * (n * DISK_PER_SPHERE + DISK_PER_RUN) + 30 * grid
     free = free_disk(out)

@@ -6,6 +6,7 @@ import csv
 import json
 import math
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -315,9 +316,14 @@ class DrainageResult:
         if not path.is_file():
             raise FileNotFoundError(f"drainage result {path} does not exist")
         try:
-            with np.load(path, allow_pickle=False) as z:
-                data = {k: z[k] for k in z.files}
-        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            with open(path, "rb") as f:
+                z = np.load(f, allow_pickle=False)
+                if not isinstance(z, np.lib.npyio.NpzFile):
+                    raise ValueError("a single array, not an .npz archive")
+                with z:
+                    data = {k: z[k] for k in z.files}
+        except (OSError, ValueError, EOFError, SyntaxError, zipfile.BadZipFile, zlib.error) as exc:
+            # SyntaxError: numpy parses a damaged .npy header with ast.literal_eval.
             raise ValueError(
                 f"{path} is not a readable DrainageResult file (.npz): {exc}"
             ) from None

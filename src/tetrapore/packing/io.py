@@ -92,14 +92,15 @@ def read_packing(path, **kwargs) -> Packing:
             f"{path}: NaN or infinite numbers on {_where(bad, lines)}; correct those lines"
         )
     centres, radii = data[:, :3], data[:, 3]
+    bad = np.flatnonzero(radii <= 0)
+    if len(bad):
+        # Checked here, before a box is taken from the radii.
+        raise PackingError(f"{path}: radii must be > 0 (metres) on {_where(bad, lines)}")
     clumps.discard(-1)
     if clumps:
         metadata = {**metadata, "yade_clumps": len(clumps)}
     if box is None:
-        if np.all(radii > 0):
-            box = np.array([(centres - radii[:, None]).min(0), (centres + radii[:, None]).max(0)])
-        else:
-            box = np.array([[-np.inf] * 3, [np.inf] * 3])
+        box = np.array([(centres - radii[:, None]).min(0), (centres + radii[:, None]).max(0)])
         warnings.warn(
             f"{path} has no '# box xmin ymin zmin xmax ymax zmax' line; using the spheres' "
             "bounding box. Add the box line to set the walls exactly.",
