@@ -1,6 +1,8 @@
 """The command line end to end: pack -> network -> drain, on real data."""
 
+import csv
 import json
+from pathlib import Path
 
 import meshio
 import numpy as np
@@ -8,6 +10,7 @@ import pytest
 
 import tetrapore as tp
 from tetrapore.cli import COMMANDS, main
+from tetrapore.displacement import STATE_NAMES
 
 
 def test_pack_network_drain_pipeline(tmp_path, capsys):
@@ -53,17 +56,64 @@ def test_pack_network_drain_pipeline(tmp_path, capsys):
         )
         == 0
     )
-    capsys.readouterr()
+    printed = capsys.readouterr().out
     # The files hold what the Python API computes.
     net = tp.PoreNetwork.from_packing(packing)
     res = tp.drainage(net, sides="closed", window=[float(w) for w in window], continuous=True)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["residual_sw"] == pytest.approx(res.residual_sw, rel=1e-12)
     assert summary["n_pores"] == net.n_pores
+    assert summary["phase_codes"] == {str(k): v for k, v in STATE_NAMES.items()}
     curve = np.loadtxt(out / "curve.csv", delimiter=",", skiprows=1)
     np.testing.assert_allclose(curve[:, 2], res.sw, rtol=1e-12)
     pores = meshio.read(out / "drainage_pores.vtu")
     assert sum(len(b.data) for b in pores.cells) == net.n_pores
+    # drain lists every file it wrote, and wrote nothing else.
+    listed = printed.split("wrote:\n", 1)[1].split()
+    assert sorted(listed) == sorted(str(p) for p in out.iterdir())
+    assert {Path(p).name for p in listed} >= {"pores.npz", "clusters.csv", "result.npz"}
+    _check_per_pore_outputs(out, res, net, pores)
+
+
+def _check_per_pore_outputs(out, res, net, pores_vtu):
+    """pores.npz holds per-pore arrays and the phase names; clusters have their own
+    file; a never-drained pore is +inf in every output."""
+    with np.load(out / "pores.npz") as z:
+        arrays = {k: z[k] for k in z.files}
+    assert list(arrays.pop("phase_codes")) == list(STATE_NAMES.values())
+    assert all(a.shape == (net.n_pores,) for a in arrays.values())
+    never = ~np.isfinite(res.invasion_pc)
+    assert never.any() and np.isposinf(res.invasion_pc[never]).all()
+    frame = res.to_dataframe(pores=True)
+    vtu = np.concatenate(pores_vtu.cell_data["invasion_pc"])
+    pore_id = np.concatenate(pores_vtu.cell_data["pore_id"])
+    loaded = tp.DrainageResult.load(out / "result.npz")
+    for inv in (arrays["invasion_pc"], frame["invasion_pc"].to_numpy(), loaded.invasion_pc):
+        assert np.array_equal(inv, res.invasion_pc)
+    assert np.array_equal(vtu, res.invasion_pc[pore_id])
+    assert np.array_equal(arrays["state"], res.state)
+    assert np.array_equal(arrays["cluster"], res.trapped.pore_cluster)
+    with open(out / "clusters.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(res.trapped)
+    assert [float(r["pc_trap_pa"]) for r in rows] == list(res.trapped.pc_trap)
+    assert [int(r["n_pores"]) for r in rows] == list(res.trapped.n_pores)
+
+
+@pytest.mark.parametrize(("axis", "inlet"), [("x", "low"), ("y", "high")])
+def test_drain_axis_and_inlet_reach_the_drainage(tmp_path, capsys, axis, inlet):
+    packing = tp.simple_cubic_packing(4, radius=1e-4)
+    pack = packing.save(tmp_path / "sc.txt")
+    out = tmp_path / "o"
+    assert main(["drain", str(pack), "--axis", axis, "--inlet", inlet, "-o", str(out)]) == 0
+    assert f"inlet {axis}-{inlet}" in capsys.readouterr().out
+    res = tp.drainage(tp.PoreNetwork.from_packing(packing), axis=axis, inlet=inlet)
+    loaded = tp.DrainageResult.load(out / "result.npz")
+    assert loaded.axis == "xyz".index(axis) and loaded.inlet == inlet
+    assert np.array_equal(loaded.state, res.state)
+    assert np.array_equal(loaded.invasion_pc, res.invasion_pc)
+    summary = json.loads((out / "summary.json").read_text())
+    assert (summary["axis"], summary["inlet"]) == (axis, inlet)
 
 
 def test_every_command_has_help(capsys):

@@ -173,7 +173,7 @@ def test_refused_rerun_keeps_the_other_case_json(tmp_path, capsys, monkeypatch):
     [
         (
             ("n = 40", "n = 1000000000"),
-            r"1,000,000,000 spheres needs about .* GB of memory.*"
+            r"1,000,000,000 spheres needs about .* TB of memory.*"
             r"use at most [\d,]+ spheres",
         ),
         (("n = 40", "box = 1.0"), r"this box holds about [\d,]+ spheres .* shrink each side"),

@@ -246,3 +246,29 @@ def test_result_without_network_needs_one(drained):
     with pytest.raises(ValueError, match="holds no network"):
         bare.plot_pressure_slice()
     assert bare.plot_pressure_slice(net) is not None
+
+
+def test_a_failed_save_keeps_the_previous_files_whole(tmp_path, monkeypatch):
+    import errno
+
+    fig, ax = plt.subplots(figsize=(2, 2))
+    ax.plot([0, 1], [0, 1])
+    png, pdf = figures.save_figure(fig, tmp_path / "f", dpi=50)
+    before = png.read_bytes(), pdf.read_bytes()
+    real = type(fig).savefig
+
+    def full_after_half(self, fname, **kwargs):
+        real(self, fname, **kwargs)
+        with open(fname, "r+b") as f:  # the disk fills half-way through the file
+            f.truncate(len(before[1]) // 2)
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(type(fig), "savefig", full_after_half)
+    ax.plot([0, 1], [1, 0])
+    with pytest.raises(
+        OSError, match=r"could not write .*f\.png: No space left.*nothing was changed"
+    ):
+        figures.save_figure(fig, tmp_path / "f", dpi=50)
+    assert (png.read_bytes(), pdf.read_bytes()) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.pdf", "f.png"]
+    plt.close(fig)

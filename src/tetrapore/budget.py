@@ -39,7 +39,10 @@ def total_memory() -> int:
 
 
 def _gb(nbytes: float) -> str:
-    return f"{nbytes / 1e9:.3g} GB"
+    for unit, size in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
+        if nbytes >= size:
+            return f"{nbytes / size:.3g} {unit}"
+    return f"{nbytes:.0f} bytes"
 
 
 def _duration(seconds: float) -> str:
@@ -141,10 +144,11 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
     disk = runs * (n * DISK_PER_SPHERE + DISK_PER_RUN) + 30 * grid
     free = free_disk(out)
     if disk > free:
-        fit = int(free // (n * DISK_PER_SPHERE + DISK_PER_RUN))
+        fit = int(max(0, free - 30 * grid) // (n * DISK_PER_SPHERE + DISK_PER_RUN))
+        fewer = f"at most {fit:,} runs or " if fit >= 1 else ""
         raise BudgetError(
-            f"{runs:,} runs of {n:,} spheres need about {_gb(disk)} of disk in {out}; "
-            f"{_gb(free)} are free: use at most {fit:,} runs or another folder"
+            f"{runs:,} run(s) of {n:,} spheres need about {_gb(disk)} of disk in {out}; "
+            f"{_gb(free)} are free: use {fewer}a folder on a larger disk"
         )
     seconds = runs * (SECONDS_PER_RUN + n * SECONDS_PER_SPHERE) / max(1, workers)
     return {
