@@ -83,6 +83,13 @@ def test_other_case_in_the_same_folder_is_refused(tmp_path):
         ensemble(other, runs=1, workers=1, out=tmp_path, progress=False)
     # Nothing in the folder changed, case.json included.
     assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
+    # Without case.json (a folder of runs only), the runs' own keys refuse it, and
+    # still nothing is written.
+    (tmp_path / "case.json").unlink()
+    del before[tmp_path / "case.json"]
+    with pytest.raises(ValueError, match="holds a run of another case"):
+        ensemble(other, runs=1, workers=1, out=tmp_path, progress=False)
+    assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
 
 
 def test_damaged_runs_are_recomputed_and_only_they(tmp_path, reference):

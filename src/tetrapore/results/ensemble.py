@@ -241,9 +241,8 @@ def _load_run(folder: Path, key: str) -> RunRecord | None:
     return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2])
 
 
-def _prepare_out(out: Path, case: Case) -> None:
-    """Check that `out` is this case's folder (or a new one) before writing anything,
-    then record the case in ``out/case.json``."""
+def _check_out(out: Path, case: Case) -> None:
+    """Check, before writing anything, that `out` is this case's folder or a new one."""
     from tetrapore._files import writable_folder
 
     record = out / "case.json"
@@ -260,8 +259,8 @@ def _prepare_out(out: Path, case: Case) -> None:
                 f"{out} holds the runs of another case ({previous.name!r}); give another "
                 "output folder (-o) or delete that one"
             )
-    writable_folder(out, create=True)
-    _write_json(record, case.to_dict())
+    if out.exists():
+        writable_folder(out)
 
 
 def ensemble(
@@ -310,18 +309,21 @@ def ensemble(
     out = Path(out)
     n_workers = 1 if scheduler is not None else min(workers or _cores(), runs)
     plan = check_ensemble(case, runs, n_workers, out)
-    _prepare_out(out, case)
+    _check_out(out, case)
     key = case_key(case)
     done, damaged = {}, {}
-    for i in range(runs):
+    for i in range(runs):  # read only: a run of another case stops us before any write
         try:
             rec = _load_run(run_dir(out, i), key)
         except DamagedRun as exc:
             damaged[i] = str(exc)
-            (run_dir(out, i) / "summary.json").unlink()  # until recomputed, not done
             continue
         if rec is not None:
             done[i] = rec
+    out.mkdir(parents=True, exist_ok=True)
+    _write_json(out / "case.json", case.to_dict())
+    for i in damaged:
+        (run_dir(out, i) / "summary.json").unlink()  # not done until recomputed
     todo = [i for i in range(runs) if i not in done]
     if progress:
         for why in damaged.values():
