@@ -227,3 +227,15 @@ def test_a_failing_figure_write_is_one_line_and_leaves_no_file(
     assert "(1 reused)" in capsys.readouterr().out
     assert (out / "figure5_pstar_sw.pdf").read_bytes().startswith(b"%PDF")
     assert np.isfinite(json.loads((out / "summary.json").read_text())["residual_sw_mean"])
+
+
+def test_pack_box_corners_may_be_negative(tmp_path, capsys):
+    out = tmp_path / "p.txt"
+    box = ["-1.5e-3", "-1.5e-3", "-1.5e-3", "1.5e-3", "1.5e-3", "1.5e-3"]
+    argv = ["pack", "--psd", "culligan2004", "--porosity", "0.5", "--box", *box, "--quiet"]
+    assert main([*argv, "--seed", "1", "-o", str(out)]) == 0
+    capsys.readouterr()
+    assert np.array_equal(tp.read_packing(out).box, [[-1.5e-3] * 3, [1.5e-3] * 3])
+    _fails(
+        capsys, ["pack", "--porosity", "0.5", "--box", "-2e-3", "-o", str(out)], r"side must be > 0"
+    )

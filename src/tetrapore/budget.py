@@ -123,6 +123,8 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
     """
     p = case.packing
     if p.file is not None:
+        if not Path(p.file).is_file():
+            raise ValueError(f"packing.file {p.file} is not a file")
         n = count_lines(p.file)
     else:
         n = check_packing(p.distribution(), p.porosity, n=p.n, box=p.box, workers=workers)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from tetrapore.cli import at_least, fraction, positive
+from tetrapore.cli import at_least, fraction, number, positive
 
 
 def add_parser(subparsers) -> None:
@@ -25,7 +25,7 @@ def add_parser(subparsers) -> None:
     )
     size.add_argument(
         "--box",
-        type=positive,
+        type=number,
         nargs="+",
         metavar="L",
         help="cube side L, or X0 Y0 Z0 X1 Y1 Z1 (m); the number of spheres follows",
@@ -48,6 +48,8 @@ def run(args) -> int:
         if len(args.box) not in (1, 6):
             raise ValueError("--box takes a side L or six numbers X0 Y0 Z0 X1 Y1 Z1 (m)")
         box = args.box[0] if len(args.box) == 1 else args.box
+        if len(args.box) == 1 and box <= 0:
+            raise ValueError(f"--box: the cube side must be > 0 (m), got {box}")
     out = Path(args.output)
     if out.is_dir():
         raise IsADirectoryError(f"output {out} is a folder: give a file name, e.g. {out}/pack.txt")
