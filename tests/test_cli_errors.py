@@ -92,6 +92,8 @@ def test_network_checks_out_first(tmp_path, pack_file, capsys, monkeypatch):
 def test_drain_refuses_an_output_that_is_a_file(tmp_path, pack_file, capsys, monkeypatch):
     _no_work(monkeypatch, tp, "read_packing")
     _fails(capsys, ["drain", str(pack_file), "-o", str(pack_file)], r"is a file, not a folder")
+    below = str(pack_file / "sub")
+    _fails(capsys, ["drain", str(pack_file), "-o", below], r"cannot be made: .*fcc\.txt is a file")
 
 
 @pytest.mark.parametrize(
@@ -108,8 +110,9 @@ def test_bad_packing_files_are_one_line(tmp_path, capsys, bad, pattern):
         f.mkdir()
     elif bad == "second_box":
         f.write_text("# box 0 0 0 1 1 1\n# box 0 0 0 2 2 2\n0.5 0.5 0.5 0.1\n")
-    _fails(capsys, ["drain", str(f), "-o", str(tmp_path / "o")], pattern, code=1)
+    _fails(capsys, ["drain", str(f), "-o", str(tmp_path / "o" / "new")], pattern, code=1)
     _fails(capsys, ["network", str(f)], pattern, code=1)
+    assert not (tmp_path / "o").exists()  # the output folder is made only for output
 
 
 def _toml(tmp_path, text, name="case.toml"):

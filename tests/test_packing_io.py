@@ -96,3 +96,24 @@ def test_yade_text_export_header(tmp_path):
 def test_bad_yade_files(tmp_path, text, message):
     with pytest.raises(PackingError, match=message):
         tp.read_packing(_write(tmp_path, text))
+
+
+def test_a_failed_save_leaves_the_previous_file(tmp_path, monkeypatch):
+    import errno
+    import pathlib
+
+    p = tp.read_packing(_write(tmp_path, BOX + SPHERES, "src.txt"))
+    target = p.save(tmp_path / "p.txt")
+    before = target.read_bytes()
+    real = pathlib.Path.write_text
+
+    def full_disk(self, text, *args, **kwargs):
+        real(self, text[: len(text) // 2])
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(pathlib.Path, "write_text", full_disk)
+    moved = tp.Packing(p.centres + 0.1, p.radii, p.box)
+    with pytest.raises(OSError, match=r"could not write .*p\.txt: No space left"):
+        moved.save(target)
+    assert target.read_bytes() == before
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["p.txt", "src.txt"]

@@ -34,22 +34,29 @@ def atomic_path(path):
         raise
 
 
-def writable_folder(folder, what: str = "output folder", *, create: bool = False) -> Path:
+def writable_folder(folder, what: str = "output folder", *, missing_ok: bool = False) -> Path:
     """Check (before any work) that files can be written into `folder`.
 
-    With `create`, a missing folder is made (with its parents); otherwise its
-    absence is an error. Raises `OSError` naming the folder and the fix.
+    With `missing_ok`, a folder that does not exist yet is fine if its
+    nearest existing parent is a writable folder (the folder is made later,
+    when there is something to write); otherwise its absence is an error.
+    Creates nothing. Raises `OSError` naming the folder and the fix.
     """
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise NotADirectoryError(f"{what} {folder} is a file, not a folder")
     if not folder.exists():
-        if not create:
+        if not missing_ok:
             raise FileNotFoundError(f"{what} {folder} does not exist: create it first")
-        folder.mkdir(parents=True, exist_ok=True)
+        parent = folder.absolute().parent
+        while not parent.exists():
+            parent = parent.parent
+        if not parent.is_dir():
+            raise NotADirectoryError(f"{what} {folder} cannot be made: {parent} is a file")
+        folder = parent
     if not os.access(folder, os.W_OK | os.X_OK):
         raise PermissionError(f"{what} {folder} is not writable")
-    return folder
+    return Path(folder)
 
 
 def sha256(path) -> str:

@@ -86,7 +86,8 @@ def run(args) -> int:
     from tetrapore._files import writable_folder
     from tetrapore.budget import check_spheres
 
-    outdir = writable_folder(args.output, "output folder", create=True)
+    outdir = Path(args.output)
+    writable_folder(outdir, "output folder", missing_ok=True)
     t0 = time.perf_counter()
     packing = read_packing(args.packing)
     check_spheres(packing.n)

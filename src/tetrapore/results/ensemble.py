@@ -259,8 +259,7 @@ def _check_out(out: Path, case: Case) -> None:
                 f"{out} holds the runs of another case ({previous.name!r}); give another "
                 "output folder (-o) or delete that one"
             )
-    if out.exists():
-        writable_folder(out)
+    writable_folder(out, missing_ok=True)
 
 
 def ensemble(
