@@ -80,6 +80,13 @@ def test_bad_files(tmp_path):
     bad.write_text("runs = = 3\n")
     with pytest.raises(CaseError, match="not valid TOML"):
         Case.from_toml(bad)
+    with pytest.raises(CaseError, match="is a folder, not a case file"):
+        Case.from_toml(tmp_path)
+    bad.write_bytes('name = "Jos\xe9"\n[packing]\nn = 5\n'.encode("latin-1"))
+    with pytest.raises(CaseError, match=r"not UTF-8 text .* byte 0xe9 at offset 11"):
+        Case.from_toml(bad)
+    bad.write_bytes(b"\xef\xbb\xbf" + b'name = "bom"\n[packing]\nn = 5\n')
+    assert Case.from_toml(bad).name == "bom"
 
 
 def test_packing_file_is_relative_to_the_case(tmp_path):

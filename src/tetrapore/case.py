@@ -104,10 +104,18 @@ class Case:
     def from_toml(cls, path) -> Case:
         """Read a case file (see the module docstring for its keys)."""
         path = Path(path)
+        if path.is_dir():
+            raise CaseError(f"{path} is a folder, not a case file: give the .toml file")
         if not path.is_file():
             raise CaseError(f"case file {path} does not exist")
         try:
-            data = tomllib.loads(path.read_text())
+            # TOML is UTF-8; a byte-order mark, which some editors add, is dropped.
+            data = tomllib.loads(path.read_bytes().decode("utf-8-sig"))
+        except UnicodeDecodeError as exc:
+            raise CaseError(
+                f"{path} is not UTF-8 text (TOML files must be): byte {exc.object[exc.start]:#x} "
+                f"at offset {exc.start}; save the file as UTF-8"
+            ) from None
         except tomllib.TOMLDecodeError as exc:
             raise CaseError(f"{path} is not valid TOML: {exc}") from None
         case = _parse(data, str(path))
