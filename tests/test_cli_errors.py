@@ -40,22 +40,37 @@ def _no_work(monkeypatch, module, name):
 @pytest.mark.parametrize(
     ("argv", "pattern"),
     [
-        (["drain", "p.txt", "-o", "o", "--theta-deg", "95"], r"in degrees .* \[0, 90\).* got 95"),
-        (["network", "p.txt", "--theta-deg", "-3"], r"\[0, 90\)"),
-        (["run", "c.toml", "--workers", "-1"], r"--workers: must be an integer >= 1, got -1"),
         (["run", "c.toml", "--workers", "two"], r"--workers: 'two' is not an integer"),
-        (["run", "c.toml", "--runs", "0"], r"--runs: must be an integer >= 1"),
-        (["drain", "p.txt", "-o", "o", "--sigma", "0"], r"--sigma: must be > 0"),
-        (["drain", "p.txt", "-o", "o", "--steps", "0"], r"--steps: must be an integer >= 1"),
         (["drain", "p.txt", "-o", "o", "--axis", "w"], r"--axis: invalid choice: 'w'"),
         (["drain", "p.txt", "-o", "o", "--window", "0", "0", "nan", "1", "1", "1"], "finite"),
-        (["pack", "--porosity", "1.2", "--n", "5", "-o", "p"], r"between 0 and 1"),
         (["pack", "--porosity", "0.4", "--n", "1e9", "-o", "p"], r"'1e9' is not an integer"),
-        (["network", "p.txt", "--threads", "-2"], r"must be an integer >= 0"),
     ],
 )
-def test_bad_command_lines_are_one_line(capsys, argv, pattern):
+def test_unparsable_command_lines_are_one_line(capsys, argv, pattern):
     _fails(capsys, argv, pattern, code=2)
+
+
+@pytest.mark.parametrize(
+    ("argv", "pattern"),
+    [
+        (
+            ["drain", "p.txt", "-o", "o", "--theta-deg", "95"],
+            r"--theta-deg is the contact angle in degrees .* \[0, 90\).* got 95$",
+        ),
+        (["network", "p.txt", "--theta-deg", "-3"], r"\[0, 90\)"),
+        (["run", "c.toml", "--workers", "-1"], r"--workers must be an integer >= 1, got -1"),
+        (["demo", "--workers", "0"], r"--workers must be an integer >= 1, got 0"),
+        (["run", "c.toml", "--runs", "0"], r"--runs must be an integer >= 1"),
+        (["drain", "p.txt", "-o", "o", "--sigma", "0"], r"--sigma must be > 0 \(N/m\)"),
+        (["drain", "p.txt", "-o", "o", "--steps", "0"], r"--steps must be an integer >= 1"),
+        (["pack", "--porosity", "1.2", "--n", "5", "-o", "p"], r"between 0 and 1"),
+        (["pack", "--porosity", "0.4", "--n", "0", "-o", "p"], r"--n must be an integer >= 1"),
+        (["network", "p.txt", "--threads", "-2"], r"--threads must be an integer >= 0"),
+    ],
+)
+def test_values_out_of_range_are_one_line_before_any_work(capsys, argv, pattern):
+    # Checked before anything is read: the files named here do not exist.
+    _fails(capsys, argv, pattern, code=1)
 
 
 def test_negative_numbers_in_exponent_form_are_numbers(tmp_path, pack_file, capsys):

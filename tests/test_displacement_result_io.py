@@ -123,7 +123,7 @@ def test_truncated_and_foreign_files(drained, tmp_path):
         with pytest.raises(ValueError, match="not a readable DrainageResult"):
             DrainageResult.load(path)
     # One flipped byte anywhere in the compressed data.
-    for at in range(100, len(data) - 100, max(1, len(data) // 25)):
+    for at in range(0, len(data), max(1, len(data) // 400)):
         path.write_bytes(data[:at] + bytes([data[at] ^ 0xFF]) + data[at + 1 :])
         try:
             DrainageResult.load(path)

@@ -2,8 +2,9 @@
 ``add_parser(subparsers)`` and ``run(args) -> int``.
 
 Every error ends the command with one line on stderr naming the cause and a
-nonzero exit code (2 for a bad command line, 1 for bad input found later),
-without a traceback, and before any output file is changed.
+nonzero exit code (2 for a command line that does not parse: an unknown
+option, a word where a number goes; 1 for a value out of its range or bad
+input), without a traceback, and before any output file is changed.
 """
 
 from __future__ import annotations
@@ -54,6 +55,7 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
+        check_ranges(args)
         return int(args.run(args) or 0)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
@@ -65,10 +67,11 @@ def main(argv=None) -> int:
         return 1
 
 
-# -- argument types: each refuses a bad value with the valid range -----------
+# -- argument types parse; the ranges are checked after parsing, before any work.
 
 
-def _number(text: str) -> float:
+def number(text: str) -> float:
+    """A finite float."""
     try:
         value = float(text)
     except ValueError:
@@ -78,56 +81,41 @@ def _number(text: str) -> float:
     return value
 
 
-def _integer(text: str) -> int:
+def integer(text: str) -> int:
+    """An integer."""
     try:
         return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
 
 
-def number(text: str) -> float:
-    """A finite float."""
-    return _number(text)
+# Option destination -> (option, test, what the value must be). One meaning a name
+# in every subcommand.
+_RANGES = {
+    "sigma": ("--sigma", lambda v: v > 0, "must be > 0 (N/m)"),
+    "theta_deg": (
+        "--theta-deg",
+        lambda v: 0 <= v < 90,
+        "is the contact angle in degrees through the wetting phase and must be in [0, 90) "
+        "for a drainage",
+    ),
+    "porosity": ("--porosity", lambda v: 0 < v < 1, "must be between 0 and 1 (exclusive)"),
+    "friction": ("--friction", lambda v: v >= 0, "must be >= 0"),
+    "n": ("--n", lambda v: v >= 1, "must be an integer >= 1"),
+    "seed": ("--seed", lambda v: v >= 0, "must be an integer >= 0"),
+    "threads": ("--threads", lambda v: v >= 0, "must be an integer >= 0 (0: all cores)"),
+    "workers": ("--workers", lambda v: v >= 1, "must be an integer >= 1"),
+    "runs": ("--runs", lambda v: v >= 1, "must be an integer >= 1"),
+    "steps": ("--steps", lambda v: v >= 1, "must be an integer >= 1"),
+}
 
 
-def positive(text: str) -> float:
-    """A finite float > 0."""
-    value = _number(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
-    return value
-
-
-def fraction(text: str) -> float:
-    """A float strictly between 0 and 1."""
-    value = _number(text)
-    if not 0 < value < 1:
-        raise argparse.ArgumentTypeError(f"must be between 0 and 1 (exclusive), got {text}")
-    return value
-
-
-def at_least(low: int):
-    """An integer >= `low`."""
-
-    def check(text: str) -> int:
-        value = _integer(text)
-        if value < low:
-            raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text}")
-        return value
-
-    check.__name__ = f"integer >= {low}"
-    return check
-
-
-def contact_angle_deg(text: str) -> float:
-    """A contact angle in degrees, in [0, 90)."""
-    value = _number(text)
-    if not 0 <= value < 90:
-        raise argparse.ArgumentTypeError(
-            f"the contact angle is in degrees through the wetting phase and must be in "
-            f"[0, 90) for a drainage, got {text}"
-        )
-    return value
+def check_ranges(args) -> None:
+    """Raise ValueError naming the first option whose value is out of its range."""
+    for dest, (option, ok, must) in _RANGES.items():
+        value = getattr(args, dest, None)
+        if value is not None and not ok(value):
+            raise ValueError(f"{option} {must}, got {value:g}")
 
 
 if __name__ == "__main__":

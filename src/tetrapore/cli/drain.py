@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tetrapore.cli import at_least, contact_angle_deg, number, positive
+from tetrapore.cli import integer, number
 
 
 def add_parser(subparsers) -> None:
@@ -48,20 +48,20 @@ def add_parser(subparsers) -> None:
     )
     mode = p.add_mutually_exclusive_group()
     mode.add_argument(
-        "--steps", type=at_least(1), metavar="N", help="N uniform Pc steps up to the last invasion"
+        "--steps", type=integer, metavar="N", help="N uniform Pc steps up to the last invasion"
     )
     mode.add_argument(
         "--continuous", action="store_true", help="record every Haines jump (the default)"
     )
     p.add_argument(
         "--sigma",
-        type=positive,
+        type=number,
         default=0.0728,
         help="interfacial tension in N/m (default 0.0728, water-air)",
     )
     p.add_argument(
         "--theta-deg",
-        type=contact_angle_deg,
+        type=number,
         default=0.0,
         help="contact angle through the wetting phase, degrees in [0, 90) (default 0)",
     )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tetrapore.cli import at_least, contact_angle_deg, positive
+from tetrapore.cli import integer, number
 
 
 def add_parser(sub) -> None:
@@ -15,14 +15,14 @@ def add_parser(sub) -> None:
         "metres) and print counts, porosities and entry-pressure percentiles (Pa and P*).",
     )
     p.add_argument("packing", help="packing file: '# box ...' line, then 'x y z r' lines (m)")
-    p.add_argument("--sigma", type=positive, default=0.0728, help="interfacial tension, N/m")
+    p.add_argument("--sigma", type=number, default=0.0728, help="interfacial tension, N/m")
     p.add_argument(
         "--theta-deg",
-        type=contact_angle_deg,
+        type=number,
         default=0.0,
         help="contact angle through the wetting phase, degrees in [0, 90) (default 0)",
     )
-    p.add_argument("--threads", type=at_least(0), default=0, help="worker threads (0: all cores)")
+    p.add_argument("--threads", type=integer, default=0, help="worker threads (0: all cores)")
     p.add_argument("--out", metavar="FILE.npz", help="write every network array to FILE.npz")
     p.set_defaults(run=run)
 

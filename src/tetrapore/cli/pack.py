@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from tetrapore.cli import at_least, fraction, number, positive
+from tetrapore.cli import integer, number
 
 
 def add_parser(subparsers) -> None:
@@ -18,11 +18,9 @@ def add_parser(subparsers) -> None:
         ),
     )
     p.add_argument("--psd", default="culligan2004", help="built-in distribution (culligan2004)")
-    p.add_argument("--porosity", type=fraction, required=True, help="target porosity of the box")
+    p.add_argument("--porosity", type=number, required=True, help="target porosity of the box")
     size = p.add_mutually_exclusive_group(required=True)
-    size.add_argument(
-        "--n", type=at_least(1), help="number of spheres (the cubic box side follows)"
-    )
+    size.add_argument("--n", type=integer, help="number of spheres (the cubic box side follows)")
     size.add_argument(
         "--box",
         type=number,
@@ -30,9 +28,9 @@ def add_parser(subparsers) -> None:
         metavar="L",
         help="cube side L, or X0 Y0 Z0 X1 Y1 Z1 (m); the number of spheres follows",
     )
-    p.add_argument("--seed", type=at_least(0), default=0, help="random seed (default 0)")
-    p.add_argument("--friction", type=positive, default=None, help="friction restored at the end")
-    p.add_argument("--threads", type=at_least(0), default=0, help="worker threads (0: all cores)")
+    p.add_argument("--seed", type=integer, default=0, help="random seed (default 0)")
+    p.add_argument("--friction", type=number, default=None, help="friction restored at the end")
+    p.add_argument("--threads", type=integer, default=0, help="worker threads (0: all cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("-o", "--output", required=True, help="output file (text, SPEC 2 format)")
     p.set_defaults(run=run)

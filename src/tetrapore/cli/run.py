@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from tetrapore.cli import at_least
+from tetrapore.cli import integer
 
 
 def add_parser(sub) -> None:
@@ -20,10 +20,8 @@ def add_parser(sub) -> None:
 
 def add_ensemble_options(p) -> None:
     p.add_argument("-o", "--out", help="output folder (default results/<case name>)")
-    p.add_argument("--runs", type=at_least(1), help="number of runs (default: the case's)")
-    p.add_argument(
-        "--workers", type=at_least(1), help="local worker processes (default: all cores)"
-    )
+    p.add_argument("--runs", type=integer, help="number of runs (default: the case's)")
+    p.add_argument("--workers", type=integer, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786")
     p.add_argument(
         "--experiment",

@@ -5,8 +5,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import zipfile
-import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -322,8 +320,10 @@ class DrainageResult:
                     raise ValueError("a single array, not an .npz archive")
                 with z:
                     data = {k: z[k] for k in z.files}
-        except (OSError, ValueError, EOFError, SyntaxError, zipfile.BadZipFile, zlib.error) as exc:
-            # SyntaxError: numpy parses a damaged .npy header with ast.literal_eval.
+        except Exception as exc:
+            # Only bytes are parsed here, so any failure (zipfile's BadZipFile or
+            # NotImplementedError, zlib's error, numpy's header SyntaxError...) means
+            # a damaged or foreign file, never a fault of the caller.
             raise ValueError(
                 f"{path} is not a readable DrainageResult file (.npz): {exc}"
             ) from None
