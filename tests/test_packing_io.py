@@ -81,7 +81,15 @@ def test_yade_spherepack_save_with_clump_ids(tmp_path):
 def test_yade_text_export_header(tmp_path):
     # yade.export.text writes a '#format x_y_z_r' comment, then 'x y z r' lines.
     f = _write(tmp_path, "#format x_y_z_r\n" + BOX + SPHERES)
-    assert tp.read_packing(f).n == 2
+    plain = tp.read_packing(f)
+    assert plain.n == 2
+    # textExt's 'x_y_z_r_matId': the fifth column is a material, not a clump.
+    g = _write(tmp_path, "#format x_y_z_r_matId\n" + BOX + "1 1 1 0.5 3\n3 3 3 0.5 3\n", "m.txt")
+    p = tp.read_packing(g)
+    assert np.array_equal(p.centres, plain.centres) and p.metadata == {}
+    h = _write(tmp_path, "#format x_y_z_r_matId\n" + BOX + SPHERES, "bad.txt")
+    with pytest.raises(PackingError, match=r"bad\.txt:3: the '#format' line names 5 columns"):
+        tp.read_packing(h)
 
 
 @pytest.mark.parametrize(

@@ -23,6 +23,8 @@ def read_packing(path, **kwargs) -> Packing:
 
     YADE's ``SpherePack.save()`` files are read too: their lines may carry a
     fifth column, the clump id (an integer, -1 for a sphere in no clump).
+    A ``#format x_y_z_r_...`` line (``yade.export.text``/``textExt``) names
+    the columns: those after r are dropped.
     A clump's spheres are still spheres for the pore space, so the id is
     checked and then dropped; ``metadata["yade_clumps"]`` counts the clumps.
     A periodic ``SpherePack`` (``##PERIODIC::`` line) is refused: tetrapore's
@@ -49,6 +51,7 @@ def read_packing(path, **kwargs) -> Packing:
     path = Path(path)
     text = _read_text(path)
     box, box_line, metadata, rows, lines, clumps = None, None, {}, [], [], set()
+    extra = None  # names of the columns after r, when a '#format' line gives them
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
         if not stripped:
@@ -71,6 +74,10 @@ def read_packing(path, **kwargs) -> Packing:
                     raise PackingError(
                         f"{path}:{number}: meta line is not valid JSON ({exc})"
                     ) from None
+            elif key == "format" and len(words) > 1 and words[1].startswith("x_y_z_r"):
+                # yade.export.textExt: '#format x_y_z_r_matId' and the like; the
+                # columns after r are named, so the fifth is no clump id.
+                extra = words[1].split()[0].split("_")[4:]
             elif key.startswith("#PERIODIC"):
                 raise PackingError(
                     f"{path}:{number}: a periodic YADE packing; tetrapore needs a box with "
@@ -78,7 +85,14 @@ def read_packing(path, **kwargs) -> Packing:
                 )
             continue
         fields = stripped.replace(",", " ").split()
-        if len(fields) == 5:
+        if extra is not None:
+            if len(fields) != 4 + len(extra):
+                raise PackingError(
+                    f"{path}:{number}: the '#format' line names {4 + len(extra)} columns "
+                    f"(x y z r {' '.join(extra)}), this line has {len(fields)}: {stripped!r}"
+                )
+            fields = fields[:4]
+        elif len(fields) == 5:
             clumps.add(_clump_id(fields[4], path, number, stripped))
             fields = fields[:4]
         rows.append(_numbers(" ".join(fields), 4, path, number, "sphere line 'x y z r'", stripped))
