@@ -119,16 +119,18 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
 
     Memory: `workers` runs at once, plus the curves of all runs and the mean
     curve on the case's P* grid held by the calling process. Disk: every
-    run's files. Returns ``{"spheres", "memory_bytes", "disk_bytes", "seconds"}``.
+    run's files. Returns ``{"spheres", "memory_bytes", "disk_bytes", "seconds",
+    "duration"}`` (the time on one core a run, shared by the workers; "duration"
+    is it in words).
     """
     p = case.packing
     if p.file is not None:
         if not Path(p.file).is_file():
             raise ValueError(f"packing.file {p.file} is not a file")
         n = count_lines(p.file)
+        check_spheres(n, workers=workers, what=f"packing.file ({p.file})")
     else:
         n = check_packing(p.distribution(), p.porosity, n=p.n, box=p.box, workers=workers)
-    check_spheres(n, workers=workers)
     grid = int(case.p_star_grid[2])
     per_run = n * POINTS_PER_SPHERE * 3 * 8 + 2_000  # a run's curve and summary
     held = runs * per_run + 8 * grid * (runs + 4)  # the curves, then the mean over the grid
