@@ -45,6 +45,9 @@ BASE = {"packing": {"n": 50}}
         ({"packing": {"box": [0, 0, 0, 1]}}, r"packing\.box: must be 6 numbers"),
         ({"packing": {"n": 5, "psd": 3}}, r"packing\.psd: must be a built-in name"),
         ({"packing": {"n": 5, "psd": [[1.0, 1e-3]]}}, r"packing\.psd: must be 3 numbers"),
+        ({"packing": {"n": 5, "psd": "sand"}}, r"packing\.psd: unknown distribution 'sand'"),
+        ({"packing": {"n": 5, "psd": [[1.0, 2e-3, 1e-3]]}}, r"packing\.psd: dmin > dmax"),
+        ({"packing": {"n": 5, "psd": [[-1.0, 1e-3, 2e-3]]}}, r"packing\.psd: mass fractions"),
         ({"packing": {"file": "p.txt"}, "runs": 3}, r"runs: must be 1 when packing\.file"),
         ({"drainage": {"sides": "half"}, **BASE}, r"drainage\.sides: must be 'open' or 'closed'"),
         ({"drainage": {"sigma": 0}, **BASE}, r"drainage\.sigma: must be > 0"),
@@ -77,6 +80,13 @@ def test_bad_files(tmp_path):
     bad.write_text("runs = = 3\n")
     with pytest.raises(CaseError, match="not valid TOML"):
         Case.from_toml(bad)
+    with pytest.raises(CaseError, match="is a folder, not a case file"):
+        Case.from_toml(tmp_path)
+    bad.write_bytes('name = "Jos\xe9"\n[packing]\nn = 5\n'.encode("latin-1"))
+    with pytest.raises(CaseError, match=r"not UTF-8 text .* byte 0xe9 at offset 11"):
+        Case.from_toml(bad)
+    bad.write_bytes(b"\xef\xbb\xbf" + b'name = "bom"\n[packing]\nn = 5\n')
+    assert Case.from_toml(bad).name == "bom"
 
 
 def test_packing_file_is_relative_to_the_case(tmp_path):

@@ -14,7 +14,8 @@ key says ``_deg``)::
     # n = 800
     # friction = 0.3        # friction restored at the end of the DEM (optional)
     # start_friction = 0.5  # friction at the start of the DEM's friction decrease (optional)
-    # file = "pack.txt"     # read this packing instead of generating (runs must be 1)
+    # file = "pack.txt"     # read this packing instead of generating (runs must be 1:
+    #                       # drainage is deterministic, so every run would be the same)
 
     [drainage]
     sides = "open"          # or "closed"
@@ -55,6 +56,12 @@ class PackingSpec:
     friction: float | None = None
     start_friction: float | None = None
     file: str | None = None
+
+    def distribution(self):
+        """The `GrainSizeDistribution` of `psd` (a built-in name or classes in m)."""
+        from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
+
+        return NAMED[self.psd] if isinstance(self.psd, str) else GrainSizeDistribution(self.psd)
 
 
 @dataclass(frozen=True)
@@ -97,10 +104,18 @@ class Case:
     def from_toml(cls, path) -> Case:
         """Read a case file (see the module docstring for its keys)."""
         path = Path(path)
+        if path.is_dir():
+            raise CaseError(f"{path} is a folder, not a case file: give the .toml file")
         if not path.is_file():
             raise CaseError(f"case file {path} does not exist")
         try:
-            data = tomllib.loads(path.read_text())
+            # TOML is UTF-8; a byte-order mark, which some editors add, is dropped.
+            data = tomllib.loads(path.read_bytes().decode("utf-8-sig"))
+        except UnicodeDecodeError as exc:
+            raise CaseError(
+                f"{path} is not UTF-8 text (TOML files must be): byte {exc.object[exc.start]:#x} "
+                f"at offset {exc.start}; save the file as UTF-8"
+            ) from None
         except tomllib.TOMLDecodeError as exc:
             raise CaseError(f"{path} is not valid TOML: {exc}") from None
         case = _parse(data, str(path))
@@ -135,6 +150,12 @@ def _drop_none(d):
         return [_drop_none(v) for v in d]
     return d
 
+
+#: Why an ensemble of a packing file is refused.
+RUNS_WITH_FILE = (
+    "must be 1 when packing.file gives the packing: the drainage is deterministic, so "
+    "every run would repeat the same numbers (a spread of 0 that says nothing)"
+)
 
 _TOP = {"name", "runs", "seed", "packing", "drainage", "output"}
 _PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
@@ -192,14 +213,29 @@ def _parse(data: dict, source: str) -> Case:
         for row in psd:
             rows.append(numbers_list("packing.psd", row, 3))
         psd = tuple(rows)
+        from tetrapore.packing.grain_size import GrainSizeDistribution
+
+        try:
+            GrainSizeDistribution(psd)
+        except (TypeError, ValueError) as exc:
+            raise err("packing.psd", str(exc)) from None
     elif not isinstance(psd, str):
         raise err("packing.psd", "must be a built-in name or a list of [fraction, dmin, dmax]")
+    else:
+        from tetrapore.packing.grain_size import NAMED
+
+        if psd not in NAMED:
+            raise err(
+                "packing.psd",
+                f"unknown distribution {psd!r}; built-in: {', '.join(sorted(NAMED))} "
+                "(or give [[mass_fraction, dmin, dmax], ...] in m)",
+            )
     file = p.get("file")
     if file is not None:
         if not isinstance(file, str):
             raise err("packing.file", f"must be a path string, got {file!r}")
         if runs != 1:
-            raise err("runs", "must be 1 when packing.file gives the packing")
+            raise err("runs", RUNS_WITH_FILE)
         if {"n", "box"} & set(p):
             raise err("packing.file", "cannot be combined with packing.n or packing.box")
     elif ("n" in p) == ("box" in p):
