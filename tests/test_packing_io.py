@@ -125,3 +125,15 @@ def test_a_failed_save_leaves_the_previous_file(tmp_path, monkeypatch):
         moved.save(target)
     assert target.read_bytes() == before
     assert sorted(f.name for f in tmp_path.iterdir()) == ["p.txt", "src.txt"]
+
+
+def test_wall_tolerance_survives_a_text_round_trip(tmp_path):
+    # A sphere crossing the bottom wall by 10 % of its radius needs wall_tolerance 0.2.
+    c = np.array([[0.5, 0.5, 0.27], [0.5, 0.5, 0.8]]) * 1e-3
+    r = np.array([0.3, 0.2]) * 1e-3
+    p = tp.Packing(c, r, [[0, 0, 0], [1e-3, 1e-3, 1e-3]], wall_tolerance=0.2)
+    back = tp.read_packing(p.save(tmp_path / "p.txt"))
+    assert back.wall_tolerance == 0.2
+    np.testing.assert_array_equal(back.centres, p.centres)
+    with pytest.raises(tp.PackingError, match="cross a wall"):
+        tp.read_packing(tmp_path / "p.txt", wall_tolerance=0.05)

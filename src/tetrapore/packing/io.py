@@ -16,7 +16,8 @@ def read_packing(path, **kwargs) -> Packing:
     """Read a packing from a text file (lengths in metres).
 
     The format (SPEC 2): comment lines begin with ``#``; one line
-    ``# box xmin ymin zmin xmax ymax zmax`` gives the box; every other line
+    ``# box xmin ymin zmin xmax ymax zmax`` gives the box (and ``# wall_tolerance
+    t`` the packing's wall tolerance, unless the caller gives one); every other line
     is one sphere, ``x y z r`` (whitespace or commas). A file without a box
     line (as YADE exports) is read with the box taken as the spheres'
     bounding box, with a `PackingWarning`.
@@ -49,6 +50,7 @@ def read_packing(path, **kwargs) -> Packing:
         the file line of the spheres at fault).
     """
     path = Path(path)
+    kwargs = dict(kwargs)
     text = _read_text(path)
     box, box_line, metadata, rows, lines, clumps = None, None, {}, [], [], set()
     extra = None  # names of the columns after r, when a '#format' line gives them
@@ -67,6 +69,10 @@ def read_packing(path, **kwargs) -> Packing:
                     )
                 box = _numbers(words[1] if len(words) > 1 else "", 6, path, number, "box line")
                 box, box_line = box.reshape(2, 3), number
+            elif key == "wall_tolerance":
+                text_tol = words[1] if len(words) > 1 else ""
+                tol = _numbers(text_tol, 1, path, number, "wall_tolerance")
+                kwargs.setdefault("wall_tolerance", float(tol[0]))  # the caller's choice wins
             elif key == "meta" and len(words) > 1:
                 try:
                     metadata = json.loads(words[1])

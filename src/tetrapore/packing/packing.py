@@ -163,13 +163,16 @@ class Packing:
         """Write the packing in tetrapore's text format (SPEC 2); returns the path.
 
         Comment lines start with ``#``; ``# box xmin ymin zmin xmax ymax zmax``;
-        ``# meta {json}`` holds the metadata; then one sphere a line, ``x y z r``
-        in metres, with 17 significant digits so that a reload is exact.
+        ``# wall_tolerance t`` when it is not the default; ``# meta {json}``
+        holds the metadata; then one sphere a line, ``x y z r`` in metres,
+        with 17 significant digits so that a reload is exact.
         """
         path = Path(path)
         lo, hi = self._box
         lines = ["# tetrapore packing, lengths in metres"]
         lines.append("# box " + " ".join(f"{v:.17g}" for v in (*lo, *hi)))
+        if self._wall_tolerance != WALL_TOLERANCE:
+            lines.append(f"# wall_tolerance {self._wall_tolerance:.17g}")
         if self.metadata:
             lines.append("# meta " + json.dumps(self.metadata, sort_keys=True))
         lines.append("# x y z r")
