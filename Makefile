@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 SOURCES := $(shell find cpp bindings -name '*.cpp' -o -name '*.h') CMakeLists.txt pyproject.toml
 
-.PHONY: all demo test lint bench clean system
+.PHONY: all demo test lint bench clean system FORCE
 
 all: $(VENV)/.built
 
@@ -20,8 +20,14 @@ $(VENV)/.deps: pyproject.toml tools/install-system-deps.sh
 	    "meshio>=5.3" "dask[distributed]>=2024.1" "tqdm>=4.60" "pandas>=2.0"
 	touch $@
 
+# The editable install maps the package's Python files by name: a file added,
+# renamed or removed needs a reinstall, so their list is a prerequisite.
+$(VENV)/.pyfiles: FORCE | $(VENV)/.deps
+	@find src -name '*.py' | sort > $@.new
+	@cmp -s $@.new $@ && rm $@.new || mv $@.new $@
+
 # Incremental: the build directory (build/) is kept, so only changed C++ recompiles.
-$(VENV)/.built: $(VENV)/.deps $(SOURCES)
+$(VENV)/.built: $(VENV)/.deps $(VENV)/.pyfiles $(SOURCES)
 	$(PY) -m pip install -q --no-build-isolation --no-deps -e . \
 	    -Ccmake.define.CMAKE_BUILD_PARALLEL_LEVEL=2
 	touch $@

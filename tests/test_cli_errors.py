@@ -152,7 +152,7 @@ def test_unknown_psd_name_is_one_line(tmp_path, capsys):
 
 
 def test_experiment_is_read_before_the_ensemble(tmp_path, capsys, monkeypatch):
-    import tetrapore.results.ensemble as ens
+    import tetrapore.ensembles.runner as ens
 
     _no_work(monkeypatch, ens, "ensemble")
     argv = ["run", _toml(tmp_path, SMALL), "-o", str(tmp_path / "o")]
@@ -172,7 +172,7 @@ def test_runs_with_a_packing_file_are_refused(tmp_path, pack_file, capsys):
 
 
 def test_refused_rerun_keeps_the_other_case_json(tmp_path, capsys, monkeypatch):
-    import tetrapore.results.ensemble as ens
+    import tetrapore.ensembles.runner as ens
 
     out = tmp_path / "o"
     out.mkdir()
@@ -203,7 +203,7 @@ def test_refused_rerun_keeps_the_other_case_json(tmp_path, capsys, monkeypatch):
     ],
 )
 def test_absurd_sizes_are_refused_before_anything(tmp_path, capsys, monkeypatch, change, pattern):
-    import tetrapore.results.ensemble as ens
+    import tetrapore.ensembles.runner as ens
 
     _no_work(monkeypatch, ens, "run_one")
     case = _toml(tmp_path, SMALL.replace(*change))

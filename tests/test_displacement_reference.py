@@ -25,8 +25,7 @@ import pytest
 import tetrapore as tp
 from test_displacement_bruteforce import FakeNetwork, brute_continuous, roles, threshold_levels
 from tetrapore import _core
-from tetrapore.displacement import TRAPPED
-from tetrapore.displacement.drainage import TIE_RTOL
+from tetrapore.displacement import TIE_RTOL, TRAPPED
 
 DATA = Path(__file__).parent / "data" / "drainage_reference.npz"
 

@@ -92,7 +92,7 @@ def _meta_with(arrays, **change):
         (lambda a: {**a, "invasion_pc": a["invasion_pc"][:-2]}, r"array invasion_pc has shape"),
         (lambda a: {**a, "pore_volume": a["pore_volume"].astype(np.float32)}, "expected float64"),
         (lambda a: {**a, "counted": a["counted"].astype(np.int64)}, "expected bool"),
-        (lambda a: {**a, "state": a["state"] + 7}, "int8 codes 0..5"),
+        (lambda a: {**a, "state": a["state"] + 7}, "int8 codes 0..6"),
         (lambda a: {**a, "pore_cluster": a["pore_cluster"] + 10**6}, "pore_cluster has ids"),
         (lambda a: {**a, "invasion_pc": a["invasion_pc"] * np.nan}, "NaN or negative"),
         (lambda a: {**a, "sw": a["sw"] + 2}, r"outside \[0, 1\]"),

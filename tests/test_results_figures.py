@@ -221,12 +221,14 @@ def test_figure6_phase_slices_colour_each_pore_by_its_phase(drained, tmp_path):
     assert np.array_equal(nw, res.state[sec.pores] == NW_RESERVOIR)
     _check_image(fig, tmp_path, "fig6")
     with pytest.raises(ValueError, match="pcs must be"):
-        figures.plot_phase_slices(net, res, [-1.0])
+        res.plot_phase_slices([-1.0])
+    with pytest.raises(ValueError, match="state has shape"):
+        figures.plot_phase_slices(net, [res.state[:-1]])
 
 
 def test_figure7_pressure_slice(drained, tmp_path):
     net, res = drained
-    ax = figures.plot_pressure_slice(net, res, axis="x")
+    ax = res.plot_pressure_slice(axis="x")
     pn = float(res.pc[-1])
     sec = slices.section(net, "x")
     p = np.asarray(ax.collections[0].get_array())

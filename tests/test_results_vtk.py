@@ -87,7 +87,7 @@ def test_written_cells_tile_the_box_in_vtk_order(drained, tmp_path):
 def test_files_read_back_with_meshio(drained, tmp_path):
     net, res = drained
     pn = float(res.pc[len(res.pc) // 2])
-    paths = tp.results.vtk.write_vtk(tmp_path / "sub" / "run.vtu", net, res, pn=pn)
+    paths = tp.results.vtk.write_vtk(tmp_path / "sub" / "run.vtu", net, res.pore_arrays(pn))
     assert {p.name for p in paths.values()} == {"run_spheres.vtu", "run_pores.vtu", "run.vtm"}
     # Written under temporary names and renamed: nothing else is left in the folder.
     assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == sorted(
@@ -140,7 +140,7 @@ def test_files_read_back_with_meshio(drained, tmp_path):
     assert np.isnan(a["pw"][state == EXCLUDED]).all() and (state == EXCLUDED).any()
     vtm = paths["multiblock"].read_text()
     assert "run_spheres.vtu" in vtm and "run_pores.vtu" in vtm
-    assert "0 wetting, 1 invaded, 2 trapped" in vtm  # the phase codes are named
+    assert "0 wetting, 1 non_wetting, 2 trapped_wetting" in vtm  # the phase codes are named
 
 
 def test_network_only_and_errors(drained, tmp_path):
@@ -154,7 +154,7 @@ def test_network_only_and_errors(drained, tmp_path):
     with pytest.raises(ValueError, match="holds no network"):
         bare.to_vtk(tmp_path / "x")
     other = tp.PoreNetwork.from_packing(tp.fcc_packing(cells=2, radius=1.0))
-    with pytest.raises(ValueError, match="pores but the network"):
+    with pytest.raises(ValueError, match="for a network of"):
         bare.to_vtk(tmp_path / "x", other)
     with pytest.raises(ValueError, match="pn must be"):
         res.to_vtk(tmp_path / "x", pn=-1.0)

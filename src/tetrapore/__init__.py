@@ -6,7 +6,8 @@ The pipeline, one subpackage a step:
 - `tetrapore.network`: the pore network of the regular triangulation, exact
   pore volumes and MS-P entry pressures;
 - `tetrapore.displacement`: quasi-static primary drainage with trapping;
-- `tetrapore.results`: ensembles, figures and ParaView files.
+- `tetrapore.results`: figures and ParaView files;
+- `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask).
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -14,6 +15,7 @@ code (the fronts that take angles say which unit they accept).
 
 from tetrapore.case import Case, CaseError
 from tetrapore.displacement import BoundaryConditions, DrainageResult, TrappedClusters, drainage
+from tetrapore.ensembles import EnsembleResult, ensemble
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -27,7 +29,6 @@ from tetrapore.packing import (
     read_packing,
     simple_cubic_packing,
 )
-from tetrapore.results.ensemble import EnsembleResult, ensemble
 
 __version__ = "0.1.0"
 

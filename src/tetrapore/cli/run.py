@@ -35,7 +35,7 @@ def add_ensemble_options(p) -> None:
 def run_case(case, args) -> int:
     from pathlib import Path
 
-    from tetrapore.results.ensemble import ensemble
+    from tetrapore.ensembles.runner import ensemble
     from tetrapore.results.figures import read_experiment_csv
 
     if args.experiment is not None and not args.no_figures:
@@ -51,7 +51,7 @@ def run_case(case, args) -> int:
     )
     print(result.summary())
     if not args.no_figures:
-        from tetrapore.results.report import write_figures
+        from tetrapore.ensembles.report import write_figures
 
         for path in write_figures(result, experiment_csv=args.experiment):
             print(f"  wrote {path}")

@@ -1,7 +1,13 @@
-"""Step 3 of the pipeline: quasi-static displacement of the fluids (primary drainage)."""
+"""Step 3 of the pipeline: quasi-static displacement of the fluids.
 
+`phases` (the phase-state codes) and `boundary` (reservoirs and excluded
+pores) are shared by every displacement; `drainage` (module `_drainage`)
+drains from any initial state; `result` holds what a displacement returns.
+"""
+
+from tetrapore.displacement._drainage import TIE_RTOL, drainage
 from tetrapore.displacement.boundary import BoundaryConditions
-from tetrapore.displacement.drainage import TIE_RTOL, drainage
+from tetrapore.displacement.phases import PHASE_NAMES, Phase
 from tetrapore.displacement.result import (
     EXCLUDED,
     INVADED,
@@ -18,6 +24,7 @@ __all__ = [
     "EXCLUDED",
     "INVADED",
     "NW_RESERVOIR",
+    "PHASE_NAMES",
     "STATE_NAMES",
     "TIE_RTOL",
     "TRAPPED",
@@ -25,6 +32,7 @@ __all__ = [
     "W_RESERVOIR",
     "BoundaryConditions",
     "DrainageResult",
+    "Phase",
     "TrappedClusters",
     "drainage",
 ]

@@ -10,22 +10,23 @@ from pathlib import Path
 
 import numpy as np
 
-#: State codes of `DrainageResult.state` and `DrainageResult.state_at` (int8).
-WETTING = 0  #: wetting phase, linked to the wetting reservoir
-INVADED = 1  #: non-wetting phase (drained)
-TRAPPED = 2  #: wetting phase cut off from the wetting reservoir: never drains
-NW_RESERVOIR = 3  #: pore of the non-wetting reservoir (inlet wall): fixed, not counted
-W_RESERVOIR = 4  #: pore of the wetting reservoir (outlet wall): fixed, not counted
-EXCLUDED = 5  #: side pore with closed sides: takes no part, not counted
+from tetrapore.displacement.phases import (
+    NON_WETTING_PHASES,
+    PHASE_NAMES,
+    WETTING_PHASES,
+    Phase,
+)
 
-STATE_NAMES = {
-    WETTING: "wetting",
-    INVADED: "invaded",
-    TRAPPED: "trapped",
-    NW_RESERVOIR: "nw_reservoir",
-    W_RESERVOIR: "w_reservoir",
-    EXCLUDED: "excluded",
-}
+# The state codes of `DrainageResult.state` (int8), as plain names.
+WETTING = Phase.WETTING
+INVADED = Phase.NON_WETTING  #: drained
+TRAPPED = Phase.TRAPPED_WETTING
+NW_RESERVOIR = Phase.NW_RESERVOIR
+W_RESERVOIR = Phase.W_RESERVOIR
+EXCLUDED = Phase.EXCLUDED
+TRAPPED_NW = Phase.TRAPPED_NON_WETTING
+
+STATE_NAMES = PHASE_NAMES
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -350,34 +351,104 @@ class DrainageResult:
             raise ValueError("this result holds no network: pass the PoreNetwork it was drained on")
         return network
 
+    def default_pn(self) -> float:
+        """The last recorded capillary pressure (Pa): the end of the path."""
+        return float(self.pc[-1]) if len(self.pc) else 0.0
+
+    def _pn(self, pn) -> float:
+        pn = self.default_pn() if pn is None else float(pn)
+        if not np.isfinite(pn) or pn < 0:
+            raise ValueError(f"pn must be a finite pressure >= 0 Pa, got {pn!r}")
+        return pn
+
+    def phase_pressure(self, pn=None, state=None) -> np.ndarray:
+        """(M,) pressure in Pa of the fluid filling each pore at Pn (gauge: W reservoir 0).
+
+        Non-wetting pores (drained and non-wetting reservoir) are at Pn;
+        wetting pores linked to the wetting reservoir (and the reservoir) at
+        0; a trapped cluster at its own Pw = Pn - Pc_trap; excluded pores NaN
+        (they take no part in the displacement). `pn` defaults to the last
+        recorded Pc; `state`, the state at `pn`, is computed when not given.
+        """
+        pn = self._pn(pn)
+        state = self.state_at(pn) if state is None else state
+        p = np.full(state.shape, np.nan)
+        p[np.isin(state, NON_WETTING_PHASES)] = pn
+        p[(state == WETTING) | (state == W_RESERVOIR)] = 0.0
+        tr = np.flatnonzero(state == TRAPPED)
+        p[tr] = self.trapped.pw(pn)[self.trapped.pore_cluster[tr]]
+        return p
+
+    def pore_arrays(self, pn=None) -> dict:
+        """Per-pore arrays at Pn, in pore order, as the ParaView file holds them.
+
+        Returns
+        -------
+        dict of (M,) arrays
+            ``phase`` (state code at Pn, see `tetrapore.displacement.Phase`);
+            ``invasion_pc`` (Pa, +inf for a pore that never drains);
+            ``is_invaded`` (1 when drained at Pn); ``cluster`` (trapped-cluster
+            id at Pn, -1 if none); ``pw`` (Pa: the pressure of the fluid
+            filling the pore, see `phase_pressure`); ``counted`` (1 when the
+            pore counts in Sw). `pn` (Pa) defaults to the last recorded Pc.
+        """
+        pn = self._pn(pn)
+        state = self.state_at(pn)
+        return {
+            "phase": state.astype(np.int32),
+            "invasion_pc": np.asarray(self.invasion_pc, dtype=np.float64),
+            "is_invaded": (state == INVADED).astype(np.int32),
+            "cluster": np.where(state == TRAPPED, self.trapped.pore_cluster, -1).astype(np.int64),
+            "pw": self.phase_pressure(pn, state),
+            "counted": np.asarray(self.counted).astype(np.int32),
+        }
+
     def to_vtk(self, path, network=None, *, pn=None, binary=True) -> dict:
         """Write the spheres and the pores as ParaView files (see `tetrapore.results.vtk`).
 
         Writes ``<path>_spheres.vtu``, ``<path>_pores.vtu`` and ``<path>.vtm``
         and returns their paths; `pn` (Pa) is the non-wetting pressure of
-        the phase and pressure arrays, default the last recorded Pc.
+        the phase and pressure arrays (`pore_arrays`), default the last
+        recorded Pc.
         """
         from tetrapore.results.vtk import write_vtk
 
-        return write_vtk(path, self._network_or(network), self, pn=pn, binary=binary)
+        network = self._network_or(network)
+        return write_vtk(path, network, self.pore_arrays(pn), binary=binary)
 
     def plot_phase_slices(self, pcs, network=None, **kwargs):
-        """Figure 6: phases on a vertical slice at capillary pressures `pcs` (Pa).
+        """Figure 6: phases on a slice at capillary pressures `pcs` (Pa).
 
-        See `tetrapore.results.figures.plot_phase_slices`; returns the Figure.
+        Keywords go to `tetrapore.results.figures.plot_phase_slices`; returns the Figure.
         """
         from tetrapore.results.figures import plot_phase_slices
 
-        return plot_phase_slices(self._network_or(network), self, pcs, **kwargs)
+        pcs = np.atleast_1d(np.asarray(pcs, dtype=np.float64))
+        if pcs.ndim != 1 or pcs.size == 0 or not (np.isfinite(pcs).all() and (pcs >= 0).all()):
+            raise ValueError(
+                f"pcs must be one or more finite capillary pressures >= 0 Pa, got {pcs}"
+            )
+        states = [self.state_at(float(pc)) for pc in pcs]
+        weight = np.where(self.counted, self.pore_volume, 0.0)
+        titles = []
+        for pc, state in zip(pcs, states, strict=True):
+            pstar = pc * self.mean_diameter / self.sigma
+            sw = weight[np.isin(state, WETTING_PHASES)].sum() / weight.sum()
+            titles.append(f"$P_c$ = {pc:.4g} Pa\n$P^*$ = {pstar:.3g}, $S_w$ = {sw:.2f}")
+        return plot_phase_slices(self._network_or(network), states, titles, **kwargs)
 
-    def plot_pressure_slice(self, network=None, **kwargs):
-        """Figure 7: phase pressure (Pa) on a vertical slice at the end of drainage.
+    def plot_pressure_slice(self, network=None, *, pn=None, **kwargs):
+        """Figure 7: phase pressure (Pa) on a slice at Pn (default the end of the path).
 
-        See `tetrapore.results.figures.plot_pressure_slice`; returns the Axes.
+        Keywords go to `tetrapore.results.figures.plot_pressure_slice`; returns the Axes.
         """
         from tetrapore.results.figures import plot_pressure_slice
 
-        return plot_pressure_slice(self._network_or(network), self, **kwargs)
+        pn = self._pn(pn)
+        title = f"$P_n$ = {pn:.4g} Pa, {len(self.trapped)} trapped clusters"
+        return plot_pressure_slice(
+            self._network_or(network), self.phase_pressure(pn), pn, title=title, **kwargs
+        )
 
     def summary(self) -> str:
         """A short human-readable account of the drainage."""

@@ -19,33 +19,27 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore._files import atomic_path
-from tetrapore.displacement.result import (
-    EXCLUDED,
-    INVADED,
-    NW_RESERVOIR,
-    TRAPPED,
-    W_RESERVOIR,
-    WETTING,
-)
+from tetrapore.displacement.phases import Phase
 from tetrapore.results import slices
-from tetrapore.results.vtk import default_pn, phase_pressure
 
 #: Colours of the phase slices (figure 6).
 GRAIN = "#8c5a2b"  # brown
 WETTING_COLOUR = "#2166ac"  # blue
 TRAPPED_COLOUR = "#0b2a5b"  # darker blue: wetting phase cut off from its reservoir
+TRAPPED_NW_COLOUR = "#5fb3b3"  # darker cyan: non-wetting phase cut off from its reservoir
 NONWETTING_COLOUR = "#b5ecf5"  # light cyan
 EXCLUDED_COLOUR = "#d0d0d0"  # light grey: closed-side pores, no part in the flow
 
 #: Colour of each state code in figure 6. Reservoir pores hold their phase:
 #: the non-wetting reservoir is non-wetting, the wetting reservoir wetting.
 STATE_COLOURS = {
-    WETTING: WETTING_COLOUR,
-    INVADED: NONWETTING_COLOUR,
-    TRAPPED: TRAPPED_COLOUR,
-    NW_RESERVOIR: NONWETTING_COLOUR,
-    W_RESERVOIR: WETTING_COLOUR,
-    EXCLUDED: EXCLUDED_COLOUR,
+    Phase.WETTING: WETTING_COLOUR,
+    Phase.NON_WETTING: NONWETTING_COLOUR,
+    Phase.TRAPPED_WETTING: TRAPPED_COLOUR,
+    Phase.NW_RESERVOIR: NONWETTING_COLOUR,
+    Phase.W_RESERVOIR: WETTING_COLOUR,
+    Phase.EXCLUDED: EXCLUDED_COLOUR,
+    Phase.TRAPPED_NON_WETTING: TRAPPED_NW_COLOUR,
 }
 
 _STYLE = {
@@ -355,46 +349,44 @@ def _draw_section(ax, sec, facecolors, *, grain_colour, grain_edge, poly_kw=None
     return pc
 
 
-def _sw_of(result, pc):
-    return float(sw_at(result.sw, result.pc, [pc])[0])
-
-
-def plot_phase_slices(network, result, pcs, axis="y", position=None, axes=None):
-    """Figure 6: the phases on a slice through the packing at increasing Pc.
+def plot_phase_slices(network, states, titles=None, axis="y", position=None, axes=None):
+    """Figure 6: the phases on a slice through the packing, one panel a state.
 
     Each pore region cut by the plane (its exact convex section, see
-    `tetrapore.results.slices`) is filled with its phase at that Pc
-    (`DrainageResult.state_at`), then the spheres' discs sqrt(R^2 - d^2)
-    are drawn on top: grains brown, wetting phase blue (trapped wetting
-    phase darker blue), non-wetting light cyan. Reservoir pores hold their
-    reservoir's phase (non-wetting at the inlet wall, wetting at the
-    outlet); excluded pores (closed sides) are light grey.
+    `tetrapore.results.slices`) is filled with its phase, then the spheres'
+    discs sqrt(R^2 - d^2) are drawn on top: grains brown, wetting phase blue
+    (trapped wetting phase darker blue), non-wetting light cyan (trapped
+    non-wetting darker). Reservoir pores hold their reservoir's phase;
+    excluded pores (closed sides) are light grey.
+    `DrainageResult.plot_phase_slices` draws a result at given pressures.
 
     Parameters
     ----------
     network : PoreNetwork
-    result : DrainageResult
-        A drainage of `network`.
-    pcs : sequence of float
-        Capillary pressures in Pa (>= 0), one panel each (the paper shows four).
+    states : sequence of (M,) int arrays
+        Phase codes (`tetrapore.displacement.Phase`) of every pore, one
+        array a panel.
+    titles : sequence of str, optional
+        One title a panel.
     axis : {"x", "y", "z"}
         Normal of the plane (default y: a vertical x-z slice).
     position : float, optional
         The plane's coordinate (m), default the box's middle.
     axes : sequence of matplotlib Axes, optional
-        One per Pc; a new figure of one row when None.
+        One per state; a new figure of one row when None.
 
     Returns
     -------
     matplotlib Figure
     """
-    pcs = np.atleast_1d(np.asarray(pcs, dtype=np.float64))
-    if pcs.ndim != 1 or pcs.size == 0 or not (np.isfinite(pcs).all() and (pcs >= 0).all()):
-        raise ValueError(f"pcs must be one or more finite capillary pressures >= 0 Pa, got {pcs}")
-    _check_pair(network, result)
+    states = [_pore_array(network, s, "state") for s in states]
+    n = len(states)
+    if n == 0:
+        raise ValueError("states is empty: give one (M,) array of phase codes a panel")
+    if titles is not None and len(titles) != n:
+        raise ValueError(f"titles has {len(titles)} entries for {n} states: give one a panel")
     sec = slices.section(network, axis, position)
     plt = _plt()
-    n = len(pcs)
     if axes is None:
         ext = sec.extent
         aspect = (ext[3] - ext[2]) / (ext[1] - ext[0])
@@ -402,48 +394,49 @@ def plot_phase_slices(network, result, pcs, axis="y", position=None, axes=None):
         fig, axes = _new_figure(width, 0.9 + (width / n) * aspect, ncols=n)
     axes = list(np.atleast_1d(axes))
     if len(axes) != n:
-        raise ValueError(f"axes has {len(axes)} Axes for {n} pressures: give one per Pc")
+        raise ValueError(f"axes has {len(axes)} Axes for {n} states: give one a panel")
     fig = axes[0].figure
     from matplotlib.patches import Patch
 
     with plt.rc_context(_STYLE):
-        for ax, pc in zip(axes, pcs, strict=True):
-            state = result.state_at(float(pc))[sec.pores]
-            colours = [STATE_COLOURS[int(s)] for s in state]
+        for k, (ax, state) in enumerate(zip(axes, states, strict=True)):
+            colours = [STATE_COLOURS[int(s)] for s in state[sec.pores]]
             _draw_section(ax, sec, colours, grain_colour=GRAIN, grain_edge=GRAIN)
-            pstar = pc * result.mean_diameter / result.sigma
-            ax.set_title(
-                f"$P_c$ = {pc:.4g} Pa\n$P^*$ = {pstar:.3g}, $S_w$ = {_sw_of(result, pc):.2f}"
-            )
+            if titles is not None:
+                ax.set_title(titles[k])
         for ax in axes[1:]:
             ax.set_ylabel("")
+        shown = set(np.concatenate([s[sec.pores] for s in states]).tolist())
         handles = [
             Patch(color=GRAIN, label="grain"),
             Patch(color=WETTING_COLOUR, label="wetting"),
             Patch(color=TRAPPED_COLOUR, label="trapped wetting"),
             Patch(facecolor=NONWETTING_COLOUR, edgecolor="0.6", label="non-wetting"),
         ]
-        if (result.state == EXCLUDED).any():
+        if Phase.TRAPPED_NON_WETTING in shown:
+            handles.append(Patch(color=TRAPPED_NW_COLOUR, label="trapped non-wetting"))
+        if any((s == Phase.EXCLUDED).any() for s in states):
             handles.append(Patch(color=EXCLUDED_COLOUR, label="excluded (closed sides)"))
         fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
     return fig
 
 
-def plot_pressure_slice(network, result, pn=None, axis="y", position=None, ax=None):
-    """Figure 7: the slice at the end of drainage coloured by phase pressure.
+def plot_pressure_slice(network, pressure, pn, title=None, axis="y", position=None, ax=None):
+    """Figure 7: a slice coloured by the pressure of the fluid filling each pore.
 
-    Non-wetting pores are at Pn; each trapped cluster at its own
-    Pw = Pn - Pc_trap; wetting pores linked to the wetting reservoir at its
-    pressure, 0 (all pressures gauge, in Pa); grains white; excluded pores
-    (closed sides) grey.
+    `DrainageResult.plot_pressure_slice` draws a result: non-wetting pores
+    at Pn, each trapped cluster at its own Pw = Pn - Pc_trap, wetting pores
+    linked to the wetting reservoir at 0 (gauge); grains white; pores of
+    NaN pressure (excluded, closed sides) grey.
 
     Parameters
     ----------
     network : PoreNetwork
-    result : DrainageResult
-    pn : float, optional
-        Non-wetting pressure in Pa; default the last recorded Pc (the end
-        of the drainage).
+    pressure : (M,) array_like of float
+        Phase pressure of every pore in Pa (gauge), NaN where none.
+    pn : float
+        Non-wetting pressure in Pa, the top of the colour scale.
+    title : str, optional
     axis, position
         The plane, as in `plot_phase_slices`.
     ax : matplotlib Axes, optional
@@ -453,8 +446,8 @@ def plot_pressure_slice(network, result, pn=None, axis="y", position=None, ax=No
     matplotlib Axes
         The colour bar is attached to it.
     """
-    _check_pair(network, result)
-    pn = default_pn(result) if pn is None else float(pn)
+    pressure = _pore_array(network, pressure, "pressure").astype(np.float64)
+    pn = float(pn)
     if not np.isfinite(pn) or pn < 0:
         raise ValueError(f"pn must be a finite pressure >= 0 Pa, got {pn!r}")
     sec = slices.section(network, axis, position)
@@ -464,23 +457,25 @@ def plot_pressure_slice(network, result, pn=None, axis="y", position=None, ax=No
         aspect = (ext[3] - ext[2]) / (ext[1] - ext[0])
         _, ax = _new_figure(3.6, 0.8 + 2.6 * aspect)
     with plt.rc_context(_STYLE):
-        p = phase_pressure(result, pn)[sec.pores]
         cmap = plt.get_cmap("cividis").with_extremes(bad=EXCLUDED_COLOUR)
         pc = _draw_section(
-            ax, sec, p,
+            ax, sec, pressure[sec.pores],
             grain_colour="white", grain_edge="0.55", poly_kw={"antialiased": False, "cmap": cmap},
         )  # fmt: skip
         pc.set_clim(0.0, max(pn, 1e-12))
         pc.set_edgecolor("face")
         cb = ax.figure.colorbar(pc, ax=ax, shrink=0.9)
         cb.set_label("phase pressure (Pa, gauge)")
-        ax.set_title(f"$P_n$ = {pn:.4g} Pa, {len(result.trapped)} trapped clusters")
+        if title is not None:
+            ax.set_title(title)
     return ax
 
 
-def _check_pair(network, result):
-    if int(result.n_pores) != int(network.n_pores):
+def _pore_array(network, a, name):
+    a = np.asarray(a)
+    if a.shape != (int(network.n_pores),):
         raise ValueError(
-            f"the result has {result.n_pores} pores but the network {network.n_pores}: "
-            "pass the network the drainage was run on"
+            f"{name} has shape {a.shape} for a network of {network.n_pores} pores: "
+            "pass the network these pores belong to"
         )
+    return a

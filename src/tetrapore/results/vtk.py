@@ -38,14 +38,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from tetrapore._files import atomic_path
-from tetrapore.displacement.result import (
-    INVADED,
-    NW_RESERVOIR,
-    STATE_NAMES,
-    TRAPPED,
-    W_RESERVOIR,
-    WETTING,
-)
+from tetrapore.displacement.phases import PHASE_NAMES
 from tetrapore.results.slices import region_vertices
 
 
@@ -130,81 +123,8 @@ def pore_cells(network):
     return points, blocks
 
 
-def pore_arrays(network, result, pn=None) -> dict:
-    """Per-pore arrays written to the pores' file, in pore order.
-
-    Parameters
-    ----------
-    network : PoreNetwork
-    result : DrainageResult
-    pn : float, optional
-        Non-wetting pressure in Pa (gauge: wetting reservoir at 0, so Pn
-        equals the imposed Pc). Default: the last recorded Pc of the result
-        (the end of the drainage in continuous mode).
-
-    Returns
-    -------
-    dict of (M,) arrays
-        ``pore_id``; ``phase`` (state code at Pn, see
-        `tetrapore.displacement.STATE_NAMES`); ``invasion_pc`` (Pa, +inf for
-        a pore that never drains); ``is_invaded`` (1 when drained at Pn);
-        ``cluster`` (trapped-cluster id at Pn, -1 if none); ``pw`` (Pa: the
-        phase pressure, Pn in non-wetting pores, 0 in wetting pores linked to
-        the reservoir, Pn - Pc_trap in a trapped cluster, NaN in excluded
-        pores); ``phase_pressure`` (Pa: same as pw, the pressure of the fluid
-        filling the pore); ``void_volume`` and ``region_volume`` (m^3);
-        ``counted`` (1 when the pore counts in Sw).
-    """
-    m = int(network.n_pores)
-    if int(result.n_pores) != m:
-        raise ValueError(
-            f"the result has {result.n_pores} pores but the network {m}: "
-            "pass the network the drainage was run on"
-        )
-    pn = default_pn(result) if pn is None else float(pn)
-    if not np.isfinite(pn) or pn < 0:
-        raise ValueError(f"pn must be a finite pressure >= 0 Pa, got {pn!r}")
-    state = result.state_at(pn)
-    inv = np.asarray(result.invasion_pc, dtype=np.float64)
-    cluster = np.where(state == TRAPPED, result.trapped.pore_cluster, -1).astype(np.int64)
-    return {
-        "pore_id": np.arange(m, dtype=np.int64),
-        "phase": state.astype(np.int32),
-        "invasion_pc": inv,
-        "is_invaded": (state == INVADED).astype(np.int32),
-        "cluster": cluster,
-        "pw": phase_pressure(result, pn, state),
-        "void_volume": np.asarray(network.pore_void_volume, dtype=np.float64),
-        "region_volume": np.asarray(network.pore_region_volume, dtype=np.float64),
-        "counted": np.asarray(result.counted).astype(np.int32),
-    }
-
-
-def default_pn(result) -> float:
-    """The last recorded capillary pressure of a result (Pa)."""
-    return float(result.pc[-1]) if len(result.pc) else 0.0
-
-
-def phase_pressure(result, pn: float, state=None) -> np.ndarray:
-    """(M,) pressure in Pa of the fluid filling each pore at Pn (gauge: W reservoir 0).
-
-    Non-wetting pores (invaded and non-wetting reservoir) are at Pn; wetting
-    pores linked to the wetting reservoir (and the reservoir) at 0; a trapped
-    cluster at its own Pw = Pn - Pc_trap; excluded pores NaN (they take no
-    part in the displacement).
-    """
-    pn = float(pn)
-    state = result.state_at(pn) if state is None else state
-    p = np.full(state.shape, np.nan)
-    p[(state == INVADED) | (state == NW_RESERVOIR)] = pn
-    p[(state == WETTING) | (state == W_RESERVOIR)] = 0.0
-    tr = np.flatnonzero(state == TRAPPED)
-    p[tr] = result.trapped.pw(pn)[result.trapped.pore_cluster[tr]]
-    return p
-
-
-def write_vtk(path, network, result=None, *, pn=None, binary=True) -> dict:
-    """Write the spheres and the pores of a drainage as ParaView files.
+def write_vtk(path, network, pore_data=None, *, binary=True) -> dict:
+    """Write the spheres and the pores of a network as ParaView files.
 
     Parameters
     ----------
@@ -213,14 +133,11 @@ def write_vtk(path, network, result=None, *, pn=None, binary=True) -> dict:
         dropped): writes ``run0_spheres.vtu``, ``run0_pores.vtu`` and
         ``run0.vtm`` (see the module docstring for what each holds).
     network : PoreNetwork
-        The network the drainage ran on.
-    result : DrainageResult, optional
-        Without it the pores get only geometry arrays (``pore_id``,
+        The network; the pores always get its geometry arrays (``pore_id``,
         ``void_volume``, ``region_volume`` in m^3).
-    pn : float, optional
-        Non-wetting pressure (Pa) of the ``phase``, ``pw``, ``cluster`` and
-        ``is_invaded`` arrays (see `pore_arrays`); default the last
-        recorded Pc.
+    pore_data : dict of (M,) arrays, optional
+        More per-pore arrays, by name, in pore order (e.g.
+        `DrainageResult.pore_arrays`: phase, invasion Pc, cluster, pressure).
     binary : bool
         Binary (zlib) or ASCII XML.
 
@@ -244,14 +161,20 @@ def write_vtk(path, network, result=None, *, pn=None, binary=True) -> dict:
             "hidden": np.asarray(network.hidden).astype(np.int32),
         },
     )
-    if result is None:
-        arrays = {
-            "pore_id": np.arange(network.n_pores, dtype=np.int64),
-            "void_volume": np.asarray(network.pore_void_volume, dtype=np.float64),
-            "region_volume": np.asarray(network.pore_region_volume, dtype=np.float64),
-        }
-    else:
-        arrays = pore_arrays(network, result, pn)
+    m = int(network.n_pores)
+    arrays = {
+        "pore_id": np.arange(m, dtype=np.int64),
+        "void_volume": np.asarray(network.pore_void_volume, dtype=np.float64),
+        "region_volume": np.asarray(network.pore_region_volume, dtype=np.float64),
+    }
+    for name, a in (pore_data or {}).items():
+        a = np.asarray(a)
+        if a.shape != (m,):
+            raise ValueError(
+                f"pore array {name!r} has shape {a.shape} for a network of {m} pores: "
+                "pass the network these pores belong to"
+            )
+        arrays[name] = a.astype(np.int32) if a.dtype in (np.bool_, np.int8) else a
     points, blocks = pore_cells(network)
     pores = meshio.Mesh(
         points,
@@ -264,7 +187,7 @@ def write_vtk(path, network, result=None, *, pn=None, binary=True) -> dict:
     for target, mesh in ((sphere_path, spheres), (pore_path, pores)):
         with atomic_path(target) as tmp:
             meshio.write(tmp, mesh, file_format="vtu", binary=bool(binary))
-    codes = ", ".join(f"{k} {v}" for k, v in STATE_NAMES.items())
+    codes = ", ".join(f"{k} {v}" for k, v in PHASE_NAMES.items())
     with atomic_path(vtm_path) as tmp:
         tmp.write_text(
             '<?xml version="1.0"?>\n'

@@ -31,9 +31,9 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
     """
     import matplotlib
 
+    from tetrapore.ensembles.runner import drain_packing, run_dir
     from tetrapore.packing import read_packing
-    from tetrapore.results.ensemble import drain_packing, run_dir
-    from tetrapore.results.figures import plot_phase_slices, plot_pressure_slice, save_figure
+    from tetrapore.results.figures import save_figure
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
@@ -49,10 +49,10 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
     first = ensemble_result.runs[0]
     packing = read_packing(run_dir(out, first.index) / "packing.txt")
     network, result = drain_packing(case, packing, threads=0)
-    fig = plot_phase_slices(network, result, slice_pressures(result))
+    fig = result.plot_phase_slices(slice_pressures(result), network)
     paths += save_figure(fig, out / "figure6_phases")
     plt.close(fig)
-    ax = plot_pressure_slice(network, result)
+    ax = result.plot_pressure_slice(network)
     paths += save_figure(ax.figure, out / "figure7_pressures")
     plt.close(ax.figure)
     if vtk:

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from tetrapore.case import Case
-from tetrapore.results.ensemble import ensemble, run_dir, run_one
+from tetrapore.ensembles.runner import ensemble, run_dir, run_one
 
 SMALL = {
     "name": "small",
@@ -191,7 +191,7 @@ def test_report_writes_the_three_figures_and_the_vtu(reference):
     import matplotlib
 
     matplotlib.use("Agg")
-    from tetrapore.results.report import slice_pressures, write_figures
+    from tetrapore.ensembles.report import slice_pressures, write_figures
 
     paths = write_figures(reference)
     names = {p.name for p in paths}
@@ -201,7 +201,7 @@ def test_report_writes_the_three_figures_and_the_vtu(reference):
     assert all(p.stat().st_size > 0 for p in paths)
     # The slices of figure 6: distinct, increasing, the last at the end of drainage.
     import tetrapore as tp
-    from tetrapore.results.ensemble import drain_packing, run_dir
+    from tetrapore.ensembles.runner import drain_packing, run_dir
 
     packing = tp.read_packing(run_dir(reference.out, 0) / "packing.txt")
     _, result = drain_packing(reference.case, packing)
@@ -218,7 +218,7 @@ def test_unreachable_packings_are_failed_runs_not_a_crash(tmp_path, monkeypatch)
     summary = json.loads((run_dir(tmp_path / "a", 0) / "summary.json").read_text())
     assert "not reachable" in summary["failed"]
     # One failing seed among others: the others are kept and the failure reported.
-    import tetrapore.results.ensemble as ens
+    import tetrapore.ensembles.runner as ens
     from tetrapore.packing.generate import UnreachablePorosityError
 
     real = ens.make_packing
