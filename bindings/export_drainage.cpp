@@ -16,7 +16,7 @@ using namespace tetrapore_bindings;
 namespace {
 
 nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::handle role_obj,
-                  nb::handle initial_nw_obj, double tie_rtol) {
+                  nb::handle initial_nw_obj, double pc_start, double tie_rtol) {
   constexpr const char* fn = "drainage";
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Doubles entry_pc(fn, "entry_pc", entry_pc_obj, {-1}, "(T,)");
@@ -39,7 +39,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   try {
     nb::gil_scoped_release release;
     r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, m,
-                            tie_rtol);
+                            pc_start, tie_rtol);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -50,6 +50,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   out["order"] = to_numpy(std::move(r.order), {n_order});
   out["cluster"] = to_numpy(std::move(r.cluster), {mm});
   out["cluster_pc"] = to_numpy(std::move(r.cluster_pc), {n_clusters});
+  out["cluster_at_start"] = to_numpy(std::move(r.cluster_at_start), {n_clusters});
   out["nw_cluster"] = to_numpy(std::move(r.nw_cluster), {mm});
   out["n_nw_clusters"] = r.n_nw_clusters;
   out["breakthrough_pc"] = r.breakthrough_pc;
@@ -61,11 +62,12 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
 
 void export_drainage(nb::module_& m) {
   m.def("drainage", &drainage, nb::arg("throat_pores"), nb::arg("entry_pc"), nb::arg("role"),
-        nb::arg("initial_nw").none(), nb::arg("tie_rtol"),
+        nb::arg("initial_nw").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),
         "Drainage with trapping on a pore graph from any initial state -> dict of "
-        "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), nw_cluster (M,), "
+        "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), cluster_at_start (C,), "
+        "nw_cluster (M,), "
         "n_nw_clusters, breakthrough_pc, passes. Roles: 0 interior, 1 non-wetting reservoir, "
         "2 wetting reservoir, 3 excluded; initial_nw: 1 for an interior pore non-wetting at "
-        "the start (None: none). Pa throughout. Entry pressures within tie_rtol (relative) "
+        "the start (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "
         "of each other are one threshold (see drainage.h).");
 }

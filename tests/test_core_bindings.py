@@ -62,12 +62,14 @@ def _sections(t=2):
 
 
 def _graph(**change):
-    """A chain inlet - pore - pore - outlet: throat_pores, entry_pc, role, initial_nw, tie_rtol."""
+    """A chain inlet - pore - pore - outlet: throat_pores, entry_pc, role, initial_nw,
+    pc_start, tie_rtol."""
     args = {
         "tp": np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64),
         "pe": np.array([1.0, 2.0, 3.0]),
         "role": np.array([1, 0, 0, 2], dtype=np.uint8),
         "nw": None,
+        "pc_start": 0.0,
         "rtol": 1e-9,
     }
     args.update(change)
@@ -277,6 +279,8 @@ CASES = {
         ("initial-bool", lambda n: _graph(nw=np.zeros(4, bool)), "uint8"),
         ("initial-flag-2", lambda n: _graph(nw=np.array([0, 2, 0, 0], np.uint8)), "0 .wetting"),
         ("tie-rtol-nan", lambda n: _graph(rtol=math.nan), "tie_rtol"),
+        ("pc-start-negative", lambda n: _graph(pc_start=-1.0), "pc_start"),
+        ("pc-start-inf", lambda n: _graph(pc_start=math.inf), "pc_start"),
         ("tie-rtol-big", lambda n: _graph(rtol=0.5), "tie_rtol"),
         ("role-list", lambda n: _graph(role=[1, 0, 0, 2]), "got list"),
     ],

@@ -379,7 +379,7 @@ def test_boundary_masks_are_checked():
         tp.drainage(net, boundary=small)
 
 
-def brute_from_state(net, role, nw0):
+def brute_from_state(net, role, nw0, pc_start=0.0):
     """Drainage from an initial state, literally: after every event a search
     for the wetting pores linked to the wetting reservoir and for the
     non-wetting pores linked to the non-wetting reservoir (a cut-off
@@ -407,7 +407,7 @@ def brute_from_state(net, role, nw0):
 
     inv = np.full(m, np.inf)
     trap = np.full(m, np.nan)
-    pc = 0.0
+    pc = pc_start
     cut_off = nw0 & ~reach(nw, role == NW)
     while True:
         linked_nw = reach(nw, role == NW)
@@ -447,8 +447,11 @@ def test_drainage_from_any_state_matches_bruteforce(seed, ties):
     net = random_network(50 + seed, ties=ties)
     role = roles(net, "open" if seed % 2 else "closed").astype(np.uint8)
     nw0 = initial_state(net, seed, role)
-    out = _core.drainage(net.throat_pores, net.pe, role, nw0.astype(np.uint8), TIE_RTOL)
-    inv, trap, still_nw = brute_from_state(net, role, nw0)
+    # Half the cases start at a Pc above the lowest thresholds (a reversal point).
+    pc_start = 0.0 if seed < 4 else float(np.quantile(net.pe[np.isfinite(net.pe)], 0.2))
+    nw8 = nw0.astype(np.uint8)
+    out = _core.drainage(net.throat_pores, net.pe, role, nw8, pc_start, TIE_RTOL)
+    inv, trap, still_nw = brute_from_state(net, role, nw0, pc_start)
     np.testing.assert_array_equal(out["invasion_pc"], inv)
     trapped = ~np.isnan(trap)
     np.testing.assert_array_equal(out["cluster"] >= 0, trapped)
@@ -464,7 +467,7 @@ def test_primary_drainage_is_drainage_from_the_wetting_state():
     net = random_network(60, ties=True)
     role = roles(net, "open").astype(np.uint8)
     none = np.zeros(net.n_pores, np.uint8)
-    a = _core.drainage(net.throat_pores, net.pe, role, None, TIE_RTOL)
-    b = _core.drainage(net.throat_pores, net.pe, role, none, TIE_RTOL)
+    a = _core.drainage(net.throat_pores, net.pe, role, None, 0.0, TIE_RTOL)
+    b = _core.drainage(net.throat_pores, net.pe, role, none, 0.0, TIE_RTOL)
     for k in a:
         np.testing.assert_array_equal(a[k], b[k], err_msg=k)

@@ -28,7 +28,7 @@ namespace {
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
-                         std::int64_t m, double tie_rtol) {
+                         std::int64_t m, double pc_start, double tie_rtol) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   bool any_nw = false;
@@ -89,7 +89,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
       }
     if (!barred) break;
   }
-  const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster);
+  const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, pc_start);
 
   DrainageEngineResult out;
   out.passes = passes;
@@ -103,7 +103,10 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
       out.order.push_back(p);
     }
   out.cluster_pc.reserve(trapping.cluster_event.size());
-  for (std::int64_t e : trapping.cluster_event) out.cluster_pc.push_back(e < 0 ? 0.0 : event_pc[e]);
+  for (std::int64_t e : trapping.cluster_event) {
+    out.cluster_pc.push_back(e < 0 ? pc_start : event_pc[e]);
+    out.cluster_at_start.push_back(e < 0);
+  }
   out.cluster = std::move(trapping.cluster);
 
   // Non-wetting clusters still cut off: components of the cut-off pores never reconnected.
@@ -121,7 +124,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
       if (role[w] != kWReservoir) continue;
       double pu;
       if (nw_linked[u]) {
-        pu = 0.0;
+        pu = pc_start;
       } else if (role[u] == kInterior && std::isfinite(out.invasion_pc[u])) {
         pu = out.invasion_pc[u];
       } else {
@@ -139,8 +142,11 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, std::int64_t n_pores,
-                              double tie_rtol) {
+                              double pc_start, double tie_rtol) {
   if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
+  if (!(pc_start >= 0 && std::isfinite(pc_start)))
+    throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
+                                std::to_string(pc_start));
   if (!(tie_rtol >= 0 && tie_rtol < 1e-3))
     throw std::invalid_argument("tie_rtol must be in [0, 1e-3) (a relative difference of entry "
                                 "pressures below which they are one threshold), got " +
@@ -170,9 +176,9 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, n_pores,
-                             tie_rtol);
+                             pc_start, tie_rtol);
   return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, n_pores,
-                           tie_rtol);
+                           pc_start, tie_rtol);
 }
 
 }  // namespace tetrapore

@@ -54,11 +54,13 @@ struct DrainageEngineResult {
   /// (M) index of the trapped wetting cluster of each pore, -1 if not trapped.
   std::vector<std::int64_t> cluster;
   /// (C) Pc at which each wetting cluster was cut off from the wetting
-  /// reservoir (0 for clusters without a link from the start). Clusters are
+  /// reservoir (pc_start for clusters without a link from the start). Clusters are
   /// numbered in the order they were trapped (never-linked ones first);
   /// clusters cut off by the same event keep the deterministic order in which
   /// they were found.
   std::vector<double> cluster_pc;
+  /// (C) 1 for a cluster already cut off at the start.
+  std::vector<std::uint8_t> cluster_at_start;
   /// (M) non-wetting cluster still cut off from its reservoir at the end
   /// (numbered by lowest pore id), -1 for the other pores.
   std::vector<std::int64_t> nw_cluster;
@@ -81,13 +83,15 @@ struct DrainageEngineResult {
 /// @param[in] initial_nw    #M flags, 1 for an interior pore that holds the
 ///                          non-wetting phase at the start (nullptr: none, the
 ///                          primary drainage); flags of other pores are ignored
+/// @param[in] pc_start      Pc at the start (Pa, >= 0): every threshold at or
+///                          below it is passed at once, at pc_start
 /// @param[in] tie_rtol      relative difference of entry pressures at or below
 ///                          which two thresholds are one (in [0, 1e-3))
 /// @throws std::invalid_argument on ids out of range, NaN or negative Pe, bad roles,
-///         tie_rtol out of range.
+///         pc_start or tie_rtol out of range.
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, std::int64_t n_pores,
-                              double tie_rtol);
+                              double pc_start, double tie_rtol);
 
 }  // namespace tetrapore

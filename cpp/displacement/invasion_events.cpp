@@ -106,9 +106,9 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
 
 template <class I>
 std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
-                                     const std::vector<std::int64_t>& cluster) {
+                                     const std::vector<std::int64_t>& cluster, double start) {
   std::vector<double> pc(ev.count(), std::numeric_limits<double>::infinity());
-  double running = 0.0;
+  double running = start;
   for (std::size_t e = 0; e < ev.count(); ++e) {
     bool happens = false;
     for (I k = ev.start[e]; k < ev.start[e + 1] && !happens; ++k)
@@ -130,9 +130,9 @@ template InvasionEvents<std::int64_t> invasion_events(const ThresholdGraph<std::
                                                       const std::uint8_t*);
 template std::vector<double> running_event_pc(const ThresholdGraph<std::int32_t>&,
                                               const InvasionEvents<std::int32_t>&,
-                                              const std::vector<std::int64_t>&);
+                                              const std::vector<std::int64_t>&, double);
 template std::vector<double> running_event_pc(const ThresholdGraph<std::int64_t>&,
                                               const InvasionEvents<std::int64_t>&,
-                                              const std::vector<std::int64_t>&);
+                                              const std::vector<std::int64_t>&, double);
 
 }  // namespace tetrapore

@@ -34,10 +34,10 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
                                   const std::vector<I>& sources, const std::uint8_t* joins);
 
 /// Pressure of each event that happens (one of its pores has cluster -1,
-/// i.e. is not trapped): the running maximum of the pressures of the levels
-/// of the events that happen up to it; +inf for the others (Pa).
+/// i.e. is not trapped): the running maximum, from `start`, of the pressures
+/// of the levels of the events that happen up to it; +inf for the others (Pa).
 template <class I>
 std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
-                                     const std::vector<std::int64_t>& cluster);
+                                     const std::vector<std::int64_t>& cluster, double start);
 
 }  // namespace tetrapore

@@ -11,17 +11,8 @@ import numpy as np
 from tetrapore import _core
 from tetrapore._validation import as_float_array, contact_angle, positive_number
 from tetrapore.displacement.boundary import BoundaryConditions
-from tetrapore.displacement.result import (
-    EXCLUDED,
-    INVADED,
-    NW_RESERVOIR,
-    TRAPPED,
-    W_RESERVOIR,
-    WETTING,
-    DrainageResult,
-    TrappedClusters,
-    _frozen,
-)
+from tetrapore.displacement.phases import Phase
+from tetrapore.displacement.result import DrainageResult, TrappedClusters, _frozen
 
 #: Default relative tolerance of equal thresholds (see `drainage`, docs/model.md).
 TIE_RTOL = 1e-9
@@ -40,9 +31,11 @@ def drainage(
     axis=None,
     inlet: str | None = None,
     boundary: BoundaryConditions | None = None,
+    initial=None,
+    pc_start: float = 0.0,
     tie_rtol: float = TIE_RTOL,
 ) -> DrainageResult:
-    """Primary drainage of a wetting-saturated pore network, with trapping.
+    """Drainage of a pore network with trapping: primary, or from any state.
 
     The non-wetting phase enters from the pores touching the inlet wall (the
     top, z = zmax, by default), the wetting phase leaves through the pores
@@ -57,6 +50,12 @@ def drainage(
     after every event. The answer does not depend on how pores, throats or
     spheres are numbered, nor on the length unit. The cost is O(N log N) in
     the number of pores N.
+
+    From an initial state (secondary drainage, scanning loops): non-wetting
+    pores linked to the inlet through non-wetting pores are where the front
+    starts; a non-wetting cluster cut off from the inlet keeps its volume and
+    waits until the advancing phase drains a neighbouring pore, then joins it
+    at once; wetting pores cut off from the outlet are trapped from the start.
 
     Parameters
     ----------
@@ -94,6 +93,21 @@ def drainage(
         the top). A pore touching both inlet and outlet walls is an inlet
         (non-wetting reservoir) pore; the reservoirs then meet from the start
         and the breakthrough pressure is 0.
+    initial : (M,) array_like of Phase codes, or a result, optional
+        The phase of every pore at the start (default: all interior pores
+        wetting, a primary drainage). An array of `tetrapore.displacement.Phase`
+        codes (wetting codes: WETTING, TRAPPED_WETTING, W_RESERVOIR;
+        non-wetting: NON_WETTING, TRAPPED_NON_WETTING, NW_RESERVOIR), or a
+        result whose final ``state`` is the start (its trapped clusters then
+        keep their trapping Pc). Only the phase of the pores that take part
+        is read: reservoir and excluded pores follow the boundary
+        conditions, and which clusters are cut off is found again from the
+        connectivity. Clusters already cut off have ``pc_trap`` NaN when an
+        array gives the start (their history is not known).
+    pc_start : float
+        Capillary pressure at the start, Pa (>= 0; default 0). Every
+        threshold at or below it is passed at once, at `pc_start` (a
+        drainage that starts from a reversal point of a cycle).
     tie_rtol : float
         Relative tolerance of equal thresholds, in [0, 1e-3). The sorted
         entry pressures split into levels wherever two neighbours differ by
@@ -110,8 +124,9 @@ def drainage(
     Notes
     -----
     A throat with infinite entry pressure is closed: it conducts neither
-    phase. Pores of the wetting graph never linked to the wetting reservoir
-    (enclosed by closed throats, say) are reported as trapped at Pc = 0.
+    phase. In a primary drainage, pores of the wetting graph never linked to
+    the wetting reservoir (enclosed by closed throats, say) are reported as
+    trapped at Pc = 0.
     """
     t0 = time.perf_counter()
     sigma = positive_number(sigma, "sigma (N/m)")
@@ -123,20 +138,38 @@ def drainage(
     win = _check_window(window)
     role = bc.roles()
     counted, weight = _counted(bc, volume, centroid, win)
+    start = _initial(initial, bc, m)
+    pc_start = positive_number(pc_start, "pc_start (Pa)", allow_zero=True)
     entry = _entry_pressures(network, sigma, theta, nt)
     t1 = time.perf_counter()
 
-    out = _core.drainage(throats, entry, role, None, tie_rtol)
-    inv_pc, order, cluster, cluster_pc = (
-        out[k] for k in ("invasion_pc", "order", "cluster", "cluster_pc")
+    nw0 = start.nw if start.nw.any() else None
+    out = _core.drainage(
+        throats, entry, role, None if nw0 is None else nw0.view(np.uint8), pc_start, tie_rtol
+    )
+    inv_pc, order, cluster, nw_cluster = (
+        out[k] for k in ("invasion_pc", "order", "cluster", "nw_cluster")
     )
     breakthrough = out["breakthrough_pc"]
     t2 = time.perf_counter()
     if bc.reservoirs_meet:
-        breakthrough = 0.0
-    pc, sw, residual = _curve(mode, pressures, steps, inv_pc, order, weight)
-    state = _states(role, order, cluster)
+        breakthrough = pc_start
+    # Only wetting pores drain: the reconnected non-wetting ones weigh nothing.
+    drain_weight = np.where(start.nw, 0.0, weight)
+    pc, sw, residual = _curve(
+        mode, pressures, steps, inv_pc, order, drain_weight, float(weight[start.nw].sum()),
+        pc_start,
+    )
+    cluster_pc = out["cluster_pc"].copy()
+    at_start = out["cluster_at_start"].astype(bool)
+    if initial is not None:  # cut off before this drainage: the history decides
+        cluster_pc[at_start] = _carried(cluster, at_start, start.pc_trap_w)[at_start]
     trapped = _clusters(cluster, cluster_pc, volume, weight)
+    nw_pc = _carried(nw_cluster, np.ones(out["n_nw_clusters"], bool), start.pc_trap_nw)
+    trapped_nw = _clusters(nw_cluster, nw_pc, volume, weight)
+    cut_off_nw = start.nw & (np.isfinite(inv_pc) | (nw_cluster >= 0))
+    state0 = _initial_states(role, start.nw, cluster, at_start, cut_off_nw)
+    state = _final_states(state0, order, cluster, nw_cluster)
     dbar = float(network.mean_diameter)
     t3 = time.perf_counter()
     return DrainageResult(
@@ -151,6 +184,9 @@ def drainage(
         counted=_frozen(counted),
         pore_volume=_frozen(volume),
         trapped=trapped,
+        trapped_nw=trapped_nw,
+        initial_state=_frozen(state0),
+        pc_start=pc_start,
         sigma=sigma,
         theta=theta,
         mean_diameter=dbar,
@@ -221,8 +257,13 @@ def _entry_pressures(network, sigma, theta, nt):
     return np.ascontiguousarray(entry)
 
 
-def _curve(mode, pressures, steps, inv_pc, order, weight):
-    """(Pc, Sw, residual Sw) of the drainage from the engine's invasion order."""
+def _curve(mode, pressures, steps, inv_pc, order, weight, nw_volume, pc_start):
+    """(Pc, Sw, residual Sw) of the drainage from the engine's invasion order.
+
+    `weight`: counted volume of each pore that is wetting at the start (0 for
+    the others); `nw_volume`: the counted volume that is non-wetting at the
+    start (m^3).
+    """
     # Wetting volume left after each invasion of the order, as tail sums of
     # non-negative terms: monotone and within [0, 1] without any clipping.
     drained_w = weight[order]
@@ -230,7 +271,7 @@ def _curve(mode, pressures, steps, inv_pc, order, weight):
     tail = np.zeros(order.shape[0] + 1)
     tail[:-1] = np.cumsum(drained_w[::-1])[::-1]
     remaining = never + tail
-    total = remaining[0]
+    total = remaining[0] + nw_volume
     pcs = inv_pc[order]
     if mode == "continuous":
         if pcs.shape[0]:
@@ -239,25 +280,101 @@ def _curve(mode, pressures, steps, inv_pc, order, weight):
             ends = np.zeros(0, dtype=np.int64)
         pc = pcs[ends - 1]
         sw = remaining[ends] / total
-        if pc.shape[0] == 0 or pc[0] > 0:
-            pc = np.concatenate(([0.0], pc))
-            sw = np.concatenate(([1.0], sw))
+        if pc.shape[0] == 0 or pc[0] > pc_start:
+            pc = np.concatenate(([pc_start], pc))
+            sw = np.concatenate(([remaining[0] / total], sw))
     else:
         if pressures is None:
-            end = float(pcs[-1]) if pcs.shape[0] else 0.0
-            pressures = np.linspace(0.0, end, steps + 1)
+            end = float(pcs[-1]) if pcs.shape[0] else pc_start
+            pressures = np.linspace(pc_start, max(end, pc_start), steps + 1)
         pc = np.asarray(pressures, dtype=np.float64)
         sw = remaining[np.searchsorted(pcs, pc, side="right")] / total
     return pc, sw, float(remaining[-1] / total)
 
 
-def _states(role, order, cluster):
-    # Only interior pores are ever invaded (exactly the pores of `order`) or
-    # trapped, so the state is the role's, then those two overrides.
-    state = np.array([WETTING, NW_RESERVOIR, W_RESERVOIR, EXCLUDED], dtype=np.int8)[role]
-    state[order] = INVADED
-    state[cluster >= 0] = TRAPPED
+def _initial_states(role, nw, cluster, at_start, cut_off_nw):
+    """Phase codes at the start: the roles', the initial phases, and the
+    clusters already cut off (found again from the connectivity)."""
+    state = np.array(
+        [Phase.WETTING, Phase.NW_RESERVOIR, Phase.W_RESERVOIR, Phase.EXCLUDED], dtype=np.int8
+    )[role]
+    state[nw] = Phase.NON_WETTING
+    member = np.flatnonzero(cluster >= 0)
+    state[member[at_start[cluster[member]]]] = Phase.TRAPPED_WETTING
+    state[cut_off_nw] = Phase.TRAPPED_NON_WETTING
     return state
+
+
+def _final_states(initial, order, cluster, nw_cluster):
+    # Only interior pores ever change: drained or reconnected (exactly the
+    # pores of `order`), trapped wetting, or still cut off non-wetting.
+    state = initial.copy()
+    state[order] = Phase.NON_WETTING
+    state[cluster >= 0] = Phase.TRAPPED_WETTING
+    state[nw_cluster >= 0] = Phase.TRAPPED_NON_WETTING
+    return state
+
+
+class _Start:
+    """The initial state as the engine needs it: nw (M,) bool, interior pores
+    non-wetting at the start; pc_trap_w / pc_trap_nw (M,) the trapping Pc (Pa)
+    of each pore in a trapped cluster of the previous displacement, NaN else."""
+
+    def __init__(self, nw, pc_trap_w, pc_trap_nw):
+        self.nw, self.pc_trap_w, self.pc_trap_nw = nw, pc_trap_w, pc_trap_nw
+
+
+_NW_CODES = np.array([Phase.NON_WETTING, Phase.TRAPPED_NON_WETTING, Phase.NW_RESERVOIR])
+_W_CODES = np.array([Phase.WETTING, Phase.TRAPPED_WETTING, Phase.W_RESERVOIR])
+
+
+def _initial(initial, bc, m) -> _Start:
+    nan = np.full(m, np.nan)
+    if initial is None:
+        return _Start(np.zeros(m, bool), nan, nan)
+    pc_w, pc_nw = nan.copy(), nan.copy()
+    if hasattr(initial, "state") and hasattr(initial, "trapped"):
+        codes = np.asarray(initial.state)
+        previous = ((initial.trapped, pc_w), (getattr(initial, "trapped_nw", None), pc_nw))
+        for clusters, out in previous:
+            if clusters is not None and len(clusters):
+                cl = np.asarray(clusters.pore_cluster)
+                out[cl >= 0] = np.asarray(clusters.pc_trap)[cl[cl >= 0]]
+    else:
+        codes = np.asarray(initial)
+    if codes.shape != (m,) or codes.dtype.kind not in "iu":
+        raise ValueError(
+            f"initial must be (M,) integer phase codes for the network's {m} pores "
+            f"(or a result), got dtype {codes.dtype} and shape {codes.shape}"
+        )
+    interior = bc.interior
+    known = np.isin(codes, _NW_CODES) | np.isin(codes, _W_CODES)
+    bad = np.flatnonzero(interior & ~known)
+    if bad.size:
+        raise ValueError(
+            f"initial gives pores {bad[:8].tolist()} codes {codes[bad[:8]].tolist()}, which are no "
+            "phase (EXCLUDED, or unknown), while the boundary conditions make them take part: "
+            "give each such pore a wetting or a non-wetting code"
+        )
+    return _Start(interior & np.isin(codes, _NW_CODES), pc_w, pc_nw)
+
+
+def _carried(cluster, which, pc_trap):
+    """Per cluster (C,): the trapping Pc its pores had before, where all of them
+    had the same one; NaN otherwise, or for clusters not in `which`."""
+    nc = which.shape[0]
+    out = np.full(nc, np.nan)
+    if nc == 0:
+        return out
+    member = cluster >= 0
+    cl, v = cluster[member], pc_trap[member]
+    lo = np.full(nc, np.inf)
+    hi = np.full(nc, -np.inf)
+    np.minimum.at(lo, cl, np.where(np.isnan(v), -np.inf, v))
+    np.maximum.at(hi, cl, np.where(np.isnan(v), np.inf, v))
+    same = which & (lo == hi) & np.isfinite(lo)
+    out[same] = lo[same]
+    return out
 
 
 def _clusters(cluster, cluster_pc, volume, weight):

@@ -10,12 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tetrapore.displacement.phases import (
-    NON_WETTING_PHASES,
-    PHASE_NAMES,
-    WETTING_PHASES,
-    Phase,
-)
+from tetrapore.displacement.phases import PHASE_NAMES, WETTING_PHASES, Phase
 
 # The state codes of `DrainageResult.state` (int8), as plain names.
 WETTING = Phase.WETTING
@@ -37,19 +32,24 @@ def _frozen(a: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class TrappedClusters:
-    """Clusters of wetting phase cut off from the wetting reservoir.
+    """Clusters of one phase cut off from that phase's reservoir.
 
-    Clusters are numbered in the order they were trapped: first those never
-    linked to the wetting reservoir (``pc_trap`` 0), then by increasing Pc
-    (clusters cut off by the same invasion in a deterministic order).
+    `DrainageResult.trapped` holds the wetting clusters, numbered in the
+    order they were trapped: first those never linked to the wetting
+    reservoir (``pc_trap`` 0 in a primary drainage, their earlier trapping
+    Pc, or NaN if unknown, in a drainage from a given state), then by
+    increasing Pc (clusters cut off by the same event in a deterministic
+    order). `DrainageResult.trapped_nw` holds the non-wetting clusters still
+    cut off at the end, numbered by their lowest pore id.
 
     Attributes
     ----------
     pore_cluster : (M,) int64 ndarray
         Cluster index of each pore, -1 for pores not trapped.
     pc_trap : (C,) float64 ndarray
-        Capillary pressure in Pa at which each cluster was cut off. The
-        wetting phase is incompressible, so the cluster's Pc stays at this value.
+        Capillary pressure in Pa at which each cluster was cut off (NaN when
+        not known). The phases are incompressible, so the cluster's Pc stays
+        at this value.
     volume : (C,) float64 ndarray
         Void volume of each cluster in m^3 (all its pores).
     counted_volume : (C,) float64 ndarray
@@ -136,6 +136,16 @@ class DrainageResult:
     pore_volume : (M,) float64 ndarray
         Void volume of each pore, m^3.
     trapped : TrappedClusters
+        Wetting clusters cut off from the wetting reservoir.
+    trapped_nw : TrappedClusters
+        Non-wetting clusters still cut off from the non-wetting reservoir at
+        the end (there are none in a primary drainage); each keeps its
+        volume, and its pressure Pw + Pc_trap.
+    initial_state : (M,) int8 ndarray
+        State of each pore at the start (`Phase` codes; the clusters already
+        cut off found from the connectivity).
+    pc_start : float
+        Capillary pressure at the start, Pa.
     sigma : float
         Interfacial tension, N/m.
     theta : float
@@ -167,6 +177,9 @@ class DrainageResult:
     counted: np.ndarray
     pore_volume: np.ndarray
     trapped: TrappedClusters
+    trapped_nw: TrappedClusters
+    initial_state: np.ndarray
+    pc_start: float
     sigma: float
     theta: float
     mean_diameter: float
@@ -179,6 +192,10 @@ class DrainageResult:
     timings: dict = field(default_factory=dict)
     network: object = field(default=None, repr=False)
     provenance: dict = field(default_factory=dict)
+
+    #: The displacement raises Pc: the non-wetting phase advances.
+    direction = "drainage"
+    rising = True
 
     @property
     def breakthrough_p_star(self) -> float:
@@ -197,9 +214,7 @@ class DrainageResult:
         pc = float(pc)
         if math.isnan(pc) or pc < 0:
             raise ValueError(f"pc must be >= 0 Pa (or inf), got {pc!r}")
-        s = self.state.copy()
-        interior = (s == WETTING) | (s == INVADED) | (s == TRAPPED)
-        s[interior] = WETTING
+        s = self.initial_state.copy()
         s[np.isfinite(self.invasion_pc) & (self.invasion_pc <= pc)] = INVADED
         cl = self.trapped.pore_cluster
         has = cl >= 0
@@ -220,7 +235,9 @@ class DrainageResult:
 
         ``pore_id``; ``state`` (codes of `STATE_NAMES`); ``invasion_pc`` (Pa,
         +inf for a pore that never drains); ``counted``; ``pore_volume``
-        (m^3); ``cluster`` (trapped cluster index, -1 for none).
+        (m^3); ``cluster`` (trapped wetting cluster index, -1 for none);
+        ``nw_cluster`` (cut-off non-wetting cluster, -1 for none);
+        ``initial_state`` (codes at the start).
         """
         return {
             "pore_id": np.arange(self.n_pores, dtype=np.int64),
@@ -229,6 +246,8 @@ class DrainageResult:
             "counted": self.counted,
             "pore_volume": self.pore_volume,
             "cluster": self.trapped.pore_cluster,
+            "nw_cluster": self.trapped_nw.pore_cluster,
+            "initial_state": self.initial_state,
         }
 
     def to_dataframe(self, *, pores: bool = False):
@@ -268,7 +287,7 @@ class DrainageResult:
             "mode": self.mode,
             "sides": self.sides,
             "inlet": self.inlet,
-            "axis": int(self.axis),
+            "axis": None if self.axis is None else int(self.axis),
             "window": None if self.window is None else [float(v) for v in self.window],
             "n_pores": int(self.n_pores),
             "n_throats": int(self.n_throats),
@@ -276,7 +295,7 @@ class DrainageResult:
             "provenance": provenance,
             "phase_codes": {str(k): v for k, v in STATE_NAMES.items()},
         }
-        t = self.trapped
+        t, tn = self.trapped, self.trapped_nw
         arrays = {
             "pc": self.pc,
             "p_star": self.p_star,
@@ -290,8 +309,21 @@ class DrainageResult:
             "cluster_volume": t.volume,
             "cluster_counted_volume": t.counted_volume,
             "cluster_n_pores": t.n_pores,
+            "initial_state": self.initial_state,
+            "nw_pore_cluster": tn.pore_cluster,
+            "nw_cluster_pc_trap": tn.pc_trap,
+            "nw_cluster_volume": tn.volume,
+            "nw_cluster_counted_volume": tn.counted_volume,
+            "nw_cluster_n_pores": tn.n_pores,
             "scalars": np.array(
-                [self.breakthrough_pc, self.residual_sw, self.sigma, self.theta, self.mean_diameter]
+                [
+                    self.breakthrough_pc,
+                    self.residual_sw,
+                    self.sigma,
+                    self.theta,
+                    self.mean_diameter,
+                    self.pc_start,
+                ]
             ),
         }
         with atomic_path(path) as tmp:
@@ -366,17 +398,22 @@ class DrainageResult:
 
         Non-wetting pores (drained and non-wetting reservoir) are at Pn;
         wetting pores linked to the wetting reservoir (and the reservoir) at
-        0; a trapped cluster at its own Pw = Pn - Pc_trap; excluded pores NaN
+        0; a trapped wetting cluster at its own Pw = Pn - Pc_trap; a cut-off
+        non-wetting cluster at its Pc_trap (NaN if unknown); excluded pores NaN
         (they take no part in the displacement). `pn` defaults to the last
         recorded Pc; `state`, the state at `pn`, is computed when not given.
         """
         pn = self._pn(pn)
         state = self.state_at(pn) if state is None else state
         p = np.full(state.shape, np.nan)
-        p[np.isin(state, NON_WETTING_PHASES)] = pn
+        p[(state == INVADED) | (state == NW_RESERVOIR)] = pn
         p[(state == WETTING) | (state == W_RESERVOIR)] = 0.0
         tr = np.flatnonzero(state == TRAPPED)
         p[tr] = self.trapped.pw(pn)[self.trapped.pore_cluster[tr]]
+        # A cut-off non-wetting cluster sits at Pc_trap above the linked
+        # wetting phase (0), whatever Pn is.
+        tn = np.flatnonzero(state == TRAPPED_NW)
+        p[tn] = self.trapped_nw.pc_trap[self.trapped_nw.pore_cluster[tn]]
         return p
 
     def pore_arrays(self, pn=None) -> dict:
@@ -455,15 +492,18 @@ class DrainageResult:
         n_counted = int(self.counted.sum())
         win = "none" if self.window is None else " ".join(f"{v:.6g}" for v in self.window)
         bt = self.breakthrough_pc
+        primary = not np.isin(self.initial_state, (INVADED, TRAPPED_NW)).any()
+        inlet = "custom boundary" if self.axis is None else f"inlet {'xyz'[self.axis]}-{self.inlet}"
         lines = [
-            f"primary drainage ({self.mode}), {self.sides} sides, "
-            f"inlet {'xyz'[self.axis]}-{self.inlet}",
+            f"{'primary' if primary else 'secondary'} drainage ({self.mode}) from "
+            f"Pc = {self.pc_start:.6g} Pa, {self.sides} sides, {inlet}",
             f"  network: {self.n_pores} pores, {self.n_throats} throats, "
             f"{n_counted} counted (window: {win} m)",
             f"  sigma = {self.sigma:.6g} N/m, theta = {math.degrees(self.theta):.6g} deg, "
             f"Dbar = {self.mean_diameter:.6g} m",
             f"  breakthrough: Pc = {bt:.6g} Pa (P* = {self.breakthrough_p_star:.6g})",
-            f"  residual Sw = {self.residual_sw:.6g}, {len(self.trapped)} trapped clusters",
+            f"  residual Sw = {self.residual_sw:.6g}, {len(self.trapped)} trapped wetting "
+            f"clusters, {len(self.trapped_nw)} cut-off non-wetting clusters",
             f"  curve: {self.pc.shape[0]} points",
         ]
         return "\n".join(lines)
@@ -477,10 +517,11 @@ class DrainageResult:
 
 
 _FORMAT = "tetrapore.DrainageResult"
-_VERSION = 1
+_VERSION = 2  # 2: initial state, cut-off non-wetting clusters, pc_start
 _FLOAT, _INT, _BOOL, _CODE = "f", "i", "b", "state"
 
-# Array name -> (kind, length key): "M" per pore, "K" per curve point, "C" per cluster.
+# Array name -> (kind, length key): "M" per pore, "K" per curve point, "C" per
+# wetting cluster, "N" per non-wetting cluster.
 _ARRAYS = {
     "pc": (_FLOAT, "K"),
     "p_star": (_FLOAT, "K"),
@@ -494,6 +535,12 @@ _ARRAYS = {
     "cluster_volume": (_FLOAT, "C"),
     "cluster_counted_volume": (_FLOAT, "C"),
     "cluster_n_pores": (_INT, "C"),
+    "initial_state": (_CODE, "M"),
+    "nw_pore_cluster": (_INT, "M"),
+    "nw_cluster_pc_trap": (_FLOAT, "N"),
+    "nw_cluster_volume": (_FLOAT, "N"),
+    "nw_cluster_counted_volume": (_FLOAT, "N"),
+    "nw_cluster_n_pores": (_INT, "N"),
 }
 
 
@@ -507,7 +554,12 @@ def _from_arrays(data: dict, path) -> DrainageResult:
     missing = sorted((set(_ARRAYS) | {"scalars"}) - set(data))
     if missing:
         raise bad(f"arrays {', '.join(missing)} are missing")
-    lengths = {"M": meta["n_pores"], "K": len(data["pc"]), "C": len(data["cluster_pc_trap"])}
+    lengths = {
+        "M": meta["n_pores"],
+        "K": len(data["pc"]),
+        "C": len(data["cluster_pc_trap"]),
+        "N": len(data["nw_cluster_pc_trap"]),
+    }
     out = {}
     for name, (kind, length) in _ARRAYS.items():
         a = data[name]
@@ -524,27 +576,37 @@ def _from_arrays(data: dict, path) -> DrainageResult:
         ):
             raise bad(f"array {name} must hold int8 codes 0..{len(STATE_NAMES) - 1}")
         out[name] = _frozen(a)
-    nc = lengths["C"]
+    for name, key in (("pore_cluster", "C"), ("nw_pore_cluster", "N")):
+        n, cl = lengths[key], out[name]
+        if cl.min(initial=0) < -1 or cl.max(initial=-1) >= n:
+            raise bad(f"{name} has ids outside [-1, {n})")
     cl = out["pore_cluster"]
-    if cl.min(initial=0) < -1 or cl.max(initial=-1) >= nc:
-        raise bad(f"pore_cluster has ids outside [-1, {nc})")
     if np.isnan(out["invasion_pc"]).any() or (out["invasion_pc"] < 0).any():
         raise bad("invasion_pc has NaN or negative values")
     sw = out["sw"]
     if len(sw) == 0 or not (np.isfinite(sw).all() and sw.min() >= 0 and sw.max() <= 1):
         raise bad("the curve's sw is empty or outside [0, 1]")
     scalars = data["scalars"]
-    if scalars.shape != (5,) or scalars.dtype != np.float64:
-        raise bad(f"array scalars has shape {scalars.shape}, expected (5,) float64")
-    breakthrough, residual, sigma, theta, dbar = (float(v) for v in scalars)
-    if not (sigma > 0 and dbar > 0 and 0 <= residual <= 1 and breakthrough >= 0):
-        raise bad("sigma, mean diameter, residual Sw or breakthrough out of range")
+    if scalars.shape != (6,) or scalars.dtype != np.float64:
+        raise bad(f"array scalars has shape {scalars.shape}, expected (6,) float64")
+    breakthrough, residual, sigma, theta, dbar, pc_start = (float(v) for v in scalars)
+    if not (
+        sigma > 0 and dbar > 0 and 0 <= residual <= 1 and breakthrough >= 0 and pc_start >= 0
+    ):
+        raise bad("sigma, mean diameter, residual Sw, breakthrough or pc_start out of range")
     trapped = TrappedClusters(
         pore_cluster=cl,
         pc_trap=out["cluster_pc_trap"],
         volume=out["cluster_volume"],
         counted_volume=out["cluster_counted_volume"],
         n_pores=out["cluster_n_pores"],
+    )
+    trapped_nw = TrappedClusters(
+        pore_cluster=out["nw_pore_cluster"],
+        pc_trap=out["nw_cluster_pc_trap"],
+        volume=out["nw_cluster_volume"],
+        counted_volume=out["nw_cluster_counted_volume"],
+        n_pores=out["nw_cluster_n_pores"],
     )
     window = meta["window"]
     return DrainageResult(
@@ -559,6 +621,9 @@ def _from_arrays(data: dict, path) -> DrainageResult:
         counted=out["counted"],
         pore_volume=out["pore_volume"],
         trapped=trapped,
+        trapped_nw=trapped_nw,
+        initial_state=out["initial_state"],
+        pc_start=pc_start,
         sigma=sigma,
         theta=theta,
         mean_diameter=dbar,
@@ -589,9 +654,9 @@ def _read_meta(data: dict, path, bad) -> dict:
         )
     checks = {
         "mode": lambda v: v in ("continuous", "stepped"),
-        "sides": lambda v: v in ("open", "closed"),
-        "inlet": lambda v: v in ("high", "low"),
-        "axis": lambda v: v in (0, 1, 2) and not isinstance(v, bool),
+        "sides": lambda v: v in ("open", "closed", "custom"),
+        "inlet": lambda v: v in ("high", "low", None),
+        "axis": lambda v: v is None or (v in (0, 1, 2) and not isinstance(v, bool)),
         "n_pores": lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0,
         "n_throats": lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0,
         "window": lambda v: (
