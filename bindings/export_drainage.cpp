@@ -1,4 +1,4 @@
-// Bindings of the displacement kernels: drainage with trapping.
+// Bindings of the displacement kernels: drainage and imbibition with trapping.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
@@ -9,6 +9,7 @@
 #include "arrays.h"
 #include "checks.h"
 #include "displacement/drainage.h"
+#include "displacement/imbibition.h"
 
 namespace nb = nanobind;
 using namespace tetrapore_bindings;
@@ -58,6 +59,44 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   return out;
 }
 
+nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb::handle snap_obj,
+                    nb::handle role_obj, nb::handle fill_obj, nb::handle initial_nw_obj,
+                    double pc_start, double tie_rtol) {
+  constexpr const char* fn = "imbibition";
+  const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
+  const Bytes throat_open(fn, "throat_open", throat_open_obj, {-1}, "(T,)");
+  const Doubles snap(fn, "snap_pc", snap_obj, {-1}, "(T,)");
+  const Bytes role(fn, "role", role_obj, {-1}, "(M,)");
+  const Doubles fill(fn, "fill_pc", fill_obj, {-1}, "(M,)");
+  const Bytes initial_nw(fn, "initial_nw", initial_nw_obj, {-1}, "(M,)");
+  const std::int64_t nt = throat_pores.rows(), m = role.rows();
+  if (throat_open.rows() != nt || snap.rows() != nt)
+    fail(fn, "throat_open and snap_pc need one entry per throat (" + std::to_string(nt) +
+                 "), got " + std::to_string(throat_open.rows()) + " and " +
+                 std::to_string(snap.rows()));
+  if (fill.rows() != m || initial_nw.rows() != m)
+    fail(fn, "fill_pc and initial_nw need one entry per pore (" + std::to_string(m) + "), got " +
+                 std::to_string(fill.rows()) + " and " + std::to_string(initial_nw.rows()));
+  tetrapore::ImbibitionEngineResult r;
+  try {
+    nb::gil_scoped_release release;
+    r = tetrapore::imbibition(throat_pores.data(), throat_open.data(), snap.data(), nt,
+                              role.data(), fill.data(), initial_nw.data(), m, pc_start, tie_rtol);
+  } catch (const std::invalid_argument& e) {
+    fail(fn, e.what());
+  }
+  const std::size_t mm = static_cast<std::size_t>(m), n_order = r.order.size();
+  const std::size_t n_clusters = r.cluster_pc.size();
+  nb::dict out;
+  out["filling_pc"] = to_numpy(std::move(r.filling_pc), {mm});
+  out["order"] = to_numpy(std::move(r.order), {n_order});
+  out["snap_pc"] = to_numpy(std::move(r.snap_pc), {static_cast<std::size_t>(nt)});
+  out["cluster"] = to_numpy(std::move(r.cluster), {mm});
+  out["cluster_pc"] = to_numpy(std::move(r.cluster_pc), {n_clusters});
+  out["cluster_at_start"] = to_numpy(std::move(r.cluster_at_start), {n_clusters});
+  return out;
+}
+
 }  // namespace
 
 void export_drainage(nb::module_& m) {
@@ -70,4 +109,10 @@ void export_drainage(nb::module_& m) {
         "2 wetting reservoir, 3 excluded; initial_nw: 1 for an interior pore non-wetting at "
         "the start (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "
         "of each other are one threshold (see drainage.h).");
+  m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
+        nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
+        nb::arg("pc_start"), nb::arg("tie_rtol"),
+        "Imbibition with wetting films and trapping of the non-wetting phase from a given "
+        "state -> dict of filling_pc (M,), order (K,), snap_pc (T,), cluster (M,), cluster_pc "
+        "(C,), cluster_at_start (C,). Thresholds in Pa, -inf: never (see imbibition.h).");
 }

@@ -76,6 +76,23 @@ def _graph(**change):
     return tuple(args.values())
 
 
+def _imb(**change):
+    """The chain drained: throat_pores, throat_open, snap_pc, role, fill_pc, initial_nw,
+    pc_start, tie_rtol."""
+    args = {
+        "tp": np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64),
+        "open": np.ones(3, np.uint8),
+        "snap": np.array([100.0, 50.0, -np.inf]),
+        "role": np.array([1, 0, 0, 2], dtype=np.uint8),
+        "fill": np.array([0.0, 200.0, 300.0, 0.0]),
+        "nw": np.array([0, 1, 1, 0], dtype=np.uint8),
+        "pc_start": 500.0,
+        "rtol": 1e-9,
+    }
+    args.update(change)
+    return tuple(args.values())
+
+
 def _dem_args(**options):
     return (np.full(8, 1e-4), np.zeros(3), np.full(3, 1e-3), options, None)
 
@@ -284,6 +301,20 @@ CASES = {
         ("tie-rtol-big", lambda n: _graph(rtol=0.5), "tie_rtol"),
         ("role-list", lambda n: _graph(role=[1, 0, 0, 2]), "got list"),
     ],
+    "imbibition": [
+        ("throat-open-bool", lambda n: _imb(open=np.ones(3, bool)), "uint8"),
+        ("throat-open-short", lambda n: _imb(open=np.ones(2, np.uint8)), "one entry per throat"),
+        ("snap-nan", lambda n: _imb(snap=np.array([1.0, np.nan, 1.0])), r"snap_pc\[1\]"),
+        ("snap-plus-inf", lambda n: _imb(snap=np.array([1.0, np.inf, 1.0])), r"\+inf"),
+        ("fill-short", lambda n: _imb(fill=np.zeros(3)), "one entry per pore"),
+        ("fill-nan", lambda n: _imb(fill=np.array([0.0, np.nan, 0.0, 0.0])), r"fill_pc\[1\]"),
+        ("initial-flag-2", lambda n: _imb(nw=np.array([0, 2, 0, 0], np.uint8)), "0 .wetting"),
+        ("role-code", lambda n: _imb(role=np.array([1, 0, 9, 2], np.uint8)), "role code 9"),
+        ("id-out-of-range", lambda n: _imb(tp=np.array([[0, 1], [1, 2], [2, 7]])), "outside"),
+        ("pc-start-nan", lambda n: _imb(pc_start=math.nan), "pc_start"),
+        ("tie-rtol-big", lambda n: _imb(rtol=1.0), "tie_rtol"),
+        ("fill-float32", lambda n: _imb(fill=np.zeros(4, np.float32)), "float64"),
+    ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
         ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
@@ -335,6 +366,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     assert out["steps"] == 0
     out = _core.drainage(*_graph())
     assert out["breakthrough_pc"] == 3.0
+    out = _core.imbibition(*_imb())
+    np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))
 
 

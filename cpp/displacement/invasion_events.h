@@ -10,9 +10,13 @@ namespace tetrapore {
 
 /// Events of an invasion: pores[start[e] .. start[e + 1]) are the pores that
 /// event e invades, in rank order of their throats; level[e] its level.
+/// An invasion may also cut throats of the defending phase's graph (a
+/// snap-off in imbibition): throats[throat_start[e] .. throat_start[e + 1])
+/// are the ranks event e cuts; both are empty when no event cuts a throat.
 template <class I>
 struct InvasionEvents {
   std::vector<I> pores, start, level;
+  std::vector<I> throats, throat_start;
   std::size_t count() const { return level.size(); }
 };
 

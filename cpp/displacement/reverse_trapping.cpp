@@ -19,6 +19,12 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   const S snever = std::numeric_limits<S>::max();
   std::vector<S> pos(mm);
   for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
+  // cut[r]: event that cuts throat rank r out of the defending graph (snever: none).
+  const bool cuts = !ev.throats.empty();
+  std::vector<S> cut(cuts ? g.n_open : 0, snever);
+  for (std::size_t e = 0; cuts && e < n_events; ++e)
+    for (I k = ev.throat_start[e]; k < ev.throat_start[e + 1]; ++k)
+      cut[ev.throats[k]] = static_cast<S>(e);
   // Pores of the invading phase that an event merely joins (see
   // invasion_events) are not on the defending graph: they keep pos -1.
   for (std::size_t e = 0; e < n_events; ++e)
@@ -32,6 +38,11 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   std::vector<I> head(mm), tail(mm), next(mm, never);
   std::vector<std::uint8_t> linked(mm);
   std::vector<S> seen(mm, -1);  // event at which a set was last recorded
+  struct Segment {
+    I root, first, last;
+  };
+  std::vector<Segment> touched;
+  auto touched_push = [&](I r) { touched.push_back({r, head[r], tail[r]}); };
   for (std::size_t p = 0; p < mm; ++p) {
     parent[p] = head[p] = tail[p] = static_cast<I>(p);
     linked[p] = reservoir[p];
@@ -66,9 +77,16 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     }
   };
   auto for_defending_after = [&](I p, S e, auto&& f) {
-    g.for_each_throat(p, [&](I, I q) {
-      if (pos[q] > e) f(q);
+    g.for_each_throat(p, [&](I r, I q) {
+      if (pos[q] > e && (!cuts || cut[r] > e)) f(q);
     });
+  };
+  auto record = [&](I q, S e) {
+    const I r = find(q);
+    if (!linked[r] && seen[r] != e) {
+      seen[r] = e;
+      touched_push(r);
+    }
   };
 
   for (std::size_t p = 0; p < mm; ++p)
@@ -76,30 +94,38 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
       for_defending_after(static_cast<I>(p), snever - 1, [&](I q) {
         if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
       });
-  struct Segment {
-    I root, first, last;
-  };
-  std::vector<Segment> touched;
   for (std::size_t k = n_events; k-- > 0;) {
     const S e = static_cast<S>(k);
     const I k0 = ev.start[k], k1 = ev.start[k + 1];
     // The defending clusters around the event without a link, before undoing it.
     touched.clear();
+    // Sets of the defending phase right after the event that touched its
+    // elements right before it (through throats it had not yet cut).
     for (I i = k0; i < k1; ++i) {
-      if (pos[ev.pores[i]] != e) continue;  // joined, not invaded
-      for_defending_after(ev.pores[i], e, [&](I q) {
-        const I r = find(q);
-        if (!linked[r] && seen[r] != e) {
-          seen[r] = e;
-          touched.push_back({r, head[r], tail[r]});
-        }
+      const I p = ev.pores[i];
+      if (pos[p] != e) continue;  // joined, not invaded
+      g.for_each_throat(p, [&](I r, I q) {
+        if (pos[q] > e && (!cuts || cut[r] >= e)) record(q, e);
       });
+    }
+    const I t0 = cuts ? ev.throat_start[k] : 0, t1 = cuts ? ev.throat_start[k + 1] : 0;
+    for (I i = t0; i < t1; ++i) {
+      const I r = ev.throats[i];
+      for (const I x : {g.ends[2 * static_cast<std::size_t>(r)],
+                        g.ends[2 * static_cast<std::size_t>(r) + 1]})
+        if (pos[x] > e) record(x, e);
     }
     // Undo the event: its pores defend again, joined to each other and to
     // their defending neighbours.
     for (I i = k0; i < k1; ++i)
       if (pos[ev.pores[i]] == e)
         for_defending_after(ev.pores[i], e - 1, [&](I q) { unite(ev.pores[i], q); });
+    for (I i = t0; i < t1; ++i) {  // the cut throats join their ends again
+      const I r = ev.throats[i];
+      const I a = g.ends[2 * static_cast<std::size_t>(r)];
+      const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
+      if (pos[a] >= e && pos[b] >= e) unite(a, b);
+    }
     for (const Segment& s : touched)
       if (linked[find(s.root)]) trap(s.first, s.last, e);
   }

@@ -24,7 +24,8 @@ struct Trapping {
 /// event order finds, for every defending cluster, the event at which it lost
 /// its last link: before event e is undone the sets are the defending
 /// clusters right after it, and a set without a link that undoing e joins to
-/// one was cut off by e. A trapped pore cannot be the source of an invasion
+/// one was cut off by e. An event removes pores from the defending graph
+/// (invades them) and may cut throats of it (snap-off). A trapped pore cannot be the source of an invasion
 /// of an untrapped pore, so the invasion events restricted to untrapped
 /// pores are those of the invasion with trapping. O((M + T) alpha(M)).
 /// @param[in] g          the ranked graph the events were computed on

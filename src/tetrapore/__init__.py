@@ -14,7 +14,13 @@ code (the fronts that take angles say which unit they accept).
 """
 
 from tetrapore.case import Case, CaseError
-from tetrapore.displacement import BoundaryConditions, DrainageResult, TrappedClusters, drainage
+from tetrapore.displacement import (
+    BoundaryConditions,
+    DrainageResult,
+    Phase,
+    TrappedClusters,
+    drainage,
+)
 from tetrapore.ensembles import EnsembleResult, ensemble
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
@@ -42,6 +48,7 @@ __all__ = [
     "Packing",
     "PackingError",
     "PackingWarning",
+    "Phase",
     "PoreNetwork",
     "TrappedClusters",
     "UnreachablePorosityError",

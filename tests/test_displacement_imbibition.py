@@ -1,0 +1,168 @@
+"""The imbibition engine against a literal simulation.
+
+The reference below applies one event at a time as Pc falls and redoes a
+breadth-first search for the non-wetting pores linked to the non-wetting
+reservoir after every event: the definition of imbibition.h taken word for
+word, O(N^2). An event: the highest threshold level among the pores and
+throats that can still fill or snap off (linked non-wetting pores; throats
+between two linked non-wetting pores); all its members at once.
+"""
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from test_displacement_bruteforce import EXC, INT, NW, TIE_RTOL, random_network, roles
+from tetrapore import _core
+
+
+def levels_down(values, pc_start, rtol=TIE_RTOL):
+    """Level index and level pressure of each value (sorted downwards): one
+    level for every value >= pc_start (at pc_start), then splits wherever
+    neighbours differ by more than rtol of the larger magnitude; a level's
+    pressure is its smallest member."""
+    order = np.argsort(-values, kind="stable")
+    level = np.empty(values.shape[0], dtype=np.int64)
+    pressure = []
+    prev = None
+    for i in order:
+        v = values[i]
+        if prev is None:
+            pressure.append(pc_start if v >= pc_start else v)
+        elif v >= pc_start:
+            pass
+        elif prev >= pc_start or prev - v > rtol * max(abs(prev), abs(v)):
+            pressure.append(v)
+        else:
+            pressure[-1] = v
+        level[i] = len(pressure) - 1
+        prev = v
+    return level, np.asarray(pressure)
+
+
+def brute_imbibition(net, role, nw0, fill, snap, open_, pc_start):
+    a, b = net.throat_pores.T
+    m, nt = net.n_pores, net.n_throats
+    ok = open_ & (role[a] != EXC) & (role[b] != EXC)
+    nw = (role == NW) | ((role == INT) & nw0)
+    snapped = np.zeros(nt, bool)
+
+    def linked():
+        edges = ok & ~snapped & nw[a] & nw[b]
+        adj = [[] for _ in range(m)]
+        for t in np.flatnonzero(edges):
+            adj[a[t]].append(b[t])
+            adj[b[t]].append(a[t])
+        seen = role == NW
+        stack = list(np.flatnonzero(seen))
+        while stack:
+            p = stack.pop()
+            for q in adj[p]:
+                if nw[q] and not seen[q]:
+                    seen[q] = True
+                    stack.append(q)
+        return seen
+
+    link = linked()
+    pore_el = np.flatnonzero((role == INT) & link & np.isfinite(fill))
+    throat_el = np.flatnonzero(
+        ok & link[a] & link[b] & ~((role[a] == NW) & (role[b] == NW)) & np.isfinite(snap)
+    )
+    values = np.concatenate([fill[pore_el], snap[throat_el]])
+    level, level_pc = levels_down(values, pc_start)
+    pore_level = dict(zip(pore_el.tolist(), level[: len(pore_el)].tolist(), strict=True))
+    throat_level = dict(zip(throat_el.tolist(), level[len(pore_el) :].tolist(), strict=True))
+
+    filling = np.full(m, -np.inf)
+    snap_pc = np.full(nt, -np.inf)
+    trap = np.full(m, np.nan)
+    trap[(role == INT) & nw & ~link] = pc_start  # cut off at the start
+    pc = pc_start
+    while True:
+        pores = [p for p, lv in pore_level.items() if nw[p] and link[p]]
+        throats = [
+            t for t, lv in throat_level.items() if not snapped[t] and link[a[t]] and link[b[t]]
+        ]
+        lv = [pore_level[p] for p in pores] + [throat_level[t] for t in throats]
+        if not lv:
+            break
+        top = min(lv)
+        pc = min(pc, level_pc[top])
+        fills = [p for p in pores if pore_level[p] == top]
+        cuts = [t for t in throats if throat_level[t] == top]
+        nw[fills] = False
+        filling[fills] = pc
+        for t in cuts:
+            snapped[t] = True
+            if nw[a[t]] and nw[b[t]]:  # a snap-off next to a pore filled now does nothing
+                snap_pc[t] = pc
+        link = linked()
+        cut_off = (role == INT) & nw & ~link & np.isnan(trap)
+        trap[cut_off] = pc
+    return filling, snap_pc, trap
+
+
+def case(seed, ties, start="drained"):
+    net = random_network(80 + seed, ties=bool(ties))
+    role = roles(net, "open" if seed % 2 else "closed").astype(np.uint8)
+    rng = np.random.default_rng(seed)
+    if start == "drained":  # the end of a primary drainage
+        nw0 = tp.drainage(net, sides="open" if seed % 2 else "closed").state == tp.Phase.NON_WETTING
+    else:
+        nw0 = (rng.random(net.n_pores) < 0.7) & (role == INT)
+    if ties:
+        fill = rng.integers(1, 6, net.n_pores) * 100.0
+        snap = rng.integers(0, 6, net.n_throats) * 100.0
+    else:
+        fill = rng.uniform(100.0, 900.0, net.n_pores)
+        snap = rng.uniform(50.0, 700.0, net.n_throats)
+    snap[rng.random(net.n_throats) < 0.1] = -np.inf
+    fill[rng.random(net.n_pores) < 0.05] = -np.inf
+    open_ = np.isfinite(net.pe)
+    return net, role, nw0, fill, snap, open_
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("ties", [False, True])
+@pytest.mark.parametrize("start", ["drained", "random"])
+def test_imbibition_matches_bruteforce(seed, ties, start):
+    net, role, nw0, fill, snap, open_ = case(seed, ties, start)
+    pc_start = 1000.0 if seed < 3 else 450.0
+    out = _core.imbibition(
+        net.throat_pores, open_.view(np.uint8), snap, role, fill, nw0.view(np.uint8),
+        pc_start, TIE_RTOL,
+    )  # fmt: skip
+    filling, snap_pc, trap = brute_imbibition(net, role, nw0, fill, snap, open_, pc_start)
+    np.testing.assert_array_equal(out["filling_pc"], filling)
+    np.testing.assert_array_equal(out["snap_pc"], snap_pc)
+    trapped = ~np.isnan(trap)
+    cl = out["cluster"]
+    np.testing.assert_array_equal(cl >= 0, trapped)
+    np.testing.assert_array_equal(out["cluster_pc"][cl[trapped]], trap[trapped])
+    # The order lists the filled pores by falling Pc.
+    assert np.all(np.diff(out["filling_pc"][out["order"]]) <= 0)
+    # The cases have what makes the check worth doing.
+    assert trapped.sum() > 0 and np.isfinite(snap_pc).sum() > 0 and (filling > -np.inf).sum() > 5
+
+
+def test_filling_without_snap_off_traps_nothing_behind_a_linked_front():
+    # With no snap-off and every pore fillable, the non-wetting phase is cut
+    # off only where fillings surround it; a chain inlet - 1 - 2 - outlet
+    # drained whole fills from the outlet side first when its thresholds say
+    # so, and the pore next to the inlet cannot be cut off.
+    tpairs = np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64)
+    role = np.array([1, 0, 0, 2], dtype=np.uint8)
+    nw0 = np.array([0, 1, 1, 0], dtype=np.uint8)
+    out = _core.imbibition(
+        tpairs, np.ones(3, np.uint8), np.full(3, -np.inf), role, np.array([0, 200.0, 300.0, 0]),
+        nw0, 500.0, TIE_RTOL,
+    )  # fmt: skip
+    np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
+    assert (out["cluster"] == -1).all()
+    # Filling pore 1 first (higher threshold) cuts pore 2 off from the inlet.
+    out = _core.imbibition(
+        tpairs, np.ones(3, np.uint8), np.full(3, -np.inf), role, np.array([0, 300.0, 200.0, 0]),
+        nw0, 500.0, TIE_RTOL,
+    )  # fmt: skip
+    np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 300.0, -np.inf, -np.inf])
+    assert out["cluster"][2] == 0 and out["cluster_pc"][0] == 300.0
