@@ -32,6 +32,7 @@ add_library(tetrapore_core STATIC
   cpp/network/throat_geometry.cpp
   cpp/network/network_topology.cpp
   cpp/network/entry_radius.cpp
+  cpp/network/pore_filling.cpp
   cpp/displacement/threshold_graph.cpp
   cpp/displacement/invasion_events.cpp
   cpp/displacement/reverse_trapping.cpp
@@ -48,6 +49,7 @@ nanobind_add_module(_core NOMINSIZE
   bindings/export_packing.cpp
   bindings/export_network.cpp
   bindings/export_entry_radius.cpp
-  bindings/export_drainage.cpp)
+  bindings/export_drainage.cpp
+  bindings/export_pore_filling.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

@@ -17,9 +17,11 @@ from tetrapore.case import Case, CaseError
 from tetrapore.displacement import (
     BoundaryConditions,
     DrainageResult,
+    ImbibitionResult,
     Phase,
     TrappedClusters,
     drainage,
+    imbibition,
 )
 from tetrapore.ensembles import EnsembleResult, ensemble
 from tetrapore.network import PoreNetwork, entry_radius
@@ -45,6 +47,7 @@ __all__ = [
     "DrainageResult",
     "EnsembleResult",
     "GrainSizeDistribution",
+    "ImbibitionResult",
     "Packing",
     "PackingError",
     "PackingWarning",
@@ -59,6 +62,7 @@ __all__ = [
     "entry_radius",
     "fcc_packing",
     "generate_packing",
+    "imbibition",
     "read_packing",
     "simple_cubic_packing",
 ]

@@ -6,7 +6,9 @@ drains from any initial state; `result` holds what a displacement returns.
 """
 
 from tetrapore.displacement._drainage import TIE_RTOL, drainage
+from tetrapore.displacement._imbibition import imbibition
 from tetrapore.displacement.boundary import BoundaryConditions
+from tetrapore.displacement.imbibition_result import ImbibitionResult
 from tetrapore.displacement.phases import PHASE_NAMES, Phase
 from tetrapore.displacement.result import (
     EXCLUDED,
@@ -32,7 +34,9 @@ __all__ = [
     "W_RESERVOIR",
     "BoundaryConditions",
     "DrainageResult",
+    "ImbibitionResult",
     "Phase",
     "TrappedClusters",
     "drainage",
+    "imbibition",
 ]

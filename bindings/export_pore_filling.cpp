@@ -1,0 +1,60 @@
+// Bindings of the pore-body imbibition thresholds.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+
+#include <array>
+
+#include "arrays.h"
+#include "checks.h"
+#include "network/pore_filling.h"
+
+namespace nb = nanobind;
+using namespace tetrapore_bindings;
+
+namespace {
+
+nb::tuple pore_filling(nb::handle centres, nb::handle radii, nb::handle box, nb::handle cells,
+                       double theta, int threads) {
+  const char* fn = "pore_filling";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
+  require_vertices(c, s.n, "cell");
+  require_contact_angle(fn, "theta", theta);
+  require_threads(fn, threads);
+  const std::size_t m = static_cast<std::size_t>(c.rows());
+  tetrapore::PoreFilling f;
+  {
+    nb::gil_scoped_release release;
+    f = tetrapore::pore_filling(s.centres.data(), s.radii.data(), b,
+                                reinterpret_cast<const std::array<std::int64_t, 4>*>(c.data()),
+                                c.rows(), theta, threads);
+  }
+  return nb::make_tuple(to_numpy(std::move(f.r_body), {m}),
+                        to_numpy(std::move(f.ring_curvature), {m}));
+}
+
+nb::tuple ring(double Ri, double Rj, double D, double theta, double r) {
+  const char* fn = "pendular_ring";
+  for (double v : {Ri, Rj, D, r})
+    if (!(v > 0) || !std::isfinite(v))
+      fail(fn, "radii, distance and meridian radius must be finite and > 0 (m), got " + num(v));
+  require_contact_angle(fn, "theta", theta);
+  double kappa = 0, beta = 0;
+  const bool ok = tetrapore::pendular_ring(Ri, Rj, D, theta, r, &kappa, &beta);
+  return nb::make_tuple(ok, kappa, beta);
+}
+
+}  // namespace
+
+void export_pore_filling(nb::module_& m) {
+  m.def("pore_filling", &pore_filling, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
+        nb::arg("cells"), nb::arg("theta"), nb::arg("threads") = 0,
+        "(r_body (M,) m, ring_curvature (M,) 1/m) of every cell: the inscribed sphere and the "
+        "curvature Pc/sigma at which two pendular rings of the pore meet (NaN: none).");
+  m.def("pendular_ring", &ring, nb::arg("Ri"), nb::arg("Rj"), nb::arg("D"), nb::arg("theta"),
+        nb::arg("r"),
+        "(exists, curvature 1/m, beta_i rad) of the toroidal ring between two spheres at "
+        "meridian radius r (m).");
+}

@@ -1,0 +1,40 @@
+// Imbibition thresholds of the pore bodies: the inscribed sphere of a pore
+// and the capillary pressure at which the pendular rings at its contacts meet
+// (Haines, Melrose; Gladkikh and Bryant 2005 for sphere packings).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "common/box.h"
+
+namespace tetrapore {
+
+struct PoreFilling {
+  /// (M) radius (m) of the sphere tangent to the pore's four solids (its
+  /// spheres externally, its walls on the void side) whose centre lies in the
+  /// pore's region; 0 where there is none (flat cells: the caller decides).
+  std::vector<double> r_body;
+  /// (M) curvature Pc / sigma (1/m) at which, as Pc falls, two pendular rings
+  /// at contacts of the pore first meet on a sphere they share; NaN where the
+  /// pore has no two rings on one sphere (no contacts, or walls only) or
+  /// where they never meet (large contact angles).
+  std::vector<double> ring_curvature;
+};
+
+/// Pendular ring (toroidal approximation) between two spheres at distance D
+/// (radii Ri, Rj, contact angle theta), at meridian radius r: its curvature
+/// 1/r - 1/r_neck (1/m) and the half filling angle beta on sphere i (radians,
+/// from the axis i -> j to the contact line). Returns false where the
+/// meridian circle reaches the axis (no neck: the ring has no torus shape).
+bool pendular_ring(double Ri, double Rj, double D, double theta, double r, double* curvature,
+                   double* beta_i);
+
+/// The pore-body thresholds of every cell (sphere ids >= 0, wall codes < 0).
+/// Parallel over cells, results independent of the thread count. Cost O(1) a
+/// cell (a few hundred ring evaluations for the cells with contacts).
+PoreFilling pore_filling(const double* centres, const double* radii, const Box& box,
+                         const std::array<std::int64_t, 4>* cells, std::int64_t m, double theta,
+                         int threads);
+
+}  // namespace tetrapore

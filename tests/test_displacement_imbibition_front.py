@@ -1,0 +1,125 @@
+"""`tetrapore.imbibition` on real networks: closed forms and invariants of the path."""
+
+import math
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from packings import random_packing
+from tetrapore.displacement import Phase
+from tetrapore.network.pore_filling import filling_pressure, pore_body_radius
+
+
+@pytest.fixture(scope="module")
+def network():
+    packing = random_packing(500, np.random.default_rng(9), side=5e-3, overlap=1.04)
+    return tp.PoreNetwork.from_packing(packing)
+
+
+@pytest.fixture(scope="module")
+def dem_network():
+    packing = tp.generate_packing("culligan2004", 0.45, n=300, seed=4, progress=False)
+    return tp.PoreNetwork.from_packing(packing)
+
+
+def regular_tetrahedra(network):
+    """Pores whose four vertices are spheres that touch each other pairwise."""
+    v = network.pore_vertices
+    real = (v >= 0).all(axis=1)
+    c, r = network.packing.centres, network.packing.radii
+    ok = real.copy()
+    for i in range(4):
+        for j in range(i + 1, 4):
+            d = np.linalg.norm(c[v[:, i] % len(r)] - c[v[:, j] % len(r)], axis=1)
+            ok &= np.isclose(d, r[v[:, i] % len(r)] + r[v[:, j] % len(r)], rtol=1e-12)
+    return np.flatnonzero(ok)
+
+
+def test_closed_forms_of_the_regular_tetrahedral_pore():
+    # FCC: its tetrahedral pores are regular tetrahedra of four touching spheres.
+    R = 0.5e-3
+    net = tp.PoreNetwork.from_packing(tp.fcc_packing(cells=2, radius=R))
+    tet = regular_tetrahedra(net)
+    assert len(tet) >= 8
+    np.testing.assert_allclose(pore_body_radius(net)[tet], (math.sqrt(6) / 2 - 1) * R, rtol=1e-12)
+    sigma = 0.0728
+    p_in = filling_pressure(net, sigma, 0.0, "inscribed")[tet] * R / sigma
+    np.testing.assert_allclose(p_in, 2 / (math.sqrt(6) / 2 - 1), rtol=1e-12)  # 8.899
+    r1 = (1 / math.cos(math.radians(30)) - 1) * R
+    r2 = math.tan(math.radians(30)) * R - r1
+    p_rings = filling_pressure(net, sigma, 0.0, "rings")[tet] * R / sigma
+    np.testing.assert_allclose(p_rings, R / r1 - R / r2, rtol=1e-9)  # 4.098
+    np.testing.assert_allclose(p_rings, 4.098, atol=5e-4)
+    p_yade = filling_pressure(net, sigma, 0.0, "yade")[tet] * R / sigma
+    np.testing.assert_allclose(p_yade, 1 / (math.sqrt(6) / 2 - 1), rtol=1e-12)
+
+
+def test_rings_meet_later_with_a_larger_contact_angle():
+    R = 0.5e-3
+    net = tp.PoreNetwork.from_packing(tp.fcc_packing(cells=2, radius=R))
+    tet = regular_tetrahedra(net)
+    p = [filling_pressure(net, 0.0728, math.radians(t), "rings")[tet[0]] for t in (0, 20, 40)]
+    assert p[0] > p[1] > p[2] > 0
+
+
+def test_imbibition_from_the_wetting_state_changes_nothing(network):
+    wet = np.zeros(network.n_pores, np.int8)
+    res = tp.imbibition(network, wet, pc_start=500.0, snap_off=False)
+    assert not np.isfinite(res.filling_pc).any() and len(res.trapped_nw) == 0
+    np.testing.assert_array_equal(res.sw, [1.0])
+    np.testing.assert_array_equal(res.state, res.initial_state)
+
+
+@pytest.mark.parametrize("criterion", ["rings", "inscribed", "yade"])
+def test_main_imbibition_after_primary_drainage(dem_network, criterion):
+    net = dem_network
+    drained = tp.drainage(net)
+    res = tp.imbibition(net, drained, criterion=criterion, snap_off=False, pressures=None)
+    # Sw never decreases as Pc falls, stays in [0, 1], starts where drainage ended.
+    assert np.all(np.diff(res.sw) >= -1e-15) and res.sw.min() >= 0 and res.sw.max() <= 1
+    assert res.sw[0] == pytest.approx(drained.residual_sw, abs=1e-12)
+    assert np.all(np.diff(res.pc) < 0)
+    # A cut-off non-wetting pore never fills; a filled pore was non-wetting.
+    trapped = res.state == Phase.TRAPPED_NON_WETTING
+    assert not np.isfinite(res.filling_pc[trapped]).any()
+    filled = np.isfinite(res.filling_pc)
+    assert (drained.state[filled] == Phase.NON_WETTING).all()
+    # Pores fill at their own threshold or below it (never above), the running minimum.
+    fill = filling_pressure(net, 0.0728, 0.0, criterion)
+    assert np.all(res.filling_pc[filled] <= fill[filled] * (1 + 1e-12))
+    # The residual non-wetting saturation is what the states say.
+    w = np.where(res.counted, net.pore_void_volume, 0.0)
+    nw = np.isin(res.state, (Phase.NON_WETTING, Phase.TRAPPED_NON_WETTING))
+    assert res.residual_nw == pytest.approx(w[nw].sum() / w.sum(), abs=1e-12)
+    assert res.sw[-1] == pytest.approx(1 - res.residual_nw, abs=1e-12)
+    # Stepped at every distinct filling Pc equals continuous, state by state.
+    levels = np.unique(res.filling_pc[filled])[::-1]
+    stepped = tp.imbibition(net, drained, criterion=criterion, snap_off=False, pressures=levels)
+    for k in range(0, len(levels), max(1, len(levels) // 20)):
+        np.testing.assert_array_equal(stepped.state_at(levels[k]), res.state_at(levels[k]))
+    np.testing.assert_allclose(stepped.sw, res.sw[1:] if res.pc[0] > levels[0] else res.sw)
+
+
+def test_drainage_after_imbibition_keeps_the_cut_off_clusters(dem_network):
+    net = dem_network
+    drained = tp.drainage(net)
+    imbibed = tp.imbibition(net, drained, snap_off=False)
+    again = tp.drainage(net, initial=imbibed, pc_start=float(imbibed.pc[-1]))
+    # Non-wetting phase cut off at the end of imbibition is non-wetting after it:
+    # still cut off, or met again by the advancing phase; never drained.
+    cut = imbibed.state == Phase.TRAPPED_NON_WETTING
+    assert np.isin(again.state[cut], (Phase.TRAPPED_NON_WETTING, Phase.NON_WETTING)).all()
+    assert (again.initial_state[cut] == Phase.TRAPPED_NON_WETTING).all()
+    assert again.sw[0] == pytest.approx(imbibed.sw[-1], abs=1e-12)
+    assert np.all(np.diff(again.sw) <= 1e-15)
+
+
+def test_bad_imbibition_calls(network):
+    wet = np.zeros(network.n_pores, np.int8)
+    with pytest.raises(ValueError, match="pc_start"):
+        tp.imbibition(network, wet)
+    with pytest.raises(ValueError, match="criterion"):
+        tp.imbibition(network, wet, pc_start=1.0, criterion="nope", snap_off=False)
+    with pytest.raises(ValueError, match="decrease"):
+        tp.imbibition(network, wet, pc_start=10.0, pressures=[1.0, 2.0], snap_off=False)
