@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from largest_empty_circle import largest_empty_circle
 from tetrapore import _core
 from tetrapore.network.entry_radius import ThroatEntry, entry_radius
 
@@ -275,10 +276,13 @@ def test_bounds_hold(random_case):
     _, _, out = random_case
     r, lo, hi, st = out["r_entry"], out["r_min"], out["r_inscribed"], out["status"]
     assert np.all(r <= hi * (1 + 1e-12))
-    ok = st != 3
+    ok = ~np.isin(st, (3, 5))
     assert np.all(r[ok] >= lo[ok] * (1 - 1e-12))
-    # status 3 is the documented case r_min > upper bound: r_c = min(r_min, r_inscribed).
-    assert np.all(r[~ok] == np.minimum(lo[~ok], hi[~ok])) or not np.any(~ok)
+    # status 3 is the documented case r_min > upper bound: r_c = min(r_min, r_inscribed);
+    # status 5 (void in parts): the easiest part's largest empty circle.
+    three, five = st == 3, st == 5
+    assert np.all(r[three] == np.minimum(lo[three], hi[three]))
+    assert np.all(r[five] == hi[five])
     assert set(np.unique(st)) >= {0, 1}
     closed = st == 4
     assert np.all(out["void_area"][closed] == 0) and np.all(r[closed] == 0)
@@ -381,10 +385,19 @@ def test_pressure_continuous_and_monotone_as_a_gap_opens(deg):
     sec = sections_from_circles(centres, np.ones((gaps.size, 3)))
     out = _core.entry_radii(sec, np.full(gaps.size, np.radians(deg)), 1, True)
     pe = 1.0 / out["r_entry"]
-    assert np.all(np.diff(pe) <= 1e-12)  # monotone: a wider gap is entered more easily
-    # Continuous: no jump, in particular where the clamp to r_min takes over.
-    assert np.max(np.abs(np.diff(out["r_entry"]))) < 2.0 * (gaps[1] - gaps[0])
     st = out["status"]
+    # Monotone while the gap governs: a wider gap is entered more easily. Once half the
+    # gap reaches the largest empty circle (status 3) circle 2, sinking into the gap,
+    # narrows the opening: r_c is that circle, which shrinks, until circle 2 crosses
+    # the edge between 0 and 1 and splits the void (status 5).
+    gap_rule = np.isin(st, (0, 1))
+    n_gap = int(np.argmin(gap_rule))
+    assert np.all(gap_rule[:n_gap]) and not np.any(gap_rule[n_gap:])
+    assert np.all(np.diff(pe[:n_gap]) <= 1e-12)
+    assert np.all(out["r_entry"][n_gap:] == out["r_inscribed"][n_gap:])
+    assert np.all(np.isin(st[n_gap:], (3, 5))) and st[-1] == 5
+    # Continuous: no jump, where the clamp to r_min takes over, at status 3 and at the split.
+    assert np.max(np.abs(np.diff(out["r_entry"]))) < 2.0 * (gaps[1] - gaps[0])
     assert st[0] == 0 and 1 in st
     k = int(np.argmax(st == 1))
     # At the switch the root meets r_min (which rises by half a gap step a step).
@@ -512,8 +525,22 @@ def test_kernel_reproduces_stored_reference_results():
     """
     ref = np.load(Path(__file__).parent / "data" / "entry_radius_reference.npz")
     out = _core.entry_radii(ref["sections"], ref["theta"], 1, True)
-    assert np.array_equal(out["status"], ref["status"])
     assert set(np.unique(ref["status"])) == {0, 1, 2, 3, 4}
+    # The reference kernel's upper bound was the circle tangent to the three solids even
+    # where that circle leaves the polygon or is not the largest: in those sections (wide
+    # gaps, 171 of 3000) the largest empty circle is smaller and checked against brute force.
+    same_bound = np.abs(out["r_inscribed"] - ref["r_inscribed"]) <= 1e-10 * ref["r_inscribed"]
+    moved = np.nonzero(~same_bound)[0]
+    assert len(moved) < 0.06 * len(same_bound)
+    for k in moved[::4]:
+        lec = largest_empty_circle(ref["sections"][k])
+        assert abs(out["r_inscribed"][k] - lec) <= 1e-9 * lec
+        assert ref["r_inscribed"][k] > lec * (1 + 1e-6)
+    assert np.all(out["r_entry"][moved] <= out["r_inscribed"][moved])
+    assert np.all(np.isin(ref["status"][moved], (1, 2, 3)))
+    out = {name: value[same_bound] for name, value in out.items()}
+    ref = {name: ref[name][same_bound] for name in ref.files if name != "sections"}
+    assert np.array_equal(out["status"], ref["status"])
     for name in ("r_entry", "r_inscribed", "void_area"):
         np.testing.assert_allclose(out[name], ref[name], rtol=1e-10, atol=0, err_msg=name)
     # A_n and the lengths: conditioned to sqrt(machine epsilon) at r_min (see above).

@@ -388,96 +388,203 @@ Eval evaluate(const Section& s, double r) {
   return {0.5 * a2, lnw, lns, valid};
 }
 
-/// Smallest r (normalised) at which the meniscus of pair k exists.
-double pair_r_min(const Section& s, int k) {
-  const int i = k, j = (k + 1) % 3;
-  double a, b, c0;  // a r^2 + 2 b r + c0 = 0 with c0 < 0, a >= 0
-  if (s.kind[k] == kCC) {
-    const double D = s.D[k];
-    if (D <= s.R[i] + s.R[j]) return 0;
-    // d_i + d_j = D, squared twice.
-    const double kk = (s.R[j] - s.R[i]) * s.ct / D;
-    const double e0 = (D * D + s.R[j] * s.R[j] - s.R[i] * s.R[i]) / (2 * D);
-    a = 1 - kk * kk;
-    b = s.R[j] * s.ct - e0 * kk;
-    c0 = s.R[j] * s.R[j] - e0 * e0;
-  } else if (s.kind[k] == kLL) {
-    return 0;
-  } else {
-    const double R = s.R[s.kind[k] == kCL ? i : j], h = s.hgt[k];
-    if (h <= R) return 0;
-    // d = h - r cos(theta), squared.
-    a = s.st * s.st;
-    b = s.ct * (R + h);
-    c0 = R * R - h * h;
-  }
+/// Smallest radius at which a meniscus bridges two circles of radii r1, r2
+/// whose centres are `dist` apart (all in metres); 0 when they touch or
+/// overlap. Symmetric in the circles by construction (the smaller radius goes
+/// first), so every facet around one pair of spheres, given the pair's own
+/// centre distance, gets the same bits.
+double circle_gap_radius(double r1, double r2, double dist, double ct) {
+  const double ri = std::min(r1, r2), rj = std::max(r1, r2), D = dist;
+  if (!(D > ri + rj)) return 0;
+  // d_i + d_j = D with d = sqrt(R^2 + r^2 + 2 R r cos theta), squared twice:
+  // a r^2 + 2 b r + c0 = 0 with c0 < 0, a >= 0.
+  const double kk = (rj - ri) * ct / D;
+  const double e0 = (D * D + rj * rj - ri * ri) / (2 * D);
+  const double a = 1 - kk * kk, b = rj * ct - e0 * kk, c0 = rj * rj - e0 * e0;
   const double disc = std::sqrt(std::max(0.0, b * b - a * c0));
   return b >= 0 ? -c0 / (b + disc) : (-b + disc) / a;
 }
 
-bool inside_polygon(const Section& s, V x) {
-  for (int k = 0; k < s.nv; ++k) {
-    const V a = s.poly[k], b = s.poly[(k + 1) % s.nv];
-    if (cross(b - a, x - a) < -1e-12) return false;
-  }
-  return true;
+/// The same for a circle of radius R whose centre lies h above a wall line (m).
+double wall_gap_radius(double R, double h, double ct, double st) {
+  if (!(h > R)) return 0;
+  // d = h - r cos(theta), squared.
+  const double a = st * st, b = ct * (R + h), c0 = R * R - h * h;
+  const double disc = std::sqrt(std::max(0.0, b * b - a * c0));
+  return b >= 0 ? -c0 / (b + disc) : (-b + disc) / a;
 }
 
-/// Radius of the circle tangent to the three solids (externally to circles,
-/// on the void side of lines): Apollonius' problem, reduced to a quadratic.
-double inscribed_radius(const Section& s) {
+/// r_min of pair k in metres, from the raw section (see gap_radius above):
+/// the caller's centre distance when given, else the section's own.
+double pair_r_min_metres(const ThroatSection& raw, int k, double ct, double st) {
+  const Solid2& a = raw.solid[k];
+  const Solid2& b = raw.solid[(k + 1) % 3];
+  if (a.is_line && b.is_line) return 0;
+  if (!a.is_line && !b.is_line) {
+    double D = raw.pair_distance[k];
+    if (!std::isfinite(D)) D = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
+    return circle_gap_radius(a.r, b.r, D, ct);
+  }
+  const Solid2& l = a.is_line ? a : b;
+  const Solid2& c = a.is_line ? b : a;
+  return wall_gap_radius(c.r, l.nx * (c.x - l.x) + l.ny * (c.y - l.y), ct, st);
+}
+
+/// Half the clearance between the two solids of pair k (normalised): the
+/// largest distance to the nearer of them along the polygon edge of the pair.
+double half_gap(const Section& s, int k) {
+  const int i = k, j = (k + 1) % 3;
+  switch (s.kind[k]) {
+    case kCC:
+      return 0.5 * (s.D[k] - s.R[i] - s.R[j]);
+    case kCL:
+      return 0.5 * (s.hgt[k] - s.R[i]);
+    case kLC:
+      return 0.5 * (s.hgt[k] - s.R[j]);
+    default:
+      return 0;
+  }
+}
+
+/// A site of the largest-empty-circle problem: a circle (distance |x - c| - R)
+/// or a line (signed distance n . x - b, positive inside the polygon).
+struct Site {
+  bool line;
+  V c;       // circle centre, or line normal
+  double R;  // circle radius, or line offset b
+};
+
+inline double site_distance(const Site& t, V x) {
+  return t.line ? dot(t.c, x) - t.R : norm(x - t.c) - t.R;
+}
+
+/// Centres (x, r > 0) equidistant, at distance r, from three sites: up to two.
+/// One circle (if any) is the base; the other two sites give linear equations
+/// a . x = b0 + b1 r, so x = x0 + r x1, and the base gives a quadratic in r.
+int equidistant(const Site* t, V* xs, double* rs) {
+  int base = -1;
+  for (int q = 0; q < 3; ++q)
+    if (!t[q].line) {
+      base = q;
+      break;
+    }
   struct Eq {
     V a;
-    double b0, b1;  // a . x = b0 + b1 r
-  } eq[2];
-  int ne = 0, base = -1, prev_circle = -1;
-  for (int i = 0; i < 3; ++i) {
-    if (s.line[i]) {
-      eq[ne++] = {s.n[i], dot(s.n[i], s.p[i]), 1.0};
-    } else if (base < 0) {
-      base = prev_circle = i;
+    double b0, b1;
+  } eq[3];
+  int ne = 0;
+  for (int q = 0; q < 3; ++q) {
+    if (q == base) continue;
+    if (t[q].line) {
+      eq[ne++] = {t[q].c, t[q].R, 1.0};
     } else {
-      const int a = prev_circle;
-      eq[ne++] = {2.0 * (s.c[i] - s.c[a]),
-                  s.R[a] * s.R[a] - s.R[i] * s.R[i] - dot(s.c[a], s.c[a]) + dot(s.c[i], s.c[i]),
-                  2 * (s.R[a] - s.R[i])};
+      const Site& o = t[base];
+      eq[ne++] = {2.0 * (t[q].c - o.c),
+                  o.R * o.R - t[q].R * t[q].R - dot(o.c, o.c) + dot(t[q].c, t[q].c),
+                  2 * (o.R - t[q].R)};
     }
   }
   const double det = cross(eq[0].a, eq[1].a);
+  if (!(std::fabs(det) > 1e-14 * norm(eq[0].a) * norm(eq[1].a))) return 0;
   auto solve = [&](double r0, double r1) {
     return V{(r0 * eq[1].a.y - r1 * eq[0].a.y) / det, (eq[0].a.x * r1 - eq[1].a.x * r0) / det};
   };
   const V x0 = solve(eq[0].b0, eq[1].b0), x1 = solve(eq[0].b1, eq[1].b1);
-  const V g = x0 - s.c[base];
-  const double R = s.R[base];
-  const double qa = dot(x1, x1) - 1, qb = dot(x1, g) - R, qc = dot(g, g) - R * R;
   double roots[2];
   int nr = 0;
-  if (std::fabs(qa) < 1e-14) {
-    if (qb != 0) roots[nr++] = -qc / (2 * qb);
+  if (base < 0) {  // three lines: the third one fixes r
+    const double den = 1 - dot(eq[2].a, x1);
+    if (den != 0) roots[nr++] = (dot(eq[2].a, x0) - eq[2].b0) / den;
   } else {
-    const double disc = qb * qb - qa * qc;
-    if (disc >= 0) {
-      const double sq = std::sqrt(disc);
-      const double t = qb >= 0 ? -(qb + sq) : -(qb - sq);  // stable pair of roots
-      roots[nr++] = t / qa;
-      if (t != 0) roots[nr++] = qc / t;
+    const V g = x0 - t[base].c;
+    const double R = t[base].R;
+    const double qa = dot(x1, x1) - 1, qb = dot(x1, g) - R, qc = dot(g, g) - R * R;
+    if (std::fabs(qa) < 1e-14) {
+      if (qb != 0) roots[nr++] = -qc / (2 * qb);
+    } else {
+      const double disc = qb * qb - qa * qc;
+      if (disc >= 0) {
+        const double sq = std::sqrt(disc);
+        const double tt = qb >= 0 ? -(qb + sq) : -(qb - sq);  // stable pair of roots
+        roots[nr++] = tt / qa;
+        if (tt != 0) roots[nr++] = qc / tt;
+      }
     }
   }
-  double best = -1, best_out = -1;
-  for (int k = 0; k < nr; ++k) {
-    const double r = roots[k];
-    if (!(r > 0) || !std::isfinite(r)) continue;
-    if (inside_polygon(s, x0 + r * x1)) {
-      if (best < 0 || r < best) best = r;
-    } else if (best_out < 0 || r < best_out) {
-      best_out = r;
-    }
+  int n = 0;
+  for (int q = 0; q < nr; ++q) {
+    if (!(roots[q] > 0) || !std::isfinite(roots[q])) continue;
+    xs[n] = x0 + roots[q] * x1;
+    rs[n++] = roots[q];
   }
-  if (best < 0) best = best_out;
-  if (best < 0)
-    fail("no circle touches all three solids of this section (degenerate geometry); "
-         "check the section's solids");
+  return n;
+}
+
+/// Sites of the section: its circles, then its polygon's edge lines (the
+/// walls are among them), inward normals.
+int section_sites(const Section& s, Site* out) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i)
+    if (!s.line[i]) out[n++] = {false, s.c[i], s.R[i]};
+  for (int k = 0; k < s.nv; ++k) {
+    const V a = s.poly[k], b = s.poly[(k + 1) % s.nv];
+    const V nrm = (1.0 / norm(b - a)) * perp(b - a);
+    out[n++] = {true, nrm, dot(nrm, a)};
+  }
+  return n;
+}
+
+/// Clearance of x: its distance to the nearest solid or polygon edge
+/// (negative inside a solid or outside the polygon).
+double clearance(const Site* sites, int n, V x) {
+  double f = std::numeric_limits<double>::infinity();
+  for (int q = 0; q < n; ++q) f = std::min(f, site_distance(sites[q], x));
+  return f;
+}
+
+/// Radius of the largest empty circle of the section: inside the polygon and
+/// overlapping no solid (normalised units; 0 when the void is empty).
+///
+/// Common case, no search: the circle tangent to the three solids (Apollonius'
+/// problem). It is the answer when it is empty and inside the polygon, at
+/// least as large as the other tangent circle centred in the polygon, and at
+/// least half of every pair's clearance. Proof: the distance g to the nearest
+/// solid bounds the clearance from above; inside the polygon g has its local
+/// maxima only where three solids are equidistant (the tangent circles), and
+/// on the polygon's boundary g is at most half the clearance of the pair
+/// whose edge it is (0 on a wall). Otherwise (wide gaps, a solid across the
+/// opposite edge, a void in parts) the maximum of the clearance lies where
+/// three of the sites (solids and polygon edges) are equidistant: every triple
+/// is tried, at most 35.
+double inscribed_radius(const Section& s) {
+  Site sites[7];
+  const int n = section_sites(s, sites);
+  Site solids[3];
+  for (int i = 0; i < 3; ++i)
+    solids[i] = s.line[i] ? Site{true, s.n[i], dot(s.n[i], s.p[i])} : Site{false, s.c[i], s.R[i]};
+  V xs[2];
+  double rs[2];
+  const int nr = equidistant(solids, xs, rs);
+  double best = -1, r_in_polygon = -1;
+  for (int q = 0; q < nr; ++q) {
+    double e = std::numeric_limits<double>::infinity();
+    for (int m = 0; m < n; ++m)
+      if (sites[m].line) e = std::min(e, site_distance(sites[m], xs[q]));
+    if (!(e > 0)) continue;
+    r_in_polygon = std::max(r_in_polygon, rs[q]);
+    if (e >= rs[q] - 1e-12) best = std::max(best, rs[q]);
+  }
+  double gap = 0;
+  for (int k = 0; k < 3; ++k) gap = std::max(gap, half_gap(s, k));
+  if (best > 0 && best >= r_in_polygon && best >= gap) return best;
+  best = 0;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      for (int c = b + 1; c < n; ++c) {
+        const Site t[3] = {sites[a], sites[b], sites[c]};
+        const int m = equidistant(t, xs, rs);
+        for (int q = 0; q < m; ++q) best = std::max(best, clearance(sites, n, xs[q]));
+      }
   return best;
 }
 
@@ -551,10 +658,48 @@ bool void_area_three_circles(const Section& s, double* out) {
   return true;
 }
 
-double void_area(const Section& s) {
+/// Number of closed loops formed by the boundary pieces (from[k] -> to[k]):
+/// each piece continues with the one that starts nearest to where it ends.
+int count_loops(const V* from, const V* to, int n) {
+  bool seen[64] = {};
+  int loops = 0;
+  for (int k = 0; k < n; ++k) {
+    if (seen[k]) continue;
+    ++loops;
+    for (int q = k; !seen[q];) {
+      seen[q] = true;
+      int next = q;
+      double best = std::numeric_limits<double>::infinity();
+      for (int m = 0; m < n; ++m) {
+        const double d = dot(from[m] - to[q], from[m] - to[q]);
+        if (d < best) {
+          best = d;
+          next = m;
+        }
+      }
+      q = next;
+    }
+  }
+  return loops;
+}
+
+/// Void area of the section (normalised) and the number of its connected
+/// parts. Every solid contains its centre, a polygon vertex, so no part has a
+/// hole: the parts are the closed loops of the void's boundary.
+double void_area(const Section& s, int* parts) {
   double fast;
+  *parts = 1;
   if (void_area_three_circles(s, &fast)) return fast;
   double a2 = 0;
+  V from[64], to[64];  // boundary pieces: at most 4 edges x 7, 3 circles x 12
+  int np = 0;
+  auto piece = [&](V a, V b) {
+    // A piece of no length (a tangency, a contact point) would close a loop of its own.
+    if (np < 64 && dot(b - a, b - a) > 1e-24) {
+      from[np] = a;
+      to[np++] = b;
+    }
+  };
   // Polygon edges, outside every disc.
   for (int k = 0; k < s.nv; ++k) {
     const V a = s.poly[k], b = s.poly[(k + 1) % s.nv], ab = b - a;
@@ -575,7 +720,10 @@ double void_area(const Section& s) {
     std::sort(t, t + nt);
     for (int m = 0; m + 1 < nt; ++m) {
       const V p0 = a + t[m] * ab, p1 = a + t[m + 1] * ab;
-      if (!in_any_disc(s, 0.5 * (p0 + p1), -1)) a2 += cross(p0, p1);
+      if (!in_any_disc(s, 0.5 * (p0 + p1), -1)) {
+        a2 += cross(p0, p1);
+        piece(p0, p1);
+      }
     }
   }
   // Circle arcs inside the polygon and outside the other discs, clockwise.
@@ -634,8 +782,10 @@ double void_area(const Section& s) {
       if (sweep < 0 || (sweep == 0 && dkey > 2)) sweep += 2 * kPi;
       if (dkey < 1 && sweep > kPi) sweep = 0;  // coincident ends: round-off
       a2 += -R * R * sweep + cross(c, b0.p - b1.p);
+      piece(c + b1.p, c + b0.p);  // clockwise about c
     }
   }
+  *parts = count_loops(from, to, np);
   return 0.5 * a2;
 }
 
@@ -709,23 +859,40 @@ ThroatSection orient_counter_clockwise(const ThroatSection& section) {
   if (polygon_area2(poly, nv, &convex) >= 0) return section;
   ThroatSection out = section;
   std::swap(out.solid[1], out.solid[2]);
+  std::swap(out.pair_distance[0], out.pair_distance[2]);  // pairs (0,1), (2,0) trade places
   return out;
 }
 
 EntryRadius entry_radius(const ThroatSection& section, double theta) {
   const Section s = prepare(section, theta);
   const double L = s.scale;
-  const double area = void_area(s);
-  if (area <= 1e-13) {
+  int parts = 1;
+  const double area = void_area(s, &parts);
+  const double r_ins = area > 1e-13 ? inscribed_radius(s) : 0;
+  if (!(r_ins > 0)) {
     // Overlapping circles cover the whole section: it is closed to both phases.
     EntryRadius closed{};
     closed.void_area = std::max(area, 0.0) * L * L;
     closed.status = 4;
     return closed;
   }
-  const double r_ins = inscribed_radius(s);
-  double r_min = 0;
-  for (int k = 0; k < 3; ++k) r_min = std::max(r_min, pair_r_min(s, k));
+  // The gap rule's bound in metres, from data every facet around the pair
+  // shares, so that thresholds set by one gap are bitwise equal.
+  double r_min_m = 0;
+  for (int k = 0; k < 3; ++k) r_min_m = std::max(r_min_m, pair_r_min_metres(section, k, s.ct, s.st));
+  const double r_min = r_min_m / L;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (parts > 1) {
+    // A solid across the section splits the void: each part is entered when
+    // its largest empty circle passes, and the easiest part governs.
+    EntryRadius split{};
+    split.r_entry = split.r_inscribed = r_ins * L;
+    split.r_min = r_min_m;
+    split.void_area = area * L * L;
+    split.area_nw = split.length_nw = split.length_ns = nan;
+    split.status = 5;
+    return split;
+  }
   const double tol = 1e-13 * r_ins;  // normalised units are O(1): ~1e-12 relative
 
   double rc;
@@ -852,12 +1019,12 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
   }
   const Eval ev = have_ev ? ev_out : evaluate(s, std::max(rc, 1e-9 * r_ins));
   EntryRadius out;
-  out.r_entry = rc * L;
   out.r_inscribed = r_ins * L;
-  out.r_min = r_min * L;
+  // Clamped to the gap: exactly the pair's own value (see above).
+  out.r_entry = rc == r_min ? std::min(r_min_m, out.r_inscribed) : rc * L;
+  out.r_min = r_min_m;
   out.void_area = area * L * L;
   // Status 3 has no simple, bridged NW domain to describe.
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   out.area_nw = status == 3 ? nan : ev.area * L * L;
   out.length_nw = status == 3 ? nan : ev.lnw * L;
   out.length_ns = status == 3 ? nan : ev.lns * L;

@@ -23,6 +23,12 @@ inline void set_line(Solid2& s, double x, double y, double nx, double ny) {
   s.ny = ny;
 }
 
+// |a - b| in 3D: the same bits for (a, b) and (b, a), and for every facet of the pair.
+inline double centre_distance(const double* a, const double* b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
 }  // namespace
 
 bool throat_section(const std::array<std::int64_t, 3>& facet, const double* centres,
@@ -52,6 +58,7 @@ bool throat_section(const std::array<std::int64_t, 3>& facet, const double* cent
     set_circle(section.solid[0], 0.0, 0.0, radii[real[0]]);
     set_circle(section.solid[1], le, 0.0, radii[real[1]]);
     set_circle(section.solid[2], x2, y2, radii[real[2]]);
+    for (int k = 0; k < 3; ++k) section.pair_distance[k] = centre_distance(p[k], p[(k + 1) % 3]);
     return true;
   }
   if (n_real == 2 && n_walls == 1) {
@@ -66,6 +73,8 @@ bool throat_section(const std::array<std::int64_t, 3>& facet, const double* cent
     set_circle(section.solid[0], 0.0, ha, radii[real[0]]);
     set_line(section.solid[1], 0.0, 0.0, 0.0, 1.0);
     set_circle(section.solid[2], len, hb, radii[real[1]]);
+    section.pair_distance[0] = section.pair_distance[1] = NAN;  // circle-wall pairs
+    section.pair_distance[2] = centre_distance(p[1], p[0]);
     return true;
   }
   if (n_real == 1 && n_walls == 2 && wall_axis(walls[0]) != wall_axis(walls[1])) {
@@ -74,6 +83,7 @@ bool throat_section(const std::array<std::int64_t, 3>& facet, const double* cent
     set_circle(section.solid[0], h1, h2, radii[real[0]]);
     set_line(section.solid[1], 0.0, 0.0, 1.0, 0.0);
     set_line(section.solid[2], 0.0, 0.0, 0.0, 1.0);
+    section.pair_distance[0] = section.pair_distance[1] = section.pair_distance[2] = NAN;
     return true;
   }
   return false;
