@@ -18,21 +18,22 @@ double right_wedge(double h, double d, double t, double radius) {
   if (d <= 0.0 || t <= 0.0) return 0.0;
   const double r3 = radius * radius * radius;
   const double s0sq = radius * radius - h * h;
-  const double hd = std::sqrt(h * h + d * d);
   const double phi_end = std::atan2(t, d);
-  const double sin_end = t / std::sqrt(d * d + t * t);
+  // asin(h sin(phi) / sqrt(h^2 + d^2)) at the base point (d, y) in closed form,
+  // atan2(h y, d sqrt(h^2 + d^2 + y^2)): no asin of an argument near 1, whose
+  // slope is infinite there (a sphere tangent to a face lost 1e-8 of its volume).
+  auto elevation = [&](double y) { return std::atan2(h * y, d * std::sqrt(h * h + d * d + y * y)); };
   // K: the part of the angular range where the base lies beyond the ball.
-  auto beyond = [&](double phi_a, double sin_a) {
+  auto beyond = [&](double phi_a, double y_a) {
     const double s0sq_pos = std::max(s0sq, 0.0);
     const double l0 = std::max(radius, h);
     return (h * s0sq_pos / 6.0 + h * r3 / (3.0 * l0)) * (phi_end - phi_a) -
-           (r3 / 3.0) * (std::asin(std::min(1.0, h * sin_end / hd)) -
-                         std::asin(std::min(1.0, h * sin_a / hd)));
+           (r3 / 3.0) * (elevation(t) - elevation(y_a));
   };
   if (s0sq > d * d) {
     const double w = std::sqrt(s0sq - d * d);  // half-chord of the section circle at x = d
     if (t <= w) return h * d * t / 6.0;        // the whole pyramid is inside the ball
-    return h * d * w / 6.0 + beyond(std::atan2(w, d), w / std::sqrt(s0sq));
+    return h * d * w / 6.0 + beyond(std::atan2(w, d), w);
   }
   return beyond(0.0, 0.0);
 }

@@ -308,8 +308,10 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
         }
       out.is_pore[c] = 1;
       out.region_volume[c] = volume;
-      // Round-off can leave -1e-20 where solid fills the region.
-      out.void_volume[c] = std::max(0.0, volume - solid);
+      // Round-off can leave -1e-20 where solid fills the region, or a solid a
+      // few ulps below zero in a sliver that no sphere reaches: void is in
+      // [0, region] by definition.
+      out.void_volume[c] = std::clamp(volume - solid, 0.0, volume);
       for (int a = 0; a < 3; ++a) out.centroid[3 * c + a] = centroid[a];
     }
   });
