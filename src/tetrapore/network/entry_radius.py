@@ -19,9 +19,13 @@ the entry radius ``r_c`` and the entry capillary pressure ``Pe = sigma / r_c``.
 Rule for gaps too wide to bridge (keeps ``Pe`` continuous as a gap opens):
 the root of ``F(r) = A_n/r - L_nw - L_ns cos(theta)`` (decreasing) is sought
 between ``r_min``, the smallest radius at which every pair of neighbouring
-solids is bridged by a meniscus (0 when all touch or overlap), and the upper
-bound, ``min(r_inscribed, r_valid)`` with ``r_valid`` the largest radius at
-which the NW boundary is a simple curve (for ``theta = 0``, ``r_inscribed``).
+solids is bridged by a meniscus (0 when all touch or overlap; computed per
+pair from its two radii and centre distance only, so every facet around one
+pair gets the same bits), and the upper bound, ``min(r_inscribed, r_valid)``
+with ``r_valid`` the largest radius at which the NW boundary is a simple curve
+(for ``theta = 0``, ``r_inscribed``). ``r_inscribed`` is the radius of the
+largest empty circle: the largest circle inside the section polygon that
+overlaps no solid.
 
 - ``status 0``: the root lies in the bracket.
 - ``status 1``: ``F(r_min) < 0``; ``r_c = r_min``: the balance would need a
@@ -30,11 +34,18 @@ which the NW boundary is a simple curve (for ``theta = 0``, ``r_inscribed``).
 - ``status 2``: ``F(upper) > 0``; ``r_c = upper``: the NW phase enters as soon
   as a simple NW domain exists; ``r_c`` never exceeds ``r_inscribed``.
 - ``status 3``: no radius is both bridged and valid (``r_min`` above the upper
-  bound; only with ``theta > 0`` and wide gaps): ``r_c = min(r_min,
-  r_inscribed)``, the one case where ``r_c < r_min``; no NW domain exists
-  there, so ``area_nw``, ``length_nw`` and ``length_ns`` are NaN.
+  bound: wide gaps, at any ``theta`` including 0): ``r_c = min(r_min,
+  r_inscribed)``; no NW domain exists there, so ``area_nw``, ``length_nw``
+  and ``length_ns`` are NaN.
 - ``status 4``: the circles overlap so much that the section has no void: it
   is closed, ``r_c = 0`` and ``Pe`` is infinite (never entered).
+- ``status 5``: the void is in several parts (a solid reaches across the
+  section to the opposite edge): each part is entered when its largest empty
+  circle passes and the non-wetting phase needs one passage, so the easiest
+  part governs, ``r_c = r_inscribed``; ``void_area`` is the sum of the parts,
+  ``area_nw``, ``length_nw`` and ``length_ns`` are NaN.
+
+Every section of valid solids gets these values: no valid input raises.
 
 A corner between overlapping solids whose meniscus would turn inside out (for
 example ``theta`` > 45 degrees in a right-angled wall corner) holds no wetting
@@ -63,6 +74,7 @@ STATUS = {
     2: "clamped to the upper bound (inscribed radius or last simple NW domain)",
     3: "no bridged and valid radius: r_entry = min(r_min, r_inscribed)",
     4: "closed: no void in the section, r_entry = 0 and the entry pressure is infinite",
+    5: "void in several parts: the easiest part governs, r_entry = r_inscribed",
 }
 
 
@@ -75,7 +87,8 @@ class ThroatEntry:
     r_entry : float
         Entry radius ``r_c`` (m): the meniscus radius at entry.
     r_inscribed : float
-        Radius of the circle tangent to the three solids (m): the upper bound.
+        Radius of the largest empty circle of the section (m): the largest
+        circle inside the section polygon overlapping no solid; the upper bound.
     r_min : float
         Smallest radius at which every pair of neighbouring solids is bridged
         by a meniscus (m): the lower bound (0 when all touch or overlap).
@@ -87,7 +100,7 @@ class ThroatEntry:
         Length ``L_nw`` of the menisci at ``r_entry`` (m).
     length_ns : float
         Length ``L_ns`` of the NW domain's solid boundary at ``r_entry`` (m).
-        ``area_nw``, ``length_nw`` and ``length_ns`` are NaN for status 3.
+        ``area_nw``, ``length_nw`` and ``length_ns`` are NaN for status 3 and 5.
     status : int
         How ``r_entry`` was found, see `STATUS` (0 = balance solved).
     """

@@ -63,7 +63,7 @@ class PoreNetwork:
     throat_area : (T,) float64
         Void area of the throat's cross-section (m^2).
     throat_inscribed_radius : (T,) float64
-        Radius of the circle tangent to the section's three solids (m).
+        Radius of the largest empty circle of the section (m): inside its polygon, clear of solid.
     throat_entry_radius : (T,) float64
         MS-P entry radius at the network's contact angle `theta` (m); 0 for a
         section of no area (never entered).
