@@ -520,22 +520,57 @@ int equidistant(const Site* t, V* xs, double* rs) {
   return n;
 }
 
-/// Sites of the section: its circles, then its polygon's edge lines (the
-/// walls are among them), inward normals.
-int section_sites(const Section& s, Site* out) {
+/// Whether the open discs cover the segment [a, b] (up to isolated points).
+bool segment_covered(const Section& s, V a, V b) {
+  double t0[3], t1[3];
   int n = 0;
-  for (int i = 0; i < 3; ++i)
-    if (!s.line[i]) out[n++] = {false, s.c[i], s.R[i]};
+  const V ab = b - a;
+  for (int i = 0; i < 3; ++i) {
+    if (s.line[i]) continue;
+    const V f = a - s.c[i];
+    const double qa = dot(ab, ab), qb = dot(f, ab), qc = dot(f, f) - s.R[i] * s.R[i];
+    const double disc = qb * qb - qa * qc;
+    if (!(disc > 0)) continue;
+    const double sq = std::sqrt(disc);
+    t0[n] = (-qb - sq) / qa;
+    t1[n++] = (-qb + sq) / qa;
+  }
+  double reach = 0;  // [0, reach] is covered
+  for (bool grew = true; grew && reach < 1;) {
+    grew = false;
+    for (int k = 0; k < n; ++k)
+      if (t0[k] <= reach && t1[k] > reach) {
+        reach = t1[k];
+        grew = true;
+      }
+  }
+  return reach >= 1;
+}
+
+/// The lines of the polygon's edges, inward normals (the walls among them).
+void edge_lines(const Section& s, Site* edges) {
   for (int k = 0; k < s.nv; ++k) {
     const V a = s.poly[k], b = s.poly[(k + 1) % s.nv];
     const V nrm = (1.0 / norm(b - a)) * perp(b - a);
-    out[n++] = {true, nrm, dot(nrm, a)};
+    edges[k] = {true, nrm, dot(nrm, a)};
   }
+}
+
+/// Sites of the largest-empty-circle problem: the section's circles, then
+/// its edge lines except those of edges the discs cover. Those can be left
+/// out: an empty circle centred in the polygon that crossed the polygon's
+/// boundary would cross it on an edge that is not covered (a covered one
+/// would put a disc inside the circle).
+int section_sites(const Section& s, const Site* edges, Site* out) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i)
+    if (!s.line[i]) out[n++] = {false, s.c[i], s.R[i]};
+  for (int k = 0; k < s.nv; ++k)
+    if (!segment_covered(s, s.poly[k], s.poly[(k + 1) % s.nv])) out[n++] = edges[k];
   return n;
 }
 
-/// Clearance of x: its distance to the nearest solid or polygon edge
-/// (negative inside a solid or outside the polygon).
+/// Distance of x to the nearest site (negative inside a circle or behind a line).
 double clearance(const Site* sites, int n, V x) {
   double f = std::numeric_limits<double>::infinity();
   for (int q = 0; q < n; ++q) f = std::min(f, site_distance(sites[q], x));
@@ -554,36 +589,42 @@ double clearance(const Site* sites, int n, V x) {
 /// on the polygon's boundary g is at most half the clearance of the pair
 /// whose edge it is (0 on a wall). Otherwise (wide gaps, a solid across the
 /// opposite edge, a void in parts) the maximum of the clearance lies where
-/// three of the sites (solids and polygon edges) are equidistant: every triple
-/// is tried, at most 35.
+/// three of the sites (solids and uncovered polygon edges) are equidistant:
+/// every triple is tried (at most 35), a centre outside the polygon or a
+/// radius below the best so far costs no clearance.
 double inscribed_radius(const Section& s) {
-  Site sites[7];
-  const int n = section_sites(s, sites);
+  Site edges[4];
+  edge_lines(s, edges);
   Site solids[3];
   for (int i = 0; i < 3; ++i)
     solids[i] = s.line[i] ? Site{true, s.n[i], dot(s.n[i], s.p[i])} : Site{false, s.c[i], s.R[i]};
+  auto in_polygon = [&](V x) {
+    for (int k = 0; k < s.nv; ++k)
+      if (!(site_distance(edges[k], x) > 0)) return false;
+    return true;
+  };
   V xs[2];
   double rs[2];
   const int nr = equidistant(solids, xs, rs);
   double best = -1, r_in_polygon = -1;
   for (int q = 0; q < nr; ++q) {
-    double e = std::numeric_limits<double>::infinity();
-    for (int m = 0; m < n; ++m)
-      if (sites[m].line) e = std::min(e, site_distance(sites[m], xs[q]));
-    if (!(e > 0)) continue;
+    if (!in_polygon(xs[q])) continue;
     r_in_polygon = std::max(r_in_polygon, rs[q]);
-    if (e >= rs[q] - 1e-12) best = std::max(best, rs[q]);
+    if (clearance(edges, s.nv, xs[q]) >= rs[q] - 1e-12) best = std::max(best, rs[q]);
   }
   double gap = 0;
   for (int k = 0; k < 3; ++k) gap = std::max(gap, half_gap(s, k));
   if (best > 0 && best >= r_in_polygon && best >= gap) return best;
+  Site sites[7];
+  const int n = section_sites(s, edges, sites);
   best = 0;
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b)
       for (int c = b + 1; c < n; ++c) {
         const Site t[3] = {sites[a], sites[b], sites[c]};
         const int m = equidistant(t, xs, rs);
-        for (int q = 0; q < m; ++q) best = std::max(best, clearance(sites, n, xs[q]));
+        for (int q = 0; q < m; ++q)
+          if (rs[q] > best && in_polygon(xs[q])) best = std::max(best, clearance(sites, n, xs[q]));
       }
   return best;
 }
