@@ -43,8 +43,10 @@ def check_network(packing):
     assert np.all(np.isfinite(r)) and np.all(np.isfinite(r_in))
     assert np.all(r <= r_in * (1 + 1e-12))
     # Pe is finite, or infinite for the one stated reason: the section has no void.
-    pe = net.entry_pressure()
-    assert np.all(np.isfinite(pe) | (area <= 1e-13 * np.max(area)))
+    for theta in (0.0, 0.7):
+        pe = net.entry_pressure(theta=theta)
+        assert np.all(np.isfinite(pe) | (area <= 1e-13 * np.max(area)))
+        assert np.all(net.entry_radius(theta) <= r_in * (1 + 1e-12))
     return net
 
 
@@ -54,9 +56,9 @@ def test_wide_size_ratios_build(ratio, seed):
     check_network(bidisperse(ratio, seed))
 
 
-@pytest.fixture(scope="module")
-def dem():
-    return tp.generate_packing("culligan2004", 0.43, n=300, seed=3, progress=False)
+@pytest.fixture(scope="module", params=[3, 4])
+def dem(request):
+    return tp.generate_packing("culligan2004", 0.44, n=300, seed=request.param, progress=False)
 
 
 @pytest.mark.parametrize("head", [1.0, 1.5, 2.0, 3.0])
@@ -169,16 +171,26 @@ def test_void_in_parts_is_entered_through_the_easiest_part():
 
 
 def gap_clamped(net):
-    """(throat, pair) for three-sphere throats whose r_entry is a pair's gap radius (theta 0)."""
+    """{throat: pair} for throats whose r_entry is one pair's gap radius (theta = 0): half
+    the clearance of two spheres, or of a sphere and a wall (pair (sphere, wall code))."""
     v = net.throat_vertices
-    c, r = net.packing.centres, net.packing.radii
+    c, r, box = net.packing.centres, net.packing.radii, np.asarray(net.packing.box)
     out = {}
-    for t in np.nonzero(np.all(v >= 0, axis=1))[0]:
-        for a, b in ((0, 1), (1, 2), (2, 0)):
-            i, j = sorted((v[t, a], v[t, b]))
-            half = 0.5 * (np.linalg.norm(c[i] - c[j]) - r[i] - r[j])
+    for t in range(len(v)):
+        spheres = [int(x) for x in v[t] if x >= 0]
+        walls = [int(x) for x in v[t] if x < 0]
+        pairs = [(a, b) for k, a in enumerate(spheres) for b in spheres[k + 1 :]]
+        pairs += [(a, w) for a in spheres for w in walls]
+        for a, b in pairs:
+            if b >= 0:
+                a, b = min(a, b), max(a, b)
+                half = 0.5 * (np.linalg.norm(c[a] - c[b]) - r[a] - r[b])
+            else:
+                axis, side = (-b - 1) // 2, (-b - 1) % 2
+                depth = c[a, axis] - box[0, axis] if side == 0 else box[1, axis] - c[a, axis]
+                half = 0.5 * (depth - r[a])
             if half > 0 and abs(net.throat_entry_radius[t] - half) <= 1e-9 * half:
-                out[t] = (i, j)
+                out[t] = (a, b)
     return out
 
 
@@ -189,7 +201,7 @@ def test_throats_clamped_to_one_gap_are_bitwise_equal(dem):
     for t, pair in clamped.items():
         by_pair.setdefault(pair, set()).add(net.throat_entry_radius[t])
     shared = [p for p in by_pair if sum(1 for q in clamped.values() if q == p) > 1]
-    assert len(shared) > 20
+    assert len(shared) > 20 and any(p[1] < 0 for p in shared)  # sphere pairs and sphere-wall
     assert all(len(by_pair[p]) == 1 for p in shared)
     # The same bits after permuting the spheres and mirroring the packing (x -> -x).
     rng = np.random.default_rng(0)
@@ -198,9 +210,15 @@ def test_throats_clamped_to_one_gap_are_bitwise_equal(dem):
     box[:, 0] = -box[::-1, 0]
     mirrored = tp.Packing(dem.centres[perm] * [-1, 1, 1], dem.radii[perm], box)
     other = tp.PoreNetwork.from_packing(mirrored)
-    key = {tuple(sorted(perm[v])): t for t, v in enumerate(other.throat_vertices) if min(v) >= 0}
+    # Mirroring x exchanges the walls xmin (-1) and xmax (-2).
+    relabel = {-1: -2, -2: -1}
+
+    def name(v):
+        return tuple(sorted(int(perm[x]) if x >= 0 else relabel.get(int(x), int(x)) for x in v))
+
+    key = {name(v): t for t, v in enumerate(other.throat_vertices)}
     for t, pair in clamped.items():
-        u = key[tuple(sorted(net.throat_vertices[t]))]
+        u = key[tuple(sorted(int(x) for x in net.throat_vertices[t]))]
         assert other.throat_entry_radius[u] == net.throat_entry_radius[t], pair
 
 
