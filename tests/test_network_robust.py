@@ -143,6 +143,18 @@ def test_random_sections_get_the_largest_empty_circle():
     assert {0, 1, 3, 5} <= set(st)
 
 
+def test_pressure_continuous_where_the_void_splits():
+    # A void splits only across a gap too wide for the largest empty circle: the section
+    # next to the split is status 3 with r_c = r_inscribed, which status 5 continues.
+    rng = np.random.default_rng(3)
+    sec = np.concatenate([random_sections(rng, 3000), dense_sections(rng, 20000)])
+    for theta in (0.0, 0.6):
+        out = _core.entry_radii(sec, np.full(len(sec), theta), 1, True)
+        five = out["status"] == 5
+        assert five.sum() > 100
+        assert np.all(out["r_min"][five] >= out["r_inscribed"][five])
+
+
 def test_void_in_parts_is_entered_through_the_easiest_part():
     sec = PATHOLOGICAL["middle circle across the edge"]
     out = _core.entry_radii(sec[None], np.zeros(1), 1, True)
@@ -237,14 +249,20 @@ def test_spheres_tangent_to_the_walls_closed_forms(builder):
     assert np.all(np.abs(net.pore_void_volume[corner] - want) <= 1e-12 * want)
     mean = net.pore_void_volume.mean()
     solid = net.packing.solid_volume
-    assert abs(net.pore_void_volume.sum() - (net.packing.box_volume - solid)) <= 1e-12 * mean * 100
+    assert abs(net.pore_void_volume.sum() - (net.packing.box_volume - solid)) <= 1e-12 * mean
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2, 3])
-def test_void_never_exceeds_region_on_jittered_lattices(seed):
+@pytest.mark.parametrize("builder", [tp.fcc_packing, tp.simple_cubic_packing])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_void_never_exceeds_region_on_jittered_lattices(builder, seed):
+    # Lattice sites jittered by 1e-9 of the radius, radii 1e-9 too large: slivers and
+    # spheres all but tangent to the walls and to the faces of their regions.
     rng = np.random.default_rng(seed)
-    base = tp.fcc_packing(3, radius=1e-3)
-    c = base.centres + rng.normal(0, 1e-9, base.centres.shape)  # slivers of a near lattice
-    packing = tp.Packing(c, base.radii * (1 - 1e-6), base.box)
+    base = builder(3, radius=1e-3)
+    c = base.centres + rng.normal(0, 1e-12, base.centres.shape)
+    packing = tp.Packing(c, base.radii * (1 + 1e-9), base.box)
     net = tp.PoreNetwork.from_packing(packing)
     assert np.all(net.pore_void_volume <= net.pore_region_volume)
+    mean = net.pore_void_volume.mean()
+    void = packing.box_volume - packing.solid_volume
+    assert abs(net.pore_void_volume.sum() - void) <= 1e-12 * mean
