@@ -106,6 +106,9 @@ PATHOLOGICAL = {
     "circle far from a wall": rows([[0, 1], [0.1, 3]], [0.05, 0.05], [((0, 0), (0, 1))]),
     "one circle in a corner": rows([[2.0, 0.5]], [0.1], [((0, 0), (1, 0)), ((0, 0), (0, 1))]),
     "wide ratio on a wall": rows([[0, 1.0], [1.5, 0.02]], [1.0, 0.01], [((0, 0), (0, 1))]),
+    # a band of constant width (edge parallel to the wall): the circle sits on a ridge
+    "equal heights on a wall": rows([[0, 1], [10, 1]], [1.0, 1.0], [((0, 0), (0, 1))]),
+    "long corner rectangle": rows([[3.0, 1.0]], [0.3], [((0, 0), (1, 0)), ((0, 0), (0, 1))]),
 }
 
 

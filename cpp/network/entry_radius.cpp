@@ -458,10 +458,63 @@ inline double site_distance(const Site& t, V x) {
   return t.line ? dot(t.c, x) - t.R : norm(x - t.c) - t.R;
 }
 
+/// Keeps the roots r > 0 (finite) of a candidate family x = x0 + r x1.
+int keep_positive(const double* roots, int nr, V x0, V x1, V* xs, double* rs) {
+  int n = 0;
+  for (int q = 0; q < nr; ++q) {
+    if (!(roots[q] > 0) || !std::isfinite(roots[q])) continue;
+    xs[n] = x0 + roots[q] * x1;
+    rs[n++] = roots[q];
+  }
+  return n;
+}
+
+/// Roots t of |p + t u - c| = rho (u a unit vector): up to two.
+int line_circle(V p, V u, V c, double rho, double* ts) {
+  const V f = p - c;
+  const double b = dot(f, u), disc = b * b - (dot(f, f) - rho * rho);
+  if (disc < 0) return 0;
+  const double sq = std::sqrt(disc);
+  ts[0] = -b - sq;
+  ts[1] = -b + sq;
+  return 2;
+}
+
+/// Centres equidistant from two parallel lines a, b (opposite normals) and a
+/// third site: on the mid-line, at half the lines' distance. The general
+/// solution below is singular there, yet such a ridge (a band of constant
+/// width, as between a wall and the edge of two equal-height spheres) is
+/// where the largest empty circle lies, at its ends.
+int equidistant_band(const Site& a, const Site& b, const Site& t, V* xs, double* rs) {
+  const double r = -0.5 * (a.R + b.R);  // n.x = b_a + r and -n.x = b_b + r
+  if (!(r > 0)) return 0;
+  const V n = a.c, u = perp(n), p = (a.R + r) * n;
+  double ts[2];
+  int m = 0;
+  if (t.line) {
+    const double nu = dot(t.c, u);
+    if (nu == 0) return 0;
+    ts[m++] = (t.R + r - dot(t.c, p)) / nu;
+  } else {
+    m = line_circle(p, u, t.c, t.R + r, ts);
+  }
+  for (int q = 0; q < m; ++q) {
+    xs[q] = p + ts[q] * u;
+    rs[q] = r;
+  }
+  return m;
+}
+
 /// Centres (x, r > 0) equidistant, at distance r, from three sites: up to two.
 /// One circle (if any) is the base; the other two sites give linear equations
 /// a . x = b0 + b1 r, so x = x0 + r x1, and the base gives a quadratic in r.
 int equidistant(const Site* t, V* xs, double* rs) {
+  for (int q = 0; q < 3; ++q) {
+    const Site& a = t[q];
+    const Site& b = t[(q + 1) % 3];
+    if (a.line && b.line && std::fabs(cross(a.c, b.c)) < 1e-12 && dot(a.c, b.c) < 0)
+      return equidistant_band(a, b, t[(q + 2) % 3], xs, rs);
+  }
   int base = -1;
   for (int q = 0; q < 3; ++q)
     if (!t[q].line) {
@@ -485,7 +538,7 @@ int equidistant(const Site* t, V* xs, double* rs) {
     }
   }
   const double det = cross(eq[0].a, eq[1].a);
-  if (!(std::fabs(det) > 1e-14 * norm(eq[0].a) * norm(eq[1].a))) return 0;
+  if (!(det * det > 1e-28 * dot(eq[0].a, eq[0].a) * dot(eq[1].a, eq[1].a))) return 0;
   auto solve = [&](double r0, double r1) {
     return V{(r0 * eq[1].a.y - r1 * eq[0].a.y) / det, (eq[0].a.x * r1 - eq[1].a.x * r0) / det};
   };
@@ -511,13 +564,7 @@ int equidistant(const Site* t, V* xs, double* rs) {
       }
     }
   }
-  int n = 0;
-  for (int q = 0; q < nr; ++q) {
-    if (!(roots[q] > 0) || !std::isfinite(roots[q])) continue;
-    xs[n] = x0 + roots[q] * x1;
-    rs[n++] = roots[q];
-  }
-  return n;
+  return keep_positive(roots, nr, x0, x1, xs, rs);
 }
 
 /// Whether the open discs cover the segment [a, b] (up to isolated points).
