@@ -315,6 +315,26 @@ CASES = {
         ("tie-rtol-big", lambda n: _imb(rtol=1.0), "tie_rtol"),
         ("fill-float32", lambda n: _imb(fill=np.zeros(4, np.float32)), "float64"),
     ],
+    "pore_filling": [
+        (
+            "cells-3-columns",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"][:, :3], 0.0),
+            r"\(M, 4\)",
+        ),
+        (
+            "cells-id-too-big",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["cells"], (1, 1), 10**6), 0.0),
+            "out of range",
+        ),
+        ("theta-nan", lambda n: (n["c"], n["r"], n["box"], n["cells"], math.nan), "contact angle"),
+        ("radii-short", lambda n: (n["c"], n["r"][:-1], n["box"], n["cells"], 0.0), "one radius"),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["cells"], 0.0, -1), "threads = -1"),
+    ],
+    "pendular_ring": [
+        ("radius-zero", lambda n: (0.0, 1.0, 2.0, 0.0, 0.1), "> 0"),
+        ("distance-nan", lambda n: (1.0, 1.0, math.nan, 0.0, 0.1), "> 0"),
+        ("theta-big", lambda n: (1.0, 1.0, 2.0, 2.0, 0.1), "contact angle"),
+    ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
         ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
@@ -366,6 +386,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     assert out["steps"] == 0
     out = _core.drainage(*_graph())
     assert out["breakthrough_pc"] == 3.0
+    _core.pore_filling(c, r, box, net["cells"], 0.3, 1)
+    assert _core.pendular_ring(1.0, 1.0, 2.0, 0.0, 0.1)[0]
     out = _core.imbibition(*_imb())
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))

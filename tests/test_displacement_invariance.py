@@ -15,8 +15,13 @@ import pytest
 import tetrapore as tp
 
 N_PACKINGS = 20
-# Pressures scale exactly but for round-off (MS-P to ~1e-12, more after a 1 m shift).
-PC_RTOL = 1e-9
+# Pressures scale exactly but for round-off (MS-P to ~1e-12). A shift by 1 m
+# rounds every coordinate to 2.2e-16 m: the shifted packing is not quite the
+# same one, and a threshold set by a gap g between two grains (the gap rule)
+# moves by about 2e-16 m / g of itself, 2e-9 for g = 0.1 um. The states, which
+# the tie rule protects, must not move at all.
+PC_RTOL = {"shifted 1 m": 1e-6}
+PC_RTOL_DEFAULT = 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -101,17 +106,18 @@ def test_drainage_is_invariant_on_dem_packings(packings):
                 what = f"packing {k}, {name}, {sides} sides"
                 np.testing.assert_array_equal(got.state[idx], res.state, err_msg=what)
                 assert got.residual_sw == pytest.approx(res.residual_sw, abs=1e-12), what
+                rtol = PC_RTOL.get(name, PC_RTOL_DEFAULT)
                 np.testing.assert_allclose(
-                    got.invasion_pc[idx] * scale, res.invasion_pc, rtol=PC_RTOL, err_msg=what
+                    got.invasion_pc[idx] * scale, res.invasion_pc, rtol=rtol, err_msg=what
                 )
                 assert got.breakthrough_pc * scale == pytest.approx(
-                    res.breakthrough_pc, rel=PC_RTOL
+                    res.breakthrough_pc, rel=rtol
                 ), what
                 trapped = res.trapped.pore_cluster >= 0
                 np.testing.assert_allclose(
                     got.trapped.pc_trap[got.trapped.pore_cluster[idx][trapped]] * scale,
                     res.trapped.pc_trap[res.trapped.pore_cluster[trapped]],
-                    rtol=PC_RTOL,
+                    rtol=rtol,
                     err_msg=what,
                 )
     # The check has teeth only if the packings are full of tied thresholds.

@@ -480,51 +480,72 @@ int line_circle(V p, V u, V c, double rho, double* ts) {
   return 2;
 }
 
-/// Centres equidistant from two parallel lines a, b (opposite normals) and a
-/// third site: on the mid-line, at half the lines' distance. The general
-/// solution below is singular there, yet such a ridge (a band of constant
-/// width, as between a wall and the edge of two equal-height spheres) is
-/// where the largest empty circle lies, at its ends.
-int equidistant_band(const Site& a, const Site& b, const Site& t, V* xs, double* rs) {
-  const double r = -0.5 * (a.R + b.R);  // n.x = b_a + r and -n.x = b_b + r
-  if (!(r > 0)) return 0;
-  const V n = a.c, u = perp(n), p = (a.R + r) * n;
-  double ts[2];
+/// Centres equidistant from two lines a, b and a third site t. The centres
+/// lie on the lines' bisector (n_a - n_b) . x = b_a - b_b, written x = p + s u
+/// with its distance to both lines r = r0 + k s; the third site then gives a
+/// linear or quadratic equation in s. Well conditioned however close to
+/// parallel the lines are, where solving the two line equations together is
+/// not (a band of constant width, k = 0, as between a wall and the edge of
+/// two equal-height spheres, is where the largest empty circle often lies).
+int equidistant_lines(const Site& a, const Site& b, const Site& t, V* xs, double* rs) {
+  const V d = a.c - b.c;
+  const double dd = dot(d, d);
+  if (!(dd > 1e-24)) return 0;  // parallel with the same side: no centre between them
+  const V p = ((a.R - b.R) / dd) * d, u = (1.0 / std::sqrt(dd)) * perp(d);
+  const double r0 = dot(a.c, p) - a.R, k = dot(a.c, u);
+  double ss[2];
   int m = 0;
   if (t.line) {
-    const double nu = dot(t.c, u);
-    if (nu == 0) return 0;
-    ts[m++] = (t.R + r - dot(t.c, p)) / nu;
+    const double den = dot(t.c, u) - k;
+    if (den == 0) return 0;
+    ss[m++] = (r0 + t.R - dot(t.c, p)) / den;
   } else {
-    m = line_circle(p, u, t.c, t.R + r, ts);
+    // |p + s u - c| = R + r0 + k s, squared: (1 - k^2) s^2 + 2 B s + C = 0.
+    const V f = p - t.c;
+    const double Rr = t.R + r0;
+    const double A = 1 - k * k, B = dot(f, u) - k * Rr, C = dot(f, f) - Rr * Rr;
+    if (std::fabs(A) < 1e-14) {
+      if (B != 0) ss[m++] = -C / (2 * B);
+    } else {
+      const double disc = B * B - A * C;
+      if (disc < 0) return 0;
+      const double sq = std::sqrt(disc);
+      const double q = B >= 0 ? -(B + sq) : -(B - sq);  // stable pair of roots
+      ss[m++] = q / A;
+      if (q != 0) ss[m++] = C / q;
+    }
   }
+  int n = 0;
   for (int q = 0; q < m; ++q) {
-    xs[q] = p + ts[q] * u;
-    rs[q] = r;
+    const double r = r0 + k * ss[q];
+    if (!(r > 0) || !std::isfinite(r)) continue;
+    xs[n] = p + ss[q] * u;
+    rs[n++] = r;
   }
-  return m;
+  return n;
 }
 
 /// Centres (x, r > 0) equidistant, at distance r, from three sites: up to two.
 /// One circle (if any) is the base; the other two sites give linear equations
 /// a . x = b0 + b1 r, so x = x0 + r x1, and the base gives a quadratic in r.
 int equidistant(const Site* t, V* xs, double* rs) {
-  for (int q = 0; q < 3; ++q) {
-    const Site& a = t[q];
-    const Site& b = t[(q + 1) % 3];
-    if (a.line && b.line && std::fabs(cross(a.c, b.c)) < 1e-12 && dot(a.c, b.c) < 0)
-      return equidistant_band(a, b, t[(q + 2) % 3], xs, rs);
-  }
-  int base = -1;
+  // Two lines or more: along the bisector of the two most nearly opposite.
+  int la = -1, lb = -1;
+  double most = 2;
   for (int q = 0; q < 3; ++q)
-    if (!t[q].line) {
-      base = q;
-      break;
-    }
+    for (int w = q + 1; w < 3; ++w)
+      if (t[q].line && t[w].line && dot(t[q].c, t[w].c) < most) {
+        most = dot(t[q].c, t[w].c);
+        la = q;
+        lb = w;
+      }
+  if (la >= 0) return equidistant_lines(t[la], t[lb], t[3 - la - lb], xs, rs);
+  // At most one line, so at least two circles: the first is the base.
+  const int base = t[0].line ? 1 : 0;
   struct Eq {
     V a;
     double b0, b1;
-  } eq[3];
+  } eq[2];
   int ne = 0;
   for (int q = 0; q < 3; ++q) {
     if (q == base) continue;
@@ -545,23 +566,18 @@ int equidistant(const Site* t, V* xs, double* rs) {
   const V x0 = solve(eq[0].b0, eq[1].b0), x1 = solve(eq[0].b1, eq[1].b1);
   double roots[2];
   int nr = 0;
-  if (base < 0) {  // three lines: the third one fixes r
-    const double den = 1 - dot(eq[2].a, x1);
-    if (den != 0) roots[nr++] = (dot(eq[2].a, x0) - eq[2].b0) / den;
+  const V g = x0 - t[base].c;
+  const double R = t[base].R;
+  const double qa = dot(x1, x1) - 1, qb = dot(x1, g) - R, qc = dot(g, g) - R * R;
+  if (std::fabs(qa) < 1e-14) {
+    if (qb != 0) roots[nr++] = -qc / (2 * qb);
   } else {
-    const V g = x0 - t[base].c;
-    const double R = t[base].R;
-    const double qa = dot(x1, x1) - 1, qb = dot(x1, g) - R, qc = dot(g, g) - R * R;
-    if (std::fabs(qa) < 1e-14) {
-      if (qb != 0) roots[nr++] = -qc / (2 * qb);
-    } else {
-      const double disc = qb * qb - qa * qc;
-      if (disc >= 0) {
-        const double sq = std::sqrt(disc);
-        const double tt = qb >= 0 ? -(qb + sq) : -(qb - sq);  // stable pair of roots
-        roots[nr++] = tt / qa;
-        if (tt != 0) roots[nr++] = qc / tt;
-      }
+    const double disc = qb * qb - qa * qc;
+    if (disc >= 0) {
+      const double sq = std::sqrt(disc);
+      const double tt = qb >= 0 ? -(qb + sq) : -(qb - sq);  // stable pair of roots
+      roots[nr++] = tt / qa;
+      if (tt != 0) roots[nr++] = qc / tt;
     }
   }
   return keep_positive(roots, nr, x0, x1, xs, rs);

@@ -311,7 +311,7 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
       // Round-off can leave -1e-20 where solid fills the region, or a solid a
       // few ulps below zero in a sliver that no sphere reaches: void is in
       // [0, region] by definition.
-      out.void_volume[c] = std::clamp(volume - solid, 0.0, volume);
+      out.void_volume[c] = std::clamp(volume - solid, 0.0, std::max(volume, 0.0));
       for (int a = 0; a < 3; ++a) out.centroid[3 * c + a] = centroid[a];
     }
   });
