@@ -50,6 +50,6 @@ nanobind_add_module(_core NOMINSIZE
   bindings/export_network.cpp
   bindings/export_entry_radius.cpp
   bindings/export_drainage.cpp
-  bindings/export_pore_filling.cpp)
+  bindings/export_imbibition_thresholds.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

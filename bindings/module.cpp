@@ -7,7 +7,7 @@ void export_entry_radius(nb::module_& m);
 void export_drainage(nb::module_& m);
 void export_network(nb::module_& m);
 void export_packing(nb::module_& m);
-void export_pore_filling(nb::module_& m);
+void export_imbibition_thresholds(nb::module_& m);
 
 NB_MODULE(_core, m) {
   m.doc() = "tetrapore's compiled kernels (private: use the tetrapore package)";
@@ -15,5 +15,5 @@ NB_MODULE(_core, m) {
   export_network(m);
   export_entry_radius(m);
   export_drainage(m);
-  export_pore_filling(m);
+  export_imbibition_thresholds(m);
 }

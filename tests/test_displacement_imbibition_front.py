@@ -78,7 +78,10 @@ def test_main_imbibition_after_primary_drainage(dem_network, criterion):
     res = tp.imbibition(net, drained, criterion=criterion, snap_off=False, pressures=None)
     # Sw never decreases as Pc falls, stays in [0, 1], starts where drainage ended.
     assert np.all(np.diff(res.sw) >= -1e-15) and res.sw.min() >= 0 and res.sw.max() <= 1
-    assert res.sw[0] == pytest.approx(drained.residual_sw, abs=1e-12)
+    w = np.where(res.counted, net.pore_void_volume, 0.0)
+    wet0 = np.isin(res.initial_state, (Phase.WETTING, Phase.TRAPPED_WETTING))
+    assert w[wet0].sum() / w.sum() == pytest.approx(drained.residual_sw, abs=1e-12)
+    assert res.sw[0] >= drained.residual_sw - 1e-12  # pores past their threshold fill at once
     assert np.all(np.diff(res.pc) < 0)
     # A cut-off non-wetting pore never fills; a filled pore was non-wetting.
     trapped = res.state == Phase.TRAPPED_NON_WETTING
@@ -89,7 +92,6 @@ def test_main_imbibition_after_primary_drainage(dem_network, criterion):
     fill = filling_pressure(net, 0.0728, 0.0, criterion)
     assert np.all(res.filling_pc[filled] <= fill[filled] * (1 + 1e-12))
     # The residual non-wetting saturation is what the states say.
-    w = np.where(res.counted, net.pore_void_volume, 0.0)
     nw = np.isin(res.state, (Phase.NON_WETTING, Phase.TRAPPED_NON_WETTING))
     assert res.residual_nw == pytest.approx(w[nw].sum() / w.sum(), abs=1e-12)
     assert res.sw[-1] == pytest.approx(1 - res.residual_nw, abs=1e-12)

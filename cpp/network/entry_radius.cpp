@@ -298,7 +298,8 @@ struct Eval {
 };
 
 /// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
-Eval evaluate(const Section& s, double r) {
+/// With `centres`, also the three menisci's centres (NaN for a dry corner).
+Eval evaluate(const Section& s, double r, V* centres = nullptr) {
   const double delta = r * s.ct, rs = r * s.st;
   // Only the squared distances d_i^2 from the grain centres to the meniscus
   // centres are needed (no square root), and their reciprocals once each.
@@ -357,10 +358,12 @@ Eval evaluate(const Section& s, double r) {
     // A meniscus of nearly pi (a gap just bridged, theta = 0) is positive when
     // it faces the corner; atan2 alone cannot tell +pi from -pi.
     if (beta < -0.5 * kPi && cross(pm, s.w[k]) > 0) beta += 2 * kPi;
+    if (centres) centres[k] = m;
     if (beta < 0) {
       // The meniscus would turn inside out: a dry corner (see the header).
       p = q = s.has_x[k] ? s.xpt[k] : 0.5 * (p + q);
       beta = 0;
+      if (centres) centres[k] = {std::numeric_limits<double>::quiet_NaN(), 0.0};
     } else {
       a2 += r * r * beta + cross(m, qm - pm);
       lnw += r * beta;
@@ -1136,4 +1139,32 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
   return out;
 }
 
+double snap_off_radius(const ThroatSection& section, double theta) {
+  const EntryRadius e = entry_radius(section, theta);
+  if (e.status >= 3) return 0;  // no simple, bridged thread to snap off
+  const Section s = prepare(section, theta);
+  const double L = s.scale, rc = e.r_entry / L, r_ins = e.r_inscribed / L;
+  // Negative once a meniscus meets its neighbour: their arcs touch, or their
+  // contact points cross on the solid between them (the solid piece vanishes).
+  auto closing = [&](double r) {
+    V m[3];
+    double c = evaluate(s, r, m).valid;
+    for (int k = 0; k < 3; ++k) {
+      const V a = m[k], b = m[(k + 1) % 3];
+      if (std::isnan(a.x) || std::isnan(b.x)) continue;
+      c = std::min(c, norm(a - b) - 2 * r);
+    }
+    return c;
+  };
+  const double c_lo = closing(rc);
+  if (!(c_lo > 0)) return rc * L;  // entered at the bound: it holds no thread below Pe
+  // Past the inscribed circle the menisci overlap; a corner that stays dry
+  // (large contact angles) lets the thread live on: then it never snaps off.
+  const double hi = r_ins * (1 + 1e-9);
+  const double c_hi = closing(hi);
+  if (!(c_hi <= 0)) return 0;
+  return brent(closing, rc, hi, c_lo, c_hi, 1e-13 * r_ins) * L;
+}
+
 }  // namespace tetrapore
+

@@ -116,4 +116,16 @@ EntryRadius entry_radius(const ThroatSection& section, double theta);
 /// degenerate sections.
 ThroatSection orient_counter_clockwise(const ThroatSection& section);
 
+/// Snap-off (imbibition) radius of `section` at contact angle `theta` (m): as
+/// Pc falls below the entry pressure the corner menisci grow, and the
+/// non-wetting thread snaps off at the smallest r > r_entry at which two
+/// neighbouring menisci meet (their arcs touch, or their contact points
+/// coincide on the solid between them). Pc_snap = sigma / r. Returns r_entry
+/// for a section entered at its upper bound (status 2: no thread below Pe),
+/// and 0 where no thread can snap off (status 3, 4, 5, or a corner that stays
+/// dry). Three equal touching circles, theta = 0: r = (5 - 2 sqrt 6) R =
+/// 0.10102 R, Pc R / sigma = 9.899.
+double snap_off_radius(const ThroatSection& section, double theta);
+
 }  // namespace tetrapore
+

@@ -117,4 +117,18 @@ ThroatGeometry throat_geometry(const double* centres, const double* radii, const
   return out;
 }
 
+std::vector<double> throat_snap_off(const double* centres, const double* radii, const Box& box,
+                                    const std::array<std::int64_t, 3>* facets, std::int64_t t,
+                                    double theta, int threads) {
+  std::vector<double> r(static_cast<std::size_t>(t), 0.0);
+  parallel_for(t, threads, [&](std::int64_t begin, std::int64_t end) {
+    ThroatSection section;
+    for (std::int64_t k = begin; k < end; ++k)
+      if (throat_section(facets[k], centres, radii, box, section))
+        r[k] = snap_off_radius(section, theta);
+  });
+  return r;
+}
+
 }  // namespace tetrapore
+

@@ -35,4 +35,11 @@ ThroatGeometry throat_geometry(const double* centres, const double* radii, const
                                const std::array<std::int64_t, 3>* facets, std::int64_t t,
                                double theta, int threads);
 
+/// Snap-off radius (m) of every facet (see snap_off_radius; 0: never), in
+/// parallel with results independent of the thread count. theta in radians.
+std::vector<double> throat_snap_off(const double* centres, const double* radii, const Box& box,
+                                    const std::array<std::int64_t, 3>* facets, std::int64_t t,
+                                    double theta, int threads);
+
 }  // namespace tetrapore
+

@@ -333,9 +333,12 @@ def _initial(initial, bc, m) -> _Start:
     if initial is None:
         return _Start(np.zeros(m, bool), nan, nan)
     pc_w, pc_nw = nan.copy(), nan.copy()
-    if hasattr(initial, "state") and hasattr(initial, "trapped"):
+    if hasattr(initial, "state"):  # a result of a displacement
         codes = np.asarray(initial.state)
-        previous = ((initial.trapped, pc_w), (getattr(initial, "trapped_nw", None), pc_nw))
+        previous = (
+            (getattr(initial, "trapped", None), pc_w),
+            (getattr(initial, "trapped_nw", None), pc_nw),
+        )
         for clusters, out in previous:
             if clusters is not None and len(clusters):
                 cl = np.asarray(clusters.pore_cluster)

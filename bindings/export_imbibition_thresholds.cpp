@@ -1,4 +1,4 @@
-// Bindings of the pore-body imbibition thresholds.
+// Bindings of the imbibition thresholds: pore filling and throat snap-off.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
@@ -7,6 +7,7 @@
 #include "arrays.h"
 #include "checks.h"
 #include "network/pore_filling.h"
+#include "network/throat_geometry.h"
 
 namespace nb = nanobind;
 using namespace tetrapore_bindings;
@@ -46,9 +47,31 @@ nb::tuple ring(double Ri, double Rj, double D, double theta, double r) {
   return nb::make_tuple(ok, kappa, beta);
 }
 
+nb::ndarray<nb::numpy, double> snap_off(nb::handle centres, nb::handle radii, nb::handle box,
+                                         nb::handle facets, double theta, int threads) {
+  const char* fn = "snap_off_radii";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints f(fn, "facets", facets, {-1, 3}, "(T, 3)");
+  require_vertices(f, s.n, "facet");
+  require_contact_angle(fn, "theta", theta);
+  require_threads(fn, threads);
+  std::vector<double> r;
+  try {
+    nb::gil_scoped_release release;
+    r = tetrapore::throat_snap_off(s.centres.data(), s.radii.data(), b,
+                                   reinterpret_cast<const std::array<std::int64_t, 3>*>(f.data()),
+                                   f.rows(), theta, threads);
+  } catch (const std::invalid_argument& e) {
+    fail(fn, e.what());
+  }
+  return to_numpy(std::move(r), {static_cast<std::size_t>(f.rows())});
+}
+
 }  // namespace
 
-void export_pore_filling(nb::module_& m) {
+void export_imbibition_thresholds(nb::module_& m) {
   m.def("pore_filling", &pore_filling, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("cells"), nb::arg("theta"), nb::arg("threads") = 0,
         "(r_body (M,) m, ring_curvature (M,) 1/m) of every cell: the inscribed sphere and the "
@@ -57,4 +80,8 @@ void export_pore_filling(nb::module_& m) {
         nb::arg("r"),
         "(exists, curvature 1/m, beta_i rad) of the toroidal ring between two spheres at "
         "meridian radius r (m).");
+  m.def("snap_off_radii", &snap_off, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
+        nb::arg("facets"), nb::arg("theta"), nb::arg("threads") = 0,
+        "(T,) snap-off radius (m) of every facet: sigma / r is the Pc at which the non-wetting "
+        "thread snaps off as Pc falls; 0 where it never does.");
 }
