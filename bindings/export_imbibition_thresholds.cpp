@@ -15,7 +15,7 @@ using namespace tetrapore_bindings;
 namespace {
 
 nb::tuple pore_filling(nb::handle centres, nb::handle radii, nb::handle box, nb::handle cells,
-                       double theta, int threads) {
+                       double theta, bool rings, int threads) {
   const char* fn = "pore_filling";
   const Spheres s(fn, centres, radii, 1);
   const tetrapore::Box b = require_box(fn, box);
@@ -30,21 +30,10 @@ nb::tuple pore_filling(nb::handle centres, nb::handle radii, nb::handle box, nb:
     nb::gil_scoped_release release;
     f = tetrapore::pore_filling(s.centres.data(), s.radii.data(), b,
                                 reinterpret_cast<const std::array<std::int64_t, 4>*>(c.data()),
-                                c.rows(), theta, threads);
+                                c.rows(), theta, rings, threads);
   }
   return nb::make_tuple(to_numpy(std::move(f.r_body), {m}),
                         to_numpy(std::move(f.ring_curvature), {m}));
-}
-
-nb::tuple ring(double Ri, double Rj, double D, double theta, double r) {
-  const char* fn = "pendular_ring";
-  for (double v : {Ri, Rj, D, r})
-    if (!(v > 0) || !std::isfinite(v))
-      fail(fn, "radii, distance and meridian radius must be finite and > 0 (m), got " + num(v));
-  require_contact_angle(fn, "theta", theta);
-  double kappa = 0, beta = 0;
-  const bool ok = tetrapore::pendular_ring(Ri, Rj, D, theta, r, &kappa, &beta);
-  return nb::make_tuple(ok, kappa, beta);
 }
 
 nb::ndarray<nb::numpy, double> snap_off(nb::handle centres, nb::handle radii, nb::handle box,
@@ -73,13 +62,9 @@ nb::ndarray<nb::numpy, double> snap_off(nb::handle centres, nb::handle radii, nb
 
 void export_imbibition_thresholds(nb::module_& m) {
   m.def("pore_filling", &pore_filling, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
-        nb::arg("cells"), nb::arg("theta"), nb::arg("threads") = 0,
-        "(r_body (M,) m, ring_curvature (M,) 1/m) of every cell: the inscribed sphere and the "
-        "curvature Pc/sigma at which two pendular rings of the pore meet (NaN: none).");
-  m.def("pendular_ring", &ring, nb::arg("Ri"), nb::arg("Rj"), nb::arg("D"), nb::arg("theta"),
-        nb::arg("r"),
-        "(exists, curvature 1/m, beta_i rad) of the toroidal ring between two spheres at "
-        "meridian radius r (m).");
+        nb::arg("cells"), nb::arg("theta"), nb::arg("rings") = true, nb::arg("threads") = 0,
+        "(r_body (M,) m, ring_curvature (M,) 1/m) of every cell: the inscribed sphere and, with "
+        "rings, the curvature Pc/sigma at which two pendular rings of the pore meet (NaN: none).");
   m.def("snap_off_radii", &snap_off, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("facets"), nb::arg("theta"), nb::arg("threads") = 0,
         "(T,) snap-off radius (m) of every facet: sigma / r is the Pc at which the non-wetting "

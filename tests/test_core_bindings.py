@@ -328,12 +328,21 @@ CASES = {
         ),
         ("theta-nan", lambda n: (n["c"], n["r"], n["box"], n["cells"], math.nan), "contact angle"),
         ("radii-short", lambda n: (n["c"], n["r"][:-1], n["box"], n["cells"], 0.0), "one radius"),
-        ("threads", lambda n: (n["c"], n["r"], n["box"], n["cells"], 0.0, -1), "threads = -1"),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["cells"], 0.0, True, -1), "threads"),
     ],
-    "pendular_ring": [
-        ("radius-zero", lambda n: (0.0, 1.0, 2.0, 0.0, 0.1), "> 0"),
-        ("distance-nan", lambda n: (1.0, 1.0, math.nan, 0.0, 0.1), "> 0"),
-        ("theta-big", lambda n: (1.0, 1.0, 2.0, 2.0, 0.1), "contact angle"),
+    "snap_off_radii": [
+        (
+            "facets-4-columns",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"], 0.0),
+            r"shape \(T, 3\)",
+        ),
+        (
+            "facets-id-too-big",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["facets"], (2, 1), 10**6), 0.0),
+            "out of range",
+        ),
+        ("theta-negative", lambda n: (n["c"], n["r"], n["box"], n["facets"], -0.5), "contact"),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, -2), "threads = -2"),
     ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
@@ -386,8 +395,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     assert out["steps"] == 0
     out = _core.drainage(*_graph())
     assert out["breakthrough_pc"] == 3.0
-    _core.pore_filling(c, r, box, net["cells"], 0.3, 1)
-    assert _core.pendular_ring(1.0, 1.0, 2.0, 0.0, 0.1)[0]
+    _core.pore_filling(c, r, box, net["cells"], 0.3, True, 1)
+    _core.snap_off_radii(c, r, box, net["facets"], 0.3, 1)
     out = _core.imbibition(*_imb())
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))

@@ -125,3 +125,61 @@ def test_bad_imbibition_calls(network):
         tp.imbibition(network, wet, pc_start=1.0, criterion="nope", snap_off=False)
     with pytest.raises(ValueError, match="decrease"):
         tp.imbibition(network, wet, pc_start=10.0, pressures=[1.0, 2.0], snap_off=False)
+
+
+def test_snap_off_of_the_equilateral_throat():
+    # Three touching equal circles, theta = 0: neighbouring corner menisci
+    # touch when the triangle of their centres has side 2r: r^2 - 10 R r + R^2
+    # = 0, r = (5 - 2 sqrt 6) R, Pc R / sigma = 9.899 (the thread entered at 11.320).
+    from tetrapore.network.snap_off import snap_off_pressure, snap_off_radius
+
+    R = 0.5e-3
+    net = tp.PoreNetwork.from_packing(tp.fcc_packing(cells=2, radius=R))
+    v = net.throat_vertices
+    c, r = net.packing.centres, net.packing.radii
+    real = (v >= 0).all(axis=1)
+    touching = real.copy()
+    for i, j in ((0, 1), (1, 2), (0, 2)):
+        d = np.linalg.norm(c[v[:, i] % len(r)] - c[v[:, j] % len(r)], axis=1)
+        touching &= np.isclose(d, 2 * R, rtol=1e-12)
+    eq = np.flatnonzero(touching)
+    assert len(eq) > 20
+    np.testing.assert_allclose(snap_off_radius(net)[eq], (5 - 2 * math.sqrt(6)) * R, rtol=1e-10)
+    p = snap_off_pressure(net, 0.0728)[eq] * R / 0.0728
+    np.testing.assert_allclose(p, 1 / (5 - 2 * math.sqrt(6)), rtol=1e-10)  # 9.899
+    # Below the entry pressure, and later (lower) with a larger contact angle.
+    pe = net.entry_pressure(0.0728)[eq] * R / 0.0728
+    assert np.all(p < pe)
+    wetter = snap_off_pressure(net, 0.0728, math.radians(30))[eq]
+    assert np.all(wetter * R / 0.0728 < p)
+
+
+def test_engine_on_a_real_network_equals_the_literal_simulation(dem_network):
+    # The real thresholds (rings filling, snap-off) through the engine and
+    # through the literal event-by-event simulation of the brute-force test.
+    from test_displacement_bruteforce import FakeNetwork
+    from test_displacement_imbibition import brute_imbibition
+    from tetrapore.network.snap_off import snap_off_pressure
+
+    net = dem_network
+    drained = tp.drainage(net)
+    res = tp.imbibition(net, drained)
+    fake = FakeNetwork(
+        net.throat_pores, net.entry_pressure(), net.pore_void_volume, net.pore_centroid,
+        net.pore_walls, net.box,
+    )  # fmt: skip
+    role = tp.BoundaryConditions.from_walls(net).roles()
+    nw0 = drained.state == Phase.NON_WETTING
+    fill = filling_pressure(net, 0.0728, 0.0, "rings")
+    snap = snap_off_pressure(net, 0.0728, 0.0)
+    filling, snap_pc, trap = brute_imbibition(
+        fake, role, nw0, fill, snap, np.isfinite(fake.pe), res.pc_start
+    )
+    np.testing.assert_array_equal(res.filling_pc, filling)
+    np.testing.assert_array_equal(res.snap_pc, snap_pc)
+    trapped = ~np.isnan(trap)
+    np.testing.assert_array_equal(res.trapped_nw.pore_cluster >= 0, trapped)
+    assert np.isfinite(snap_pc).sum() > 10 and trapped.sum() > 5
+    # Snap-off traps non-wetting phase: more of it than without.
+    without = tp.imbibition(net, drained, snap_off=False)
+    assert res.residual_nw >= without.residual_nw

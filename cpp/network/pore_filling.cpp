@@ -100,124 +100,76 @@ bool in_tetrahedron(const Vec3* v, const Vec3& x) {
   return true;
 }
 
-/// The ring of one contact at curvature `kappa`: its meridian radius r
-/// (updated from the guess in it) and half filling angle on the first sphere.
-/// Newton on log r, safeguarded by a bracket; false when no ring of this
-/// curvature exists (it would have no neck).
-struct Ring {
-  double Ri, Rj, D, theta;
-  bool at(double kappa, double& r, double& beta) const {
-    double lo = 1e-12 * std::min(Ri, Rj), hi = -1;  // kappa(lo) > kappa > kappa(hi)
-    double k_r, b;
-    if (!(r > lo)) r = 0.1 * std::min(Ri, Rj);
-    for (int it = 0; it < 100; ++it) {
-      if (!pendular_ring(Ri, Rj, D, theta, r, &k_r, &b) || k_r < kappa) {
-        hi = r;  // too big a ring (or none): come down
-      } else {
-        lo = r;
-        if (std::fabs(k_r - kappa) <= 1e-12 * std::fabs(kappa)) {
-          beta = b;
-          return true;
-        }
-      }
-      // Newton step in log r with a one-sided numeric derivative.
-      double next = -1;
-      if (pendular_ring(Ri, Rj, D, theta, r, &k_r, &b)) {
-        const double h = 1e-7 * r;
-        double k2, b2;
-        if (pendular_ring(Ri, Rj, D, theta, r + h, &k2, &b2) && k2 != k_r)
-          next = r + (kappa - k_r) * h / (k2 - k_r);
-      }
-      const bool bracketed = hi > 0;
-      if (!(next > lo && (!bracketed || next < hi)))
-        next = bracketed ? std::sqrt(lo * hi) : 4 * r;  // bisect in log r, or grow
-      if (bracketed && hi - lo <= 1e-13 * hi) {
-        r = lo;
-        return pendular_ring(Ri, Rj, D, theta, r, &k_r, &beta);
-      }
-      if (!bracketed && next > 1e6 * std::max(Ri, Rj)) return false;  // never that flat
-      r = next;
-    }
-    return false;
-  }
-};
+/// The ring between sphere i and sphere j whose contact line on sphere i is
+/// at the half filling angle beta (from the axis i -> j), in closed form:
+/// the contact point p = Ri (cos beta, sin beta) in the meridian plane, the
+/// meridian circle's centre m = p + r w with w at the contact angle theta
+/// from the normal there, and |m - c_j| fixed by theta on sphere j, which is
+/// linear in r. Its curvature 1/r - 1/neck (1/m): +inf for a ring too small
+/// to exist (beta inside the lens of overlapping spheres), -inf past the
+/// largest ring (no neck).
+double ring_curvature_at(double Ri, double Rj, double D, double ct, double st, double beta) {
+  const double cb = std::cos(beta), sb = std::sin(beta);
+  const double px = Ri * cb, py = Ri * sb;
+  const double wx = ct * cb - st * sb, wy = ct * sb + st * cb;
+  const double fx = px - D, fy = py;  // p - c_j
+  const double den = 2 * (wx * fx + wy * fy - Rj * ct);
+  const double num = Rj * Rj - (fx * fx + fy * fy);
+  if (!(num < 0)) return std::numeric_limits<double>::infinity();  // p inside sphere j
+  if (!(den < 0)) return -std::numeric_limits<double>::infinity();
+  const double r = num / den;
+  const double neck = py + r * wy - r;
+  if (!(neck > 0)) return -std::numeric_limits<double>::infinity();
+  return 1.0 / r - 1.0 / neck;
+}
 
-/// Largest curvature at which rings a (on pair i-j) and b (on pair i-k) meet
-/// on sphere i, whose axes make the angle alpha there: beta_a + beta_b = alpha.
-/// Rings grow as the curvature falls; NaN if they never meet.
-double meeting_curvature(const Ring& a, const Ring& b, double alpha) {
-  const double R = std::min(a.Ri, std::min(a.Rj, b.Rj));
-  double ra = 0.01 * R, rb = 0.01 * R;
-  auto gap = [&](double kappa, double& s) {
-    double ba, bb;
-    if (!a.at(kappa, ra, ba) || !b.at(kappa, rb, bb)) return false;
-    s = ba + bb - alpha;
-    return true;
+/// Largest curvature at which the rings on pairs i-j and i-k meet on sphere
+/// i, whose axes make the angle alpha there: on sphere i their contact lines
+/// are at beta and alpha - beta, and the two rings have one curvature. That
+/// curvature falls with beta for the first ring and rises for the second, so
+/// their difference has one root in (0, alpha); NaN if the rings never meet
+/// at a positive curvature.
+double meeting_curvature(double Ri, double Rj, double Dj, double Rk, double Dk, double ct,
+                         double st, double alpha) {
+  auto diff = [&](double b, double* kappa) {
+    const double kj = ring_curvature_at(Ri, Rj, Dj, ct, st, b);
+    const double kk = ring_curvature_at(Ri, Rk, Dk, ct, st, alpha - b);
+    *kappa = std::min(kj, kk);
+    if (kj == kk) return 0.0;  // both infinite of one sign, or equal
+    if (std::isinf(kj) || std::isinf(kk)) return kj > kk ? 1.0 : -1.0;
+    return kj - kk;
   };
-  // From small rings (the sum of the angles below alpha) down in curvature
-  // until they overlap, then bisection on log-curvature... kappa stays > 0
-  // for the contact angles where rings meet before turning flat.
-  double k_hi = 1e4 / R, s_hi;
-  if (!gap(k_hi, s_hi) || s_hi >= 0) return kNaN;  // already touching: overlapping grains
-  double k_lo = k_hi, s_lo = s_hi;
-  while (s_lo < 0) {
-    k_hi = k_lo;
-    s_hi = s_lo;
-    k_lo *= 0.5;
-    if (k_lo < 1e-3 / R || !gap(k_lo, s_lo)) return kNaN;
-  }
-  for (int it = 0; it < 200 && k_hi - k_lo > 1e-13 * k_hi; ++it) {
-    // Regula falsi (Illinois) on the sum of the angles, which is smooth.
-    const double k = k_lo + (k_hi - k_lo) * s_lo / (s_lo - s_hi);
-    double s;
-    if (!gap(k, s)) return kNaN;
-    if (s > 0) {
-      k_lo = k;
-      s_lo = s;
-      s_hi *= 0.5;
+  double lo = 0, hi = alpha, k_lo, k_hi, k_mid = std::numeric_limits<double>::quiet_NaN();
+  double f_lo = diff(lo + 1e-15 * alpha, &k_lo), f_hi = diff(hi - 1e-15 * alpha, &k_hi);
+  if (!(f_lo > 0 && f_hi < 0)) return std::numeric_limits<double>::quiet_NaN();
+  // Bisection while an end is infinite, then regula falsi (Illinois).
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * alpha; ++it) {
+    const bool finite = std::fabs(f_lo) != 1.0 && std::fabs(f_hi) != 1.0 && std::isfinite(k_lo) &&
+                        std::isfinite(k_hi);
+    const double b = finite ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
+    const double f = diff(b, &k_mid);
+    if (f == 0) break;
+    if (f > 0) {
+      lo = b;
+      f_lo = f;
+      k_lo = k_mid;
+      if (finite) f_hi *= 0.5;
     } else {
-      k_hi = k;
-      s_hi = s;
-      s_lo *= 0.5;
+      hi = b;
+      f_hi = f;
+      k_hi = k_mid;
+      if (finite) f_lo *= 0.5;
     }
-    if (s == 0) return k;
   }
-  return 0.5 * (k_lo + k_hi);
+  return k_mid > 0 && std::isfinite(k_mid) ? k_mid : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
 
-bool pendular_ring(double Ri, double Rj, double D, double theta, double r, double* curvature,
-                   double* beta_i) {
-  // Meridian plane: c_i at the origin, c_j at (D, 0); the meridian circle
-  // (radius r) is centred at m, at distances di, dj from the centres that
-  // give the contact angle theta on both spheres (as the MS-P corners).
-  const double ct = std::cos(theta);
-  const double di2 = Ri * Ri + r * r + 2 * Ri * r * ct;
-  const double dj2 = Rj * Rj + r * r + 2 * Rj * r * ct;
-  const double a = (di2 - dj2 + D * D) / (2 * D);
-  const double h2 = di2 - a * a;
-  if (!(h2 > 0)) return false;
-  const double h = std::sqrt(h2);
-  const double neck = h - r;
-  if (!(neck > 0)) return false;
-  *curvature = 1.0 / r - 1.0 / neck;
-  // The contact point on sphere i is turned from the direction of m towards
-  // the axis by the angle gamma at c_i of the triangle (c_i, m, contact), of
-  // sides Ri, di, r: the half-angle formula, with Ri + r - di written without
-  // cancellation (it is 0 for theta = 0, where an arccosine near 1 would lose
-  // half the digits).
-  const double di = std::sqrt(di2);
-  const double s_half = 0.5 * (Ri + di + r);
-  const double near = Ri * r * (1 - ct) / (Ri + r + di);  // s - di
-  const double t2 = (0.5 * (di + r - Ri)) * near / (s_half * (0.5 * (Ri + di - r)));
-  *beta_i = std::atan2(h, a) - 2 * std::atan(std::sqrt(std::max(0.0, t2)));
-  return true;
-}
-
 PoreFilling pore_filling(const double* centres, const double* radii, const Box& box,
                          const std::array<std::int64_t, 4>* cells, std::int64_t m, double theta,
-                         int threads) {
+                         bool rings, int threads) {
+  const double ct = std::cos(theta), st = std::sin(theta);
   PoreFilling out;
   out.r_body.assign(static_cast<std::size_t>(m), 0.0);
   out.ring_curvature.assign(static_cast<std::size_t>(m), kNaN);
@@ -259,6 +211,10 @@ PoreFilling pore_filling(const double* centres, const double* radii, const Box& 
       // Pendular rings at the contacts between the pore's spheres; the pore
       // fills at the largest curvature at which two of them meet on a sphere.
       double kappa = kNaN;
+      if (!rings) {
+        out.ring_curvature[p] = kappa;
+        continue;
+      }
       for (int i = 0; i < n_real; ++i)
         for (int j = 0; j < n_real; ++j)
           for (int k = j + 1; k < n_real; ++k) {
@@ -268,8 +224,8 @@ PoreFilling pore_filling(const double* centres, const double* radii, const Box& 
             if (du > (real_R[i] + real_R[j]) * (1 + 1e-9) || dw > (real_R[i] + real_R[k]) * (1 + 1e-9))
               continue;  // a ring only where the grains touch
             const double alpha = std::atan2(norm(cross(u, w)), dot(u, w));
-            const Ring a{real_R[i], real_R[j], du, theta}, b{real_R[i], real_R[k], dw, theta};
-            const double kk = meeting_curvature(a, b, alpha);
+            const double kk =
+                meeting_curvature(real_R[i], real_R[j], du, real_R[k], dw, ct, st, alpha);
             if (std::isfinite(kk) && !(kk <= kappa)) kappa = kk;
           }
       out.ring_curvature[p] = kappa;

@@ -22,19 +22,13 @@ struct PoreFilling {
   std::vector<double> ring_curvature;
 };
 
-/// Pendular ring (toroidal approximation) between two spheres at distance D
-/// (radii Ri, Rj, contact angle theta), at meridian radius r: its curvature
-/// 1/r - 1/r_neck (1/m) and the half filling angle beta on sphere i (radians,
-/// from the axis i -> j to the contact line). Returns false where the
-/// meridian circle reaches the axis (no neck: the ring has no torus shape).
-bool pendular_ring(double Ri, double Rj, double D, double theta, double r, double* curvature,
-                   double* beta_i);
-
-/// The pore-body thresholds of every cell (sphere ids >= 0, wall codes < 0).
-/// Parallel over cells, results independent of the thread count. Cost O(1) a
-/// cell (a few hundred ring evaluations for the cells with contacts).
+/// The pore-body thresholds of every cell (sphere ids >= 0, wall codes < 0);
+/// the rings only with `rings` (else ring_curvature is NaN). Parallel over
+/// cells, results independent of the thread count. Cost O(1) a cell: a root
+/// of one closed-form function (a few dozen evaluations) for each pair of
+/// contacts on a sphere.
 PoreFilling pore_filling(const double* centres, const double* radii, const Box& box,
                          const std::array<std::int64_t, 4>* cells, std::int64_t m, double theta,
-                         int threads);
+                         bool rings, int threads);
 
 }  // namespace tetrapore

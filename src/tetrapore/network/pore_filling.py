@@ -39,7 +39,7 @@ CRITERIA = ("rings", "inscribed", "yade")
 
 def pore_body_radius(network, *, threads: int = 0) -> np.ndarray:
     """(M,) radius in m of the sphere inscribed in each pore body (see the module)."""
-    r_body, _ = _kernel(network, 0.0, threads)
+    r_body, _ = _kernel(network, 0.0, False, threads)
     return _with_fallback(network, r_body)
 
 
@@ -71,7 +71,7 @@ def filling_pressure(
         raise ValueError(
             f"criterion must be one of {', '.join(map(repr, CRITERIA))}, got {criterion!r}"
         )
-    r_body, kappa = _kernel(network, theta, threads)
+    r_body, kappa = _kernel(network, theta, criterion == "rings", threads)
     r_body = _with_fallback(network, r_body)
     # A pore with no width at all (every throat closed) never fills: -inf.
     width = np.where(r_body > 0, r_body, 1.0)
@@ -83,7 +83,7 @@ def filling_pressure(
     return np.where(np.isfinite(kappa), sigma * kappa, inscribed)
 
 
-def _kernel(network, theta, threads):
+def _kernel(network, theta, rings, threads):
     p = network.packing
     return _core.pore_filling(
         p.centres,
@@ -91,6 +91,7 @@ def _kernel(network, theta, threads):
         np.ascontiguousarray(p.box),
         np.ascontiguousarray(network.pore_vertices),
         theta,
+        rings,
         check_threads(threads),
     )
 
