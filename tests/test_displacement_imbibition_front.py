@@ -183,3 +183,63 @@ def test_engine_on_a_real_network_equals_the_literal_simulation(dem_network):
     # Snap-off traps non-wetting phase: more of it than without.
     without = tp.imbibition(net, drained, snap_off=False)
     assert res.residual_nw >= without.residual_nw
+
+
+def _ring_by_meridian_radius(Ri, Rj, D, theta, r):
+    """Independent toroidal ring: meridian circle of radius r whose centre is at
+    distances sqrt(R^2 + r^2 + 2 R r cos(theta)) from both centres; returns
+    (curvature 1/r - 1/neck, half filling angle on sphere i)."""
+    di = math.sqrt(Ri**2 + r**2 + 2 * Ri * r * math.cos(theta))
+    dj = math.sqrt(Rj**2 + r**2 + 2 * Rj * r * math.cos(theta))
+    a = (di**2 - dj**2 + D**2) / (2 * D)
+    h = math.sqrt(di**2 - a**2)
+    gamma = math.acos(min(1.0, (Ri**2 + di**2 - r**2) / (2 * Ri * di)))
+    return 1 / r - 1 / (h - r), math.atan2(h, a) - gamma
+
+
+@pytest.mark.parametrize("theta_deg", [0.0, 25.0])
+def test_rings_meet_where_an_independent_ring_model_says(theta_deg):
+    # Three mutually touching spheres of unequal radii and a fourth one away:
+    # the pore's ring curvature is the largest over its spheres of the
+    # curvature at which two rings on that sphere, solved here by meridian
+    # radius with scipy, have filling angles adding up to the angle there.
+    from scipy.optimize import brentq
+
+    theta = math.radians(theta_deg)
+    R = np.array([1.0, 1.5, 0.7, 1.2]) * 1e-3
+    c = np.zeros((4, 3))
+    c[1] = [R[0] + R[1], 0, 0]
+    d02, d12 = R[0] + R[2], R[1] + R[2]
+    x = (d02**2 - d12**2 + c[1, 0] ** 2) / (2 * c[1, 0])
+    c[2] = [x, math.sqrt(d02**2 - x**2), 0]
+    c[3] = [0.9e-3, 0.6e-3, 2.2e-3]
+    c += 4e-3
+    box = np.array([[0.0] * 3, [9e-3] * 3])
+    from tetrapore import _core
+
+    _, kappa = _core.pore_filling(c, R, box, np.array([[0, 1, 2, 3]]), theta, True, 1)
+
+    def meeting(i, j, k):
+        def beta_at(jj, kap):
+            dist = np.linalg.norm(c[jj] - c[i])
+
+            def f(r):
+                return _ring_by_meridian_radius(R[i], R[jj], dist, theta, r)[0] - kap
+
+            lo = 1e-9 * R[i]
+            hi = lo
+            while f(hi) > 0:  # the ring grows until its curvature comes down to kap
+                lo, hi = hi, 2 * hi
+            r = brentq(f, lo, hi, xtol=1e-20, rtol=1e-15)
+            return _ring_by_meridian_radius(R[i], R[jj], dist, theta, r)[1]
+
+        u, w = c[j] - c[i], c[k] - c[i]
+        alpha = math.acos(np.dot(u, w) / np.linalg.norm(u) / np.linalg.norm(w))
+
+        def g(kap):
+            return beta_at(j, kap) + beta_at(k, kap) - alpha
+
+        return brentq(g, 0.5 / R.max(), 200 / R.min(), xtol=1e-12, rtol=1e-13)
+
+    expect = max(meeting(0, 1, 2), meeting(1, 0, 2), meeting(2, 0, 1))
+    assert kappa[0] == pytest.approx(expect, rel=1e-9)
