@@ -16,8 +16,22 @@ using namespace tetrapore_bindings;
 
 namespace {
 
+/// An optional (n,) uint8 flag array into `a` (left empty for None); returns its data.
+const std::uint8_t* optional_flags(const char* fn, const char* name, nb::handle obj,
+                                   std::int64_t n, const char* what, std::optional<Bytes>& a) {
+  if (obj.is_none()) return nullptr;
+  a.emplace(fn, name, obj, std::initializer_list<std::int64_t>{-1}, "(n,)");
+  if (a->rows() != n)
+    fail(fn, std::string(name) + " has " + std::to_string(a->rows()) + " flags for " +
+                 std::to_string(n) + " " + what + "; give one flag each (0 or 1)");
+  for (std::int64_t k = 0; k < n; ++k)
+    if ((*a)[k] > 1) fail(fn, a->at(k) + " = " + std::to_string((*a)[k]) + ": flags are 0 or 1");
+  return a->data();
+}
+
 nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::handle role_obj,
-                  nb::handle initial_nw_obj, double pc_start, double tie_rtol) {
+                  nb::handle initial_nw_obj, nb::handle initial_cut_obj, double pc_start,
+                  double tie_rtol) {
   constexpr const char* fn = "drainage";
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Doubles entry_pc(fn, "entry_pc", entry_pc_obj, {-1}, "(T,)");
@@ -26,20 +40,15 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   if (entry_pc.rows() != nt)
     fail(fn, "entry_pc has " + std::to_string(entry_pc.rows()) + " values for " +
                  std::to_string(nt) + " throats; give one entry pressure (Pa) per throat");
-  std::optional<Bytes> initial_nw;
-  if (!initial_nw_obj.is_none()) {
-    initial_nw.emplace(fn, "initial_nw", initial_nw_obj, std::initializer_list<std::int64_t>{-1},
-                       "(M,)");
-    if (initial_nw->rows() != m)
-      fail(fn, "initial_nw has " + std::to_string(initial_nw->rows()) + " flags for " +
-                   std::to_string(m) + " pores; give one flag a pore (1: non-wetting at the start)");
-  }
+  std::optional<Bytes> initial_nw, initial_cut;
+  const std::uint8_t* nw = optional_flags(fn, "initial_nw", initial_nw_obj, m, "pores", initial_nw);
+  const std::uint8_t* cut =
+      optional_flags(fn, "initial_cut", initial_cut_obj, nt, "throats", initial_cut);
   // Ids, roles, entry pressures and tie_rtol are checked by the kernel.
-  const std::uint8_t* nw = initial_nw ? initial_nw->data() : nullptr;
   tetrapore::DrainageEngineResult r;
   try {
     nb::gil_scoped_release release;
-    r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, m,
+    r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, cut, m,
                             pc_start, tie_rtol);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
@@ -61,7 +70,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
 
 nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb::handle snap_obj,
                     nb::handle role_obj, nb::handle fill_obj, nb::handle initial_nw_obj,
-                    double pc_start, double tie_rtol) {
+                    nb::handle initial_cut_obj, double pc_start, double tie_rtol) {
   constexpr const char* fn = "imbibition";
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Bytes throat_open(fn, "throat_open", throat_open_obj, {-1}, "(T,)");
@@ -77,11 +86,15 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
   if (fill.rows() != m || initial_nw.rows() != m)
     fail(fn, "fill_pc and initial_nw need one entry per pore (" + std::to_string(m) + "), got " +
                  std::to_string(fill.rows()) + " and " + std::to_string(initial_nw.rows()));
+  std::optional<Bytes> initial_cut;
+  const std::uint8_t* cut =
+      optional_flags(fn, "initial_cut", initial_cut_obj, nt, "throats", initial_cut);
   tetrapore::ImbibitionEngineResult r;
   try {
     nb::gil_scoped_release release;
     r = tetrapore::imbibition(throat_pores.data(), throat_open.data(), snap.data(), nt,
-                              role.data(), fill.data(), initial_nw.data(), m, pc_start, tie_rtol);
+                              role.data(), fill.data(), initial_nw.data(), cut, m, pc_start,
+                              tie_rtol);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -101,17 +114,19 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
 
 void export_drainage(nb::module_& m) {
   m.def("drainage", &drainage, nb::arg("throat_pores"), nb::arg("entry_pc"), nb::arg("role"),
-        nb::arg("initial_nw").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),
+        nb::arg("initial_nw").none(), nb::arg("initial_cut").none(), nb::arg("pc_start"),
+        nb::arg("tie_rtol"),
         "Drainage with trapping on a pore graph from any initial state -> dict of "
         "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), cluster_at_start (C,), "
         "nw_cluster (M,), "
         "n_nw_clusters, breakthrough_pc, passes. Roles: 0 interior, 1 non-wetting reservoir, "
         "2 wetting reservoir, 3 excluded; initial_nw: 1 for an interior pore non-wetting at "
-        "the start (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "
+        "the start (None: none); initial_cut: 1 for a throat snapped off between two "
+        "non-wetting pores (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "
         "of each other are one threshold (see drainage.h).");
   m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
         nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
-        nb::arg("pc_start"), nb::arg("tie_rtol"),
+        nb::arg("initial_cut").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),
         "Imbibition with wetting films and trapping of the non-wetting phase from a given "
         "state -> dict of filling_pc (M,), order (K,), snap_pc (T,), cluster (M,), cluster_pc "
         "(C,), cluster_at_start (C,). Thresholds in Pa, -inf: never (see imbibition.h).");

@@ -63,12 +63,13 @@ def _sections(t=2):
 
 def _graph(**change):
     """A chain inlet - pore - pore - outlet: throat_pores, entry_pc, role, initial_nw,
-    pc_start, tie_rtol."""
+    initial_cut, pc_start, tie_rtol."""
     args = {
         "tp": np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64),
         "pe": np.array([1.0, 2.0, 3.0]),
         "role": np.array([1, 0, 0, 2], dtype=np.uint8),
         "nw": None,
+        "cut": None,
         "pc_start": 0.0,
         "rtol": 1e-9,
     }
@@ -78,7 +79,7 @@ def _graph(**change):
 
 def _imb(**change):
     """The chain drained: throat_pores, throat_open, snap_pc, role, fill_pc, initial_nw,
-    pc_start, tie_rtol."""
+    initial_cut, pc_start, tie_rtol."""
     args = {
         "tp": np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64),
         "open": np.ones(3, np.uint8),
@@ -86,6 +87,7 @@ def _imb(**change):
         "role": np.array([1, 0, 0, 2], dtype=np.uint8),
         "fill": np.array([0.0, 200.0, 300.0, 0.0]),
         "nw": np.array([0, 1, 1, 0], dtype=np.uint8),
+        "cut": None,
         "pc_start": 500.0,
         "rtol": 1e-9,
     }
@@ -292,9 +294,11 @@ CASES = {
             "outside",
         ),
         ("self-throat", lambda n: _graph(tp=np.array([[0, 1], [1, 1], [2, 3]])), "itself"),
-        ("initial-too-few", lambda n: _graph(nw=np.zeros(3, np.uint8)), "one flag a pore"),
+        ("initial-too-few", lambda n: _graph(nw=np.zeros(3, np.uint8)), "3 flags for 4 pores"),
         ("initial-bool", lambda n: _graph(nw=np.zeros(4, bool)), "uint8"),
-        ("initial-flag-2", lambda n: _graph(nw=np.array([0, 2, 0, 0], np.uint8)), "0 .wetting"),
+        ("cut-too-few", lambda n: _graph(cut=np.zeros(2, np.uint8)), "flags for 3 throats"),
+        ("cut-flag-3", lambda n: _graph(cut=np.array([0, 3, 0], np.uint8)), "0 or 1"),
+        ("initial-flag-2", lambda n: _graph(nw=np.array([0, 2, 0, 0], np.uint8)), "0 or 1"),
         ("tie-rtol-nan", lambda n: _graph(rtol=math.nan), "tie_rtol"),
         ("pc-start-negative", lambda n: _graph(pc_start=-1.0), "pc_start"),
         ("pc-start-inf", lambda n: _graph(pc_start=math.inf), "pc_start"),
@@ -314,6 +318,7 @@ CASES = {
         ("pc-start-nan", lambda n: _imb(pc_start=math.nan), "pc_start"),
         ("tie-rtol-big", lambda n: _imb(rtol=1.0), "tie_rtol"),
         ("fill-float32", lambda n: _imb(fill=np.zeros(4, np.float32)), "float64"),
+        ("cut-int64", lambda n: _imb(cut=np.zeros(3, np.int64)), "uint8"),
     ],
     "pore_filling": [
         (

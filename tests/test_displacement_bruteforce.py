@@ -379,28 +379,32 @@ def test_boundary_masks_are_checked():
         tp.drainage(net, boundary=small)
 
 
-def brute_from_state(net, role, nw0, pc_start=0.0):
+def brute_from_state(net, role, nw0, pc_start=0.0, cut0=None):
     """Drainage from an initial state, literally: after every event a search
     for the wetting pores linked to the wetting reservoir and for the
     non-wetting pores linked to the non-wetting reservoir (a cut-off
-    non-wetting cluster joins as soon as it touches the linked phase)."""
+    non-wetting cluster joins as soon as it touches the linked phase). A
+    snapped-off throat (`cut0`, between two non-wetting pores) joins nothing
+    until the linked phase enters it at its threshold level: an event like
+    an invasion."""
     a, b = net.throat_pores.T
     m = net.n_pores
     open_ = np.isfinite(net.pe) & (role[a] != EXC) & (role[b] != EXC)
     nw = (role == NW) | ((role == INT) & nw0)
     level, level_pc = threshold_levels(np.where(open_, net.pe, np.inf))
+    cut = np.zeros(net.n_throats, bool) if cut0 is None else cut0 & open_ & nw[a] & nw[b]
     adj = [[] for _ in range(m)]
     for t in np.flatnonzero(open_):
-        adj[a[t]].append(b[t])
-        adj[b[t]].append(a[t])
+        adj[a[t]].append((t, b[t]))
+        adj[b[t]].append((t, a[t]))
 
     def reach(member, seed):
         seen = seed & member
         queue = deque(np.flatnonzero(seen))
         while queue:
             p = queue.popleft()
-            for q in adj[p]:
-                if member[q] and not seen[q]:
+            for t, q in adj[p]:
+                if member[q] and not seen[q] and not cut[t]:
                     seen[q] = True
                     queue.append(q)
         return seen
@@ -414,19 +418,22 @@ def brute_from_state(net, role, nw0, pc_start=0.0):
         newly = linked_nw & np.isinf(inv) & cut_off
         inv[newly] = pc  # reconnected
         linked_w = reach(~nw & (role != EXC), role == W)
-        cut = (role == INT) & ~nw & ~linked_w & np.isnan(trap)
-        trap[cut] = pc
+        trapped_now = (role == INT) & ~nw & ~linked_w & np.isnan(trap)
+        trap[trapped_now] = pc
         ok_b = open_ & linked_nw[a] & linked_w[b] & (role[b] == INT)
         ok_a = open_ & linked_nw[b] & linked_w[a] & (role[a] == INT)
-        cand = ok_a | ok_b
+        enter = cut & (linked_nw[a] ^ linked_nw[b])  # into a cut-off cluster
+        cand = ok_a | ok_b | enter
         if not cand.any():
             break
         lowest = level[cand].min()
         pick = cand & (level == lowest)
         pc = max(pc, level_pc[pick][0])
-        pores = np.unique(np.where(ok_b, b, a)[pick])
+        drain = pick & (ok_a | ok_b)
+        pores = np.unique(np.where(ok_b, b, a)[drain])
         nw[pores] = True
         inv[pores] = pc
+        cut[pick & enter] = False
     still_nw = cut_off & np.isinf(inv)
     return inv, trap, still_nw
 
@@ -450,7 +457,7 @@ def test_drainage_from_any_state_matches_bruteforce(seed, ties):
     # Half the cases start at a Pc above the lowest thresholds (a reversal point).
     pc_start = 0.0 if seed < 4 else float(np.quantile(net.pe[np.isfinite(net.pe)], 0.2))
     nw8 = nw0.astype(np.uint8)
-    out = _core.drainage(net.throat_pores, net.pe, role, nw8, pc_start, TIE_RTOL)
+    out = _core.drainage(net.throat_pores, net.pe, role, nw8, None, pc_start, TIE_RTOL)
     inv, trap, still_nw = brute_from_state(net, role, nw0, pc_start)
     np.testing.assert_array_equal(out["invasion_pc"], inv)
     trapped = ~np.isnan(trap)
@@ -467,7 +474,35 @@ def test_primary_drainage_is_drainage_from_the_wetting_state():
     net = random_network(60, ties=True)
     role = roles(net, "open").astype(np.uint8)
     none = np.zeros(net.n_pores, np.uint8)
-    a = _core.drainage(net.throat_pores, net.pe, role, None, 0.0, TIE_RTOL)
-    b = _core.drainage(net.throat_pores, net.pe, role, none, 0.0, TIE_RTOL)
+    a = _core.drainage(net.throat_pores, net.pe, role, None, None, 0.0, TIE_RTOL)
+    b = _core.drainage(net.throat_pores, net.pe, role, none, None, 0.0, TIE_RTOL)
     for k in a:
         np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_drainage_with_snapped_off_throats_matches_bruteforce(seed):
+    # Throats snapped off between non-wetting pores (as an imbibition leaves
+    # them) keep the clusters on their two sides apart until entered again.
+    net = random_network(90 + seed, ties=bool(seed % 2))
+    role = roles(net, "open").astype(np.uint8)
+    nw0 = initial_state(net, seed, role)
+    rng = np.random.default_rng(seed)
+    a, b = net.throat_pores.T
+    nw = nw0 | (role == NW)
+    cut0 = (rng.random(net.n_throats) < 0.8) & nw[a] & nw[b]
+    out = _core.drainage(
+        net.throat_pores, net.pe, role, nw0.astype(np.uint8), cut0.astype(np.uint8), 0.0,
+        TIE_RTOL,
+    )  # fmt: skip
+    inv, trap, still_nw = brute_from_state(net, role, nw0, 0.0, cut0)
+    np.testing.assert_array_equal(out["invasion_pc"], inv)
+    trapped = ~np.isnan(trap)
+    np.testing.assert_array_equal(out["cluster"] >= 0, trapped)
+    np.testing.assert_array_equal(out["cluster_pc"][out["cluster"][trapped]], trap[trapped])
+    np.testing.assert_array_equal(out["nw_cluster"] >= 0, still_nw)
+    # The cuts matter: without them more of the non-wetting phase is linked.
+    free = _core.drainage(
+        net.throat_pores, net.pe, role, nw0.astype(np.uint8), None, 0.0, TIE_RTOL
+    )
+    assert cut0.sum() > 5 and not np.array_equal(free["invasion_pc"], out["invasion_pc"])

@@ -129,7 +129,7 @@ def test_imbibition_matches_bruteforce(seed, ties, start):
     net, role, nw0, fill, snap, open_ = case(seed, ties, start)
     pc_start = 1000.0 if seed < 3 else 450.0
     out = _core.imbibition(
-        net.throat_pores, open_.view(np.uint8), snap, role, fill, nw0.view(np.uint8),
+        net.throat_pores, open_.view(np.uint8), snap, role, fill, nw0.view(np.uint8), None,
         pc_start, TIE_RTOL,
     )  # fmt: skip
     filling, snap_pc, trap = brute_imbibition(net, role, nw0, fill, snap, open_, pc_start)
@@ -155,14 +155,14 @@ def test_filling_without_snap_off_traps_nothing_behind_a_linked_front():
     nw0 = np.array([0, 1, 1, 0], dtype=np.uint8)
     out = _core.imbibition(
         tpairs, np.ones(3, np.uint8), np.full(3, -np.inf), role, np.array([0, 200.0, 300.0, 0]),
-        nw0, 500.0, TIE_RTOL,
+        nw0, None, 500.0, TIE_RTOL,
     )  # fmt: skip
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     assert (out["cluster"] == -1).all()
     # Filling pore 1 first (higher threshold) cuts pore 2 off from the inlet.
     out = _core.imbibition(
         tpairs, np.ones(3, np.uint8), np.full(3, -np.inf), role, np.array([0, 300.0, 200.0, 0]),
-        nw0, 500.0, TIE_RTOL,
+        nw0, None, 500.0, TIE_RTOL,
     )  # fmt: skip
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 300.0, -np.inf, -np.inf])
     assert out["cluster"][2] == 0 and out["cluster_pc"][0] == 300.0

@@ -243,3 +243,68 @@ def test_rings_meet_where_an_independent_ring_model_says(theta_deg):
 
     expect = max(meeting(0, 1, 2), meeting(1, 0, 2), meeting(2, 0, 1))
     assert kappa[0] == pytest.approx(expect, rel=1e-9)
+
+
+def test_going_on_from_a_state_of_an_imbibition_changes_nothing(dem_network):
+    net = dem_network
+    drained = tp.drainage(net)
+    full = tp.imbibition(net, drained)
+    filled = np.isfinite(full.filling_pc)
+    levels = np.unique(full.filling_pc[filled])[::-1]
+    for p1 in levels[[len(levels) // 3, 2 * len(levels) // 3]]:
+        from tetrapore.displacement._cycle import _Snapshot
+
+        start = _Snapshot(full.state_at(p1), None, full.trapped_nw, full.cut_at(p1))
+        rest = tp.imbibition(net, start, pc_start=p1)
+        np.testing.assert_array_equal(rest.state, full.state)
+        later = full.filling_pc < p1
+        np.testing.assert_array_equal(rest.filling_pc[later], full.filling_pc[later])
+        assert rest.residual_nw == pytest.approx(full.residual_nw, abs=1e-12)
+
+
+def test_cycle_primary_main_imbibition_secondary_drainage_and_a_scanning_loop(dem_network):
+    net = dem_network
+    primary = tp.drainage(net)
+    pmax = float(primary.pc[-1])
+    cyc = tp.cycle(net, [pmax, 0.0, pmax])
+    d0, imb, d2 = cyc.branches
+    assert [b.direction for b in cyc.branches] == ["drainage", "imbibition", "drainage"]
+    # The primary branch is the primary drainage.
+    np.testing.assert_array_equal(d0.result.state, primary.state)
+    assert cyc.residual_sw == pytest.approx(primary.residual_sw, abs=1e-12)
+    # Main imbibition is the imbibition from the end of primary drainage, to Pc = 0.
+    direct = tp.imbibition(net, primary)
+    np.testing.assert_array_equal(imb.state_at(0.0), direct.state_at(0.0))
+    assert cyc.residual_nw == pytest.approx(1 - imb.sw[-1], abs=1e-12)
+    # Each branch is monotone and starts where the one before ended (at its
+    # reversal, before any threshold passed there at once); secondary
+    # drainage never drains cut-off non-wetting phase (it stays non-wetting).
+    assert np.all(np.diff(d0.sw) <= 1e-15) and np.all(np.diff(imb.sw) >= -1e-15)
+    assert np.all(np.diff(d2.sw) <= 1e-15)
+    cut = imb.state_at(0.0) == Phase.TRAPPED_NON_WETTING
+    assert cut.any()
+    assert np.isin(d2.state_at(pmax)[cut], (Phase.TRAPPED_NON_WETTING, Phase.NON_WETTING)).all()
+    for before, after in ((d0, imb), (imb, d2)):
+        w = np.where(after.result.counted, after.result.pore_volume, 0.0)
+        wet = np.isin(after.result.initial_state, (Phase.WETTING, Phase.TRAPPED_WETTING))
+        assert w[wet].sum() / w.sum() == pytest.approx(before.sw[-1], abs=1e-12)
+    # A scanning loop from half way down the imbibition.
+    mid = 0.5 * pmax
+    scan = tp.cycle(net, [pmax, mid, pmax])
+    np.testing.assert_array_equal(scan.branches[1].state_at(mid), imb.state_at(mid))
+    assert scan.branches[1].sw[-1] == pytest.approx(imb.sw[imb.pc >= mid][-1], abs=1e-12)
+    with pytest.raises(ValueError, match="above"):
+        tp.cycle(net, [pmax, 0.0, -1.0])
+    with pytest.raises(ValueError, match="> 0"):
+        tp.cycle(net, [0.0])
+
+
+def test_cycle_writes_its_branches(dem_network, tmp_path):
+    cyc = tp.cycle(dem_network, [2000.0, 0.0])
+    cyc.to_csv(tmp_path / "cycle.csv")
+    rows = (tmp_path / "cycle.csv").read_text().splitlines()
+    assert rows[0] == "branch,direction,pc_pa,p_star,sw"
+    assert len(rows) == 1 + sum(len(b.pc) for b in cyc.branches)
+    ax = cyc.plot()
+    assert len(ax.lines) == 2
+    assert "2 branches" in cyc.summary()

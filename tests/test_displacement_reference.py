@@ -100,7 +100,7 @@ def outputs(case):
     """Every array the engine and the front produce, by name."""
     tpairs, pe, *_ = graph(*case)
     out = {}
-    r = _core.drainage(tpairs, pe, engine_roles(case), None, 0.0, TIE_RTOL)
+    r = _core.drainage(tpairs, pe, engine_roles(case), None, None, 0.0, TIE_RTOL)
     inv, order, cl, cpc, bt = (
         r[k] for k in ("invasion_pc", "order", "cluster", "cluster_pc", "breakthrough_pc")
     )
@@ -215,7 +215,7 @@ def test_large_graph_without_trapping_is_plain_invasion_percolation(ties):
     pe[-n:] = np.where(np.isfinite(pe[-n:]), pe[-n:], 1e9)  # the links to W stay open
     role = np.zeros(n + 2, dtype=np.uint8)
     role[n], role[n + 1] = 1, 2
-    r = _core.drainage(tpairs, pe, role, None, 0.0, TIE_RTOL)
+    r = _core.drainage(tpairs, pe, role, None, None, 0.0, TIE_RTOL)
     inv, order, cluster = r["invasion_pc"], r["order"], r["cluster"]
 
     adj = [[] for _ in range(n + 2)]

@@ -28,7 +28,8 @@ namespace {
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
-                         std::int64_t m, double pc_start, double tie_rtol) {
+                         const std::uint8_t* initial_cut, std::int64_t m, double pc_start,
+                         double tie_rtol) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   bool any_nw = false;
@@ -40,7 +41,8 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     wetting[p] = w_res[p] || (role[p] == kInterior && !nw[p]);
     any_nw = any_nw || (role[p] == kInterior && nw[p]);
   }
-  const ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol);
+  ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol);
+  g.set_cut(tp, nt, nw, initial_cut);
   const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
   const std::vector<std::uint8_t> w_linked = reached_from(g, wetting.data(), w_res.data());
   std::vector<I> sources;
@@ -141,8 +143,8 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
-                              const std::uint8_t* initial_nw, std::int64_t n_pores,
-                              double pc_start, double tie_rtol) {
+                              const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
+                              std::int64_t n_pores, double pc_start, double tie_rtol) {
   if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
   if (!(pc_start >= 0 && std::isfinite(pc_start)))
     throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
@@ -175,10 +177,10 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
   }
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
-    return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, n_pores,
-                             pc_start, tie_rtol);
-  return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, n_pores,
-                           pc_start, tie_rtol);
+    return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
+                             n_pores, pc_start, tie_rtol);
+  return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
+                           n_pores, pc_start, tie_rtol);
 }
 
 }  // namespace tetrapore

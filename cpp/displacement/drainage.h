@@ -83,6 +83,11 @@ struct DrainageEngineResult {
 /// @param[in] initial_nw    #M flags, 1 for an interior pore that holds the
 ///                          non-wetting phase at the start (nullptr: none, the
 ///                          primary drainage); flags of other pores are ignored
+/// @param[in] initial_cut   #T flags, 1 for a throat holding the wetting phase
+///                          between two non-wetting pores at the start (snapped
+///                          off in an imbibition: the non-wetting phase on its
+///                          two sides is joined only when it enters the throat
+///                          again, at its entry pressure); nullptr: none
 /// @param[in] pc_start      Pc at the start (Pa, >= 0): every threshold at or
 ///                          below it is passed at once, at pc_start
 /// @param[in] tie_rtol      relative difference of entry pressures at or below
@@ -91,7 +96,7 @@ struct DrainageEngineResult {
 ///         pc_start or tie_rtol out of range.
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
-                              const std::uint8_t* initial_nw, std::int64_t n_pores,
-                              double pc_start, double tie_rtol);
+                              const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
+                              std::int64_t n_pores, double pc_start, double tie_rtol);
 
 }  // namespace tetrapore

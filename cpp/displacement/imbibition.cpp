@@ -25,8 +25,8 @@ struct Element {
 template <class I>
 ImbibitionEngineResult run(const std::int64_t* tp, const std::uint8_t* open, const double* snap,
                            std::int64_t nt, const std::uint8_t* role, const double* fill,
-                           const std::uint8_t* initial_nw, std::int64_t m, double pc_start,
-                           double tie_rtol) {
+                           const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
+                           std::int64_t m, double pc_start, double tie_rtol) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm);
   for (std::size_t p = 0; p < mm; ++p) {
@@ -39,7 +39,8 @@ ImbibitionEngineResult run(const std::int64_t* tp, const std::uint8_t* open, con
   std::vector<double> zero(static_cast<std::size_t>(nt));
   for (std::int64_t t = 0; t < nt; ++t)
     zero[t] = open[t] ? 0.0 : std::numeric_limits<double>::infinity();
-  const ThresholdGraph<I> g = threshold_graph<I>(tp, zero.data(), nt, excluded.data(), m, 0.0);
+  ThresholdGraph<I> g = threshold_graph<I>(tp, zero.data(), nt, excluded.data(), m, 0.0);
+  g.set_cut(tp, nt, nw, initial_cut);  // snapped off before: no joint, no second snap-off
   const std::vector<std::uint8_t> linked = reached_from(g, nw.data(), nw_res.data());
 
   // What can happen: linked non-wetting pores fill, throats between two
@@ -51,7 +52,7 @@ ImbibitionEngineResult run(const std::int64_t* tp, const std::uint8_t* open, con
   for (std::size_t r = 0; r < g.n_open; ++r) {
     const I a = g.ends[2 * r], b = g.ends[2 * r + 1];
     const double s = snap[g.throat_of[r]];
-    if (linked[a] && linked[b] && !(nw_res[a] && nw_res[b]) && s > kNever)
+    if (linked[a] && linked[b] && !(nw_res[a] && nw_res[b]) && s > kNever && !g.is_cut(r))
       el.push_back({s, true, static_cast<std::int64_t>(r)});
   }
   // Downwards by threshold; ties by kind and id only fix the listing order
@@ -151,8 +152,8 @@ ImbibitionEngineResult run(const std::int64_t* tp, const std::uint8_t* open, con
 ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::uint8_t* throat_open,
                                   const double* snap_pc, std::int64_t n_throats,
                                   const std::uint8_t* role, const double* fill_pc,
-                                  const std::uint8_t* initial_nw, std::int64_t n_pores,
-                                  double pc_start, double tie_rtol) {
+                                  const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
+                                  std::int64_t n_pores, double pc_start, double tie_rtol) {
   if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
   if (!std::isfinite(pc_start))
     throw std::invalid_argument("pc_start must be a finite capillary pressure (Pa)");
@@ -188,9 +189,9 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, throat_open, snap_pc, n_throats, role, fill_pc,
-                             initial_nw, n_pores, pc_start, tie_rtol);
+                             initial_nw, initial_cut, n_pores, pc_start, tie_rtol);
   return run<std::int64_t>(throat_pores, throat_open, snap_pc, n_throats, role, fill_pc,
-                           initial_nw, n_pores, pc_start, tie_rtol);
+                           initial_nw, initial_cut, n_pores, pc_start, tie_rtol);
 }
 
 }  // namespace tetrapore

@@ -56,6 +56,8 @@ struct ImbibitionEngineResult {
 /// @param[in] fill_pc       #M filling thresholds (Pa; -inf: never fills)
 /// @param[in] initial_nw    #M flags, 1 for an interior pore holding the
 ///                          non-wetting phase at the start
+/// @param[in] initial_cut   #T flags, 1 for a throat already snapped off (between two
+///                          non-wetting pores); nullptr: none
 /// @param[in] pc_start      Pc at the start (Pa, finite): every threshold at or
 ///                          above it is passed at once, at pc_start
 /// @param[in] tie_rtol      as in drainage.h
@@ -64,7 +66,7 @@ struct ImbibitionEngineResult {
 ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::uint8_t* throat_open,
                                   const double* snap_pc, std::int64_t n_throats,
                                   const std::uint8_t* role, const double* fill_pc,
-                                  const std::uint8_t* initial_nw, std::int64_t n_pores,
-                                  double pc_start, double tie_rtol);
+                                  const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
+                                  std::int64_t n_pores, double pc_start, double tie_rtol);
 
 }  // namespace tetrapore

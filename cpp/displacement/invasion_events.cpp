@@ -90,8 +90,8 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
     if (seq.size() == first) continue;
     if (joins)  // breadth-first over the clusters met: seq grows as it goes
       for (std::size_t k = first; k < seq.size(); ++k)
-        g.for_each_throat(seq[k], [&](I, I q) {
-          if (joins[q] && free[q]) {
+        g.for_each_throat(seq[k], [&](I r, I q) {
+          if (joins[q] && free[q] && !g.is_cut(r)) {
             free[q] = 0;
             seq.push_back(q);
           }

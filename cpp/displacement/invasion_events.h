@@ -25,7 +25,8 @@ struct InvasionEvents {
 /// pores together; the throats these pores expose join later events (of the
 /// same level or above). A pore of `joins` (the invading phase already there,
 /// cut off from its reservoir) joins in the event that invades a neighbour,
-/// with its whole cluster: no threshold, both sides hold the same phase.
+/// with its whole cluster: no threshold, both sides hold the same phase;
+/// across a cut throat it joins only when that throat is passed at its level.
 /// O(T log64 T) on a bitmap front of throat ranks.
 /// @param[in]     g        the ranked graph
 /// @param[in,out] free     #M flags, 1 for a pore the invading phase may take;

@@ -19,10 +19,13 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   const S snever = std::numeric_limits<S>::max();
   std::vector<S> pos(mm);
   for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
-  // cut[r]: event that cuts throat rank r out of the defending graph (snever: none).
-  const bool cuts = !ev.throats.empty();
+  // cut[r]: event that cuts throat rank r out of the defending graph (snever:
+  // none; -1: cut before the start, as the graph's own cut throats).
+  const bool cuts = !ev.throats.empty() || !g.cut.empty();
   std::vector<S> cut(cuts ? g.n_open : 0, snever);
-  for (std::size_t e = 0; cuts && e < n_events; ++e)
+  for (std::size_t r = 0; r < g.cut.size(); ++r)
+    if (g.cut[r]) cut[r] = -1;
+  for (std::size_t e = 0; !ev.throat_start.empty() && e < n_events; ++e)
     for (I k = ev.throat_start[e]; k < ev.throat_start[e + 1]; ++k)
       cut[ev.throats[k]] = static_cast<S>(e);
   // Pores of the invading phase that an event merely joins (see
@@ -108,7 +111,8 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
         if (pos[q] > e && (!cuts || cut[r] >= e)) record(q, e);
       });
     }
-    const I t0 = cuts ? ev.throat_start[k] : 0, t1 = cuts ? ev.throat_start[k + 1] : 0;
+    const bool listed = !ev.throat_start.empty();
+    const I t0 = listed ? ev.throat_start[k] : 0, t1 = listed ? ev.throat_start[k + 1] : 0;
     for (I i = t0; i < t1; ++i) {
       const I r = ev.throats[i];
       for (const I x : {g.ends[2 * static_cast<std::size_t>(r)],

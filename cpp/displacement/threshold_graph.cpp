@@ -171,8 +171,8 @@ std::vector<std::uint8_t> reached_from(const ThresholdGraph<I>& g, const std::ui
       queue.push_back(static_cast<I>(p));
     }
   for (std::size_t k = 0; k < queue.size(); ++k)
-    g.for_each_throat(queue[k], [&](I, I q) {
-      if (member[q] && !reached[q]) {
+    g.for_each_throat(queue[k], [&](I r, I q) {
+      if (member[q] && !reached[q] && !g.is_cut(r)) {
         reached[q] = 1;
         queue.push_back(q);
       }
@@ -192,8 +192,8 @@ std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* me
     label[p] = n;
     queue.assign(1, static_cast<I>(p));
     for (std::size_t k = 0; k < queue.size(); ++k)
-      g.for_each_throat(queue[k], [&](I, I q) {
-        if (member[q] && label[q] < 0) {
+      g.for_each_throat(queue[k], [&](I r, I q) {
+        if (member[q] && label[q] < 0 && !g.is_cut(r)) {
           label[q] = n;
           queue.push_back(q);
         }

@@ -19,6 +19,25 @@ struct ThresholdGraph {
   std::vector<double> level_pc; ///< (L) pressure of each level: its largest threshold (Pa)
   std::vector<I> offset;        ///< (M + 1) CSR offsets into adj, in pairs
   std::vector<I> adj;           ///< (2 sum deg) (rank, other pore), in throat-id order per pore
+  /// (n_open) or empty: 1 for a throat the wetting phase holds between two
+  /// non-wetting pores (snapped off): it does not join their non-wetting
+  /// phase until that phase enters it again.
+  std::vector<std::uint8_t> cut;
+
+  bool is_cut(I r) const { return !cut.empty() && cut[static_cast<std::size_t>(r)]; }
+  /// Marks the throats flagged in `throat_cut` (#T, by throat id; nullptr:
+  /// none) whose two pores are both in `nw`: a cut holds between two
+  /// non-wetting pores only.
+  void set_cut(const std::int64_t* throat_pores, std::int64_t n_throats,
+               const std::vector<std::uint8_t>& nw, const std::uint8_t* throat_cut) {
+    cut.clear();
+    if (!throat_cut) return;
+    cut.resize(n_open);
+    for (std::size_t r = 0; r < n_open; ++r) {
+      const std::int64_t t = throat_of[r];
+      cut[r] = t < n_throats && throat_cut[t] && nw[throat_pores[2 * t]] && nw[throat_pores[2 * t + 1]];
+    }
+  }
 
   /// Calls f(rank, other pore) for every open throat of pore p.
   template <class F>
@@ -31,13 +50,13 @@ struct ThresholdGraph {
 };
 
 /// Flags of the pores of `member` joined to a pore of `seed` (itself a
-/// member) by a path of member pores through open throats. O(M + T), one
-/// breadth-first pass.
+/// member) by a path of member pores through open throats that are not cut.
+/// O(M + T), one breadth-first pass.
 template <class I>
 std::vector<std::uint8_t> reached_from(const ThresholdGraph<I>& g, const std::uint8_t* member,
                                        const std::uint8_t* seed);
 
-/// Connected components of the pores of `member` through open throats:
+/// Connected components of the pores of `member` through open throats not cut:
 /// label (numbered by lowest pore id) of each member pore, -1 for the
 /// others; returns the number of components. O(M + T).
 template <class I>

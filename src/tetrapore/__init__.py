@@ -16,10 +16,12 @@ code (the fronts that take angles say which unit they accept).
 from tetrapore.case import Case, CaseError
 from tetrapore.displacement import (
     BoundaryConditions,
+    CycleResult,
     DrainageResult,
     ImbibitionResult,
     Phase,
     TrappedClusters,
+    cycle,
     drainage,
     imbibition,
 )
@@ -44,6 +46,7 @@ __all__ = [
     "BoundaryConditions",
     "Case",
     "CaseError",
+    "CycleResult",
     "DrainageResult",
     "EnsembleResult",
     "GrainSizeDistribution",
@@ -57,6 +60,7 @@ __all__ = [
     "UnreachablePorosityError",
     "__version__",
     "culligan2004",
+    "cycle",
     "drainage",
     "ensemble",
     "entry_radius",

@@ -5,6 +5,7 @@ pores) are shared by every displacement; `drainage` (module `_drainage`)
 drains from any initial state; `result` holds what a displacement returns.
 """
 
+from tetrapore.displacement._cycle import Branch, CycleResult, cycle
 from tetrapore.displacement._drainage import TIE_RTOL, drainage
 from tetrapore.displacement._imbibition import imbibition
 from tetrapore.displacement.boundary import BoundaryConditions
@@ -33,10 +34,13 @@ __all__ = [
     "WETTING",
     "W_RESERVOIR",
     "BoundaryConditions",
+    "Branch",
+    "CycleResult",
     "DrainageResult",
     "ImbibitionResult",
     "Phase",
     "TrappedClusters",
+    "cycle",
     "drainage",
     "imbibition",
 ]

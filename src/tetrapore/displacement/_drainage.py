@@ -10,7 +10,7 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import as_float_array, contact_angle, positive_number
-from tetrapore.displacement.boundary import BoundaryConditions
+from tetrapore.displacement.boundary import _NW_RES, BoundaryConditions
 from tetrapore.displacement.phases import Phase
 from tetrapore.displacement.result import DrainageResult, TrappedClusters, _frozen
 
@@ -138,14 +138,20 @@ def drainage(
     win = _check_window(window)
     role = bc.roles()
     counted, weight = _counted(bc, volume, centroid, win)
-    start = _initial(initial, bc, m)
+    start = _initial(initial, bc, m, nt)
     pc_start = positive_number(pc_start, "pc_start (Pa)", allow_zero=True)
     entry = _entry_pressures(network, sigma, theta, nt)
     t1 = time.perf_counter()
 
     nw0 = start.nw if start.nw.any() else None
     out = _core.drainage(
-        throats, entry, role, None if nw0 is None else nw0.view(np.uint8), pc_start, tie_rtol
+        throats,
+        entry,
+        role,
+        None if nw0 is None else nw0.view(np.uint8),
+        None if start.cut is None else start.cut.view(np.uint8),
+        pc_start,
+        tie_rtol,
     )
     inv_pc, order, cluster, nw_cluster = (
         out[k] for k in ("invasion_pc", "order", "cluster", "nw_cluster")
@@ -170,6 +176,7 @@ def drainage(
     cut_off_nw = start.nw & (np.isfinite(inv_pc) | (nw_cluster >= 0))
     state0 = _initial_states(role, start.nw, cluster, at_start, cut_off_nw)
     state = _final_states(state0, order, cluster, nw_cluster)
+    initial_cut, reentry = _reentry(throats, entry, start, role, cut_off_nw, inv_pc, pc_start)
     dbar = float(network.mean_diameter)
     t3 = time.perf_counter()
     return DrainageResult(
@@ -186,6 +193,8 @@ def drainage(
         trapped=trapped,
         trapped_nw=trapped_nw,
         initial_state=_frozen(state0),
+        initial_cut=_frozen(initial_cut),
+        reentry_pc=_frozen(reentry),
         pc_start=pc_start,
         sigma=sigma,
         theta=theta,
@@ -316,19 +325,44 @@ def _final_states(initial, order, cluster, nw_cluster):
 
 
 class _Start:
-    """The initial state as the engine needs it: nw (M,) bool, interior pores
+    """The initial state as the engines need it: nw (M,) bool, interior pores
     non-wetting at the start; pc_trap_w / pc_trap_nw (M,) the trapping Pc (Pa)
-    of each pore in a trapped cluster of the previous displacement, NaN else."""
+    of each pore in a trapped cluster of the previous displacement, NaN else;
+    cut (T,) bool or None, throats snapped off between two non-wetting pores."""
 
-    def __init__(self, nw, pc_trap_w, pc_trap_nw):
-        self.nw, self.pc_trap_w, self.pc_trap_nw = nw, pc_trap_w, pc_trap_nw
+    def __init__(self, nw, pc_trap_w, pc_trap_nw, cut=None):
+        self.nw, self.pc_trap_w, self.pc_trap_nw, self.cut = nw, pc_trap_w, pc_trap_nw, cut
+
+
+def _reentry(throats, entry, start, role, cut_off_nw, inv_pc, pc_start):
+    """The snapped-off throats at the start (T,) and the Pc (Pa) at which the
+    non-wetting phase enters each again (inf: not in this drainage): at its
+    entry pressure, once one of its pores holds the linked non-wetting phase."""
+    cut = _start_cut(start, throats, role)
+    if not cut.any():
+        return cut, np.full(throats.shape[0], np.inf)
+    linked0 = (start.nw & ~cut_off_nw) | (role == _NW_RES)
+    link_pc = np.where(linked0, pc_start, inv_pc)
+    a, b = throats[:, 0], throats[:, 1]
+    reentry = np.maximum(entry, np.minimum(link_pc[a], link_pc[b]))
+    return cut, np.where(cut, reentry, np.inf)
+
+
+def _start_cut(start, throats, role):
+    """(T,) the snapped-off throats at the start that count: between two
+    non-wetting pores."""
+    if start.cut is None:
+        return np.zeros(throats.shape[0], bool)
+    nw = start.nw | (role == _NW_RES)
+    return start.cut & nw[throats[:, 0]] & nw[throats[:, 1]]
+
 
 
 _NW_CODES = np.array([Phase.NON_WETTING, Phase.TRAPPED_NON_WETTING, Phase.NW_RESERVOIR])
 _W_CODES = np.array([Phase.WETTING, Phase.TRAPPED_WETTING, Phase.W_RESERVOIR])
 
 
-def _initial(initial, bc, m) -> _Start:
+def _initial(initial, bc, m, nt) -> _Start:
     nan = np.full(m, np.nan)
     if initial is None:
         return _Start(np.zeros(m, bool), nan, nan)
@@ -359,7 +393,14 @@ def _initial(initial, bc, m) -> _Start:
             "phase (EXCLUDED, or unknown), while the boundary conditions make them take part: "
             "give each such pore a wetting or a non-wetting code"
         )
-    return _Start(interior & np.isin(codes, _NW_CODES), pc_w, pc_nw)
+    cut = getattr(initial, "cut", None)
+    if cut is not None:
+        cut = np.asarray(cut)
+        if cut.shape != (nt,) or cut.dtype != np.bool_:
+            raise ValueError(
+                f"the initial state's cut throats must be ({nt},) bool, got {cut.dtype} {cut.shape}"
+            )
+    return _Start(interior & np.isin(codes, _NW_CODES), pc_w, pc_nw, cut)
 
 
 def _carried(cluster, which, pc_trap):

@@ -19,6 +19,7 @@ from tetrapore.displacement._drainage import (
     _counted,
     _initial,
     _read_network,
+    _start_cut,
 )
 from tetrapore.displacement.imbibition_result import ImbibitionResult
 from tetrapore.displacement.phases import Phase
@@ -105,7 +106,7 @@ def imbibition(
     win = _check_window(window)
     role = bc.roles()
     counted, weight = _counted(bc, volume, centroid, win)
-    start = _initial(initial, bc, m)
+    start = _initial(initial, bc, m, nt)
     pc_start = _pc_start(pc_start, initial)
     mode, pressures, steps = _check_falling_mode(continuous, pressures, steps, pc_start)
     fill = np.ascontiguousarray(filling_pressure(network, sigma, theta, criterion))
@@ -124,6 +125,7 @@ def imbibition(
         role,
         fill,
         start.nw.view(np.uint8),
+        None if start.cut is None else start.cut.view(np.uint8),
         pc_start,
         tie_rtol,
     )
@@ -158,6 +160,7 @@ def imbibition(
         snap_pc=_frozen(out["snap_pc"]),
         state=_frozen(state),
         initial_state=_frozen(state0),
+        initial_cut=_frozen(_start_cut(start, throats, role)),
         trapped_nw=trapped_nw,
         residual_nw=residual_nw,
         counted=_frozen(counted),

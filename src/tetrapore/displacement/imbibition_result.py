@@ -34,6 +34,8 @@ class ImbibitionResult:
         -inf if it never did.
     state, initial_state : (M,) int8 ndarray
         `Phase` codes at the end (Pc = the last recorded) and at the start.
+    initial_cut : (T,) bool ndarray
+        Throats already snapped off at the start.
     trapped_nw : TrappedClusters
         Non-wetting clusters cut off from the non-wetting reservoir: those
         already cut off at the start and those cut off on the way, with the
@@ -60,6 +62,7 @@ class ImbibitionResult:
     snap_pc: np.ndarray
     state: np.ndarray
     initial_state: np.ndarray
+    initial_cut: np.ndarray
     trapped_nw: TrappedClusters
     residual_nw: float
     counted: np.ndarray
@@ -102,6 +105,15 @@ class ImbibitionResult:
         cut = self.trapped_nw.pc_trap[cl[idx]]
         s[idx[~(cut < pc)]] = Phase.TRAPPED_NON_WETTING  # cut off at or above pc (or before)
         return s
+
+    def cut_at(self, pc: float) -> np.ndarray:
+        """(T,) bool: throats snapped off at capillary pressure `pc` (Pa) on the way down."""
+        return self.initial_cut | (self.snap_pc >= float(pc))
+
+    @property
+    def cut(self) -> np.ndarray:
+        """(T,) bool: throats snapped off at the end."""
+        return self.initial_cut | np.isfinite(self.snap_pc)
 
     def default_pn(self) -> float:
         """The last recorded capillary pressure (Pa): the end of the branch."""

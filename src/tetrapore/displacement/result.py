@@ -144,6 +144,14 @@ class DrainageResult:
     initial_state : (M,) int8 ndarray
         State of each pore at the start (`Phase` codes; the clusters already
         cut off found from the connectivity).
+    initial_cut : (T,) bool ndarray
+        Throats snapped off between two non-wetting pores at the start (by an
+        imbibition): the non-wetting phase on their two sides is joined only
+        once it enters them again.
+    reentry_pc : (T,) float64 ndarray
+        Pc in Pa at which the non-wetting phase enters each such throat again
+        (at its entry pressure, once one of its pores holds the linked
+        non-wetting phase); inf if it does not, or for other throats.
     pc_start : float
         Capillary pressure at the start, Pa.
     sigma : float
@@ -179,6 +187,8 @@ class DrainageResult:
     trapped: TrappedClusters
     trapped_nw: TrappedClusters
     initial_state: np.ndarray
+    initial_cut: np.ndarray
+    reentry_pc: np.ndarray
     pc_start: float
     sigma: float
     theta: float
@@ -196,6 +206,15 @@ class DrainageResult:
     #: The displacement raises Pc: the non-wetting phase advances.
     direction = "drainage"
     rising = True
+
+    def cut_at(self, pc: float) -> np.ndarray:
+        """(T,) bool: throats still snapped off at capillary pressure `pc` (Pa)."""
+        return self.initial_cut & (self.reentry_pc > float(pc))
+
+    @property
+    def cut(self) -> np.ndarray:
+        """(T,) bool: throats still snapped off at the end."""
+        return self.initial_cut & np.isinf(self.reentry_pc)
 
     @property
     def breakthrough_p_star(self) -> float:
@@ -310,6 +329,8 @@ class DrainageResult:
             "cluster_counted_volume": t.counted_volume,
             "cluster_n_pores": t.n_pores,
             "initial_state": self.initial_state,
+            "initial_cut": self.initial_cut,
+            "reentry_pc": self.reentry_pc,
             "nw_pore_cluster": tn.pore_cluster,
             "nw_cluster_pc_trap": tn.pc_trap,
             "nw_cluster_volume": tn.volume,
@@ -517,11 +538,11 @@ class DrainageResult:
 
 
 _FORMAT = "tetrapore.DrainageResult"
-_VERSION = 2  # 2: initial state, cut-off non-wetting clusters, pc_start
+_VERSION = 2  # 2: initial state, cut-off non-wetting clusters, snapped-off throats, pc_start
 _FLOAT, _INT, _BOOL, _CODE = "f", "i", "b", "state"
 
-# Array name -> (kind, length key): "M" per pore, "K" per curve point, "C" per
-# wetting cluster, "N" per non-wetting cluster.
+# Array name -> (kind, length key): "M" per pore, "T" per throat, "K" per curve
+# point, "C" per wetting cluster, "N" per non-wetting cluster.
 _ARRAYS = {
     "pc": (_FLOAT, "K"),
     "p_star": (_FLOAT, "K"),
@@ -536,6 +557,8 @@ _ARRAYS = {
     "cluster_counted_volume": (_FLOAT, "C"),
     "cluster_n_pores": (_INT, "C"),
     "initial_state": (_CODE, "M"),
+    "initial_cut": (_BOOL, "T"),
+    "reentry_pc": (_FLOAT, "T"),
     "nw_pore_cluster": (_INT, "M"),
     "nw_cluster_pc_trap": (_FLOAT, "N"),
     "nw_cluster_volume": (_FLOAT, "N"),
@@ -556,6 +579,7 @@ def _from_arrays(data: dict, path) -> DrainageResult:
         raise bad(f"arrays {', '.join(missing)} are missing")
     lengths = {
         "M": meta["n_pores"],
+        "T": meta["n_throats"],
         "K": len(data["pc"]),
         "C": len(data["cluster_pc_trap"]),
         "N": len(data["nw_cluster_pc_trap"]),
@@ -623,6 +647,8 @@ def _from_arrays(data: dict, path) -> DrainageResult:
         trapped=trapped,
         trapped_nw=trapped_nw,
         initial_state=out["initial_state"],
+        initial_cut=out["initial_cut"],
+        reentry_pc=out["reentry_pc"],
         pc_start=pc_start,
         sigma=sigma,
         theta=theta,

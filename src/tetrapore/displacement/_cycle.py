@@ -1,0 +1,218 @@
+"""The capillary cycle: drainage and imbibition branches between reversal pressures."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tetrapore.displacement._drainage import drainage
+from tetrapore.displacement._imbibition import imbibition
+from tetrapore.displacement.phases import Phase
+
+
+@dataclass(frozen=True)
+class _Snapshot:
+    """A result seen at one pressure of its path: the start of the next branch."""
+
+    state: np.ndarray
+    trapped: object = None
+    trapped_nw: object = None
+    cut: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class Branch:
+    """One branch of a cycle: a displacement from one reversal to the next.
+
+    Attributes
+    ----------
+    direction : {"drainage", "imbibition"}
+    pc_start, pc_end : float
+        Capillary pressures (Pa) at its start and at its reversal.
+    pc, p_star, sw : (K,) float64 ndarray
+        Its part of the curve, from the start to the reversal (the last point
+        is the state at `pc_end`).
+    result : DrainageResult or ImbibitionResult
+        The whole displacement from the branch's start (beyond the reversal
+        too); `result.state_at(pc)` for any pc of the branch.
+    """
+
+    direction: str
+    pc_start: float
+    pc_end: float
+    pc: np.ndarray
+    p_star: np.ndarray
+    sw: np.ndarray
+    result: object
+
+    def state_at(self, pc: float) -> np.ndarray:
+        """(M,) `Phase` codes at `pc` (Pa) on this branch (clamped to its ends)."""
+        lo, hi = sorted((self.pc_start, self.pc_end))
+        return self.result.state_at(min(max(float(pc), lo), hi))
+
+
+@dataclass(frozen=True, eq=False)
+class CycleResult:
+    """Result of `tetrapore.cycle`: the branches of a capillary cycle in order.
+
+    Attributes
+    ----------
+    branches : list of Branch
+        Primary drainage, then imbibition and drainage in turn.
+    reversals : tuple of float
+        The reversal pressures (Pa).
+    residual_sw : float
+        Wetting saturation at the end of the first (primary) drainage branch:
+        trapped wetting phase and what the non-wetting phase never reached.
+    residual_nw : float or None
+        Non-wetting saturation at the end of the first imbibition branch
+        (None without one): cut-off non-wetting phase left by imbibition.
+    """
+
+    branches: list = field(default_factory=list)
+    reversals: tuple = ()
+    residual_sw: float = float("nan")
+    residual_nw: float | None = None
+
+    def to_csv(self, path) -> None:
+        """Write every branch's curve: columns branch, direction, pc_pa, p_star, sw."""
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["branch", "direction", "pc_pa", "p_star", "sw"])
+            for k, b in enumerate(self.branches):
+                for row in zip(b.pc, b.p_star, b.sw, strict=True):
+                    w.writerow([k, b.direction, *(repr(float(v)) for v in row)])
+
+    def plot(self, ax=None, dimensionless: bool = True):
+        """The hysteresis loops, P* (or Pc) against Sw, one line a branch; returns the Axes."""
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError:
+            raise ImportError("plot needs matplotlib: pip install matplotlib") from None
+        if ax is None:
+            _, ax = plt.subplots()
+        colours = {"drainage": "C3", "imbibition": "C0"}
+        for k, b in enumerate(self.branches):
+            y = b.p_star if dimensionless else b.pc
+            label = f"{k}: {b.direction}"
+            ax.step(b.sw, y, where="post", color=colours[b.direction], label=label, lw=1.2)
+        ax.set_xlabel("wetting saturation $S_w$")
+        ax.set_ylabel(r"$P^* = P_c \bar{D} / \sigma$" if dimensionless else "$P_c$ (Pa)")
+        ax.set_xlim(0.0, 1.0)
+        ax.legend(frameon=False)
+        return ax
+
+    def summary(self) -> str:
+        lines = [f"capillary cycle: {len(self.branches)} branches"]
+        for k, b in enumerate(self.branches):
+            lines.append(
+                f"  {k}: {b.direction} {b.pc_start:.6g} -> {b.pc_end:.6g} Pa, "
+                f"Sw {b.sw[0]:.4g} -> {b.sw[-1]:.4g}"
+            )
+        lines.append(f"  residual Sw (primary drainage) = {self.residual_sw:.6g}")
+        if self.residual_nw is not None:
+            lines.append(f"  residual non-wetting saturation (imbibition) = {self.residual_nw:.6g}")
+        return "\n".join(lines)
+
+
+def cycle(
+    network,
+    reversals,
+    sigma: float = 0.0728,
+    theta: float = 0.0,
+    *,
+    criterion: str = "rings",
+    snap_off: bool = True,
+    window=None,
+    sides: str | None = None,
+    axis=None,
+    inlet: str | None = None,
+    boundary=None,
+) -> CycleResult:
+    """A capillary cycle from full wetting saturation through the given reversals.
+
+    Primary drainage from Pc = 0 up to ``reversals[0]``, then imbibition down
+    to ``reversals[1]``, drainage up to ``reversals[2]`` and so on: main
+    imbibition is a reversal at 0 (or below: forced imbibition), secondary
+    drainage one back up, and any reversal in between starts a scanning
+    loop. Each branch starts from the state the previous one reached at its
+    reversal (cut-off clusters of both phases carried over with their
+    trapping pressures); see `drainage` and `imbibition` for the physics.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+    reversals : sequence of float
+        Capillary pressures in Pa, alternately above and below the one
+        before (the first > 0).
+    sigma, theta
+        Interfacial tension (N/m) and contact angle (radians).
+    criterion, snap_off
+        As in `imbibition`.
+    window, sides, axis, inlet, boundary
+        As in `drainage`.
+
+    Returns
+    -------
+    CycleResult
+    """
+    rev = [float(v) for v in np.atleast_1d(np.asarray(reversals, dtype=np.float64))]
+    if not rev or not all(np.isfinite(rev)):
+        raise ValueError(
+            f"reversals must be one or more finite pressures in Pa, got {reversals!r}"
+        )
+    if rev[0] <= 0:
+        raise ValueError(
+            f"the first reversal ends the primary drainage: it must be > 0 Pa, got {rev[0]!r}"
+        )
+    for k in range(1, len(rev)):
+        up = k % 2 == 0  # even branches drain (Pc rises), odd ones imbibe
+        if (rev[k] <= rev[k - 1]) if up else (rev[k] >= rev[k - 1]):
+            raise ValueError(
+                f"reversal {k} ({rev[k]!r} Pa) must be {'above' if up else 'below'} "
+                f"reversal {k - 1} ({rev[k - 1]!r} Pa): branches alternate drainage and imbibition"
+            )
+    common = {"window": window, "sides": sides, "axis": axis, "inlet": inlet, "boundary": boundary}
+    branches = []
+    start, pc0 = None, 0.0
+    for k, pc1 in enumerate(rev):
+        if k % 2 == 0:
+            res = drainage(network, sigma, theta, initial=start, pc_start=pc0, **common)
+            direction = "drainage"
+        else:
+            res = imbibition(
+                network, start, sigma, theta, pc_start=pc0, criterion=criterion,
+                snap_off=snap_off, **common,
+            )  # fmt: skip
+            direction = "imbibition"
+        branches.append(_branch(direction, res, pc0, pc1))
+        start = _Snapshot(
+            res.state_at(pc1),
+            getattr(res, "trapped", None),
+            getattr(res, "trapped_nw", None),
+            res.cut_at(pc1),
+        )
+        pc0 = pc1
+    imb = [b for b in branches if b.direction == "imbibition"]
+    return CycleResult(
+        branches=branches,
+        reversals=tuple(rev),
+        residual_sw=float(branches[0].sw[-1]),
+        residual_nw=None if not imb else float(1.0 - imb[0].sw[-1]),
+    )
+
+
+def _branch(direction, res, pc0, pc1) -> Branch:
+    """The part of a displacement's curve between its start and the reversal pc1."""
+    pc, sw = np.asarray(res.pc), np.asarray(res.sw)
+    keep = pc <= pc1 if direction == "drainage" else pc >= pc1
+    state = res.state_at(pc1)
+    w = np.where(res.counted, res.pore_volume, 0.0)
+    wet = np.isin(state, (Phase.WETTING, Phase.TRAPPED_WETTING, Phase.W_RESERVOIR))
+    sw_end = float(w[wet].sum() / w.sum())
+    pc_b = np.append(pc[keep], pc1)
+    sw_b = np.append(sw[keep], sw_end)
+    scale = res.mean_diameter / res.sigma
+    return Branch(direction, float(pc0), float(pc1), pc_b, pc_b * scale, sw_b, res)
