@@ -1,0 +1,85 @@
+"""Benchmark: primary drainage, main imbibition and a full cycle on one network.
+
+The network is bench_network's ``dense_packing(n)`` (jittered FCC, polydisperse
+radii, pores numbered along a Morton curve). Reported per stage, wall time in
+seconds: the imbibition thresholds (pore filling by meeting rings, throat
+snap-off: geometry computed once per network and contact angle, like the
+entry pressures), the imbibition engine, and the cycle
+primary drainage -> main imbibition (Pc = 0) -> secondary drainage.
+
+    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from bench_network import dense_packing
+
+
+def one(n: int, threads: int) -> dict:
+    import numpy as np
+
+    import tetrapore as tp
+    from tetrapore.network.pore_filling import filling_pressure
+    from tetrapore.network.snap_off import snap_off_pressure
+
+    net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
+    t = time.perf_counter()
+    drained = tp.drainage(net)
+    t_drain = time.perf_counter() - t
+    t = time.perf_counter()
+    fill = filling_pressure(net, threads=threads)
+    t_fill = time.perf_counter() - t
+    t = time.perf_counter()
+    snap = snap_off_pressure(net, threads=threads)
+    t_snap = time.perf_counter() - t
+    t = time.perf_counter()
+    imb = tp.imbibition(net, drained)
+    t_imb = time.perf_counter() - t
+    t = time.perf_counter()
+    pmax = float(drained.pc[-1])
+    cyc = tp.cycle(net, [pmax, 0.0, pmax])
+    t_cycle = time.perf_counter() - t
+    return {
+        "spheres": n,
+        "pores": net.n_pores,
+        "drainage_s": t_drain,
+        "fill_thresholds_s": t_fill,
+        "snap_thresholds_s": t_snap,
+        "imbibition_s": t_imb,
+        "imbibition_engine_s": imb.timings["engine_s"],
+        "cycle_s": t_cycle,
+        "residual_sw": drained.residual_sw,
+        "residual_nw": imb.residual_nw,
+        "snapped": int(np.isfinite(imb.snap_pc).sum()),
+        "finite": bool(np.isfinite(fill).all() and not np.isnan(snap).any()),
+        "branches": len(cyc.branches),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--spheres", type=float, nargs="+", default=[1e5])
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args()
+    print(f"# {platform.node()} {platform.machine()}, python {platform.python_version()}")
+    keys = None
+    for n in args.spheres:
+        row = one(int(n), args.threads)
+        if keys is None:
+            keys = list(row)
+            print("| " + " | ".join(keys) + " |")
+            print("|" + "---|" * len(keys))
+        cells = (f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values())
+        print("| " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
