@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from tetrapore.displacement._drainage import drainage
 from tetrapore.displacement._imbibition import imbibition
+from tetrapore.displacement.curves import curve_axes, write_curve_csv
 from tetrapore.displacement.phases import Phase
 
 
@@ -78,29 +78,25 @@ class CycleResult:
 
     def to_csv(self, path) -> None:
         """Write every branch's curve: columns branch, direction, pc_pa, p_star, sw."""
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["branch", "direction", "pc_pa", "p_star", "sw"])
-            for k, b in enumerate(self.branches):
-                for row in zip(b.pc, b.p_star, b.sw, strict=True):
-                    w.writerow([k, b.direction, *(repr(float(v)) for v in row)])
+        index = [k for k, b in enumerate(self.branches) for _ in b.pc]
+        write_curve_csv(
+            path,
+            {
+                "branch": index,
+                "direction": [self.branches[k].direction for k in index],
+                "pc_pa": np.concatenate([b.pc for b in self.branches]),
+                "p_star": np.concatenate([b.p_star for b in self.branches]),
+                "sw": np.concatenate([b.sw for b in self.branches]),
+            },
+        )
 
     def plot(self, ax=None, dimensionless: bool = True):
         """The hysteresis loops, P* (or Pc) against Sw, one line a branch; returns the Axes."""
-        try:
-            import matplotlib.pyplot as plt
-        except ImportError:
-            raise ImportError("plot needs matplotlib: pip install matplotlib") from None
-        if ax is None:
-            _, ax = plt.subplots()
+        ax = curve_axes(ax, dimensionless)
         colours = {"drainage": "C3", "imbibition": "C0"}
         for k, b in enumerate(self.branches):
             y = b.p_star if dimensionless else b.pc
-            label = f"{k}: {b.direction}"
-            ax.step(b.sw, y, where="post", color=colours[b.direction], label=label, lw=1.2)
-        ax.set_xlabel("wetting saturation $S_w$")
-        ax.set_ylabel(r"$P^* = P_c \bar{D} / \sigma$" if dimensionless else "$P_c$ (Pa)")
-        ax.set_xlim(0.0, 1.0)
+            ax.step(b.sw, y, where="post", color=colours[b.direction], label=f"{k}: {b.direction}")
         ax.legend(frameon=False)
         return ax
 

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from tetrapore.displacement.curves import curve_axes, write_curve_csv
 from tetrapore.displacement.phases import WETTING_PHASES, Phase
 from tetrapore.displacement.result import TrappedClusters
 
@@ -162,25 +162,13 @@ class ImbibitionResult:
 
     def to_csv(self, path) -> None:
         """Write the curve as CSV with columns pc_pa, p_star, sw."""
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["pc_pa", "p_star", "sw"])
-            for row in zip(self.pc, self.p_star, self.sw, strict=True):
-                w.writerow([repr(float(v)) for v in row])
+        write_curve_csv(path, {"pc_pa": self.pc, "p_star": self.p_star, "sw": self.sw})
 
     def plot(self, ax=None, dimensionless: bool = True):
         """Plot Pc (or P*) against Sw; returns the Axes."""
-        try:
-            import matplotlib.pyplot as plt
-        except ImportError:
-            raise ImportError("plot needs matplotlib: pip install matplotlib") from None
-        if ax is None:
-            _, ax = plt.subplots()
+        ax = curve_axes(ax, dimensionless)
         y = self.p_star if dimensionless else self.pc
         ax.plot(self.sw, y, marker=".", label=f"imbibition ({self.criterion})")
-        ax.set_xlabel("wetting saturation $S_w$")
-        ax.set_ylabel(r"$P^* = P_c \bar{D} / \sigma$" if dimensionless else "$P_c$ (Pa)")
-        ax.set_xlim(0.0, 1.0)
         return ax
 
     def summary(self) -> str:

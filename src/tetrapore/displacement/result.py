@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from dataclasses import dataclass, field
@@ -10,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tetrapore.displacement.curves import curve_axes, write_curve_csv
 from tetrapore.displacement.phases import PHASE_NAMES, WETTING_PHASES, Phase
 
 # The state codes of `DrainageResult.state` (int8), as plain names.
@@ -243,11 +243,7 @@ class DrainageResult:
 
     def to_csv(self, path) -> None:
         """Write the curve as CSV with columns pc_pa, p_star, sw."""
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["pc_pa", "p_star", "sw"])
-            for row in zip(self.pc, self.p_star, self.sw, strict=True):
-                w.writerow([repr(float(v)) for v in row])
+        write_curve_csv(path, {"pc_pa": self.pc, "p_star": self.p_star, "sw": self.sw})
 
     def pore_table(self) -> dict:
         """The per-pore arrays by name, as every per-pore output writes them.
@@ -385,17 +381,9 @@ class DrainageResult:
 
     def plot(self, ax=None, dimensionless: bool = True):
         """Plot Pc (or P* when `dimensionless`) against Sw; returns the Axes."""
-        try:
-            import matplotlib.pyplot as plt
-        except ImportError:
-            raise ImportError("plot needs matplotlib: pip install matplotlib") from None
-        if ax is None:
-            _, ax = plt.subplots()
+        ax = curve_axes(ax, dimensionless)
         y = self.p_star if dimensionless else self.pc
         ax.plot(self.sw, y, marker=".", label=f"{self.mode}, {self.sides} sides")
-        ax.set_xlabel("wetting saturation $S_w$")
-        ax.set_ylabel(r"$P^* = P_c \bar{D} / \sigma$" if dimensionless else "$P_c$ (Pa)")
-        ax.set_xlim(0.0, 1.0)
         return ax
 
     def _network_or(self, network):
