@@ -36,6 +36,8 @@ add_library(tetrapore_core STATIC
   cpp/displacement/invasion_events.cpp
   cpp/displacement/reverse_trapping.cpp
   cpp/displacement/drainage.cpp
+  cpp/flow/dual_centres.cpp
+  cpp/flow/throat_shares.cpp
   cpp/packing/dem.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)
@@ -47,6 +49,7 @@ nanobind_add_module(_core NOMINSIZE
   bindings/export_packing.cpp
   bindings/export_network.cpp
   bindings/export_entry_radius.cpp
-  bindings/export_drainage.cpp)
+  bindings/export_drainage.cpp
+  bindings/export_flow.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

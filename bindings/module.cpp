@@ -5,6 +5,7 @@ namespace nb = nanobind;
 
 void export_entry_radius(nb::module_& m);
 void export_drainage(nb::module_& m);
+void export_flow(nb::module_& m);
 void export_network(nb::module_& m);
 void export_packing(nb::module_& m);
 
@@ -14,4 +15,5 @@ NB_MODULE(_core, m) {
   export_network(m);
   export_entry_radius(m);
   export_drainage(m);
+  export_flow(m);
 }

@@ -7,7 +7,8 @@ The pipeline, one subpackage a step:
   pore volumes and MS-P entry pressures;
 - `tetrapore.displacement`: quasi-static primary drainage with trapping;
 - `tetrapore.results`: figures and ParaView files;
-- `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask).
+- `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask);
+- `tetrapore.flow`: single-phase flow, throat conductances and permeability.
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -16,6 +17,7 @@ code (the fronts that take angles say which unit they accept).
 from tetrapore.case import Case, CaseError
 from tetrapore.displacement import BoundaryConditions, DrainageResult, TrappedClusters, drainage
 from tetrapore.ensembles import EnsembleResult, ensemble
+from tetrapore.flow import PermeabilityResult, permeability, throat_conductances
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -42,6 +44,7 @@ __all__ = [
     "Packing",
     "PackingError",
     "PackingWarning",
+    "PermeabilityResult",
     "PoreNetwork",
     "TrappedClusters",
     "UnreachablePorosityError",
@@ -52,6 +55,8 @@ __all__ = [
     "entry_radius",
     "fcc_packing",
     "generate_packing",
+    "permeability",
     "read_packing",
     "simple_cubic_packing",
+    "throat_conductances",
 ]

@@ -1,0 +1,32 @@
+"""Step 5 of the pipeline: single-phase flow on the network (permeability).
+
+- `throat_conductances`: g = A_f R_h^2 / (2 mu L) of the pore-scale
+  finite-volume model (Chareyre et al. 2012, Transp. Porous Media 92:473);
+- `permeability`: steady Stokes flow between two opposite walls, k in m^2
+  and darcy, pore pressures and throat fluxes.
+"""
+
+from tetrapore.flow._linear import SOLVERS, SolverInfo, pressure_system, solve_spd
+from tetrapore.flow._permeability import DARCY, PermeabilityResult, permeability
+from tetrapore.flow.conductance import (
+    LENGTHS,
+    WALL_CONDITIONS,
+    Conductances,
+    throat_conductances,
+    throat_lengths,
+)
+
+__all__ = [
+    "DARCY",
+    "LENGTHS",
+    "SOLVERS",
+    "WALL_CONDITIONS",
+    "Conductances",
+    "PermeabilityResult",
+    "SolverInfo",
+    "permeability",
+    "pressure_system",
+    "solve_spd",
+    "throat_conductances",
+    "throat_lengths",
+]

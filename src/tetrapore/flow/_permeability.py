@@ -1,0 +1,296 @@
+"""Single-phase permeability of a pore network between two opposite walls."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tetrapore._validation import check_threads
+from tetrapore.flow._linear import SOLVERS, SolverInfo, pressure_system, solve_spd
+from tetrapore.flow.conductance import Conductances, throat_conductances
+
+#: One darcy in m^2 (9.869233e-13).
+DARCY = 9.869233e-13
+_AXES = ("x", "y", "z")
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class PermeabilityResult:
+    """Steady Stokes flow through a network between two opposite walls.
+
+    The pores touching the low wall of `axis` (the inlet) are at pressure
+    `delta_p`, those touching the high wall (the outlet) at 0; no fluid
+    crosses the four other walls.
+
+    Attributes
+    ----------
+    axis : str
+        Flow axis, "x", "y" or "z".
+    k : float
+        Permeability (m^2): mu Q L / (A delta_p).
+    flow_rate : float
+        Q, volumetric flow rate from the inlet (m^3/s), the sign of `delta_p`.
+    outflow : float
+        Flow rate into the outlet (m^3/s); equals `flow_rate` to the solver's tolerance.
+    darcy_velocity : float
+        Q / A (m/s).
+    delta_p : float
+        Inlet pressure less outlet pressure (Pa).
+    mu : float
+        Dynamic viscosity (Pa s).
+    length, area : float
+        Box length along the axis (m) and cross-section across it (m^2).
+    pore_pressure : (M,) float64
+        Pa; NaN in pores that no throat of positive conductance joins to a wall
+        of fixed pressure (their pressure is not defined; they carry no flow).
+    throat_flux : (T,) float64
+        m^3/s from ``throat_pores[:, 0]`` to ``throat_pores[:, 1]``; 0 where a
+        pore's pressure is NaN.
+    conductances : Conductances
+        The throat conductances and their terms.
+    inlet, outlet : (M,) bool
+        Pores at the inlet and outlet pressure.
+    solver : SolverInfo
+        Solver, unknowns, iterations and final relative residual.
+    mass_balance : float
+        Largest |net flux| into a pore of unknown pressure over |Q| (0 if Q = 0).
+    """
+
+    axis: str
+    k: float
+    flow_rate: float
+    outflow: float
+    darcy_velocity: float
+    delta_p: float
+    mu: float
+    length: float
+    area: float
+    pore_pressure: np.ndarray
+    throat_flux: np.ndarray
+    conductances: Conductances
+    inlet: np.ndarray
+    outlet: np.ndarray
+    solver: SolverInfo
+    mass_balance: float
+    network: object = field(repr=False)
+
+    @property
+    def k_darcy(self) -> float:
+        """Permeability in darcy (1 D = 9.869233e-13 m^2)."""
+        return self.k / DARCY
+
+    def pore_arrays(self) -> dict:
+        """Per-pore arrays for `tetrapore.results.vtk.write_vtk`: pressure (Pa), the wall
+        role (1 inlet, 2 outlet, 0 other) and the total flux through the pore (m^3/s)."""
+        tp = self.network.throat_pores
+        q = np.abs(self.throat_flux)
+        through = 0.5 * (
+            np.bincount(tp[:, 0], q, minlength=self.network.n_pores)
+            + np.bincount(tp[:, 1], q, minlength=self.network.n_pores)
+        )
+        role = np.where(self.inlet, 1, np.where(self.outlet, 2, 0)).astype(np.int8)
+        return {"pressure": self.pore_pressure, "flow_role": role, "flux_through": through}
+
+    def write_vtk(self, path, *, binary: bool = True) -> dict:
+        """ParaView files of the network with the pore pressures (see `pore_arrays`)."""
+        from tetrapore.results.vtk import write_vtk
+
+        return write_vtk(path, self.network, self.pore_arrays(), binary=binary)
+
+    def summary(self) -> str:
+        """A short human-readable account of the flow."""
+        c, s = self.conductances, self.solver
+        return "\n".join([
+            f"single-phase flow along {self.axis}: {s.unknowns} free pores, "
+            f"{int(self.inlet.sum())} inlet, {int(self.outlet.sum())} outlet",
+            f"  k = {self.k:.6g} m^2 = {self.k_darcy:.6g} D",
+            f"  Q = {self.flow_rate:.6g} m^3/s (outflow {self.outflow:.6g}), "
+            f"Darcy velocity {self.darcy_velocity:.6g} m/s",
+            f"  delta_p = {self.delta_p:.6g} Pa over {self.length:.6g} m, area "
+            f"{self.area:.6g} m^2, mu = {self.mu:.6g} Pa s",
+            f"  conductances: length {c.length_rule}, {c.walls} walls",
+            f"  solver {s.solver}: {s.iterations} iterations, residual {s.residual:.3g}, "
+            f"mass balance {self.mass_balance:.3g}",
+        ])
+
+
+def _axis(axis) -> int:
+    if axis not in _AXES:
+        raise ValueError(f"axis={axis!r} is not known: use 'x', 'y' or 'z'")
+    return _AXES.index(axis)
+
+
+def _delta_p(value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise TypeError(f"delta_p (Pa) must be a real number, got {value!r}")
+    v = float(value)
+    if not (math.isfinite(v) and v != 0.0):
+        raise ValueError(f"delta_p (Pa) must be finite and nonzero, got {value!r}")
+    return v
+
+
+def _tol(value) -> float:
+    v = float(value)
+    if not (1e-15 <= v < 1.0):
+        raise ValueError(f"tol must be in [1e-15, 1), got {value!r}")
+    return v
+
+
+def permeability(
+    network,
+    axis: str = "z",
+    mu: float = 1e-3,
+    *,
+    delta_p: float = 1.0,
+    length: str = "dual",
+    walls: str = "no-slip",
+    solver: str = "amg",
+    tol: float = 1e-11,
+    conductances: Conductances | None = None,
+    threads: int = 0,
+) -> PermeabilityResult:
+    """Permeability of a network along one axis, from steady Stokes flow between two walls.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+        The network (m).
+    axis : {"x", "y", "z"}
+        Flow axis: inlet the low wall, outlet the high wall.
+    mu : float
+        Dynamic viscosity (Pa s); 1e-3 is water at 20 C. k does not depend on it.
+    delta_p : float
+        Inlet pressure less outlet pressure (Pa), nonzero; k does not depend on it.
+    length : {"dual", "centroid"}
+        Throat length rule of the conductances (`throat_lengths`).
+    walls : {"no-slip", "free-slip"}
+        Whether the walls count as solid surface in the hydraulic radii.
+    solver : {"amg", "direct", "cg"}
+        Smoothed-aggregation multigrid + CG (pyamg; the default, fastest
+        measured), SciPy's sparse LU, or Jacobi-preconditioned CG.
+    tol : float
+        Largest net flux into a pore of unknown pressure, relative to the
+        total flow |Q| (mass balance), to reach.
+    conductances : Conductances, optional
+        Throat conductances to reuse (from `throat_conductances` of this
+        network); then `mu`, `length` and `walls` are theirs.
+    threads : int
+        Worker threads of the geometry (0: all cores); the result does not depend on it.
+
+    Returns
+    -------
+    PermeabilityResult
+
+    Raises
+    ------
+    ValueError
+        For an unknown axis, length rule, wall condition or solver; a
+        non-positive mu; a zero delta_p; conductances of another network; a
+        pore touching both the inlet and the outlet wall (a packing one pore
+        thick along the axis).
+    RuntimeError
+        When the solver does not reach tol.
+    """
+    a = _axis(axis)
+    dp = _delta_p(delta_p)
+    tol = _tol(tol)
+    if solver not in SOLVERS:
+        raise ValueError(f"solver={solver!r} is not known: use one of {', '.join(SOLVERS)}")
+    if conductances is None:
+        conductances = throat_conductances(
+            network, mu, length=length, walls=walls, threads=check_threads(threads)
+        )
+    elif len(conductances.conductance) != network.n_throats:
+        raise ValueError(
+            f"conductances has {len(conductances.conductance)} throats, the network "
+            f"{network.n_throats}: pass the conductances of this network"
+        )
+    inlet, outlet = network.touches(f"{axis}min"), network.touches(f"{axis}max")
+    both = np.nonzero(inlet & outlet)[0]
+    if len(both):
+        raise ValueError(
+            f"{len(both)} pore(s) (first {both[0]}) touch both the {axis}min and {axis}max "
+            f"walls: the packing is one pore thick along {axis}; use a longer packing"
+        )
+    fixed = np.full(network.n_pores, np.nan)
+    fixed[inlet], fixed[outlet] = dp, 0.0
+    g = conductances.conductance
+    tp = network.throat_pores
+    matrix, b, free = pressure_system(network.n_pores, tp, g, fixed)
+    pressure, flux, q_in, q_out, balance, info = _solve(
+        matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol
+    )
+    box = np.asarray(network.box)
+    span = box[1] - box[0]
+    area = float(np.prod(np.delete(span, a)))
+    mu_used = conductances.mu
+    return PermeabilityResult(
+        axis=axis,
+        k=mu_used * q_in * float(span[a]) / (area * dp),
+        flow_rate=q_in,
+        outflow=q_out,
+        darcy_velocity=q_in / area,
+        delta_p=dp,
+        mu=mu_used,
+        length=float(span[a]),
+        area=area,
+        pore_pressure=_frozen(pressure),
+        throat_flux=_frozen(flux),
+        conductances=conductances,
+        inlet=_frozen(inlet),
+        outlet=_frozen(outlet),
+        solver=info,
+        mass_balance=balance,
+        network=network,
+    )
+
+
+def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol):
+    """Pressures and fluxes with every free pore balanced to tol |Q|.
+
+    A residual relative to ||b|| is not enough: b holds the large flows into
+    the pores next to the inlet, which nearly cancel, so ||b|| can exceed Q
+    by orders of magnitude. The solution is refined (from itself) with a
+    tighter relative residual until the balance holds.
+    """
+    x, rtol, iterations = None, tol, 0
+    for _ in range(_REFINEMENTS):
+        x, info = solve_spd(matrix, b, solver=solver, rtol=rtol, x0=x)
+        iterations += info.iterations
+        pressure = fixed.copy()
+        pressure[free] = x
+        # Pores of undefined pressure carry nothing: flux 0 rather than NaN.
+        flux = np.nan_to_num(g * (pressure[tp[:, 0]] - pressure[tp[:, 1]]), nan=0.0)
+        into = _net_inflow(len(fixed), tp, flux)
+        q_in, q_out = float(-into[inlet].sum()), float(into[outlet].sum())
+        worst = float(np.abs(into[free]).max()) if len(free) else 0.0
+        balance = worst / abs(q_in) if q_in else 0.0
+        if balance <= tol or rtol <= _RTOL_FLOOR:
+            break
+        rtol = max(_RTOL_FLOOR, 0.5 * rtol * tol / balance)
+    if balance > tol:
+        raise RuntimeError(
+            f"solver {solver!r} balances the pores only to {balance:.3g} of the flow, not "
+            f"tol = {tol:g}: loosen tol or use solver='direct'"
+        )
+    info = SolverInfo(info.solver, info.unknowns, iterations, info.residual)
+    return pressure, flux, q_in, q_out, balance, info
+
+
+_REFINEMENTS = 4
+_RTOL_FLOOR = 1e-16
+
+
+def _net_inflow(n: int, throat_pores: np.ndarray, flux: np.ndarray) -> np.ndarray:
+    """(n,) net flux into each pore (m^3/s)."""
+    return np.bincount(throat_pores[:, 1], flux, minlength=n) - np.bincount(
+        throat_pores[:, 0], flux, minlength=n
+    )
