@@ -22,8 +22,10 @@ def net():
     p = tp.fcc_packing(2, radius=0.5e-3)
     c, r, box = p.centres, p.radii, np.ascontiguousarray(p.box)
     cells, nbrs, _ = _core.regular_triangulation(c, r, box)
-    facets = _core.network_topology(cells, nbrs)[1]
-    return {"c": c, "r": r, "box": box, "cells": cells, "nbrs": nbrs, "facets": facets}
+    pores, facets, walls = _core.network_topology(cells, nbrs)
+    centroid = _core.pore_geometry(c, r, box, cells, 1)[2]
+    return {"c": c, "r": r, "box": box, "cells": cells, "nbrs": nbrs, "facets": facets,
+            "pores": pores, "walls": walls, "centroid": centroid}
 
 
 def _with(a, index, value, dtype=None):
@@ -72,6 +74,14 @@ def _graph(**change):
         "pc_start": 0.0,
         "rtol": 1e-9,
     }
+    args.update(change)
+    return tuple(args.values())
+
+
+def _shares(n, **change):
+    """Arguments of throat_shares, one of them changed."""
+    args = {"c": n["c"], "r": n["r"], "box": n["box"], "centroid": n["centroid"],
+            "walls": n["walls"], "pores": n["pores"], "facets": n["facets"], "threads": 1}
     args.update(change)
     return tuple(args.values())
 
@@ -284,6 +294,40 @@ CASES = {
         ("tie-rtol-big", lambda n: _graph(rtol=0.5), "tie_rtol"),
         ("role-list", lambda n: _graph(role=[1, 0, 0, 2]), "got list"),
     ],
+    "dual_centres": [
+        ("radii-too-few", lambda n: (n["c"], n["r"][:-1], n["box"], n["cells"]), "one radius"),
+        ("cells-int32", lambda n: (n["c"], n["r"], n["box"], n["cells"].astype(np.int32)),
+         "cells must be a numpy int64"),
+        ("cells-out-of-range", lambda n: (n["c"], n["r"], n["box"], _with(n["cells"], (0, 0), 99)),
+         "out of range"),
+        ("cells-repeat", lambda n: (n["c"], n["r"], n["box"], _with(n["cells"], (0, 1),
+                                                                    n["cells"][0, 0])),
+         "repeats vertex"),
+        ("box-nan", lambda n: (n["c"], n["r"], _with(n["box"], (0, 0), np.nan), n["cells"]),
+         r"box\[0, 0\]"),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["cells"], -1), "threads = -1"),
+    ],
+    "throat_shares": [
+        ("radii-too-few", lambda n: _shares(n, r=n["r"][:-1]), "one radius"),
+        ("centroid-nan", lambda n: _shares(n, centroid=_with(n["centroid"], (1, 2), np.nan)),
+         r"pore_centroid\[1, 2\] is nan"),
+        ("centroid-2-columns", lambda n: _shares(n, centroid=n["centroid"][:, :2]),
+         r"shape \(M, 3\)"),
+        ("walls-short", lambda n: _shares(n, walls=n["walls"][:-1]), "pore_walls must have"),
+        ("walls-int64", lambda n: _shares(n, walls=n["walls"].astype(np.int64)), "uint8"),
+        ("walls-bit-6", lambda n: _shares(n, walls=_with(n["walls"], 0, 64)), "wall bits"),
+        ("pores-out-of-range", lambda n: _shares(n, pores=_with(n["pores"], (0, 1), 10**6)),
+         "a pore id"),
+        ("pores-negative", lambda n: _shares(n, pores=_with(n["pores"], (0, 0), -1)),
+         "a pore id"),
+        ("pores-same", lambda n: _shares(n, pores=_with(n["pores"], (0, 1), n["pores"][0, 0])),
+         "repeats vertex"),
+        ("facets-too-few", lambda n: _shares(n, facets=n["facets"][:-1]), "one facet per throat"),
+        ("facets-float", lambda n: _shares(n, facets=n["facets"].astype(float)), "int64"),
+        ("facets-out-of-range", lambda n: _shares(n, facets=_with(n["facets"], (0, 0), -7)),
+         "out of range"),
+        ("threads", lambda n: _shares(n, threads=-2), "threads = -2"),
+    ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
         ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
@@ -329,6 +373,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     _core.pore_geometry(c, r, box, net["cells"], 1)
     _core.network_topology(net["cells"], net["nbrs"])
     _core.throat_geometry(c, r, box, net["facets"], 0.3, 1)
+    _core.dual_centres(c, r, box, net["cells"], 1)
+    _core.throat_shares(*_shares(net))
     _core.overlapping_pairs(c, r, 0.0)
     _core.entry_radii(_sections(), np.zeros(2), 1, True)
     out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
@@ -384,6 +430,10 @@ def test_empty_inputs_are_valid(net):
     assert pores.shape == (0, 2) and vertices.shape == (0, 3) and walls.shape == (0,)
     assert _core.overlapping_pairs(np.zeros((0, 3)), np.zeros(0)).shape == (0, 2)
     assert _core.entry_radii(np.zeros((0, 3, 6)), np.zeros(0))["r_entry"].shape == (0,)
+    assert _core.dual_centres(c, r, box, np.zeros((0, 4), np.int64)).shape == (0, 3)
+    none = np.zeros((0, 2), np.int64), np.zeros((0, 3), np.int64)
+    shares = _core.throat_shares(c, r, box, net["centroid"], net["walls"], *none)
+    assert [a.shape for a in shares] == [(0,), (0,), (0,)]
 
 
 def test_scalar_of_wrong_type_is_a_type_error_naming_the_parameter(net):

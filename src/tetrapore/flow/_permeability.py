@@ -108,18 +108,20 @@ class PermeabilityResult:
     def summary(self) -> str:
         """A short human-readable account of the flow."""
         c, s = self.conductances, self.solver
-        return "\n".join([
-            f"single-phase flow along {self.axis}: {s.unknowns} free pores, "
-            f"{int(self.inlet.sum())} inlet, {int(self.outlet.sum())} outlet",
-            f"  k = {self.k:.6g} m^2 = {self.k_darcy:.6g} D",
-            f"  Q = {self.flow_rate:.6g} m^3/s (outflow {self.outflow:.6g}), "
-            f"Darcy velocity {self.darcy_velocity:.6g} m/s",
-            f"  delta_p = {self.delta_p:.6g} Pa over {self.length:.6g} m, area "
-            f"{self.area:.6g} m^2, mu = {self.mu:.6g} Pa s",
-            f"  conductances: length {c.length_rule}, {c.walls} walls",
-            f"  solver {s.solver}: {s.iterations} iterations, residual {s.residual:.3g}, "
-            f"mass balance {self.mass_balance:.3g}",
-        ])
+        return "\n".join(
+            [
+                f"single-phase flow along {self.axis}: {s.unknowns} free pores, "
+                f"{int(self.inlet.sum())} inlet, {int(self.outlet.sum())} outlet",
+                f"  k = {self.k:.6g} m^2 = {self.k_darcy:.6g} D",
+                f"  Q = {self.flow_rate:.6g} m^3/s (outflow {self.outflow:.6g}), "
+                f"Darcy velocity {self.darcy_velocity:.6g} m/s",
+                f"  delta_p = {self.delta_p:.6g} Pa over {self.length:.6g} m, area "
+                f"{self.area:.6g} m^2, mu = {self.mu:.6g} Pa s",
+                f"  conductances: length {c.length_rule}, {c.walls} walls",
+                f"  solver {s.solver}: {s.iterations} iterations, residual {s.residual:.3g}, "
+                f"mass balance {self.mass_balance:.3g}",
+            ]
+        )
 
 
 def _axis(axis) -> int:
@@ -193,9 +195,7 @@ def permeability(
     ------
     ValueError
         For an unknown axis, length rule, wall condition or solver; a
-        non-positive mu; a zero delta_p; conductances of another network; a
-        pore touching both the inlet and the outlet wall (a packing one pore
-        thick along the axis).
+        non-positive mu; a zero delta_p; conductances of another network.
     RuntimeError
         When the solver does not reach tol.
     """
@@ -214,12 +214,6 @@ def permeability(
             f"{network.n_throats}: pass the conductances of this network"
         )
     inlet, outlet = network.touches(f"{axis}min"), network.touches(f"{axis}max")
-    both = np.nonzero(inlet & outlet)[0]
-    if len(both):
-        raise ValueError(
-            f"{len(both)} pore(s) (first {both[0]}) touch both the {axis}min and {axis}max "
-            f"walls: the packing is one pore thick along {axis}; use a longer packing"
-        )
     fixed = np.full(network.n_pores, np.nan)
     fixed[inlet], fixed[outlet] = dp, 0.0
     g = conductances.conductance

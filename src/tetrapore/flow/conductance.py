@@ -90,7 +90,10 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
     else:
         p = network.packing
         centres = _core.dual_centres(
-            p.centres, p.radii, np.ascontiguousarray(p.box), network.pore_vertices,
+            p.centres,
+            p.radii,
+            np.ascontiguousarray(p.box),
+            network.pore_vertices,
             check_threads(threads),
         )
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
@@ -147,8 +150,14 @@ def throat_conductances(
     threads = check_threads(threads)
     p = network.packing
     void, sphere_surface, wall_surface = _core.throat_shares(
-        p.centres, p.radii, np.ascontiguousarray(p.box), network.pore_centroid,
-        network.pore_walls, network.throat_pores, network.throat_vertices, threads,
+        p.centres,
+        p.radii,
+        np.ascontiguousarray(p.box),
+        network.pore_centroid,
+        network.pore_walls,
+        network.throat_pores,
+        network.throat_vertices,
+        threads,
     )
     surface = sphere_surface + wall_surface if walls == "no-slip" else sphere_surface
     r_h = np.divide(void, surface, out=np.zeros_like(void), where=surface > 0)
@@ -156,6 +165,13 @@ def throat_conductances(
     area = np.asarray(network.throat_area)
     g = area * r_h**2 / (2.0 * mu * lengths)
     return Conductances(
-        conductance=g, fluid_area=area, hydraulic_radius=r_h, length=lengths,
-        void_volume=void, solid_surface=surface, mu=mu, length_rule=length, walls=walls,
+        conductance=g,
+        fluid_area=area,
+        hydraulic_radius=r_h,
+        length=lengths,
+        void_volume=void,
+        solid_surface=surface,
+        mu=mu,
+        length_rule=length,
+        walls=walls,
     )

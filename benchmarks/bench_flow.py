@@ -1,0 +1,121 @@
+"""Benchmark: single-phase permeability of dense random packings' networks.
+
+Each size runs in its own process (so that the peak memory is its own): the
+network of `bench_network.dense_packing(n)`, then the conductances and the
+permeability along z with each solver asked for. Records the wall time of the
+conductances and of each solve (assembly, solver, fluxes), the solver's
+iterations, true relative residual and mass balance, the peak memory, and k,
+to benchmarks/results/flow.md.
+
+    .venv/bin/python benchmarks/bench_flow.py [--sizes 10000 100000] [--solvers amg cg direct]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+
+def one(n: int, solvers: list[str], threads: int) -> dict:
+    import tetrapore as tp
+    from bench_network import dense_packing
+
+    net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    t = time.perf_counter()
+    cond = tp.throat_conductances(net, threads=threads)
+    row = {
+        "spheres": net.packing.n,
+        "pores": net.n_pores,
+        "throats": net.n_throats,
+        "network_mib": before,
+        "conductances_s": time.perf_counter() - t,
+        "solves": [],
+    }
+    for solver in solvers:
+        t = time.perf_counter()
+        r = tp.permeability(net, "z", solver=solver, conductances=cond)
+        row["solves"].append(
+            {
+                "solver": solver,
+                "seconds": time.perf_counter() - t,
+                "iterations": r.solver.iterations,
+                "residual": r.solver.residual,
+                "balance": r.mass_balance,
+                "k": r.k,
+            }
+        )
+    row["peak_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return row
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000])
+    ap.add_argument("--solvers", nargs="+", default=["amg", "cg", "direct"])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--one", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "flow.md"))
+    args = ap.parse_args()
+    if args.one:
+        print(json.dumps(one(args.one, args.solvers, args.threads)))
+        return
+    rows = []
+    for n in args.sizes:
+        res = subprocess.run(
+            [
+                sys.executable,
+                __file__,
+                "--one",
+                str(n),
+                "--threads",
+                str(args.threads),
+                "--solvers",
+                *args.solvers,
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        rows.append(json.loads(res.stdout.strip().splitlines()[-1]))
+        print(rows[-1], flush=True)
+    cpu = platform.processor() or platform.machine()
+    lines = [
+        "# Flow benchmark: permeability along z",
+        "",
+        f"Machine: {cpu}, {len(os.sched_getaffinity(0))} cores (shared), Python "
+        f"{platform.python_version()}. Threads: {args.threads}.",
+        f"Command: `.venv/bin/python benchmarks/bench_flow.py --sizes "
+        f"{' '.join(map(str, args.sizes))} --solvers {' '.join(args.solvers)}`",
+        "",
+        "Solve time: pressure system assembly, solver and fluxes (the conductances are "
+        "computed once, in their own column). Residual: true ||b - A p|| / ||b||; balance: "
+        "largest net flux into a free pore over Q. Peak: the whole process (network included).",
+        "",
+        "| spheres | pores | throats | conductances s | solver | solve s | iterations "
+        "| residual | balance | k (m^2) | network MiB | peak MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        for s in r["solves"]:
+            lines.append(
+                f"| {r['spheres']} | {r['pores']} | {r['throats']} | {r['conductances_s']:.2f} "
+                f"| {s['solver']} | {s['seconds']:.2f} | {s['iterations']} | {s['residual']:.2g} "
+                f"| {s['balance']:.2g} | {s['k']:.6g} | {r['network_mib']:.0f} "
+                f"| {r['peak_mib']:.0f} |"
+            )
+    Path(args.out).write_text("\n".join(lines) + "\n")
+    print(f"written to {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,57 @@
+"""`tetrapore flow PACKING`: single-phase permeability of a packing's network."""
+
+from __future__ import annotations
+
+from tetrapore.cli import integer, number
+
+
+def add_parser(sub) -> None:
+    from tetrapore.flow import LENGTHS, SOLVERS, WALL_CONDITIONS
+
+    p = sub.add_parser(
+        "flow",
+        help="permeability of a packing file's pore network (single-phase Stokes flow)",
+        description="Build the pore network of PACKING (a text file, metres), impose a pressure "
+        "drop between the two walls across AXIS (no flow through the others) and print the "
+        "permeability (m^2 and darcy), the flow rate and the Darcy velocity.",
+    )
+    p.add_argument("packing", help="packing file: '# box ...' line, then 'x y z r' lines (m)")
+    p.add_argument(
+        "--axis",
+        choices=["x", "y", "z", "all"],
+        default="z",
+        help="flow axis, inlet its low wall (default z; 'all' for the three)",
+    )
+    p.add_argument("--mu", type=number, default=1e-3, help="dynamic viscosity, Pa s (1e-3)")
+    p.add_argument("--delta-p", type=number, default=1.0, help="pressure drop, Pa (default 1)")
+    p.add_argument("--length", choices=LENGTHS, default="dual", help="throat length rule")
+    p.add_argument("--walls", choices=WALL_CONDITIONS, default="no-slip", help="wall condition")
+    p.add_argument("--solver", choices=SOLVERS, default="amg", help="linear solver")
+    p.add_argument("--threads", type=integer, default=0, help="worker threads (0: all cores)")
+    p.add_argument(
+        "--vtk", metavar="STEM", help="write ParaView files STEM_pores.vtu ... with the pressures"
+    )
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import tetrapore as tp
+    from tetrapore.budget import check_spheres
+
+    packing = tp.read_packing(args.packing)
+    check_spheres(packing.n)
+    net = tp.PoreNetwork.from_packing(packing, threads=args.threads)
+    cond = tp.throat_conductances(
+        net, args.mu, length=args.length, walls=args.walls, threads=args.threads
+    )
+    axes = ("x", "y", "z") if args.axis == "all" else (args.axis,)
+    for axis in axes:
+        res = tp.permeability(
+            net, axis, delta_p=args.delta_p, solver=args.solver, conductances=cond
+        )
+        print(res.summary())
+        if args.vtk:
+            stem = args.vtk if len(axes) == 1 else f"{args.vtk}_{axis}"
+            paths = res.write_vtk(stem)
+            print(f"  ParaView files: {paths['multiblock']}")
+    return 0
