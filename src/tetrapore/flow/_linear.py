@@ -102,12 +102,8 @@ def pressure_system(n: int, edges: np.ndarray, g: np.ndarray, fixed: np.ndarray)
     return a, b, free
 
 
-def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12, x0=None):
+def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
     """Solve the SPD system a x = b to ||b - a x|| <= rtol ||b||.
-
-    The iterative solvers stop on their recurrence's residual, which near
-    round-off can drift from the true one: the true residual, returned in
-    `SolverInfo.residual`, is then up to 100 times rtol.
 
     Parameters
     ----------
@@ -119,8 +115,6 @@ def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12, x0=
         See `SOLVERS`.
     rtol : float
         Relative residual to reach.
-    x0 : (F,) float64, optional
-        Initial guess of the iterative solvers (to refine an earlier solution).
 
     Returns
     -------
@@ -134,62 +128,102 @@ def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12, x0=
     RuntimeError
         When the true residual exceeds 100 rtol (the message says which
         residual it reached and what to try).
+
+    Notes
+    -----
+    The iterative solvers stop on their recurrence's residual, which near
+    round-off drifts from the true one: the true residual, returned in
+    `SolverInfo.residual`, may then be up to 100 times rtol.
+    """
+    solve = prepare_solver(a, solver)
+    x, iterations = solve(b, rtol)
+    return x, check_residual(a, b, x, solver, iterations, rtol)
+
+
+def prepare_solver(a, solver: str):
+    """A function ``solve(b, rtol) -> (x, iterations)`` for the SPD matrix a.
+
+    The setup (multigrid hierarchy, LU factors) is done once here, so that
+    several right-hand sides (the refinements of a solution) share it.
     """
     if solver not in SOLVERS:
         raise ValueError(f"solver={solver!r} is not known: use one of {', '.join(SOLVERS)}")
-    n = len(b)
-    norm_b = float(np.linalg.norm(b))
-    if n == 0 or norm_b == 0.0:
-        return np.zeros(n), SolverInfo(solver, n, 0, 0.0)
-    x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=np.float64)
-    x, iterations = {"amg": _amg, "direct": _direct, "cg": _jacobi_cg}[solver](a, b, rtol, x0)
-    residual = float(np.linalg.norm(b - a @ x)) / norm_b
-    # The Krylov recurrences drift from the true residual near round-off: a
-    # factor of up to 100 is that drift, more is a solver that did not converge.
+    if a.shape[0] == 0:
+        return lambda b, rtol: (np.zeros(0), 0)
+    return {"amg": _amg, "direct": _direct, "cg": _jacobi_cg}[solver](a)
+
+
+def check_residual(a, b, x, solver: str, iterations: int, rtol: float) -> SolverInfo:
+    """SolverInfo of x; RuntimeError when its true residual exceeds 100 rtol.
+
+    The Krylov recurrences drift from the true residual near round-off: a
+    factor of up to 100 is that drift, more is a solver that did not converge.
+    """
+    residual = relative_residual(a, b, x)
     if not residual <= 100.0 * rtol:
         raise RuntimeError(
             f"solver {solver!r} reached a relative residual of {residual:.3g} after "
             f"{iterations} iterations, not rtol = {rtol:g}: loosen rtol or use solver='direct'"
         )
-    return x, SolverInfo(solver, n, iterations, residual)
+    return SolverInfo(solver, len(b), iterations, residual)
 
 
-def _direct(a, b, rtol, x0):
-    sp = _scipy()
-    return sp.sparse.linalg.spsolve(a.tocsc(), b), 0
+def relative_residual(a, b, x) -> float:
+    """||b - a x|| / ||b|| (0 when b = 0)."""
+    norm_b = float(np.linalg.norm(b))
+    return float(np.linalg.norm(b - a @ x)) / norm_b if norm_b else 0.0
 
 
-def _amg(a, b, rtol, x0):
+def _direct(a):
+    lu = _scipy().sparse.linalg.splu(a.tocsc())
+    return lambda b, rtol: (lu.solve(b), 0)
+
+
+def _amg(a):
     try:
         import pyamg
     except ImportError:
         raise ImportError(
             "solver='amg' needs pyamg: pip install pyamg (or use solver='direct' or 'cg')"
         ) from None
+    ml = _AMG(pyamg, a)
+
+    def solve(b, rtol):
+        if not b.any():
+            return np.zeros_like(b), 0
+        residuals: list = []
+        # pyamg's tolerance is relative to ||b||, like ours; a margin for its own round-off.
+        x = ml.solve(b, tol=0.5 * rtol, accel="cg", maxiter=500, residuals=residuals)
+        return np.asarray(x), max(len(residuals) - 1, 0)
+
+    return solve
+
+
+def _AMG(pyamg, a):
     # Local (Gershgorin) weights: the default estimates a spectral radius from a
     # random vector, which would make the result vary from run to run.
-    ml = pyamg.smoothed_aggregation_solver(
+    return pyamg.smoothed_aggregation_solver(
         a,
         symmetry="symmetric",
         smooth=("jacobi", {"omega": 4.0 / 3.0, "weighting": "local"}),
         max_coarse=500,
     )
-    residuals: list = []
-    # Scaled by ||b||, pyamg's tolerance is ours; a little margin for its own round-off.
-    x = ml.solve(b, x0=x0, tol=0.5 * rtol, accel="cg", maxiter=500, residuals=residuals)
-    return np.asarray(x), max(len(residuals) - 1, 0)
 
 
-def _jacobi_cg(a, b, rtol, x0):
+def _jacobi_cg(a):
     sp = _scipy()
     diagonal = a.diagonal()
     m = sp.sparse.linalg.LinearOperator(a.shape, matvec=lambda v: v / diagonal)
-    count = [0]
 
-    def step(_):
-        count[0] += 1
+    def solve(b, rtol):
+        count = [0]
 
-    x, _ = sp.sparse.linalg.cg(
-        a, b, x0=x0, rtol=0.5 * rtol, atol=0.0, maxiter=20 * len(b), M=m, callback=step
-    )
-    return x, count[0]
+        def step(_):
+            count[0] += 1
+
+        x, _ = sp.sparse.linalg.cg(
+            a, b, rtol=0.5 * rtol, atol=0.0, maxiter=20 * len(b), M=m, callback=step
+        )
+        return x, count[0]
+
+    return solve

@@ -8,7 +8,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tetrapore._validation import check_threads
-from tetrapore.flow._linear import SOLVERS, SolverInfo, pressure_system, solve_spd
+from tetrapore.flow._linear import (
+    SOLVERS,
+    SolverInfo,
+    prepare_solver,
+    pressure_system,
+    relative_residual,
+)
 from tetrapore.flow.conductance import Conductances, throat_conductances
 
 #: One darcy in m^2 (9.869233e-13).
@@ -155,7 +161,7 @@ def permeability(
     length: str = "dual",
     walls: str = "no-slip",
     solver: str = "amg",
-    tol: float = 1e-11,
+    tol: float = 1e-10,
     conductances: Conductances | None = None,
     threads: int = 0,
 ) -> PermeabilityResult:
@@ -252,13 +258,12 @@ def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol):
 
     A residual relative to ||b|| is not enough: b holds the large flows into
     the pores next to the inlet, which nearly cancel, so ||b|| can exceed Q
-    by orders of magnitude. The solution is refined (from itself) with a
-    tighter relative residual until the balance holds.
+    by orders of magnitude. The solution is refined by solving for its
+    correction from its residual (iterative refinement) until the balance holds.
     """
-    x, rtol, iterations = None, tol, 0
-    for _ in range(_REFINEMENTS):
-        x, info = solve_spd(matrix, b, solver=solver, rtol=rtol, x0=x)
-        iterations += info.iterations
+    solve = prepare_solver(matrix, solver)
+    x, iterations = solve(b, tol)
+    for _ in range(_REFINEMENTS + 1):
         pressure = fixed.copy()
         pressure[free] = x
         # Pores of undefined pressure carry nothing: flux 0 rather than NaN.
@@ -267,20 +272,22 @@ def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol):
         q_in, q_out = float(-into[inlet].sum()), float(into[outlet].sum())
         worst = float(np.abs(into[free]).max()) if len(free) else 0.0
         balance = worst / abs(q_in) if q_in else 0.0
-        if balance <= tol or rtol <= _RTOL_FLOOR:
+        if balance <= tol:
             break
-        rtol = max(_RTOL_FLOOR, 0.5 * rtol * tol / balance)
-    if balance > tol:
+        dx, more = solve(b - matrix @ x, _CORRECTION_RTOL)
+        x, iterations = x + dx, iterations + more
+    else:
         raise RuntimeError(
             f"solver {solver!r} balances the pores only to {balance:.3g} of the flow, not "
-            f"tol = {tol:g}: loosen tol or use solver='direct'"
+            f"tol = {tol:g}: round-off in the fluxes through the largest conductances "
+            "(dual lengths near 0) limits it; loosen tol or use length='centroid'"
         )
-    info = SolverInfo(info.solver, info.unknowns, iterations, info.residual)
+    info = SolverInfo(solver, len(b), iterations, relative_residual(matrix, b, x))
     return pressure, flux, q_in, q_out, balance, info
 
 
 _REFINEMENTS = 4
-_RTOL_FLOOR = 1e-16
+_CORRECTION_RTOL = 1e-6
 
 
 def _net_inflow(n: int, throat_pores: np.ndarray, flux: np.ndarray) -> np.ndarray:
