@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Linear solvers: algebraic multigrid + CG (pyamg), sparse LU (SciPy's SuperLU),
+#: Linear solvers: classical algebraic multigrid + CG (pyamg), sparse LU (SciPy's SuperLU),
 #: Jacobi-preconditioned CG (SciPy).
 SOLVERS = ("amg", "direct", "cg")
 
@@ -200,14 +200,10 @@ def _amg(a):
 
 
 def _AMG(pyamg, a):
-    # Local (Gershgorin) weights: the default estimates a spectral radius from a
-    # random vector, which would make the result vary from run to run.
-    return pyamg.smoothed_aggregation_solver(
-        a,
-        symmetry="symmetric",
-        smooth=("jacobi", {"omega": 4.0 / 3.0, "weighting": "local"}),
-        max_coarse=500,
-    )
+    # Classical (Ruge-Stueben) coarsening: measured 2 to 3 times faster than smoothed
+    # aggregation on these systems (docs/model.md), whose conductances spread over
+    # ten orders of magnitude; its setup has no random start, so results repeat.
+    return pyamg.ruge_stuben_solver(a, max_coarse=500)
 
 
 def _jacobi_cg(a):

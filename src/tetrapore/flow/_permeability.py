@@ -182,8 +182,9 @@ def permeability(
     walls : {"no-slip", "free-slip"}
         Whether the walls count as solid surface in the hydraulic radii.
     solver : {"amg", "direct", "cg"}
-        Smoothed-aggregation multigrid + CG (pyamg; the default, fastest
-        measured), SciPy's sparse LU, or Jacobi-preconditioned CG.
+        Classical (Ruge-Stueben) algebraic multigrid as the preconditioner
+        of CG (pyamg; the default, fastest measured), SciPy's sparse LU
+        (SuperLU), or Jacobi-preconditioned CG.
     tol : float
         Largest net flux into a pore of unknown pressure, relative to the
         total flow |Q| (mass balance), to reach.
