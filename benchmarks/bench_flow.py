@@ -5,7 +5,8 @@ network of `bench_network.dense_packing(n)`, then the conductances and the
 permeability along z with each solver asked for. Records the wall time of the
 conductances and of each solve (assembly, solver, fluxes), the solver's
 iterations, true relative residual and mass balance, the peak memory, and k,
-to benchmarks/results/flow.md. The direct solver runs only up to DIRECT_MAX spheres.
+to benchmarks/results/flow.md. The direct and Jacobi-CG solvers run only up to SLOW_MAX
+spheres.
 
     .venv/bin/python benchmarks/bench_flow.py [--sizes 10000 100000] [--solvers amg cg direct]
 """
@@ -24,8 +25,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-# SuperLU's fill-in on these 3D graphs: 19 s and 1 GiB at 6.4e4 pores already.
-DIRECT_MAX = 20_000
+# Largest packings (spheres) for the slow solvers: SuperLU's fill-in on these 3D
+# graphs (1 GiB at 6.4e4 pores already) and Jacobi-CG's iteration count (8000 there).
+SLOW_MAX = {"direct": 20_000, "cg": 20_000}
 
 
 def one(n: int, solvers: list[str], threads: int) -> dict:
@@ -45,7 +47,7 @@ def one(n: int, solvers: list[str], threads: int) -> dict:
         "solves": [],
     }
     for solver in solvers:
-        if solver == "direct" and n > DIRECT_MAX:
+        if n > SLOW_MAX.get(solver, n):
             continue
         t = time.perf_counter()
         r = tp.permeability(net, "z", solver=solver, conductances=cond)

@@ -180,6 +180,13 @@ def test_free_slip_walls_raise_k_and_options_are_checked(net, flow):
             tp.permeability(net, **kwargs)
 
 
+def test_a_packing_is_not_a_network(packing):
+    with pytest.raises(TypeError, match=r"PoreNetwork\.from_packing"):
+        tp.permeability(packing)
+    with pytest.raises(TypeError, match=r"needs a tetrapore\.PoreNetwork"):
+        throat_conductances(None)
+
+
 def test_lattice_dual_lengths_vanish_and_centroid_lengths_work():
     """Co-spherical spheres share dual centres: the model's length is 0 there."""
     net = tp.PoreNetwork.from_packing(tp.simple_cubic_packing(4, radius=1e-3))

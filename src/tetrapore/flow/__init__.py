@@ -1,4 +1,4 @@
-"""Step 5 of the pipeline: single-phase flow on the network (permeability).
+"""Single-phase flow on the network: conductances and permeability (after the network step).
 
 - `throat_conductances`: g = A_f R_h^2 / (2 mu L) of the pore-scale
   finite-volume model (Chareyre et al. 2012, Transp. Porous Media 92:473);

@@ -15,7 +15,7 @@ from tetrapore.flow._linear import (
     pressure_system,
     relative_residual,
 )
-from tetrapore.flow.conductance import Conductances, throat_conductances
+from tetrapore.flow.conductance import Conductances, check_network, throat_conductances
 
 #: One darcy in m^2 (9.869233e-13).
 DARCY = 9.869233e-13
@@ -200,12 +200,15 @@ def permeability(
 
     Raises
     ------
+    TypeError
+        When `network` is not a PoreNetwork.
     ValueError
         For an unknown axis, length rule, wall condition or solver; a
         non-positive mu; a zero delta_p; conductances of another network.
     RuntimeError
         When the solver does not reach tol.
     """
+    check_network(network)
     a = _axis(axis)
     dp = _delta_p(delta_p)
     tol = _tol(tol)

@@ -16,6 +16,7 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import check_threads, positive_number
+from tetrapore.network.network import PoreNetwork
 
 #: Throat lengths: between the pores' dual (power) centres, or their region centroids.
 LENGTHS = ("dual", "centroid")
@@ -57,6 +58,16 @@ class Conductances:
     walls: str
 
 
+def check_network(network) -> PoreNetwork:
+    """The network itself; TypeError for anything else."""
+    if not isinstance(network, PoreNetwork):
+        raise TypeError(
+            f"needs a tetrapore.PoreNetwork, got {type(network).__name__}: build one with "
+            "PoreNetwork.from_packing(packing)"
+        )
+    return network
+
+
 def _choice(value, name: str, allowed: tuple) -> str:
     if value not in allowed:
         raise ValueError(f"{name}={value!r} is not known: use one of {', '.join(allowed)}")
@@ -84,6 +95,7 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
         spheres, as in a lattice) or a pore has none: then L is 0 or undefined
         and the model does not apply; use ``length="centroid"``.
     """
+    check_network(network)
     rule = _choice(rule, "length", LENGTHS)
     if rule == "centroid":
         centres = network.pore_centroid
@@ -145,6 +157,7 @@ def throat_conductances(
     O(T) time and memory. No conductance is clamped: g follows the geometry
     in every unit system (YADE's FlowEngine clamps it by default, SPEC 7).
     """
+    check_network(network)
     mu = positive_number(mu, "mu (Pa s)")
     walls = _choice(walls, "walls", WALL_CONDITIONS)
     threads = check_threads(threads)
