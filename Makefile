@@ -17,7 +17,7 @@ $(VENV)/.deps: pyproject.toml tools/install-system-deps.sh
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.4" cmake ninja
 	$(PY) -m pip install -q "numpy>=1.24" "pytest>=8" "ruff>=0.6" "scipy>=1.10" "matplotlib>=3.7" \
-	    "meshio>=5.3" "dask[distributed]>=2024.1" "tqdm>=4.60" "pandas>=2.0" "pyamg>=5.0"
+	    "meshio>=5.3" "dask[distributed]>=2024.1" "tqdm>=4.60" "pandas>=2.0" "pyamg>=5.0" "threadpoolctl>=3.1" "openpnm>=3.4"
 	touch $@
 
 # The editable install maps the package's Python files by name: a file added,

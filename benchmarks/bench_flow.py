@@ -30,14 +30,14 @@ sys.path.insert(0, str(Path(__file__).parent))
 SLOW_MAX = {"direct": 20_000, "cg": 20_000}
 
 
-def one(n: int, solvers: list[str], threads: int) -> dict:
+def one(n: int, solvers: list[str], threads: int, length: str) -> dict:
     import tetrapore as tp
     from bench_network import dense_packing
 
     net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     t = time.perf_counter()
-    cond = tp.throat_conductances(net, threads=threads)
+    cond = tp.throat_conductances(net, length=length, threads=threads)
     row = {
         "spheres": net.packing.n,
         "pores": net.n_pores,
@@ -70,11 +70,12 @@ def main() -> None:
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000])
     ap.add_argument("--solvers", nargs="+", default=["amg", "cg", "direct"])
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--length", choices=["dual", "centroid"], default="dual")
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "flow.md"))
     args = ap.parse_args()
     if args.one:
-        print(json.dumps(one(args.one, args.solvers, args.threads)))
+        print(json.dumps(one(args.one, args.solvers, args.threads, args.length)))
         return
     rows = []
     for n in args.sizes:
@@ -86,6 +87,8 @@ def main() -> None:
                 str(n),
                 "--threads",
                 str(args.threads),
+                "--length",
+                args.length,
                 "--solvers",
                 *args.solvers,
             ],
@@ -97,12 +100,13 @@ def main() -> None:
         print(rows[-1], flush=True)
     cpu = platform.processor() or platform.machine()
     lines = [
-        "# Flow benchmark: permeability along z",
+        f"# Flow benchmark: permeability along z, {args.length} throat lengths",
         "",
         f"Machine: {cpu}, {len(os.sched_getaffinity(0))} cores (shared), Python "
         f"{platform.python_version()}. Threads: {args.threads}.",
         f"Command: `.venv/bin/python benchmarks/bench_flow.py --sizes "
-        f"{' '.join(map(str, args.sizes))} --solvers {' '.join(args.solvers)}`",
+        f"{' '.join(map(str, args.sizes))} --solvers {' '.join(args.solvers)} "
+        f"--length {args.length}`",
         "",
         "Solve time: pressure system assembly, solver and fluxes (the conductances are "
         "computed once, in their own column). Residual: true ||b - A p|| / ||b||; balance: "

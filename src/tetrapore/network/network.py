@@ -244,6 +244,12 @@ class PoreNetwork:
         with np.errstate(divide="ignore"):
             return np.where(r > 0, sigma / np.where(r > 0, r, 1.0), np.inf)
 
+    def to_openpnm(self, **options):
+        """This network as an OpenPNM 3 `Network`; see `tetrapore.network.openpnm.to_openpnm`."""
+        from tetrapore.network.openpnm import to_openpnm
+
+        return to_openpnm(self, **options)
+
     # -- output ---------------------------------------------------------------
     def summary(self, sigma: float = SIGMA_WATER_AIR) -> str:
         """Counts, porosities and entry-pressure percentiles (Pa and P*)."""
