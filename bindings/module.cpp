@@ -5,6 +5,7 @@ namespace nb = nanobind;
 
 void export_entry_radius(nb::module_& m);
 void export_drainage(nb::module_& m);
+void export_flow(nb::module_& m);
 void export_network(nb::module_& m);
 void export_packing(nb::module_& m);
 void export_imbibition_thresholds(nb::module_& m);
@@ -16,4 +17,5 @@ NB_MODULE(_core, m) {
   export_entry_radius(m);
   export_drainage(m);
   export_imbibition_thresholds(m);
+  export_flow(m);
 }

@@ -7,7 +7,8 @@ The pipeline, one subpackage a step:
   pore volumes and MS-P entry pressures;
 - `tetrapore.displacement`: quasi-static primary drainage with trapping;
 - `tetrapore.results`: figures and ParaView files;
-- `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask).
+- `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask);
+- `tetrapore.flow`: single-phase flow, throat conductances and permeability.
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -26,6 +27,7 @@ from tetrapore.displacement import (
     imbibition,
 )
 from tetrapore.ensembles import EnsembleResult, ensemble
+from tetrapore.flow import PermeabilityResult, permeability, throat_conductances
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -55,6 +57,7 @@ __all__ = [
     "PackingError",
     "PackingWarning",
     "Phase",
+    "PermeabilityResult",
     "PoreNetwork",
     "TrappedClusters",
     "UnreachablePorosityError",
@@ -67,6 +70,8 @@ __all__ = [
     "fcc_packing",
     "generate_packing",
     "imbibition",
+    "permeability",
     "read_packing",
     "simple_cubic_packing",
+    "throat_conductances",
 ]

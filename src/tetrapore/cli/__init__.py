@@ -18,7 +18,7 @@ import sys
 from tetrapore import __version__
 
 #: Subcommand modules of tetrapore.cli, in the order --help lists them.
-COMMANDS = ("demo", "run", "pack", "network", "drain")
+COMMANDS = ("demo", "run", "pack", "network", "drain", "flow")
 
 # argparse takes only -1 and -1.5 for negative numbers, not -1e-3: this also
 # accepts the exponent form, so that "--window -1e-3 ..." reads as numbers.
@@ -107,6 +107,8 @@ _RANGES = {
     "workers": ("--workers", lambda v: v >= 1, "must be an integer >= 1"),
     "runs": ("--runs", lambda v: v >= 1, "must be an integer >= 1"),
     "steps": ("--steps", lambda v: v >= 1, "must be an integer >= 1"),
+    "mu": ("--mu", lambda v: v > 0, "must be > 0 (Pa s)"),
+    "delta_p": ("--delta-p", lambda v: v != 0, "must be nonzero (Pa)"),
 }
 
 
