@@ -93,6 +93,10 @@ def _imb(**change):
         "pc_start": 500.0,
         "rtol": 1e-9,
     }
+    args.update(change)
+    return tuple(args.values())
+
+
 def _shares(n, **change):
     """Arguments of throat_shares, one of them changed."""
     args = {"c": n["c"], "r": n["r"], "box": n["box"], "centroid": n["centroid"],
@@ -354,6 +358,7 @@ CASES = {
         ),
         ("theta-negative", lambda n: (n["c"], n["r"], n["box"], n["facets"], -0.5), "contact"),
         ("threads", lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, -2), "threads = -2"),
+    ],
     "dual_centres": [
         ("radii-too-few", lambda n: (n["c"], n["r"][:-1], n["box"], n["cells"]), "one radius"),
         ("cells-int32", lambda n: (n["c"], n["r"], n["box"], n["cells"].astype(np.int32)),

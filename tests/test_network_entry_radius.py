@@ -18,7 +18,7 @@ from scipy.optimize import brentq
 
 from largest_empty_circle import largest_empty_circle
 from tetrapore import _core
-from tetrapore.network.entry_radius import ThroatEntry, entry_radius
+from tetrapore.network._entry_radius import ThroatEntry, entry_radius
 
 S3 = math.sqrt(3.0)
 EQUILATERAL = np.array([[0.0, 0.0], [2.0, 0.0], [1.0, S3]])
@@ -233,8 +233,7 @@ def test_result_is_a_frozen_dataclass():
 
 
 def test_docstring_examples():
-    # the package re-exports the function under the module's name: fetch the module itself
-    er_module = importlib.import_module("tetrapore.network.entry_radius")
+    er_module = importlib.import_module("tetrapore.network._entry_radius")
     result = doctest.testmod(er_module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
 

@@ -1,6 +1,6 @@
 """Step 2 of the pipeline: the pore network of the regular triangulation."""
 
-from tetrapore.network.entry_radius import ThroatEntry, entry_radius
+from tetrapore.network._entry_radius import ThroatEntry, entry_radius
 from tetrapore.network.network import (
     FORMAT_VERSION,
     SIGMA_WATER_AIR,

@@ -1,7 +1,7 @@
 """Snap-off of the non-wetting thread in a throat, as Pc falls (imbibition).
 
 The throat's cross-section is the one of the MS-P entry pressure
-(`tetrapore.network.entry_radius`). Below the entry pressure the wetting
+(`tetrapore.network._entry_radius`, `tetrapore.entry_radius`). Below the entry pressure the wetting
 phase in the section's corners grows behind arcs of radius r = sigma / Pc;
 the non-wetting thread snaps off at the smallest r at which two neighbouring
 corner menisci meet: their arcs touch, or their contact points coincide on

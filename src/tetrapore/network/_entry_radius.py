@@ -181,7 +181,7 @@ def entry_radius(centres, radii, *, walls=(), theta=0.0, degrees=False) -> Throa
     Three equal touching grains of radius 1 mm, perfectly wetting:
 
     >>> import numpy as np
-    >>> from tetrapore.network.entry_radius import entry_radius
+    >>> from tetrapore.network._entry_radius import entry_radius
     >>> R = 1e-3
     >>> c = R * np.array([[0.0, 0.0], [2.0, 0.0], [1.0, np.sqrt(3.0)]])
     >>> t = entry_radius(c, [R, R, R])
