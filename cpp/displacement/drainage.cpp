@@ -145,36 +145,20 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                               std::int64_t n_pores, double pc_start, double tie_rtol) {
-  if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
+  check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!(pc_start >= 0 && std::isfinite(pc_start)))
     throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
                                 std::to_string(pc_start));
-  if (!(tie_rtol >= 0 && tie_rtol < 1e-3))
-    throw std::invalid_argument("tie_rtol must be in [0, 1e-3) (a relative difference of entry "
-                                "pressures below which they are one threshold), got " +
-                                std::to_string(tie_rtol));
-  for (std::int64_t p = 0; p < n_pores; ++p) {
-    if (role[p] > kExcluded)
-      throw std::invalid_argument("pore " + std::to_string(p) + " has role code " +
-                                  std::to_string(role[p]) + "; valid codes are 0, 1, 2, 3");
-    if (initial_nw && initial_nw[p] > 1)
+  for (std::int64_t p = 0; initial_nw && p < n_pores; ++p)
+    if (initial_nw[p] > 1)
       throw std::invalid_argument("initial_nw[" + std::to_string(p) + "] = " +
                                   std::to_string(initial_nw[p]) +
                                   "; flags are 0 (wetting) or 1 (non-wetting)");
-  }
-  for (std::int64_t t = 0; t < n_throats; ++t) {
-    const std::int64_t a = throat_pores[2 * t], b = throat_pores[2 * t + 1];
-    if (a < 0 || b < 0 || a >= n_pores || b >= n_pores)
-      throw std::invalid_argument("throat " + std::to_string(t) +
-                                  " names a pore outside [0, n_pores); fix throat_pores");
-    if (a == b)
-      throw std::invalid_argument("throat " + std::to_string(t) + " joins pore " +
-                                  std::to_string(a) + " to itself; remove it");
+  for (std::int64_t t = 0; t < n_throats; ++t)
     if (std::isnan(entry_pc[t]) || entry_pc[t] < 0)
       throw std::invalid_argument("throat " + std::to_string(t) +
                                   " has a NaN or negative entry pressure; entry pressures "
                                   "must be >= 0 Pa (inf for a closed throat)");
-  }
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,

@@ -154,15 +154,10 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   const std::uint8_t* role, const double* fill_pc,
                                   const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                                   std::int64_t n_pores, double pc_start, double tie_rtol) {
-  if (n_pores < 0 || n_throats < 0) throw std::invalid_argument("negative pore or throat count");
+  check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!std::isfinite(pc_start))
     throw std::invalid_argument("pc_start must be a finite capillary pressure (Pa)");
-  if (!(tie_rtol >= 0 && tie_rtol < 1e-3))
-    throw std::invalid_argument("tie_rtol must be in [0, 1e-3), got " + std::to_string(tie_rtol));
   for (std::int64_t p = 0; p < n_pores; ++p) {
-    if (role[p] > kExcluded)
-      throw std::invalid_argument("pore " + std::to_string(p) + " has role code " +
-                                  std::to_string(role[p]) + "; valid codes are 0, 1, 2, 3");
     if (initial_nw[p] > 1)
       throw std::invalid_argument("initial_nw[" + std::to_string(p) +
                                   "] must be 0 (wetting) or 1 (non-wetting)");
@@ -172,13 +167,6 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   "(-inf: never fills)");
   }
   for (std::int64_t t = 0; t < n_throats; ++t) {
-    const std::int64_t a = throat_pores[2 * t], b = throat_pores[2 * t + 1];
-    if (a < 0 || b < 0 || a >= n_pores || b >= n_pores)
-      throw std::invalid_argument("throat " + std::to_string(t) +
-                                  " names a pore outside [0, n_pores); fix throat_pores");
-    if (a == b)
-      throw std::invalid_argument("throat " + std::to_string(t) + " joins pore " +
-                                  std::to_string(a) + " to itself; remove it");
     if (throat_open[t] > 1)
       throw std::invalid_argument("throat_open[" + std::to_string(t) + "] must be 0 or 1");
     if (std::isnan(snap_pc[t]) || snap_pc[t] == std::numeric_limits<double>::infinity())
