@@ -195,19 +195,27 @@ def drainage(
         initial_state=_frozen(state0),
         initial_cut=_frozen(initial_cut),
         reentry_pc=_frozen(reentry),
-        pc_start=pc_start,
-        sigma=sigma,
-        theta=theta,
-        mean_diameter=dbar,
-        sides=bc.sides if bc.sides is not None else "custom",
-        window=win,
-        axis=bc.axis,
-        inlet=bc.inlet,
-        n_pores=m,
-        n_throats=nt,
-        timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
-        network=network,
+        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3)),
     )
+
+
+def _common_fields(network, bc, win, sigma, theta, pc_start, times) -> dict:
+    """The fields every displacement result has: conditions, sizes, timings."""
+    t0, t1, t2, t3 = times
+    return {
+        "pc_start": pc_start,
+        "sigma": sigma,
+        "theta": theta,
+        "mean_diameter": float(network.mean_diameter),
+        "sides": bc.sides if bc.sides is not None else "custom",
+        "window": win,
+        "axis": bc.axis,
+        "inlet": bc.inlet,
+        "n_pores": int(network.n_pores),
+        "n_throats": int(network.n_throats),
+        "timings": {"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
+        "network": network,
+    }
 
 
 def _boundary(network, m, boundary, sides, axis, inlet) -> BoundaryConditions:

@@ -16,6 +16,7 @@ from tetrapore.displacement._drainage import (
     _check_tie_rtol,
     _check_window,
     _clusters,
+    _common_fields,
     _counted,
     _initial,
     _read_network,
@@ -167,18 +168,7 @@ def imbibition(
         pore_volume=_frozen(volume),
         criterion=criterion,
         snap_off=snap_off,
-        pc_start=pc_start,
-        sigma=sigma,
-        theta=theta,
-        mean_diameter=dbar,
-        sides=bc.sides if bc.sides is not None else "custom",
-        window=win,
-        axis=bc.axis,
-        inlet=bc.inlet,
-        n_pores=m,
-        n_throats=nt,
-        timings={"prepare_s": t1 - t0, "engine_s": t2 - t1, "finish_s": t3 - t2},
-        network=network,
+        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3)),
     )
 
 
