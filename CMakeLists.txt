@@ -36,6 +36,8 @@ add_library(tetrapore_core STATIC
   cpp/displacement/invasion_events.cpp
   cpp/displacement/reverse_trapping.cpp
   cpp/displacement/drainage.cpp
+  cpp/packing/loose_placement.cpp
+  cpp/packing/force_biased.cpp
   cpp/packing/dem.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)

@@ -1,4 +1,4 @@
-// Bindings of the packing kernels: contact search and the DEM generator (REFD).
+// Bindings of the packing kernels: contact search and the DEM generators (REFD, fast).
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/function.h>
@@ -45,8 +45,7 @@ nb::ndarray<nb::numpy, std::int64_t> overlapping_pairs(nb::handle centres, nb::h
 
 // Reads `options` into DemParams: only known keys, each of the right type and
 // in range (the kernel checks the physical constants itself).
-tetrapore::DemParams dem_params(nb::dict options) {
-  const char* fn = "dem_refd";
+tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
   tetrapore::DemParams p;
   struct Real {
     const char* key;
@@ -73,6 +72,10 @@ tetrapore::DemParams dem_params(nb::dict options) {
       {"jam_tol", &p.jam_tol, 0, inf, false, false},
       {"max_growth", &p.max_growth, 0, inf, false, false},
       {"dt_factor", &p.dt_factor, 0, 0.5, false, true},
+      {"relax_overlap", &p.relax_overlap, 0, inf, false, false},
+      {"relax_growth", &p.relax_growth, 0, inf, false, false},
+      {"relax_step", &p.relax_step, 0, 1, false, false},
+      {"relax_jam_growth", &p.relax_jam_growth, 0, inf, false, false},
   };
   struct Count {
     const char* key;
@@ -83,7 +86,9 @@ tetrapore::DemParams dem_params(nb::dict options) {
   const Count counts[] = {{"max_steps", &p.max_steps, 0},
                           {"settle_steps", &p.settle_steps, 1},
                           {"parallel_min", &p.parallel_min, 0},
-                          {"threads", &threads, 0}};
+                          {"threads", &threads, 0},
+                          {"relax_jam_iterations", &p.relax_jam_iterations, 1},
+                          {"relax_max_iterations", &p.relax_max_iterations, 0}};
   std::string known;
   for (const Real& r : reals) known += std::string(known.empty() ? "" : ", ") + r.key;
   for (const Count& c : counts) known += std::string(", ") + c.key;
@@ -125,9 +130,13 @@ tetrapore::DemParams dem_params(nb::dict options) {
   return p;
 }
 
-nb::dict dem_refd(nb::handle radii_obj, nb::handle lo_obj, nb::handle hi_obj, nb::dict options,
-                  nb::object progress) {
-  const char* fn = "dem_refd";
+using DemKernel = tetrapore::DemResult (*)(const double*, std::int64_t, const double*,
+                                            const double*, const tetrapore::DemParams&,
+                                            const std::function<bool(const tetrapore::DemProgress&)>&,
+                                            double);
+
+nb::dict run_dem(const char* fn, DemKernel kernel, nb::handle radii_obj, nb::handle lo_obj,
+                 nb::handle hi_obj, nb::dict options, nb::object progress) {
   const Doubles radii(fn, "radii", radii_obj, {-1}, "(N,)");
   require_positive(radii, "m");
   const Doubles lo(fn, "lo", lo_obj, {3}, "(3,)");
@@ -140,7 +149,7 @@ nb::dict dem_refd(nb::handle radii_obj, nb::handle lo_obj, nb::handle hi_obj, nb
                    num(lo[a]) + " and hi " + num(hi[a]));
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     fail(fn, "progress must be None or a callable");
-  const tetrapore::DemParams p = dem_params(options);
+  const tetrapore::DemParams p = dem_params(fn, options);
 
   // The callback takes the GIL, checks for Ctrl-C and calls the Python
   // progress function; any Python exception stops the C++ loop and is
@@ -163,7 +172,7 @@ nb::dict dem_refd(nb::handle radii_obj, nb::handle lo_obj, nb::handle hi_obj, nb
   const std::int64_t n = radii.rows();
   {
     nb::gil_scoped_release release;
-    r = tetrapore::dem_refd(radii.data(), n, lo.data(), hi.data(), p, cb, 0.2);
+    r = kernel(radii.data(), n, lo.data(), hi.data(), p, cb, 0.2);
   }
   if (error) error->restore(), throw nb::python_error();
   nb::dict out;
@@ -180,7 +189,18 @@ nb::dict dem_refd(nb::handle radii_obj, nb::handle lo_obj, nb::handle hi_obj, nb
   out["steps"] = r.steps;
   out["friction_steps"] = r.friction_steps;
   out["time_step"] = r.time_step;
+  out["relax_iterations"] = r.relax_iterations;
   return out;
+}
+
+nb::dict dem_refd(nb::handle radii, nb::handle lo, nb::handle hi, nb::dict options,
+                  nb::object progress) {
+  return run_dem("dem_refd", &tetrapore::dem_refd, radii, lo, hi, options, progress);
+}
+
+nb::dict dem_fast(nb::handle radii, nb::handle lo, nb::handle hi, nb::dict options,
+                  nb::object progress) {
+  return run_dem("dem_fast", &tetrapore::dem_fast, radii, lo, hi, options, progress);
 }
 
 }  // namespace
@@ -194,4 +214,8 @@ void export_packing(nb::module_& m) {
         nb::arg("hi").none(),
         nb::arg("options"), nb::arg("progress").none(),
         "REFD DEM packing of spheres of final radii in the box lo..hi (m); returns a dict.");
+  m.def("dem_fast", &dem_fast, nb::arg("radii").none(), nb::arg("lo").none(),
+        nb::arg("hi").none(), nb::arg("options"), nb::arg("progress").none(),
+        "Force-biased geometric packing, then the DEM to REFD's static end state, of spheres of "
+        "final radii in the box lo..hi (m); options and result as dem_refd.");
 }

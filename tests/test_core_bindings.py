@@ -260,6 +260,25 @@ CASES = {
         ("young-text", lambda n: _dem_args(young="hard"), r"options\['young'\]"),
         ("progress-not-callable", lambda n: (*_dem_args()[:4], 3), "progress must be"),
     ],
+    "dem_fast": [
+        ("radii-nan", lambda n: (np.array([1e-4, np.nan]), *_dem_args()[1:]), r"radii\[1\]"),
+        ("radii-int", lambda n: (np.array([1, 2]), *_dem_args()[1:]), "float64"),
+        ("box-flat", lambda n: (*_dem_args()[:2], np.zeros(3), *_dem_args()[3:]), "lo < hi"),
+        ("unknown-option", lambda n: _dem_args(relax=1), "unknown option 'relax'"),
+        ("relax-step-one", lambda n: _dem_args(relax_step=1.0), r"options\['relax_step'\]"),
+        ("relax-overlap-zero", lambda n: _dem_args(relax_overlap=0.0), r"options\['relax_overlap'\]"),
+        (
+            "relax-jam-iterations-zero",
+            lambda n: _dem_args(relax_jam_iterations=0),
+            r"options\['relax_jam_iterations'\]",
+        ),
+        (
+            "relax-max-iterations-text",
+            lambda n: _dem_args(relax_max_iterations="many"),
+            r"options\['relax_max_iterations'\]",
+        ),
+        ("progress-not-callable", lambda n: (*_dem_args()[:4], 3), "progress must be"),
+    ],
     "drainage": [
         ("throat-pores-int32", lambda n: _graph(tp=_graph()[0].astype(np.int32)), "int64"),
         ("throat-pores-3-columns", lambda n: _graph(tp=np.zeros((3, 3), np.int64)), r"\(T, 2\)"),
@@ -333,6 +352,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     _core.entry_radii(_sections(), np.zeros(2), 1, True)
     out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
     assert out["steps"] == 0
+    out = _core.dem_fast(*_dem_args(max_steps=0, relax_max_iterations=0, threads=1))
+    assert out["steps"] == 0 and out["relax_iterations"] == 0
     out = _core.drainage(*_graph())
     assert out["breakthrough_pc"] == 3.0
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))

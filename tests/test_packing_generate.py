@@ -1,4 +1,4 @@
-"""REFD DEM packings: target reached, validity, overlaps, determinism, clear errors."""
+"""DEM packings (REFD and fast): target reached, validity, overlaps, determinism, clear errors."""
 
 import time
 
@@ -11,11 +11,17 @@ from tetrapore.cli import main
 from tetrapore.packing.generate import random_close_porosity, window_porosity
 
 MONO = tp.GrainSizeDistribution.monodisperse(1e-3)
+METHODS = ["fast", "refd"]
+KERNELS = {"fast": _core.dem_fast, "refd": _core.dem_refd}
 
 
-@pytest.fixture(scope="module")
-def culligan():
-    return tp.generate_packing(tp.culligan2004, 0.42, n=400, seed=0, progress=False)
+@pytest.fixture(scope="module", params=METHODS)
+def culligan(request):
+    """(method asked, packing)."""
+    packing = tp.generate_packing(
+        tp.culligan2004, 0.42, n=400, seed=0, progress=False, method=request.param
+    )
+    return request.param, packing
 
 
 def _brute_force_largest_overlap(p):
@@ -47,7 +53,11 @@ def _check_packing(p, target):
 
 
 def test_culligan_reaches_target_and_is_valid(culligan):
+    method, culligan = culligan
     _check_packing(culligan, 0.42)
+    # The fast method needs no fallback at this target, and its geometric stage ran.
+    assert culligan.metadata["dem"]["method"] == method
+    assert (culligan.metadata["dem"]["relax_iterations"] > 0) == (method == "fast")
     meta = culligan.metadata
     assert meta["porosity_target"] == 0.42 and meta["seed"] == 0 and meta["n"] == 400
     assert meta["psd"]["name"] == "culligan2004" and meta["version"] == tp.__version__
@@ -59,14 +69,17 @@ def test_culligan_reaches_target_and_is_valid(culligan):
     assert meta["dem"]["porosity_window"] < culligan.porosity
 
 
-def test_monodisperse_reaches_a_loose_target():
-    _check_packing(tp.generate_packing(MONO, 0.45, n=300, seed=0, progress=False), 0.45)
+@pytest.mark.parametrize("method", METHODS)
+def test_monodisperse_reaches_a_loose_target(method):
+    p = tp.generate_packing(MONO, 0.45, n=300, seed=0, progress=False, method=method)
+    _check_packing(p, 0.45)
 
 
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("psd, porosity, n", [(tp.culligan2004, 0.34, 400), (MONO, 0.37, 300)])
-def test_bulk_targets_reached_or_reported_unreachable(psd, porosity, n):
+def test_bulk_targets_reached_or_reported_unreachable(psd, porosity, n, method):
     try:
-        p = tp.generate_packing(psd, porosity, n=n, seed=0, progress=False)
+        p = tp.generate_packing(psd, porosity, n=n, seed=0, progress=False, method=method)
     except tp.UnreachablePorosityError as exc:
         # The walls keep a box of a few grains looser than the bulk value.
         assert exc.reachable > porosity
@@ -77,28 +90,38 @@ def test_bulk_targets_reached_or_reported_unreachable(psd, porosity, n):
 
 
 def test_same_seed_same_bytes_other_seed_other_packing(culligan, tmp_path):
-    again = tp.generate_packing(tp.culligan2004, 0.42, n=400, seed=0, progress=False)
+    method, culligan = culligan
+    again = tp.generate_packing(
+        tp.culligan2004, 0.42, n=400, seed=0, progress=False, method=method, threads=2
+    )
     a, b = culligan.save(tmp_path / "a.txt"), again.save(tmp_path / "b.txt")
     assert a.read_bytes() == b.read_bytes()
-    other = tp.generate_packing(tp.culligan2004, 0.42, n=400, seed=1, progress=False)
+    other = tp.generate_packing(
+        tp.culligan2004, 0.42, n=400, seed=1, progress=False, method=method
+    )
     assert not np.array_equal(other.centres, culligan.centres)
 
 
-def test_one_and_two_threads_identical():
-    d = MONO.sample(600, 0)
-    side = (np.sum(np.pi / 6 * d**3) / (1 - 0.47)) ** (1 / 3)
+@pytest.mark.parametrize(
+    "kernel, psd, porosity", [("refd", MONO, 0.47), ("fast", tp.culligan2004, 0.42)]
+)
+def test_one_and_two_threads_identical(kernel, psd, porosity):
+    d = psd.sample(600, 0)
+    side = (np.sum(np.pi / 6 * d**3) / (1 - porosity)) ** (1 / 3)
     runs = []
     for threads in (1, 2):
         # parallel_min=0 makes both loops really run on two threads.
-        opts = {"seed": 5, "threads": threads, "target_porosity": 0.47, "parallel_min": 0}
-        runs.append(_core.dem_refd(d / 2, np.zeros(3), np.full(3, side), opts, None))
+        opts = {"seed": 5, "threads": threads, "target_porosity": porosity, "parallel_min": 0}
+        runs.append(KERNELS[kernel](d / 2, np.zeros(3), np.full(3, side), opts, None))
     assert runs[0]["status"] == 0
     np.testing.assert_array_equal(runs[0]["centres"], runs[1]["centres"])
     assert runs[0]["steps"] == runs[1]["steps"]
+    assert runs[0]["relax_iterations"] == runs[1]["relax_iterations"]
 
 
-def test_box_given_keeps_the_box():
-    p = tp.generate_packing(MONO, 0.47, box=6e-3, seed=2, progress=False)
+@pytest.mark.parametrize("method", METHODS)
+def test_box_given_keeps_the_box(method):
+    p = tp.generate_packing(MONO, 0.47, box=6e-3, seed=2, progress=False, method=method)
     np.testing.assert_array_equal(p.box, [[0, 0, 0], [6e-3, 6e-3, 6e-3]])
     # n from the box: round(V (1 - porosity) / grain volume).
     assert p.n == round(6e-3**3 * 0.53 / (np.pi / 6 * 1e-9))
@@ -112,7 +135,8 @@ def test_window_porosity_of_one_sphere_cut_in_half():
     assert 1 - por == pytest.approx(2 / 3 * np.pi * r**3 / 64e-9, rel=1e-3)
 
 
-def test_ctrl_c_stops_the_loop_cleanly():
+@pytest.mark.parametrize("kernel", METHODS)
+def test_ctrl_c_stops_the_loop_cleanly(kernel):
     d = tp.culligan2004.sample(400, 0)
     side = (np.sum(np.pi / 6 * d**3) / 0.66) ** (1 / 3)
 
@@ -121,7 +145,7 @@ def test_ctrl_c_stops_the_loop_cleanly():
 
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
-        _core.dem_refd(d / 2, np.zeros(3), np.full(3, side), {"target_porosity": 0.34}, interrupt)
+        KERNELS[kernel](d / 2, np.zeros(3), np.full(3, side), {"target_porosity": 0.34}, interrupt)
     assert time.perf_counter() - t0 < 2.0
 
 
@@ -136,6 +160,7 @@ def test_ctrl_c_stops_the_loop_cleanly():
         ({"porosity": 0.40, "box": 1e-4}, ValueError, "holds no grain"),
         ({"porosity": 0.40, "n": 10, "max_steps": -1}, ValueError, "max_steps must be"),
         ({"porosity": 0.40, "n": 10, "max_steps": 2.5}, ValueError, "max_steps must be"),
+        ({"porosity": 0.40, "n": 10, "method": "lbs"}, ValueError, "method must be one of"),
     ],
 )
 def test_impossible_requests_fail_at_once(kwargs, error, match):
@@ -172,7 +197,8 @@ def test_cli_pack_writes_a_readable_file(tmp_path, capsys):
     assert "random close packing" in capsys.readouterr().err
 
 
-def test_real_sigint_raises_keyboard_interrupt_promptly():
+@pytest.mark.parametrize("method, n", [("refd", 3000), ("fast", 30000)])
+def test_real_sigint_raises_keyboard_interrupt_promptly(method, n):
     import os
     import signal
     import threading
@@ -181,6 +207,6 @@ def test_real_sigint_raises_keyboard_interrupt_promptly():
     t0 = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        tp.generate_packing(tp.culligan2004, 0.40, n=3000, progress=False)
+        tp.generate_packing(tp.culligan2004, 0.40, n=n, progress=False, method=method)
     timer.join()
     assert time.perf_counter() - t0 < 2.0

@@ -5,105 +5,18 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <limits>
 #include <string>
 
+#include "packing/force_biased.h"
+
 #include "common/parallel_for.h"
+#include "packing/loose_placement.h"
 
 namespace tetrapore {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-/// splitmix64: a tiny, portable, seedable generator (the output must not
-/// depend on the standard library's distributions, which differ by vendor).
-struct SplitMix {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
-
-/// Uniform grid over the box; cells of side >= `cell`, at most ~8 per sphere.
-struct Grid {
-  double lo[3], cell[3];
-  std::int64_t dims[3];
-  void init(const double l[3], const double h[3], double c, std::int64_t n) {
-    const double cap = 2.0 * std::cbrt(static_cast<double>(std::max<std::int64_t>(n, 1))) + 1;
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = l[a];
-      double d = std::floor((h[a] - l[a]) / c);
-      d = std::clamp(d, 1.0, cap);
-      dims[a] = static_cast<std::int64_t>(d);
-      cell[a] = (h[a] - l[a]) / static_cast<double>(dims[a]);
-    }
-  }
-  std::int64_t coord(double x, int a) const {
-    auto k = static_cast<std::int64_t>(std::floor((x - lo[a]) / cell[a]));
-    return std::clamp<std::int64_t>(k, 0, dims[a] - 1);
-  }
-  std::int64_t size() const { return dims[0] * dims[1] * dims[2]; }
-};
-
-/// Random sequential placement of spheres of radii r without overlap,
-/// largest first. O(N) expected with the grid (the cloud is loose).
-std::vector<double> place_loose(const std::vector<double>& r, const double lo[3],
-                                const double hi[3], std::uint64_t seed) {
-  const std::int64_t n = static_cast<std::int64_t>(r.size());
-  std::vector<std::int64_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::int64_t a, std::int64_t b) { return r[a] > r[b]; });
-  const double rmax = r[order[0]];
-  Grid g;
-  g.init(lo, hi, 2.0 * rmax, n);
-  std::vector<std::vector<std::int64_t>> cells(static_cast<std::size_t>(g.size()));
-  std::vector<double> x(3 * n, 0.0);
-  SplitMix rng{seed};
-  const int kAttempts = 20000;
-  for (std::int64_t k = 0; k < n; ++k) {
-    const std::int64_t i = order[k];
-    for (int a = 0; a < 3; ++a)
-      if (hi[a] - lo[a] <= 2.0 * r[i])
-        throw std::invalid_argument("the box is narrower than a sphere's initial diameter: "
-                                    "enlarge the box or use smaller spheres");
-    bool placed = false;
-    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
-      double p[3];
-      for (int a = 0; a < 3; ++a) p[a] = lo[a] + r[i] + rng.uniform() * (hi[a] - lo[a] - 2 * r[i]);
-      // Neighbours up to rmax + r[i] <= 2 rmax away lie in the 27 cells around.
-      bool free = true;
-      const std::int64_t c0 = g.coord(p[0], 0), c1 = g.coord(p[1], 1), c2 = g.coord(p[2], 2);
-      for (std::int64_t z = std::max<std::int64_t>(0, c2 - 1);
-           free && z <= std::min(g.dims[2] - 1, c2 + 1); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, c1 - 1);
-             free && y <= std::min(g.dims[1] - 1, c1 + 1); ++y)
-          for (std::int64_t xx = std::max<std::int64_t>(0, c0 - 1);
-               free && xx <= std::min(g.dims[0] - 1, c0 + 1); ++xx)
-            for (std::int64_t j : cells[(z * g.dims[1] + y) * g.dims[0] + xx]) {
-              double d2 = 0;
-              for (int a = 0; a < 3; ++a) d2 += (p[a] - x[3 * j + a]) * (p[a] - x[3 * j + a]);
-              if (d2 < (r[i] + r[j]) * (r[i] + r[j])) {
-                free = false;
-                break;
-              }
-            }
-      if (free) {
-        for (int a = 0; a < 3; ++a) x[3 * i + a] = p[a];
-        cells[(c2 * g.dims[1] + c1) * g.dims[0] + c0].push_back(i);
-        placed = true;
-      }
-    }
-    if (!placed)
-      throw std::invalid_argument("could not place sphere " + std::to_string(i) +
-                                  " without overlap in the loose initial cloud; lower "
-                                  "initial_fraction or enlarge the box");
-  }
-  return x;
-}
 
 inline void cross(const double* a, const double* b, double* c) {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -114,8 +27,8 @@ inline void cross(const double* a, const double* b, double* c) {
 class Dem {
  public:
   Dem(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
-      const DemParams& p)
-      : n_(n), p_(p), R_(radii, radii + n) {
+      const DemParams& p, const std::vector<double>* start = nullptr, double start_s = 0)
+      : n_(n), p_(p), R_(radii, radii + n), dense_start_(start != nullptr) {
     for (int a = 0; a < 3; ++a) lo_[a] = lo[a], hi_[a] = hi[a];
     double vs = 0;
     rmin_ = R_[0];
@@ -127,7 +40,7 @@ class Dem {
     }
     const double vbox = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
     vbox_ = vbox;
-    s_ = std::min(1.0, std::cbrt(p.initial_fraction * vbox / vs));
+    s_ = start ? start_s : std::min(1.0, std::cbrt(p.initial_fraction * vbox / vs));
     m_.resize(n);
     inertia_.resize(n);
     // Density scaling: m_i = rho 4/3 pi R_i R_max^2, so that every sphere has
@@ -141,7 +54,7 @@ class Dem {
     dt_ = p.dt_factor * rmax_ * std::sqrt(p.density * 4.0 / 3.0 * kPi / (2.0 * p.young));
     r_.resize(n);
     for (std::int64_t i = 0; i < n; ++i) r_[i] = s_ * R_[i];
-    x_ = place_loose(r_, lo_, hi_, p.seed);
+    x_ = start ? *start : place_loose(r_, lo_, hi_, p.seed);
     v_.assign(3 * n, 0.0);
     w_.assign(3 * n, 0.0);
     f_.assign(3 * n, 0.0);
@@ -161,13 +74,13 @@ class Dem {
   DemParams p_;
   std::vector<double> R_, r_, m_, inertia_, x_, v_, w_, f_, t_, xbuild_;
   double lo_[3], hi_[3];
+  bool dense_start_;  // from a dense geometric packing near the target (dem_fast)
   double s_, dt_, skin_, mu_, rmin_, rmax_;
   double growth_since_build_ = 0;
   double grow_rate_ = 0;
   // Candidate pairs (i < j), sorted, with their tangential springs and outputs.
-  std::vector<std::int64_t> pi_, pj_;
+  PairList pairs_;
   std::vector<double> us_, pf_, pti_, ptj_, pdelta_;
-  std::vector<std::int64_t> adj_start_, adj_;
   // Measurements at the last check.
   double unbalanced_ = 1, max_overlap_ = 0, mean_overlap_ = 0, coordination_ = 0, porosity_ = 1;
   double vbox_ = 1;
@@ -175,76 +88,26 @@ class Dem {
 };
 
 void Dem::build_neighbours() {
-  Grid g;
-  const double reach = 2.0 * s_ * rmax_ + skin_;
-  g.init(lo_, hi_, reach, n_);
-  std::vector<std::int64_t> start(static_cast<std::size_t>(g.size()) + 1, 0), key(n_), order(n_);
-  for (std::int64_t i = 0; i < n_; ++i) {
-    key[i] = (g.coord(x_[3 * i + 2], 2) * g.dims[1] + g.coord(x_[3 * i + 1], 1)) * g.dims[0] +
-             g.coord(x_[3 * i], 0);
-    ++start[key[i] + 1];
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  {
-    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-    for (std::int64_t i = 0; i < n_; ++i) order[fill[key[i]]++] = i;
-  }
-  std::vector<std::int64_t> ni, nj;
-  ni.reserve(pi_.size() + 16);
-  nj.reserve(pi_.size() + 16);
-  std::vector<std::int64_t> mine;
-  for (std::int64_t i = 0; i < n_; ++i) {
-    const double* xi = &x_[3 * i];
-    const std::int64_t c0 = g.coord(xi[0], 0), c1 = g.coord(xi[1], 1), c2 = g.coord(xi[2], 2);
-    mine.clear();
-    for (std::int64_t z = std::max<std::int64_t>(0, c2 - 1); z <= std::min(g.dims[2] - 1, c2 + 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(0, c1 - 1); y <= std::min(g.dims[1] - 1, c1 + 1); ++y)
-        for (std::int64_t xx = std::max<std::int64_t>(0, c0 - 1); xx <= std::min(g.dims[0] - 1, c0 + 1); ++xx) {
-          const std::int64_t c = (z * g.dims[1] + y) * g.dims[0] + xx;
-          for (std::int64_t k = start[c]; k < start[c + 1]; ++k) {
-            const std::int64_t j = order[k];
-            if (j <= i) continue;
-            double d2 = 0;
-            for (int a = 0; a < 3; ++a) d2 += (xi[a] - x_[3 * j + a]) * (xi[a] - x_[3 * j + a]);
-            const double rr = r_[i] + r_[j] + skin_;
-            if (d2 < rr * rr) mine.push_back(j);
-          }
-        }
-    std::sort(mine.begin(), mine.end());
-    for (std::int64_t j : mine) {
-      ni.push_back(i);
-      nj.push_back(j);
-    }
-  }
+  std::vector<std::int64_t> old_i, old_j;
+  old_i.swap(pairs_.i);
+  old_j.swap(pairs_.j);
+  pairs_.i.reserve(old_i.size() + 16);
+  pairs_.build(x_, r_, lo_, hi_, s_ * rmax_, skin_);
+  const std::vector<std::int64_t>&ni = pairs_.i, &nj = pairs_.j;
   // Carry the tangential springs of pairs that stay candidates (both lists sorted).
   const std::size_t np = ni.size();
   std::vector<double> nus(3 * np, 0.0);
   std::size_t o = 0;
   for (std::size_t k = 0; k < np; ++k) {
-    while (o < pi_.size() && (pi_[o] < ni[k] || (pi_[o] == ni[k] && pj_[o] < nj[k]))) ++o;
-    if (o < pi_.size() && pi_[o] == ni[k] && pj_[o] == nj[k])
+    while (o < old_i.size() && (old_i[o] < ni[k] || (old_i[o] == ni[k] && old_j[o] < nj[k]))) ++o;
+    if (o < old_i.size() && old_i[o] == ni[k] && old_j[o] == nj[k])
       for (int a = 0; a < 3; ++a) nus[3 * k + a] = us_[3 * o + a];
   }
-  pi_.swap(ni);
-  pj_.swap(nj);
   us_.swap(nus);
   pf_.assign(3 * np, 0.0);
   pti_.assign(3 * np, 0.0);
   ptj_.assign(3 * np, 0.0);
   pdelta_.assign(np, 0.0);
-  // Each sphere's contacts in increasing pair order: a fixed summation order.
-  adj_start_.assign(n_ + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    ++adj_start_[pi_[k] + 1];
-    ++adj_start_[pj_[k] + 1];
-  }
-  std::partial_sum(adj_start_.begin(), adj_start_.end(), adj_start_.begin());
-  adj_.assign(2 * np, 0);
-  std::vector<std::int64_t> fill(adj_start_.begin(), adj_start_.end() - 1);
-  for (std::size_t k = 0; k < np; ++k) {
-    adj_[fill[pi_[k]]++] = 2 * static_cast<std::int64_t>(k);
-    adj_[fill[pj_[k]]++] = 2 * static_cast<std::int64_t>(k) + 1;
-  }
   xbuild_ = x_;
   growth_since_build_ = 0;
 }
@@ -266,12 +129,12 @@ void Dem::step(bool grow) {
   if (2.0 * std::sqrt(maxdisp2) + 2.0 * growth_since_build_ >= skin_) build_neighbours();
 
   const double dt = dt_, mu = mu_, E = p_.young, ktr = p_.kt_ratio;
-  const std::int64_t np = static_cast<std::int64_t>(pi_.size());
+  const std::int64_t np = static_cast<std::int64_t>(pairs_.i.size());
   // parallel_for starts its threads at each call: worth it only for big steps.
   const int threads = np >= p_.parallel_min ? p_.threads : 1;
   parallel_for(np, threads, [&](std::int64_t b, std::int64_t e) {
     for (std::int64_t k = b; k < e; ++k) {
-      const std::int64_t i = pi_[k], j = pj_[k];
+      const std::int64_t i = pairs_.i[k], j = pairs_.j[k];
       double d[3], dist2 = 0;
       for (int a = 0; a < 3; ++a) {
         d[a] = x_[3 * j + a] - x_[3 * i + a];
@@ -337,9 +200,9 @@ void Dem::step(bool grow) {
   parallel_for(n_, threads, [&](std::int64_t b, std::int64_t e) {
     for (std::int64_t i = b; i < e; ++i) {
       double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
-      for (std::int64_t q = adj_start_[i]; q < adj_start_[i + 1]; ++q) {
-        const std::int64_t k = adj_[q] >> 1;
-        if (adj_[q] & 1) {
+      for (std::int64_t q = pairs_.adj_start[i]; q < pairs_.adj_start[i + 1]; ++q) {
+        const std::int64_t k = pairs_.adj[q] >> 1;
+        if (pairs_.adj[q] & 1) {
           for (int a = 0; a < 3; ++a) f[a] -= pf_[3 * k + a], t[a] += ptj_[3 * k + a];
         } else {
           for (int a = 0; a < 3; ++a) f[a] += pf_[3 * k + a], t[a] += pti_[3 * k + a];
@@ -373,7 +236,7 @@ void Dem::measure() {
   // Serial sums in a fixed order: the same numbers on any thread count.
   double sum_res = 0, sum_contact = 0, maxov = 0, sumov = 0;
   std::int64_t ncontact = 0, nsphere_contacts = 0;
-  for (std::size_t k = 0; k < pi_.size(); ++k) {
+  for (std::size_t k = 0; k < pairs_.i.size(); ++k) {
     if (pdelta_[k] <= 0) continue;
     const double* fk = &pf_[3 * k];
     sum_contact += std::sqrt(fk[0] * fk[0] + fk[1] * fk[1] + fk[2] * fk[2]);
@@ -408,10 +271,10 @@ void Dem::measure() {
       for (double h : {r_[i] - (x_[3 * i + a] - lo_[a]), r_[i] - (hi_[a] - x_[3 * i + a])})
         if (h > 0) solid -= kPi * h * h * (3.0 * r_[i] - h) / 3.0;
   }
-  for (std::size_t k = 0; k < pi_.size(); ++k) {
+  for (std::size_t k = 0; k < pairs_.i.size(); ++k) {
     const double h = pdelta_[k];
     if (h <= 0) continue;
-    const double r1 = r_[pi_[k]], r2 = r_[pj_[k]], d = r1 + r2 - h;
+    const double r1 = r_[pairs_.i[k]], r2 = r_[pairs_.j[k]], d = r1 + r2 - h;
     solid -= kPi * h * h * (d * d + 2 * d * (r1 + r2) - 3 * (r1 - r2) * (r1 - r2)) / (12 * d);
   }
   porosity_ = 1.0 - solid / vbox_;
@@ -431,10 +294,12 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
   build_neighbours();
   auto last = std::chrono::steady_clock::now();
   std::int64_t level_steps = 0;
-  bool jammed_once = false, locked = false;
+  // From a dense start the friction stays at the start friction, as in the
+  // last stage of REFD, and the growth starts from rest.
+  bool jammed_once = dense_start_, locked = dense_start_;
   double lowest_mu = mu_;
   res.status = kDemStepLimit;
-  grow_rate_ = p_.max_growth;
+  grow_rate_ = dense_start_ ? 0.0 : p_.max_growth;
   while (steps_ < p_.max_steps) {
     step(true);
     if (steps_ % kCheck) continue;
@@ -462,7 +327,7 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
       mu_ = p_.start_friction;
       locked = true;
     }
-    if (!jammed_once && porosity_ < target - p_.porosity_tol) {
+    if ((dense_start_ ? !stressed : !jammed_once) && porosity_ < target - p_.porosity_tol) {
       // Still loose below the target with the start friction: it jams the
       // spheres only at a lower porosity, so no static packing exists here.
       res.status = kDemTooLoose;
@@ -526,11 +391,11 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
 
 }  // namespace
 
-DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
-                   const DemParams& params,
-                   const std::function<bool(const DemProgress&)>& progress,
-                   double progress_interval) {
-  if (n < 1) throw std::invalid_argument("dem_refd needs at least one sphere (n >= 1)");
+namespace {
+
+void check_dem_input(const char* fn, const double* radii, std::int64_t n, const double lo[3],
+                     const double hi[3], const DemParams& params) {
+  if (n < 1) throw std::invalid_argument(std::string(fn) + " needs at least one sphere (n >= 1)");
   for (std::int64_t i = 0; i < n; ++i)
     if (!(radii[i] > 0) || !std::isfinite(radii[i]))
       throw std::invalid_argument("radius " + std::to_string(i) + " is not a finite number > 0");
@@ -541,13 +406,60 @@ DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], cons
       !(params.damping >= 0 && params.damping < 1) || !(params.start_friction >= 0) ||
       !(params.friction_factor > 0 && params.friction_factor < 1) ||
       !(params.initial_fraction > 0 && params.initial_fraction < 0.35) ||
-      !(params.dt_factor > 0 && params.dt_factor <= 0.5))
+      !(params.dt_factor > 0 && params.dt_factor <= 0.5) || !(params.relax_overlap > 0) ||
+      !(params.relax_growth > 0) || !(params.relax_jam_growth > 0) ||
+      params.relax_jam_iterations < 1)
     throw std::invalid_argument(
         "DEM parameters out of range: need young > 0, density > 0, kt_ratio >= 0, "
         "0 <= damping < 1, start_friction >= 0, 0 < friction_factor < 1, "
-        "0 < initial_fraction < 0.35, 0 < dt_factor <= 0.5");
+        "0 < initial_fraction < 0.35, 0 < dt_factor <= 0.5, relax_overlap > 0, "
+        "relax_growth > 0, relax_jam_growth > 0, relax_jam_iterations >= 1");
+}
+
+}  // namespace
+
+DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
+                   const DemParams& params,
+                   const std::function<bool(const DemProgress&)>& progress,
+                   double progress_interval) {
+  check_dem_input("dem_refd", radii, n, lo, hi, params);
   Dem dem(radii, n, lo, hi, params);
   return dem.run(progress, progress_interval);
+}
+
+DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
+                   const DemParams& params,
+                   const std::function<bool(const DemProgress&)>& progress,
+                   double progress_interval) {
+  check_dem_input("dem_fast", radii, n, lo, hi, params);
+  double vs = 0;
+  for (std::int64_t i = 0; i < n; ++i) vs += 4.0 / 3.0 * kPi * radii[i] * radii[i] * radii[i];
+  const double vbox = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+  // Stop the geometric growth a little above the target, within the tolerance
+  // that ends REFD: the DEM's growth then closes the last gaps and confines.
+  const double goal = params.target_porosity + 0.5 * params.porosity_tol;
+  const double s_goal = std::cbrt((1.0 - goal) * vbox / vs);
+  ForceBiasedResult g = force_biased(radii, n, lo, hi, s_goal, params, progress, progress_interval);
+  if (g.interrupted || (!g.jammed && g.growth < s_goal)) {
+    DemResult res;
+    res.centres = std::move(g.centres);
+    res.radii.resize(n);
+    for (std::int64_t i = 0; i < n; ++i) res.radii[i] = g.growth * radii[i];
+    res.status = g.interrupted ? kDemInterrupted : kDemStepLimit;
+    res.growth = g.growth;
+    res.max_overlap = g.max_overlap;
+    res.relax_iterations = g.iterations;
+    res.unbalanced = std::numeric_limits<double>::quiet_NaN();
+    return res;
+  }
+  // Jammed above the target: the DEM without friction settles the jammed
+  // state, so that the reported porosity is REFD's frictionless jam.
+  DemParams dem_params = params;
+  if (g.jammed) dem_params.start_friction = 0.0;
+  Dem dem(radii, n, lo, hi, dem_params, &g.centres, g.growth);
+  DemResult res = dem.run(progress, progress_interval);
+  res.relax_iterations = g.iterations;
+  return res;
 }
 
 }  // namespace tetrapore

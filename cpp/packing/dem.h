@@ -39,6 +39,13 @@ struct DemParams {
   double dt_factor = 0.3;         ///< dt = dt_factor * sqrt(m_i / (2 E r_i)) (same for all i)
   std::int64_t max_steps = 5000000;
   std::int64_t settle_steps = 3000;   ///< most steps spent at one friction level when blocked
+  // The geometric stage of dem_fast (force_biased.h).
+  double relax_overlap = 3e-4;    ///< it ends when the largest overlap / dmin is below this
+  double relax_growth = 1e-3;     ///< largest relative radius growth per iteration
+  double relax_step = 0.25;       ///< each sphere of an overlapping pair is pushed by this fraction of it
+  double relax_jam_growth = 5e-5; ///< jammed when s grows less than this over ...
+  std::int64_t relax_jam_iterations = 2000;  ///< ... this many iterations
+  std::int64_t relax_max_iterations = 1000000;
   std::uint64_t seed = 0;
   int threads = 0;
   std::int64_t parallel_min = 20000;  ///< fewer candidate pairs than this: one thread
@@ -75,6 +82,7 @@ struct DemResult {
   double porosity = 1;          ///< box porosity (spheres minus wall caps and lenses)
   std::int64_t steps = 0;
   std::int64_t friction_steps = 0;  ///< number of friction decreases
+  std::int64_t relax_iterations = 0;  ///< iterations of the geometric stage (dem_fast)
   double time_step = 0;         ///< dt (s)
 };
 
@@ -85,6 +93,19 @@ struct DemResult {
 /// @throws std::invalid_argument for bad input or a box too small for the
 ///         loose initial placement.
 DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
+                   const DemParams& params, const std::function<bool(const DemProgress&)>& progress,
+                   double progress_interval = 0.2);
+
+/// The same static end state by a faster road: a force-biased geometric
+/// packing (force_biased.h) of radii s * `radii` grown to a box porosity of
+/// target + porosity_tol / 2 without overlap, then the DEM of dem_refd with
+/// the start friction from there: the radii creep until the assembly is
+/// confined and static (the same criteria as dem_refd's end). Statuses as
+/// dem_refd: kDemTooDense when the geometric stage jams above the target (the
+/// spheres' frictionless jamming), kDemTooLoose when the start friction does
+/// not hold the spheres at the target.
+/// @throws std::invalid_argument as dem_refd.
+DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
                    const DemParams& params, const std::function<bool(const DemProgress&)>& progress,
                    double progress_interval = 0.2);
 

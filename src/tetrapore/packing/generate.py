@@ -61,6 +61,11 @@ LOOSEST = 0.60
 _STATUS = {0: "reached", 1: "too dense", 2: "too loose", 3: "interrupted", 4: "step limit"}
 
 
+#: The C++ generator of each method.
+_KERNELS = {"fast": _core.dem_fast, "refd": _core.dem_refd}
+_GENERATOR = {"fast": "force-biased packing + DEM", "refd": "REFD DEM"}
+
+
 class UnreachablePorosityError(ValueError):
     """The target porosity cannot be reached with this distribution and box.
 
@@ -162,15 +167,16 @@ def _as_box(box) -> np.ndarray:
 class _Progress:
     """tqdm bar if installed, else a line on stderr; driven by the C++ callback."""
 
-    def __init__(self, enabled: bool):
+    def __init__(self, enabled: bool, method: str = "refd"):
         self.enabled = enabled
+        self.label = "REFD" if method == "refd" else "fast"
         self.bar = None
         self.t0 = time.monotonic()
         if enabled:
             try:
                 from tqdm import tqdm
 
-                self.bar = tqdm(total=1000, desc="REFD", unit="‰", leave=False, file=sys.stderr)
+                self.bar = tqdm(total=1000, desc=self.label, unit="‰", leave=False, file=sys.stderr)
             except ImportError:
                 self.bar = None
 
@@ -182,11 +188,27 @@ class _Progress:
             self.bar.n = max(0, min(1000, int(1000 * growth**3)))
             self.bar.set_postfix_str(text, refresh=True)
         else:
-            print(f"REFD {time.monotonic() - self.t0:6.1f} s  {text}", file=sys.stderr)
+            print(f"{self.label} {time.monotonic() - self.t0:6.1f} s  {text}", file=sys.stderr)
 
     def close(self):
         if self.bar is not None:
             self.bar.close()
+
+
+def _run_kernel(method, radii, box, options, progress):
+    """Runs the method's kernel (the fast one falling back to REFD when too loose)."""
+    kernels = ["fast", "refd"] if method == "fast" else ["refd"]
+    for used in kernels:
+        bar = _Progress(progress, used)
+        try:
+            out = _KERNELS[used](
+                np.ascontiguousarray(radii), box[0].copy(), box[1].copy(), options, bar
+            )
+        finally:
+            bar.close()
+        if _STATUS[int(out["status"])] != "too loose":
+            break
+    return out, used
 
 
 def generate_packing(
@@ -202,8 +224,9 @@ def generate_packing(
     progress: bool = True,
     window_margin: float | None = None,
     max_steps: int = 5_000_000,
+    method: str = "fast",
 ) -> Packing:
-    """A dense random packing of the distribution at a target box porosity (REFD DEM).
+    """A dense random packing of the distribution at a target box porosity (DEM end state).
 
     Parameters
     ----------
@@ -232,6 +255,13 @@ def generate_packing(
         Margin (m) of the inner window whose porosity is reported; default Dbar.
     max_steps : int
         Cap on DEM steps.
+    method : {"fast", "refd"}
+        ``"refd"``: the DEM all the way (radius expansion, friction decrease).
+        ``"fast"``: a force-biased geometric packing at the target, then the
+        DEM at the start friction to the same static end state (see the
+        module notes); when the start friction cannot hold the spheres at the
+        target from there (targets near the loosest static packings), the run
+        is redone by REFD (``metadata["dem"]["method"]`` says which made it).
 
     Returns
     -------
@@ -241,7 +271,9 @@ def generate_packing(
         ``max_overlap`` (m), ``max_overlap_over_dmin``, ``coordination``
         (mean sphere-sphere contacts a sphere), ``steps``, ``friction``,
         ``friction_reached``, ``time_step`` (s). Top-level metadata records
-        the psd, the target, the seed, n and the tetrapore version.
+        the psd, the target, the seed, n and the tetrapore version. The
+        report also has ``method`` and ``relax_iterations`` (iterations of
+        the geometric stage, 0 for REFD).
 
     Raises
     ------
@@ -263,6 +295,8 @@ def generate_packing(
     if phi >= 1:
         raise ValueError(f"porosity must be < 1, got {porosity!r}")
     threads = check_threads(threads)
+    if method not in _KERNELS:
+        raise ValueError(f"method must be one of {', '.join(map(repr, _KERNELS))}, got {method!r}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
     if (n is None) == (box is None):
@@ -316,13 +350,7 @@ def generate_packing(
         "target_porosity": phi,
         "max_steps": int(max_steps),
     }
-    bar = _Progress(progress)
-    try:
-        out = _core.dem_refd(
-            np.ascontiguousarray(radii), box[0].copy(), box[1].copy(), options, bar
-        )
-    finally:
-        bar.close()
+    out, used = _run_kernel(method, radii, box, options, progress)
     status = _STATUS[int(out["status"])]
     margin = (
         psd.mean_diameter
@@ -343,6 +371,8 @@ def generate_packing(
         "friction_steps": int(out["friction_steps"]),
         "growth": float(out["growth"]),
         "time_step": float(out["time_step"]),
+        "method": used,
+        "relax_iterations": int(out["relax_iterations"]),
         "window": win.tolist() if np.all(win[1] > win[0]) else None,
     }
     s_final = float(out["growth"])
@@ -380,11 +410,11 @@ def generate_packing(
         )
     if status == "step limit":
         raise RuntimeError(
-            f"REFD did not finish in {max_steps} steps (unbalanced force ratio "
+            f"{used} did not finish in {max_steps} steps (unbalanced force ratio "
             f"{report['unbalanced_force_ratio']:.2e}); raise max_steps"
         )
     packing.metadata = {
-        "generator": "tetrapore.generate_packing (REFD DEM)",
+        "generator": f"tetrapore.generate_packing ({_GENERATOR[used]})",
         "version": __version__,
         "psd": psd.to_dict(),
         "porosity_target": phi,
