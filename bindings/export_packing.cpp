@@ -88,7 +88,8 @@ tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
                           {"parallel_min", &p.parallel_min, 0},
                           {"threads", &threads, 0},
                           {"relax_jam_iterations", &p.relax_jam_iterations, 1},
-                          {"relax_max_iterations", &p.relax_max_iterations, 0}};
+                          {"relax_max_iterations", &p.relax_max_iterations, 0},
+                          {"fast_steps", &p.fast_steps, 1}};
   std::string known;
   for (const Real& r : reals) known += std::string(known.empty() ? "" : ", ") + r.key;
   for (const Count& c : counts) known += std::string(", ") + c.key;

@@ -13,7 +13,7 @@ def test_shipped_example_parses():
     case = Case.from_toml(ROOT / "examples" / "culligan2004.toml")
     assert case.runs == 100 and case.packing.psd == "culligan2004"
     assert case.packing.porosity == 0.41 and case.packing.box == 7.0e-3
-    assert case.packing.start_friction == 0.15
+    assert case.packing.start_friction == 0.5
     assert case.drainage.sides == "open" and case.drainage.window_side == 5.0e-3
     assert case.drainage.sigma == 0.0728 and case.drainage.theta_deg == 0.0
     # The central 5 mm cube of a 7 mm box.

@@ -266,7 +266,11 @@ CASES = {
         ("box-flat", lambda n: (*_dem_args()[:2], np.zeros(3), *_dem_args()[3:]), "lo < hi"),
         ("unknown-option", lambda n: _dem_args(relax=1), "unknown option 'relax'"),
         ("relax-step-one", lambda n: _dem_args(relax_step=1.0), r"options\['relax_step'\]"),
-        ("relax-overlap-zero", lambda n: _dem_args(relax_overlap=0.0), r"options\['relax_overlap'\]"),
+        (
+            "relax-overlap-zero",
+            lambda n: _dem_args(relax_overlap=0.0),
+            r"options\['relax_overlap'\]",
+        ),
         (
             "relax-jam-iterations-zero",
             lambda n: _dem_args(relax_jam_iterations=0),
@@ -277,6 +281,7 @@ CASES = {
             lambda n: _dem_args(relax_max_iterations="many"),
             r"options\['relax_max_iterations'\]",
         ),
+        ("fast-steps-zero", lambda n: _dem_args(fast_steps=0), r"options\['fast_steps'\]"),
         ("progress-not-callable", lambda n: (*_dem_args()[:4], 3), "progress must be"),
     ],
     "drainage": [

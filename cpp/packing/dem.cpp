@@ -333,6 +333,12 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
       res.status = kDemTooLoose;
       break;
     }
+    if (dense_start_ && steps_ >= p_.fast_steps) {
+      // A geometric packing that the start friction holds is static within a
+      // few hundred steps; one still creeping after this many is not held.
+      res.status = kDemTooLoose;
+      break;
+    }
     // Growth is one-sided (shrinking would unload the assembly and set it
     // flying): fast while loose, stopping as the summed overlap nears its set
     // point, slowing down near the target porosity so as not to overshoot it,
@@ -455,7 +461,15 @@ DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], cons
   // Jammed above the target: the DEM without friction settles the jammed
   // state, so that the reported porosity is REFD's frictionless jam.
   DemParams dem_params = params;
-  if (g.jammed) dem_params.start_friction = 0.0;
+  // Settling takes longer across bigger boxes: the budget grows with the
+  // box side in grains.
+  dem_params.fast_steps = static_cast<std::int64_t>(
+      static_cast<double>(params.fast_steps) *
+      std::max(1.0, std::cbrt(static_cast<double>(n) / 1000.0)));
+  if (g.jammed) {
+    dem_params.start_friction = 0.0;
+    dem_params.fast_steps = params.max_steps;  // settling a jam is no test of holding
+  }
   Dem dem(radii, n, lo, hi, dem_params, &g.centres, g.growth);
   DemResult res = dem.run(progress, progress_interval);
   res.relax_iterations = g.iterations;

@@ -46,6 +46,9 @@ struct DemParams {
   double relax_jam_growth = 5e-5; ///< jammed when s grows less than this over ...
   std::int64_t relax_jam_iterations = 2000;  ///< ... this many iterations
   std::int64_t relax_max_iterations = 1000000;
+  /// DEM steps after the geometric stage, times max(1, cbrt(N / 1000)): not
+  /// static by then = not held by the start friction (too loose)
+  std::int64_t fast_steps = 5000;
   std::uint64_t seed = 0;
   int threads = 0;
   std::int64_t parallel_min = 20000;  ///< fewer candidate pairs than this: one thread
@@ -103,7 +106,8 @@ DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], cons
 /// confined and static (the same criteria as dem_refd's end). Statuses as
 /// dem_refd: kDemTooDense when the geometric stage jams above the target (the
 /// spheres' frictionless jamming), kDemTooLoose when the start friction does
-/// not hold the spheres at the target.
+/// not hold the spheres at the target (they creep below it, or are not static
+/// after params.fast_steps DEM steps).
 /// @throws std::invalid_argument as dem_refd.
 DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
                    const DemParams& params, const std::function<bool(const DemProgress&)>& progress,

@@ -1,4 +1,4 @@
-"""Dense random packings by DEM with radius expansion and friction decrease (SPEC 3).
+"""Dense random packings by DEM (SPEC 3): REFD, or a force-biased start and a short DEM.
 
 Which porosity the target is
 ----------------------------
@@ -36,6 +36,40 @@ stops at the target, s ends within a few 1e-3 of 1: given n, positions and box
 are scaled by 1/s so that the radii are exactly the sampled ones (the box side
 follows); given the box, the box is kept and the radii carry the factor s
 (``metadata["dem"]["growth"]``).
+
+Protocol (fast, the default)
+----------------------------
+REFD spends most of its steps lowering the friction in jammed states until the
+assembly is dense enough. The fast method reaches the density geometrically
+instead, by a force-biased collective rearrangement (after Moscinski et al.
+1989 and Bezrukov, Bargiel and Stoyan 2002), chosen over Lubachevsky-Stillinger
+compression because it needs no event queue (the same cell list and contact
+loops as the DEM, O(N) an iteration, parallel and deterministic the same way)
+and because its stall is the frictionless jamming point, which is what REFD
+reports as unreachable. The same loose placement; then every iteration pushes
+each overlapping pair apart along its line of centres (each sphere by a quarter
+of the overlap; a wall pushes by half of it) with FIRE's inertia (Bitzek et al.
+2006: the velocity turns towards the push, the step lengthens while the
+motion goes downhill, and stops dead when it goes uphill), and grows all radii
+while the summed overlap per sphere is below REFD's set point (1e-3 of the
+smallest diameter), up to a box porosity of target + 0.001, where it relaxes
+until no overlap exceeds 3e-4 of the smallest diameter. If the radii stop
+growing (less than 5e-5 over 2000 iterations) below that size, the spheres
+are jammed without friction above the target: the DEM then settles that
+state without friction and the run ends as REFD's does there ("too dense",
+with the porosity of that jam). Otherwise the DEM of REFD takes over from
+rest at the start friction, as in REFD's last stage: the radii creep until
+the assembly is confined and static by the same criteria (unbalanced force
+ratio < 1e-3, summed overlap near its set point, box porosity at most 0.002
+above the target), and the same report is made (``relax_iterations`` counts
+the geometric iterations). A geometric packing has no frictional contact
+network: near the loosest static packings the start friction may not hold
+it, and the spheres creep below the target (or are not static after 5000 DEM
+steps times max(1, (N / 1000)^(1/3)), where a held packing needs a few
+hundred to a few thousand); the run is then redone by REFD
+(``metadata["dem"]["method"]`` is "refd"). Measured against REFD on the
+paper's case (``benchmarks/results/packing.md``): the same box porosity and
+coordination, a slightly denser inner window, half the largest overlap.
 
 The masses are density-scaled (m_i proportional to R_i R_max^2), so that one
 time step suits every sphere; the static end state does not depend on them.
