@@ -2,10 +2,11 @@
 
 Usage:
 
-- ``python benchmarks/bench_packing.py [--method fast|refd] [N ...]`` (default:
-  800, fast): culligan2004; N <= 1000 aim at box porosity 0.34 (the paper's
-  value, which the walls of so small a box make unreachable: the run then
-  reports the porosity it could reach) and 0.41, larger runs at 0.40.
+- ``python benchmarks/bench_packing.py [--method fast|refd] [--target P] [N ...]``
+  (default: 800, fast): culligan2004; N <= 1000 aim at box porosity 0.34
+  (the paper's value, which the walls of so small a box make unreachable:
+  the run then reports the porosity it could reach) and 0.41, larger runs at
+  0.40, or all at P.
 - ``python benchmarks/bench_packing.py --compare SEEDS``: the paper's case
   (culligan2004, 7 mm box, box porosity 0.41, start friction 0.5, one thread)
   by both methods for seeds 0 .. SEEDS-1: time, porosities of box and inner
@@ -52,9 +53,10 @@ def bench(n: int, porosity: float, method: str, threads: int = 0) -> dict:
     }
 
 
-def sizes(argv, method: str) -> None:
+def sizes(argv, method: str, target_given: float | None) -> None:
     for n in [int(a) for a in argv] or [800]:
-        for target in (0.34, 0.41) if n <= 1000 else (0.40,):
+        targets = (0.34, 0.41) if n <= 1000 else (0.40,)
+        for target in targets if target_given is None else (target_given,):
             r = bench(n, target, method)
             win = f"{r['window']:.4f}" if r["window"] is not None else "-"
             print(
@@ -120,10 +122,12 @@ def main(argv) -> None:
     if argv[:1] == ["--compare"]:
         compare(int(argv[1]) if len(argv) > 1 else 5)
         return
-    method = "fast"
+    method, target = "fast", None
     if argv[:1] == ["--method"]:
         method, argv = argv[1], argv[2:]
-    sizes(argv, method)
+    if argv[:1] == ["--target"]:
+        target, argv = float(argv[1]), argv[2:]
+    sizes(argv, method, target)
 
 
 if __name__ == "__main__":
