@@ -29,7 +29,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
   ForceBiasedResult res;
   std::vector<double> x = place_loose(r, lo, hi, p.seed);
   std::vector<double> v(3 * n, 0.0), push(3 * n, 0.0), wall_overlap(n, 0.0), xbuild;
-  std::vector<double> half(0), delta(0);
+  std::vector<double> pair_push(0), delta(0);
   PairList pairs;
   const double skin = 0.3 * s_goal * rmin;
   double grown_since_build = skin;  // forces the first build
@@ -53,7 +53,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
       }
     if (2.0 * std::sqrt(maxdisp2) + 2.0 * grown_since_build >= skin) {
       pairs.build(x, r, lo, hi, s * rmax, skin);
-      half.assign(3 * pairs.i.size(), 0.0);
+      pair_push.assign(3 * pairs.i.size(), 0.0);
       delta.assign(pairs.i.size(), 0.0);
       xbuild = x;
       grown_since_build = 0;
@@ -72,11 +72,11 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
         const double ov = r[i] + r[j] - dist;
         if (ov <= 0 || dist <= 0) {
           delta[k] = 0;
-          half[3 * k] = half[3 * k + 1] = half[3 * k + 2] = 0;
+          pair_push[3 * k] = pair_push[3 * k + 1] = pair_push[3 * k + 2] = 0;
           continue;
         }
         delta[k] = ov;
-        for (int a = 0; a < 3; ++a) half[3 * k + a] = p.relax_step * ov * d[a] / dist;
+        for (int a = 0; a < 3; ++a) pair_push[3 * k + a] = p.relax_step * ov * d[a] / dist;
       }
     });
     parallel_for(n, threads, [&](std::int64_t b, std::int64_t e) {
@@ -85,7 +85,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
         for (std::int64_t q = pairs.adj_start[i]; q < pairs.adj_start[i + 1]; ++q) {
           const std::int64_t k = pairs.adj[q] >> 1;
           const double sign = (pairs.adj[q] & 1) ? 1.0 : -1.0;
-          for (int a = 0; a < 3; ++a) f[a] += sign * half[3 * k + a];
+          for (int a = 0; a < 3; ++a) f[a] += sign * pair_push[3 * k + a];
         }
         for (int a = 0; a < 3; ++a) {
           const double dl = r[i] - (x[3 * i + a] - lo[a]);

@@ -2,14 +2,17 @@
 // (after Mościński, Bargieł, Rycerz & Jacobs 1989 and Bezrukov, Bargieł &
 // Stoyan 2002): a geometric method, with no time, masses or friction.
 //
-// Spheres of radii s * R start loose; every iteration pushes each pair apart
-// along its line of centres by its overlap (each sphere by half of it; a wall
-// pushes a sphere by its whole overlap), with heavy-ball momentum that is
-// dropped whenever it points against the push (as in FIRE, Bitzek et al.
-// 2006), and grows s while the largest overlap is small. It ends overlap-free
-// (to a tolerance) at the factor s_goal of the target porosity, or reports
-// the jam when the overlaps no longer relax (frictionless jamming, the
-// densest random state the walls and sizes allow).
+// Spheres of radii s * R start loose (dem_refd's placement); every iteration
+// pushes each pair apart along its line of centres by relax_step times its
+// overlap each (a wall pushes a sphere by twice that), and moves the spheres
+// by FIRE (Bitzek et al. 2006: the velocity turns towards the push, the step
+// lengthens while the motion goes downhill and the motion stops dead when it
+// goes uphill), which relaxes the slow collective motions near jamming far
+// faster than plain pushes. s grows by dem_refd's servo (the summed overlap
+// per sphere held below grow_overlap * dmin) up to s_goal, and the run ends
+// when no overlap exceeds relax_overlap * dmin there, or reports the jam when
+// s stops growing below s_goal (frictionless jamming, the densest random
+// state the walls and sizes allow).
 //
 // Determinism as in dem.h: per-pair values in parallel, per-sphere sums in a
 // fixed order, serial reductions; bit-identical for any thread count.
@@ -33,7 +36,7 @@ struct ForceBiasedResult {
 
 /// Packs spheres of radii s * `radii` (m) in the box lo..hi (m), growing s up
 /// to `s_goal`. Uses params.initial_fraction, seed, threads, parallel_min,
-/// relax_overlap, relax_jam_iterations and relax_max_iterations.
+/// grow_overlap and the relax_* parameters.
 /// `progress` is called about every `interval` s of wall time (friction 0,
 /// unbalanced NaN); returning false stops the run.
 ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double lo[3],
