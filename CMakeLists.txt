@@ -40,6 +40,8 @@ add_library(tetrapore_core STATIC
   cpp/displacement/imbibition.cpp
   cpp/flow/dual_centres.cpp
   cpp/flow/throat_shares.cpp
+  cpp/packing/loose_placement.cpp
+  cpp/packing/force_biased.cpp
   cpp/packing/dem.cpp)
 target_include_directories(tetrapore_core PUBLIC cpp)
 target_link_libraries(tetrapore_core PUBLIC Threads::Threads)
