@@ -27,8 +27,11 @@ PC_RTOL_DEFAULT = 1e-9
 @pytest.fixture(scope="module")
 def packings():
     return [
+        # REFD directly: this loose a target is far from the jam, where the
+        # fast method would fall back to it after trying.
         tp.generate_packing(
-            "culligan2004", 0.45, n=250, seed=seed, start_friction=0.15, progress=False
+            "culligan2004", 0.45, n=250, seed=seed, start_friction=0.15, method="refd",
+            progress=False,
         )
         for seed in range(N_PACKINGS)
     ]
