@@ -22,9 +22,12 @@ DISK_PER_SPHERE = 200
 DISK_PER_RUN = 4_000
 #: Recorded curve points a sphere (continuous mode records one a Haines jump).
 POINTS_PER_SPHERE = 0.5
-#: Wall time of one run on one core, seconds: fixed part and part a sphere (DEM dominates).
-SECONDS_PER_RUN = 3.0
-SECONDS_PER_SPHERE = 5e-3
+#: Wall time of one run on one core, seconds: fixed part and part a sphere (the
+#: packing dominates). The fast generator: 0.3-0.5 s for the paper's 912
+#: spheres, 1.5 ms a sphere at 1e4, 1.8 ms at 1e5 (benchmarks/results/packing.md);
+#: REFD is about ten times slower near the paper's case.
+SECONDS_PER_RUN = 0.3
+SECONDS_PER_SPHERE = 1.5e-3
 #: Share of the machine's memory a job may plan to use.
 MEMORY_SHARE = 0.8
 
