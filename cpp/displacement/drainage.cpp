@@ -44,7 +44,11 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol);
   g.set_cut(tp, nt, nw, initial_cut);
   const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
-  const std::vector<std::uint8_t> w_linked = reached_from(g, wetting.data(), w_res.data());
+  // Wetting pores cut off at the start must not drain (through them the
+  // invasion could meet a cut-off cluster). With no non-wetting phase at the
+  // start they cannot: trapping finds them, so the search is skipped.
+  const std::vector<std::uint8_t> w_linked =
+      any_nw ? reached_from(g, wetting.data(), w_res.data()) : wetting;
   std::vector<I> sources;
   std::vector<std::uint8_t> may_invade(mm), cut_off_nw(mm);
   for (std::size_t p = 0; p < mm; ++p) {
