@@ -36,6 +36,7 @@ add_library(tetrapore_core STATIC
   cpp/displacement/threshold_graph.cpp
   cpp/displacement/invasion_events.cpp
   cpp/displacement/reverse_trapping.cpp
+  cpp/displacement/forward_trapping.cpp
   cpp/displacement/drainage.cpp
   cpp/displacement/imbibition.cpp
   cpp/flow/dual_centres.cpp

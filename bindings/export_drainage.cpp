@@ -64,7 +64,6 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   out["nw_cluster"] = to_numpy(std::move(r.nw_cluster), {mm});
   out["n_nw_clusters"] = r.n_nw_clusters;
   out["breakthrough_pc"] = r.breakthrough_pc;
-  out["passes"] = r.passes;
   return out;
 }
 
@@ -119,7 +118,7 @@ void export_drainage(nb::module_& m) {
         "Drainage with trapping on a pore graph from any initial state -> dict of "
         "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), cluster_at_start (C,), "
         "nw_cluster (M,), "
-        "n_nw_clusters, breakthrough_pc, passes. Roles: 0 interior, 1 non-wetting reservoir, "
+        "n_nw_clusters, breakthrough_pc. Roles: 0 interior, 1 non-wetting reservoir, "
         "2 wetting reservoir, 3 excluded; initial_nw: 1 for an interior pore non-wetting at "
         "the start (None: none); initial_cut: 1 for a throat snapped off between two "
         "non-wetting pores (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "displacement/forward_trapping.h"
 #include "displacement/invasion_events.h"
 #include "displacement/reverse_trapping.h"
 #include "displacement/threshold_graph.h"
@@ -15,16 +16,6 @@
 namespace tetrapore {
 namespace {
 
-// Reconnection makes one more case for the method of reverse trapping: the
-// invasion without trapping may drain a pore that is in fact trapped and,
-// through it, reach a cut-off non-wetting cluster that the true invasion
-// never reaches from there. Everything up to the first such event is exact
-// (trapping at an event depends only on the pores drained before it), so
-// every pore trapped by then is barred from invasion and the invasion is run
-// again. Each pass bars at least one pore: the cost is O(K (M + T) log T) for
-// K passes; K = 1 for a primary drainage and whenever no trapped wetting pore
-// borders a cut-off non-wetting cluster, and it stays small (a few) on random
-// graphs with many cut-off clusters (tests/test_displacement_bruteforce.py).
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
@@ -59,46 +50,19 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 
   InvasionEvents<I> ev;
   Trapping trapping;
-  int passes = 0;
-  for (;;) {
-    ++passes;
-    std::vector<std::uint8_t> free = may_invade;
-    ev = invasion_events(g, free, sources, any_nw ? cut_off_nw.data() : nullptr);
+  std::vector<std::uint8_t> free = may_invade;
+  if (!any_nw) {
+    ev = invasion_events(g, free, sources, nullptr);
     trapping = reverse_trapping(g, ev, wetting.data(), w_res.data());
-    if (!any_nw) break;
-    // The first event that drains a trapped pore next to a cut-off
-    // non-wetting pore not yet reconnected. Trapping up to that event is
-    // exact, so every pore trapped by then is barred, and the invasion runs
-    // again.
-    const I never = std::numeric_limits<I>::max();
-    std::vector<I> event_of(mm, never);
-    for (std::size_t e = 0; e < ev.count(); ++e)
-      for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) event_of[ev.pores[k]] = static_cast<I>(e);
-    std::int64_t first_bad = -1;
-    for (std::size_t e = 0; e < ev.count() && first_bad < 0; ++e)
-      for (I k = ev.start[e]; k < ev.start[e + 1] && first_bad < 0; ++k) {
-        const I p = ev.pores[k];
-        if (trapping.cluster[p] < 0) continue;
-        g.for_each_throat(p, [&](I, I q) {
-          if (cut_off_nw[q] && event_of[q] >= static_cast<I>(e))
-            first_bad = static_cast<std::int64_t>(e);
-        });
-      }
-    bool barred = false;
-    if (first_bad >= 0)
-      for (std::size_t p = 0; p < mm; ++p) {
-        const std::int64_t c = trapping.cluster[p];
-        if (c >= 0 && may_invade[p] && trapping.cluster_event[c] <= first_bad) {
-          may_invade[p] = 0;
-          barred = true;
-        }
-      }
-    if (!barred) break;
+  } else {
+    // Cut-off clusters join through invaded pores only: trapping must be
+    // known as the invasion goes (see forward_trapping.h).
+    forward_trapping(g, free, sources, cut_off_nw.data(), wetting.data(), w_res.data(), ev,
+                     trapping);
   }
   const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, pc_start);
 
   DrainageEngineResult out;
-  out.passes = passes;
   out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
   for (std::size_t e = 0; e < ev.count(); ++e)

@@ -70,9 +70,6 @@ struct DrainageEngineResult {
   /// and linked, of max(Pc at which u became so, pressure of the level of
   /// Pe(u, w)); +inf if never.
   double breakthrough_pc = 0.0;
-  /// Passes of invasion and trapping (1 unless a trapped wetting pore bordered a
-  /// cut-off non-wetting cluster: see drainage.cpp).
-  int passes = 0;
 };
 
 /// Drainage with trapping from any initial state.

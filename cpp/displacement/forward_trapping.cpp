@@ -1,0 +1,192 @@
+// Invasion with forward trapping: see forward_trapping.h.
+#include "displacement/forward_trapping.h"
+
+#include "displacement/rank_front.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace tetrapore {
+
+template <class I>
+void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+                      const std::vector<I>& sources, const std::uint8_t* joins,
+                      const std::uint8_t* defending, const std::uint8_t* reservoir,
+                      InvasionEvents<I>& ev, Trapping& trapping) {
+  const std::size_t mm = g.offset.size() - 1;
+  // Components of the defending phase: label, reservoir pores in each, and
+  // the event that cut each off (-2: linked; -1: cut off from the start).
+  std::vector<std::int64_t> comp;
+  std::vector<std::uint8_t> def(defending, defending + mm);
+  std::int64_t n_comp = label_components(g, def.data(), comp);
+  std::vector<std::int64_t> res_count(static_cast<std::size_t>(n_comp), 0), cut_event;
+  for (std::size_t p = 0; p < mm; ++p)
+    if (comp[p] >= 0 && reservoir[p]) ++res_count[comp[p]];
+  cut_event.assign(static_cast<std::size_t>(n_comp), -2);
+  for (std::int64_t c = 0; c < n_comp; ++c)
+    if (res_count[c] == 0) cut_event[c] = -1;
+
+  // Interleaved searches from the defending neighbours of removed pores.
+  std::vector<std::int64_t> mark(mm, -1);  // search that reached a pore (this split)
+  std::vector<std::int64_t> owner;         // union-find over the searches
+  auto root = [&](std::int64_t s) {
+    while (owner[s] != s) s = owner[s] = owner[owner[s]];
+    return s;
+  };
+  struct Search {
+    std::vector<I> seen;
+    std::size_t head = 0;
+  };
+  std::vector<Search> search;
+  std::int64_t stamp_base = 0;
+  auto split = [&](const std::vector<I>& seeds, std::int64_t event) {
+    // Seeds all lie in one component (the removed pores' one).
+    search.clear();
+    owner.clear();
+    const std::int64_t base = stamp_base;
+    for (I s : seeds) {
+      if (mark[s] >= base) continue;  // reached already by an earlier seed's search
+      const std::int64_t id = static_cast<std::int64_t>(search.size());
+      search.push_back({{s}, 0});
+      owner.push_back(id);
+      mark[s] = base + id;
+    }
+    stamp_base += static_cast<std::int64_t>(search.size()) + 1;
+    // Groups of searches that met; a group is done when none of its searches
+    // has pores left to expand.
+    std::int64_t active = static_cast<std::int64_t>(search.size());
+    std::vector<std::int64_t> alive(search.size(), 1);
+    std::vector<std::int64_t> finished_groups;
+    while (active > 1) {
+      bool progressed = false;
+      for (std::size_t k = 0; k < search.size() && active > 1; ++k) {
+        Search& s = search[k];
+        if (s.head >= s.seen.size()) continue;
+        const I p = s.seen[s.head++];
+        progressed = true;
+        g.for_each_throat(p, [&](I, I q) {
+          if (!def[q]) return;
+          if (mark[q] >= base) {
+            const std::int64_t a = root(static_cast<std::int64_t>(k));
+            const std::int64_t b = root(mark[q] - base);
+            if (a != b) {  // the two searches are in one piece
+              owner[b] = a;
+              alive[a] += alive[b];
+              --active;
+            }
+            return;
+          }
+          mark[q] = base + static_cast<std::int64_t>(k);
+          s.seen.push_back(q);
+        });
+        if (s.head >= s.seen.size() && --alive[root(static_cast<std::int64_t>(k))] == 0) {
+          finished_groups.push_back(root(static_cast<std::int64_t>(k)));
+          --active;
+        }
+      }
+      if (!progressed) break;
+    }
+    // Every finished group is a piece split off: a new component.
+    const std::int64_t old = comp[seeds[0]];
+    for (std::int64_t r : finished_groups) {
+      const std::int64_t c = n_comp++;
+      std::int64_t res = 0;
+      for (std::size_t k = 0; k < search.size(); ++k)
+        if (root(static_cast<std::int64_t>(k)) == r)
+          for (I p : search[k].seen) {
+            comp[p] = c;
+            res += reservoir[p];
+          }
+      res_count.push_back(res);
+      res_count[old] -= res;
+      cut_event.push_back(res == 0 && cut_event[old] == -2 ? event : cut_event[old]);
+    }
+    if (res_count[old] == 0 && cut_event[old] == -2) cut_event[old] = event;
+  };
+
+  RankFront<I> front(g.n_open);
+  auto push_front_of = [&](I p) {
+    g.for_each_throat(p, [&](I r, I q) {
+      if (free[q]) front.push(r);
+    });
+  };
+  for (I p : sources) push_front_of(p);
+  std::vector<I>& seq = ev.pores;
+  std::vector<I> seeds;
+  while (!front.empty()) {
+    const I level = g.level_of[front.top()];
+    const I end = g.level_end[level];
+    const std::size_t first = seq.size();
+    while (!front.empty() && front.top() < end) {
+      const I r = front.pop();
+      const I a = g.ends[2 * static_cast<std::size_t>(r)];
+      const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
+      const I q = free[a] ? a : b;
+      if (!free[q]) continue;
+      if (def[q] && cut_event[comp[q]] != -2) continue;  // trapped: it stays
+      free[q] = 0;
+      seq.push_back(q);
+    }
+    if (seq.size() == first) continue;
+    const std::int64_t e = static_cast<std::int64_t>(ev.level.size());
+    ev.start.push_back(static_cast<I>(first));
+    ev.level.push_back(level);
+    for (std::size_t k = first; k < seq.size(); ++k)  // clusters met join at once
+      g.for_each_throat(seq[k], [&](I r, I q) {
+        if (joins[q] && free[q] && !g.is_cut(r)) {
+          free[q] = 0;
+          seq.push_back(q);
+        }
+      });
+    // The invaded pores leave the defending graph; the pieces they split off
+    // are found, component by component.
+    for (std::size_t k = first; k < seq.size(); ++k) def[seq[k]] = 0;
+    std::vector<std::pair<std::int64_t, I>> by_comp;
+    for (std::size_t k = first; k < seq.size(); ++k) {
+      const I p = seq[k];
+      if (comp[p] < 0) continue;
+      g.for_each_throat(p, [&](I, I q) {
+        if (def[q]) by_comp.push_back({comp[q], q});
+      });
+    }
+    std::sort(by_comp.begin(), by_comp.end());
+    for (std::size_t k = 0; k < by_comp.size();) {
+      std::size_t j = k;
+      seeds.clear();
+      while (j < by_comp.size() && by_comp[j].first == by_comp[k].first)
+        seeds.push_back(by_comp[j++].second);
+      split(seeds, e);
+      k = j;
+    }
+    for (std::size_t k = first; k < seq.size(); ++k) push_front_of(seq[k]);
+  }
+  ev.start.push_back(static_cast<I>(seq.size()));
+
+  // Clusters: the components cut off, numbered by the event that cut them off
+  // (those cut off from the start first), then by label.
+  std::vector<std::int64_t> order;
+  for (std::int64_t c = 0; c < n_comp; ++c)
+    if (cut_event[c] != -2) order.push_back(c);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::int64_t a, std::int64_t b) { return cut_event[a] < cut_event[b]; });
+  std::vector<std::int64_t> id(static_cast<std::size_t>(n_comp), -1);
+  trapping.cluster_event.clear();
+  for (std::int64_t c : order) {
+    id[c] = static_cast<std::int64_t>(trapping.cluster_event.size());
+    trapping.cluster_event.push_back(cut_event[c]);
+  }
+  trapping.cluster.assign(mm, -1);
+  for (std::size_t p = 0; p < mm; ++p)
+    if (def[p] && comp[p] >= 0) trapping.cluster[p] = id[comp[p]];
+}
+
+template void forward_trapping(const ThresholdGraph<std::int32_t>&, std::vector<std::uint8_t>&,
+                               const std::vector<std::int32_t>&, const std::uint8_t*,
+                               const std::uint8_t*, const std::uint8_t*,
+                               InvasionEvents<std::int32_t>&, Trapping&);
+template void forward_trapping(const ThresholdGraph<std::int64_t>&, std::vector<std::uint8_t>&,
+                               const std::vector<std::int64_t>&, const std::uint8_t*,
+                               const std::uint8_t*, const std::uint8_t*,
+                               InvasionEvents<std::int64_t>&, Trapping&);
+
+}  // namespace tetrapore
