@@ -1,8 +1,6 @@
 // Invasion with forward trapping: see forward_trapping.h.
 #include "displacement/forward_trapping.h"
 
-#include "displacement/rank_front.h"
-
 #include <algorithm>
 #include <limits>
 
@@ -104,44 +102,15 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
     if (res_count[old] == 0 && cut_event[old] == -2) cut_event[old] = event;
   };
 
-  RankFront<I> front(g.n_open);
-  auto push_front_of = [&](I p) {
-    g.for_each_throat(p, [&](I r, I q) {
-      if (free[q]) front.push(r);
-    });
-  };
-  for (I p : sources) push_front_of(p);
   std::vector<I>& seq = ev.pores;
   std::vector<I> seeds;
-  while (!front.empty()) {
-    const I level = g.level_of[front.top()];
-    const I end = g.level_end[level];
-    const std::size_t first = seq.size();
-    while (!front.empty() && front.top() < end) {
-      const I r = front.pop();
-      const I a = g.ends[2 * static_cast<std::size_t>(r)];
-      const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
-      const I q = free[a] ? a : b;
-      if (!free[q]) continue;
-      if (def[q] && cut_event[comp[q]] != -2) continue;  // trapped: it stays
-      free[q] = 0;
-      seq.push_back(q);
-    }
-    if (seq.size() == first) continue;
-    const std::int64_t e = static_cast<std::int64_t>(ev.level.size());
-    ev.start.push_back(static_cast<I>(first));
-    ev.level.push_back(level);
-    for (std::size_t k = first; k < seq.size(); ++k)  // clusters met join at once
-      g.for_each_throat(seq[k], [&](I r, I q) {
-        if (joins[q] && free[q] && !g.is_cut(r)) {
-          free[q] = 0;
-          seq.push_back(q);
-        }
-      });
-    // The invaded pores leave the defending graph; the pieces they split off
-    // are found, component by component.
+  std::vector<std::pair<std::int64_t, I>> by_comp;
+  auto not_trapped = [&](I q) { return !def[q] || cut_event[comp[q]] == -2; };
+  // The invaded pores leave the defending graph; the pieces they split off
+  // are found, component by component.
+  auto split_event = [&](std::int64_t e, std::size_t first) {
     for (std::size_t k = first; k < seq.size(); ++k) def[seq[k]] = 0;
-    std::vector<std::pair<std::int64_t, I>> by_comp;
+    by_comp.clear();
     for (std::size_t k = first; k < seq.size(); ++k) {
       const I p = seq[k];
       if (comp[p] < 0) continue;
@@ -158,9 +127,8 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
       split(seeds, e);
       k = j;
     }
-    for (std::size_t k = first; k < seq.size(); ++k) push_front_of(seq[k]);
-  }
-  ev.start.push_back(static_cast<I>(seq.size()));
+  };
+  invade_by_levels(g, free, sources, joins, ev, not_trapped, split_event);
 
   // Clusters: the components cut off, numbered by the event that cut them off
   // (those cut off from the start first), then by label.

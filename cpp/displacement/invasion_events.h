@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "displacement/rank_front.h"
 #include "displacement/threshold_graph.h"
 
 namespace tetrapore {
@@ -37,6 +38,54 @@ struct InvasionEvents {
 template <class I>
 InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                                   const std::vector<I>& sources, const std::uint8_t* joins);
+
+/// The loop of invasion_events, for engines that decide more as it goes:
+/// a front pore q is taken only if takes(q) (else it stays free), and
+/// after_event(e, first) runs once event e's pores seq[first ..] are known
+/// (before their throats join the front).
+template <class I, class Takes, class AfterEvent>
+void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+                      const std::vector<I>& sources, const std::uint8_t* joins,
+                      InvasionEvents<I>& ev, Takes&& takes, AfterEvent&& after_event) {
+  RankFront<I> front(g.n_open);
+  auto push_front_of = [&](I p) {
+    g.for_each_throat(p, [&](I r, I q) {
+      if (free[q]) front.push(r);
+    });
+  };
+  for (I p : sources) push_front_of(p);
+  std::vector<I>& seq = ev.pores;
+  while (!front.empty()) {
+    const I level = g.level_of[front.top()];
+    const I end = g.level_end[level];
+    const std::size_t first = seq.size();
+    while (!front.empty() && front.top() < end) {
+      const I r = front.pop();
+      if (!front.empty())  // its entry is most likely the next one read
+        __builtin_prefetch(&g.ends[2 * static_cast<std::size_t>(front.top())]);
+      const I a = g.ends[2 * static_cast<std::size_t>(r)];
+      const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
+      const I q = free[a] ? a : b;
+      if (!free[q] || !takes(q)) continue;  // both ends invaded already, or refused
+      free[q] = 0;
+      seq.push_back(q);
+    }
+    if (seq.size() == first) continue;
+    if (joins)  // breadth-first over the clusters met: seq grows as it goes
+      for (std::size_t k = first; k < seq.size(); ++k)
+        g.for_each_throat(seq[k], [&](I r, I q) {
+          if (joins[q] && free[q] && !g.is_cut(r)) {
+            free[q] = 0;
+            seq.push_back(q);
+          }
+        });
+    ev.start.push_back(static_cast<I>(first));
+    ev.level.push_back(level);
+    after_event(static_cast<std::int64_t>(ev.level.size()) - 1, first);
+    for (std::size_t k = first; k < seq.size(); ++k) push_front_of(seq[k]);
+  }
+  ev.start.push_back(static_cast<I>(seq.size()));
+}
 
 /// Pressure of each event that happens (one of its pores has cluster -1,
 /// i.e. is not trapped): the running maximum, from `start`, of the pressures
