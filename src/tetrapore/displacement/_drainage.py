@@ -312,14 +312,25 @@ def _curve(mode, pressures, steps, inv_pc, order, weight, nw_volume, pc_start):
 def _initial_states(role, nw, cluster, at_start, cut_off_nw):
     """Phase codes at the start: the roles', the initial phases, and the
     clusters already cut off (found again from the connectivity)."""
+    state = _role_states(role, nw)
+    state[_cut_off_at_start(cluster, at_start)] = Phase.TRAPPED_WETTING
+    state[cut_off_nw] = Phase.TRAPPED_NON_WETTING
+    return state
+
+
+def _role_states(role, nw):
+    """Phase codes of the roles (interior pores wetting), then `nw` non-wetting."""
     state = np.array(
         [Phase.WETTING, Phase.NW_RESERVOIR, Phase.W_RESERVOIR, Phase.EXCLUDED], dtype=np.int8
     )[role]
     state[nw] = Phase.NON_WETTING
-    member = np.flatnonzero(cluster >= 0)
-    state[member[at_start[cluster[member]]]] = Phase.TRAPPED_WETTING
-    state[cut_off_nw] = Phase.TRAPPED_NON_WETTING
     return state
+
+
+def _cut_off_at_start(cluster, at_start):
+    """Pores of the clusters (ids in `cluster`, -1 none) cut off at the start."""
+    member = np.flatnonzero(cluster >= 0)
+    return member[at_start[cluster[member]]]
 
 
 def _final_states(initial, order, cluster, nw_cluster):

@@ -18,8 +18,10 @@ from tetrapore.displacement._drainage import (
     _clusters,
     _common_fields,
     _counted,
+    _cut_off_at_start,
     _initial,
     _read_network,
+    _role_states,
     _start_cut,
 )
 from tetrapore.displacement.imbibition_result import ImbibitionResult
@@ -137,12 +139,8 @@ def imbibition(
     cluster_pc[at_start] = _carried(cluster, at_start, start.pc_trap_nw)[at_start]
     trapped_nw = _clusters(cluster, cluster_pc, volume, weight)
 
-    state0 = np.array(
-        [Phase.WETTING, Phase.NW_RESERVOIR, Phase.W_RESERVOIR, Phase.EXCLUDED], dtype=np.int8
-    )[role]
-    state0[start.nw] = Phase.NON_WETTING
-    member = np.flatnonzero(cluster >= 0)
-    state0[member[at_start[cluster[member]]]] = Phase.TRAPPED_NON_WETTING
+    state0 = _role_states(role, start.nw)
+    state0[_cut_off_at_start(cluster, at_start)] = Phase.TRAPPED_NON_WETTING
     state = state0.copy()
     state[order] = Phase.WETTING
     state[cluster >= 0] = Phase.TRAPPED_NON_WETTING
