@@ -125,3 +125,40 @@ def test_drainage_is_invariant_on_dem_packings(packings):
                 )
     # The check has teeth only if the packings are full of tied thresholds.
     assert np.median(n_tied) > 0.05
+
+
+def test_imbibition_and_snap_off_are_invariant(packings):
+    # The falling branch too: filling by meeting rings and snap-off from the
+    # sections give the same states renumbered, rescaled and mirrored.
+    rng = np.random.default_rng(7)
+    packing = packings[0]
+    net = tp.PoreNetwork.from_packing(packing)
+    keys = pore_keys(net, np.arange(packing.n), _identity_walls())
+    ref = tp.imbibition(net, tp.drainage(net))
+    assert np.isfinite(ref.snap_pc).sum() > 10 and len(ref.trapped_nw) > 3
+    for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
+        if name == "shifted 1 m":
+            continue  # gap-set thresholds move with the rounded coordinates (see above)
+        onet = tp.PoreNetwork.from_packing(other)
+        where = {key: i for i, key in enumerate(pore_keys(onet, smap, wmap))}
+        idx = np.array([where[key] for key in keys])
+        got = tp.imbibition(onet, tp.drainage(onet, axis=axis, inlet=inlet), axis=axis,
+                            inlet=inlet)  # fmt: skip
+        np.testing.assert_array_equal(got.state[idx], ref.state, err_msg=name)
+        assert got.residual_nw == pytest.approx(ref.residual_nw, abs=1e-12), name
+        np.testing.assert_allclose(
+            got.filling_pc[idx] * scale, ref.filling_pc, rtol=PC_RTOL_DEFAULT, err_msg=name
+        )
+
+
+def test_snap_off_lies_between_entry_and_inscribed_radius(packings):
+    # Every section, walls included: the thread snaps off as Pc falls below
+    # entry (r_snap >= r_entry) and before the menisci fill the section.
+    from tetrapore.network.snap_off import snap_off_radius
+
+    net = tp.PoreNetwork.from_packing(packings[1])
+    r = snap_off_radius(net)
+    some = r > 0
+    assert some.mean() > 0.3 and (net.throat_vertices[some] < 0).any()
+    assert np.all(r[some] >= net.throat_entry_radius[some] * (1 - 1e-12))
+    assert np.all(r[some] <= net.throat_inscribed_radius[some] * (1 + 1e-8))

@@ -51,10 +51,10 @@ int tangent_spheres(const Solid* s, Vec3* centre, double* rho) {
   const Vec3 r0{A[0][0], A[0][1], A[0][2]}, r1{A[1][0], A[1][1], A[1][2]},
       r2{A[2][0], A[2][1], A[2][2]};
   const double det = dot(r0, cross(r1, r2));
-  double scale = 0;
-  for (auto& r : A)
-    for (double v : r) scale = std::max(scale, std::fabs(v));
-  if (!(std::fabs(det) > 1e-12 * scale * scale * scale)) return 0;  // flat cell
+  // Rows of walls are unit normals, rows of spheres lengths: the test of a
+  // flat cell compares the determinant with the rows' own sizes, so that it
+  // does not change with the length unit.
+  if (!(std::fabs(det) > 1e-12 * norm(r0) * norm(r1) * norm(r2))) return 0;  // flat cell
   // Cramer's rule through the adjugate rows.
   const Vec3 c0 = cross(r1, r2), c1 = cross(r2, r0), c2 = cross(r0, r1);
   auto solve = [&](const double* b) {
@@ -136,28 +136,24 @@ double meeting_curvature(double Ri, double Rj, double Dj, double Rk, double Dk, 
     const double kk = ring_curvature_at(Ri, Rk, Dk, ct, st, alpha - b);
     *kappa = std::min(kj, kk);
     if (kj == kk) return 0.0;  // both infinite of one sign, or equal
-    if (std::isinf(kj) || std::isinf(kk)) return kj > kk ? 1.0 : -1.0;
-    return kj - kk;
+    return kj - kk;            // +-inf where one ring does not exist there
   };
-  double lo = 0, hi = alpha, k_lo, k_hi, k_mid = std::numeric_limits<double>::quiet_NaN();
-  double f_lo = diff(lo + 1e-15 * alpha, &k_lo), f_hi = diff(hi - 1e-15 * alpha, &k_hi);
+  double lo = 0, hi = alpha, k_mid = std::numeric_limits<double>::quiet_NaN();
+  double f_lo = diff(lo + 1e-15 * alpha, &k_mid), f_hi = diff(hi - 1e-15 * alpha, &k_mid);
   if (!(f_lo > 0 && f_hi < 0)) return std::numeric_limits<double>::quiet_NaN();
   // Bisection while an end is infinite, then regula falsi (Illinois).
   for (int it = 0; it < 200 && hi - lo > 1e-14 * alpha; ++it) {
-    const bool finite = std::fabs(f_lo) != 1.0 && std::fabs(f_hi) != 1.0 && std::isfinite(k_lo) &&
-                        std::isfinite(k_hi);
+    const bool finite = std::isfinite(f_lo) && std::isfinite(f_hi);
     const double b = finite ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
     const double f = diff(b, &k_mid);
     if (f == 0) break;
     if (f > 0) {
       lo = b;
       f_lo = f;
-      k_lo = k_mid;
       if (finite) f_hi *= 0.5;
     } else {
       hi = b;
       f_hi = f;
-      k_hi = k_mid;
       if (finite) f_lo *= 0.5;
     }
   }
