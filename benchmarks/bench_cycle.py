@@ -2,10 +2,11 @@
 
 The network is bench_network's ``dense_packing(n)`` (jittered FCC, polydisperse
 radii, pores numbered along a Morton curve). Reported per stage, wall time in
-seconds: the imbibition thresholds (pore filling by meeting rings, throat
-snap-off: geometry computed once per network and contact angle, like the
-entry pressures), the imbibition engine, and the cycle
-primary drainage -> main imbibition (Pc = 0) -> secondary drainage.
+seconds: primary drainage; the first main imbibition (it computes the
+thresholds' geometry, pore filling by meeting rings and throat snap-off,
+kept for the network and contact angle) and a second one; the imbibition
+without films; the cycle primary drainage -> main imbibition (Pc = 0) ->
+secondary drainage.
 
     python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2]
 """
@@ -27,40 +28,41 @@ def one(n: int, threads: int) -> dict:
     import numpy as np
 
     import tetrapore as tp
-    from tetrapore.network.pore_filling import filling_pressure
-    from tetrapore.network.snap_off import snap_off_pressure
 
     net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
     t = time.perf_counter()
     drained = tp.drainage(net)
     t_drain = time.perf_counter() - t
+    # The first imbibition computes the thresholds' geometry; later ones on
+    # the same network (and contact angle) reuse it.
     t = time.perf_counter()
-    fill = filling_pressure(net, threads=threads)
-    t_fill = time.perf_counter() - t
-    t = time.perf_counter()
-    snap = snap_off_pressure(net, threads=threads)
-    t_snap = time.perf_counter() - t
+    tp.imbibition(net, drained)
+    t_cold = time.perf_counter() - t
     t = time.perf_counter()
     imb = tp.imbibition(net, drained)
     t_imb = time.perf_counter() - t
     t = time.perf_counter()
+    dry = tp.imbibition(net, drained, films=False)
+    t_dry = time.perf_counter() - t
     pmax = float(drained.pc[-1])
+    t = time.perf_counter()
     cyc = tp.cycle(net, [pmax, 0.0, pmax])
     t_cycle = time.perf_counter() - t
+    secondary = cyc.branches[2].result
     return {
         "spheres": n,
         "pores": net.n_pores,
         "drainage_s": t_drain,
-        "fill_thresholds_s": t_fill,
-        "snap_thresholds_s": t_snap,
+        "imbibition_first_s": t_cold,
         "imbibition_s": t_imb,
         "imbibition_engine_s": imb.timings["engine_s"],
+        "imbibition_no_films_s": t_dry,
+        "secondary_drainage_s": sum(secondary.timings.values()),
         "cycle_s": t_cycle,
         "residual_sw": drained.residual_sw,
         "residual_nw": imb.residual_nw,
+        "residual_nw_no_films": dry.residual_nw,
         "snapped": int(np.isfinite(imb.snap_pc).sum()),
-        "finite": bool(np.isfinite(fill).all() and not np.isnan(snap).any()),
-        "branches": len(cyc.branches),
     }
 
 

@@ -69,7 +69,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
 
 nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb::handle snap_obj,
                     nb::handle role_obj, nb::handle fill_obj, nb::handle initial_nw_obj,
-                    nb::handle initial_cut_obj, double pc_start, double tie_rtol) {
+                    nb::handle initial_cut_obj, double pc_start, double tie_rtol, bool films) {
   constexpr const char* fn = "imbibition";
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Bytes throat_open(fn, "throat_open", throat_open_obj, {-1}, "(T,)");
@@ -93,7 +93,7 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
     nb::gil_scoped_release release;
     r = tetrapore::imbibition(throat_pores.data(), throat_open.data(), snap.data(), nt,
                               role.data(), fill.data(), initial_nw.data(), cut, m, pc_start,
-                              tie_rtol);
+                              tie_rtol, films);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -106,6 +106,9 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
   out["cluster"] = to_numpy(std::move(r.cluster), {mm});
   out["cluster_pc"] = to_numpy(std::move(r.cluster_pc), {n_clusters});
   out["cluster_at_start"] = to_numpy(std::move(r.cluster_at_start), {n_clusters});
+  out["w_cluster"] = to_numpy(std::move(r.w_cluster), {mm});
+  out["w_rejoin_pc"] =
+      to_numpy(std::move(r.w_rejoin_pc), {static_cast<std::size_t>(r.w_cluster_count)});
   return out;
 }
 
@@ -126,7 +129,9 @@ void export_drainage(nb::module_& m) {
   m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
         nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
         nb::arg("initial_cut").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),
-        "Imbibition with wetting films and trapping of the non-wetting phase from a given "
-        "state -> dict of filling_pc (M,), order (K,), snap_pc (T,), cluster (M,), cluster_pc "
-        "(C,), cluster_at_start (C,). Thresholds in Pa, -inf: never (see imbibition.h).");
+        nb::arg("films"),
+        "Imbibition with trapping of the non-wetting phase from a given state, with or "
+        "without wetting films -> dict of filling_pc (M,), order (K,), snap_pc (T,), cluster "
+        "(M,), cluster_pc (C,), cluster_at_start (C,), w_cluster (M,), w_rejoin_pc (W,). "
+        "Thresholds in Pa, -inf: never (see imbibition.h).");
 }

@@ -81,7 +81,7 @@ def _graph(**change):
 
 def _imb(**change):
     """The chain drained: throat_pores, throat_open, snap_pc, role, fill_pc, initial_nw,
-    initial_cut, pc_start, tie_rtol."""
+    initial_cut, pc_start, tie_rtol, films."""
     args = {
         "tp": np.array([[0, 1], [1, 2], [2, 3]], dtype=np.int64),
         "open": np.ones(3, np.uint8),
@@ -92,6 +92,7 @@ def _imb(**change):
         "cut": None,
         "pc_start": 500.0,
         "rtol": 1e-9,
+        "films": True,
     }
     args.update(change)
     return tuple(args.values())

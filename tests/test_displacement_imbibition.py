@@ -12,7 +12,16 @@ import numpy as np
 import pytest
 
 import tetrapore as tp
-from test_displacement_bruteforce import EXC, INT, NW, TIE_RTOL, random_network, roles
+from test_displacement_bruteforce import (
+    EXC,
+    INT,
+    NW,
+    TIE_RTOL,
+    W,
+    initial_state,
+    random_network,
+    roles,
+)
 from tetrapore import _core
 
 
@@ -130,7 +139,7 @@ def test_imbibition_matches_bruteforce(seed, ties, start):
     pc_start = 1000.0 if seed < 3 else 450.0
     out = _core.imbibition(
         net.throat_pores, open_.view(np.uint8), snap, role, fill, nw0.view(np.uint8), None,
-        pc_start, TIE_RTOL,
+        pc_start, TIE_RTOL, True,
     )  # fmt: skip
     filling, snap_pc, trap = brute_imbibition(net, role, nw0, fill, snap, open_, pc_start)
     np.testing.assert_array_equal(out["filling_pc"], filling)
@@ -155,14 +164,121 @@ def test_filling_without_snap_off_traps_nothing_behind_a_linked_front():
     nw0 = np.array([0, 1, 1, 0], dtype=np.uint8)
     out = _core.imbibition(
         tpairs, np.ones(3, np.uint8), np.full(3, -np.inf), role, np.array([0, 200.0, 300.0, 0]),
-        nw0, None, 500.0, TIE_RTOL,
+        nw0, None, 500.0, TIE_RTOL, True,
     )  # fmt: skip
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     assert (out["cluster"] == -1).all()
     # Filling pore 1 first (higher threshold) cuts pore 2 off from the inlet.
     out = _core.imbibition(
         tpairs, np.ones(3, np.uint8), np.full(3, -np.inf), role, np.array([0, 300.0, 200.0, 0]),
-        nw0, None, 500.0, TIE_RTOL,
+        nw0, None, 500.0, TIE_RTOL, True,
     )  # fmt: skip
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 300.0, -np.inf, -np.inf])
     assert out["cluster"][2] == 0 and out["cluster_pc"][0] == 300.0
+
+
+def brute_without_films(net, role, nw0, fill, open_, pc_start, cut0=None):
+    """Imbibition without films, literally: after every event a search for the
+    wetting pores linked to the outlet and one for the non-wetting pores linked
+    to the inlet (across throats not snapped off). An event: the highest
+    threshold level among the linked non-wetting pores next to a linked
+    wetting pore; all of them fill at once. A wetting cluster cut off at the
+    start joins as soon as a pore next to it fills. Levels: the thresholds of
+    the interior non-wetting pores with an open throat (as for drainage, the
+    set of values alone), at the pressure of their smallest member; Pc is the
+    running minimum from pc_start."""
+    a, b = net.throat_pores.T
+    m = net.n_pores
+    ok = open_ & (role[a] != EXC) & (role[b] != EXC)
+    nw = (role == NW) | ((role == INT) & nw0)
+    cut = np.zeros(net.n_throats, bool) if cut0 is None else cut0 & ok & nw[a] & nw[b]
+    adj = [[] for _ in range(m)]
+    for t in np.flatnonzero(ok):
+        adj[a[t]].append((t, b[t]))
+        adj[b[t]].append((t, a[t]))
+
+    def reach(member, seed, blocked):
+        seen = seed & member
+        queue = list(np.flatnonzero(seen))
+        while queue:
+            p = queue.pop()
+            for t, q in adj[p]:
+                if member[q] and not seen[q] and not blocked[t]:
+                    seen[q] = True
+                    queue.append(q)
+        return seen
+
+    has_throat = np.zeros(m, bool)
+    has_throat[a[ok]] = has_throat[b[ok]] = True
+    fills = (role == INT) & nw & np.isfinite(fill) & has_throat
+    values = np.unique(fill[fills])[::-1]  # downwards
+    level_of, level_pc = {}, []
+    for k, v in enumerate(values):
+        if k == 0 or values[k - 1] - v > TIE_RTOL * max(abs(values[k - 1]), abs(v)):
+            level_pc.append(v)
+        level_pc[-1] = v
+        level_of[v] = len(level_pc) - 1
+
+    # A snapped-off throat holds the wetting phase: it parts the non-wetting
+    # phase only.
+    never = np.zeros(net.n_throats, bool)
+    wet = (role != EXC) & ~nw
+    cut_off_w = (role == INT) & wet & ~reach(wet, role == W, never)
+    filling = np.full(m, -np.inf)
+    rejoin = np.full(m, -np.inf)
+    trap = np.full(m, np.nan)
+    pc = pc_start
+    while True:
+        wet = (role != EXC) & ~nw
+        linked_w = reach(wet, role == W, never)
+        rejoin[cut_off_w & linked_w & np.isinf(rejoin)] = pc
+        linked_nw = reach(nw, role == NW, cut)
+        trap[(role == INT) & nw & ~linked_nw & np.isnan(trap)] = pc
+        front = [
+            p for p in np.flatnonzero(fills & nw & linked_nw)
+            if any(linked_w[q] for _, q in adj[p])
+        ]  # fmt: skip
+        if not front:
+            break
+        top = min(level_of[fill[p]] for p in front)
+        pc = min(pc, level_pc[top])
+        now = [p for p in front if level_of[fill[p]] == top]
+        nw[now] = False
+        filling[now] = pc
+    return filling, rejoin, trap, cut_off_w
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("ties", [False, True])
+@pytest.mark.parametrize("start", ["drained", "random"])
+def test_imbibition_without_films_matches_bruteforce(seed, ties, start):
+    net, role, nw0, fill, _, open_ = case(seed, ties, start)
+    if start == "random":  # patches, some throats snapped off by an earlier imbibition
+        nw0 = initial_state(net, seed, role) | (nw0 & (net.pore_centroid[:, 2] > 0.7))
+        a, b = net.throat_pores.T
+        nw = nw0 | (role == NW)
+        cut0 = (np.random.default_rng(seed).random(net.n_throats) < 0.3) & nw[a] & nw[b]
+    else:
+        cut0 = None
+    pc_start = 1000.0 if seed < 3 else 450.0
+    out = _core.imbibition(
+        net.throat_pores, open_.view(np.uint8), np.full(net.n_throats, -np.inf), role, fill,
+        nw0.view(np.uint8), None if cut0 is None else cut0.view(np.uint8), pc_start, TIE_RTOL,
+        False,
+    )  # fmt: skip
+    filling, rejoin, trap, cut_off_w = brute_without_films(
+        net, role, nw0, fill, open_, pc_start, cut0
+    )
+    np.testing.assert_array_equal(out["filling_pc"], filling)
+    assert (out["snap_pc"] == -np.inf).all()
+    trapped = ~np.isnan(trap)
+    cl = out["cluster"]
+    np.testing.assert_array_equal(cl >= 0, trapped)
+    np.testing.assert_array_equal(out["cluster_pc"][cl[trapped]], trap[trapped])
+    wl = out["w_cluster"]
+    np.testing.assert_array_equal(wl >= 0, cut_off_w)
+    np.testing.assert_array_equal(out["w_rejoin_pc"][wl[cut_off_w]], rejoin[cut_off_w])
+    # The cases have what makes the check worth doing.
+    assert trapped.sum() > 0 and (filling > -np.inf).sum() > 5
+    if start == "drained":
+        assert cut_off_w.any() and (rejoin[cut_off_w] > -np.inf).any()

@@ -63,19 +63,23 @@ def test_rings_meet_later_with_a_larger_contact_angle():
     assert p[0] > p[1] > p[2] > 0
 
 
-def test_imbibition_from_the_wetting_state_changes_nothing(network):
+@pytest.mark.parametrize("films", [True, False])
+def test_imbibition_from_the_wetting_state_changes_nothing(network, films):
     wet = np.zeros(network.n_pores, np.int8)
-    res = tp.imbibition(network, wet, pc_start=500.0, snap_off=False)
+    res = tp.imbibition(network, wet, pc_start=500.0, films=films, snap_off=False)
     assert not np.isfinite(res.filling_pc).any() and len(res.trapped_nw) == 0
     np.testing.assert_array_equal(res.sw, [1.0])
     np.testing.assert_array_equal(res.state, res.initial_state)
 
 
-@pytest.mark.parametrize("criterion", ["rings", "inscribed", "yade"])
-def test_main_imbibition_after_primary_drainage(dem_network, criterion):
+@pytest.mark.parametrize(
+    ("criterion", "films"), [("rings", True), ("inscribed", True), ("yade", True), ("rings", False)]
+)
+def test_main_imbibition_after_primary_drainage(dem_network, criterion, films):
     net = dem_network
     drained = tp.drainage(net)
-    res = tp.imbibition(net, drained, criterion=criterion, snap_off=False, pressures=None)
+    opts = {"criterion": criterion, "films": films, "snap_off": False}
+    res = tp.imbibition(net, drained, pressures=None, **opts)
     # Sw never decreases as Pc falls, stays in [0, 1], starts where drainage ended.
     assert np.all(np.diff(res.sw) >= -1e-15) and res.sw.min() >= 0 and res.sw.max() <= 1
     w = np.where(res.counted, net.pore_void_volume, 0.0)
@@ -97,7 +101,7 @@ def test_main_imbibition_after_primary_drainage(dem_network, criterion):
     assert res.sw[-1] == pytest.approx(1 - res.residual_nw, abs=1e-12)
     # Stepped at every distinct filling Pc equals continuous, state by state.
     levels = np.unique(res.filling_pc[filled])[::-1]
-    stepped = tp.imbibition(net, drained, criterion=criterion, snap_off=False, pressures=levels)
+    stepped = tp.imbibition(net, drained, pressures=levels, **opts)
     for k in range(0, len(levels), max(1, len(levels) // 20)):
         np.testing.assert_array_equal(stepped.state_at(levels[k]), res.state_at(levels[k]))
     np.testing.assert_allclose(stepped.sw, res.sw[1:] if res.pc[0] > levels[0] else res.sw)
@@ -308,3 +312,83 @@ def test_cycle_writes_its_branches(dem_network, tmp_path):
     ax = cyc.plot()
     assert len(ax.lines) == 2
     assert "2 branches" in cyc.summary()
+
+
+def test_without_films_on_a_real_network_equals_the_literal_simulation(dem_network):
+    # Without films the wetting phase advances from the outlet pore by pore;
+    # wetting clusters trapped by the drainage wait until it meets them.
+    from test_displacement_bruteforce import FakeNetwork
+    from test_displacement_imbibition import brute_without_films
+
+    net = dem_network
+    drained = tp.drainage(net)
+    res = tp.imbibition(net, drained, films=False)
+    assert not res.snap_off and not np.isfinite(res.snap_pc).any()
+    fake = FakeNetwork(
+        net.throat_pores, net.entry_pressure(), net.pore_void_volume, net.pore_centroid,
+        net.pore_walls, net.box,
+    )  # fmt: skip
+    role = tp.BoundaryConditions.from_walls(net).roles()
+    nw0 = drained.state == Phase.NON_WETTING
+    fill = filling_pressure(net, 0.0728, 0.0, "rings")
+    filling, rejoin, trap, cut_off_w = brute_without_films(
+        fake, role, nw0, fill, np.isfinite(fake.pe), res.pc_start
+    )
+    np.testing.assert_array_equal(res.filling_pc, filling)
+    np.testing.assert_array_equal(res.trapped_nw.pore_cluster >= 0, ~np.isnan(trap))
+    # The wetting clusters cut off at the start are the drainage's trapped ones,
+    # with their trapping pressures, and rejoin when the literal simulation says.
+    trapped_w = drained.state == Phase.TRAPPED_WETTING
+    np.testing.assert_array_equal(res.trapped.pore_cluster >= 0, trapped_w)
+    np.testing.assert_array_equal(cut_off_w, trapped_w)
+    wl = res.trapped.pore_cluster
+    np.testing.assert_array_equal(res.rejoin_pc[wl[trapped_w]], rejoin[trapped_w])
+    np.testing.assert_array_equal(
+        res.trapped.pc_trap[wl[trapped_w]],
+        drained.trapped.pc_trap[drained.trapped.pore_cluster[trapped_w]],
+    )
+    assert trapped_w.sum() > 5 and np.isfinite(res.rejoin_pc).any()
+    # At any Pc: a trapped wetting pore not yet met holds its drainage pressure.
+    mid = float(np.median(res.filling_pc[np.isfinite(res.filling_pc)]))
+    state = res.state_at(mid)
+    waiting = np.flatnonzero(state == Phase.TRAPPED_WETTING)
+    assert waiting.size and (res.rejoin_pc[wl[waiting]] < mid).all()
+    p = res.phase_pressure(mid)
+    np.testing.assert_allclose(p[waiting], mid - res.trapped.pc_trap[wl[waiting]], rtol=1e-12)
+    # Sw along the branch follows from the states.
+    w = np.where(res.counted, net.pore_void_volume, 0.0)
+    for pc, sw in zip(
+        res.pc[:: max(1, len(res.pc) // 10)], res.sw[:: max(1, len(res.pc) // 10)], strict=True
+    ):
+        wet = np.isin(res.state_at(pc), (Phase.WETTING, Phase.TRAPPED_WETTING))
+        assert sw == pytest.approx(w[wet].sum() / w.sum(), abs=1e-12)
+
+
+def test_a_cycle_without_films_carries_the_trapped_wetting_phase(dem_network):
+    net = dem_network
+    pmax = float(tp.drainage(net).pc[-1])
+    cyc = tp.cycle(net, [pmax, 0.0, pmax], films=False)
+    imb, d2 = cyc.branches[1], cyc.branches[2]
+    assert not imb.result.films
+    # Wetting clusters the imbibition never met are trapped at the start of the
+    # secondary drainage, with the trapping pressure of the primary one.
+    waiting = imb.state_at(0.0) == Phase.TRAPPED_WETTING
+    assert waiting.any()
+    assert (d2.result.initial_state[waiting] == Phase.TRAPPED_WETTING).all()
+    wl, wl2 = imb.result.trapped.pore_cluster, d2.result.trapped.pore_cluster
+    np.testing.assert_array_equal(
+        d2.result.trapped.pc_trap[wl2[waiting]], imb.result.trapped.pc_trap[wl[waiting]]
+    )
+    # Going on from a state of the branch changes nothing.
+    from tetrapore.displacement._cycle import _Snapshot
+
+    full = imb.result
+    levels = np.unique(full.filling_pc[np.isfinite(full.filling_pc)])[::-1]
+    p1 = levels[len(levels) // 2]
+    start = _Snapshot(full.state_at(p1), full.trapped, full.trapped_nw, full.cut_at(p1))
+    rest = tp.imbibition(net, start, pc_start=p1, films=False)
+    np.testing.assert_array_equal(rest.state, full.state)
+    later = full.filling_pc < p1
+    np.testing.assert_array_equal(rest.filling_pc[later], full.filling_pc[later])
+    with pytest.raises(ValueError, match="films"):
+        tp.imbibition(net, cyc.branches[0].result, films=False, snap_off=True)

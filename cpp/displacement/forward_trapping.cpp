@@ -35,35 +35,44 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
     std::vector<I> seen;
     std::size_t head = 0;
   };
+  // The searches of one split are search[0 .. n_search): a pool whose
+  // buffers are kept from split to split (most events split nothing, and
+  // allocating for each would cost more than the searches).
   std::vector<Search> search;
+  std::size_t n_search = 0;
+  std::vector<std::int64_t> alive, finished_groups;
   std::int64_t stamp_base = 0;
   auto split = [&](const std::vector<I>& seeds, std::int64_t event) {
-    // Seeds all lie in one component (the removed pores' one).
-    search.clear();
+    // Seeds all lie in one component (the removed pores' one); with one
+    // seed nothing is split off.
+    if (seeds.size() < 2) return;
+    n_search = 0;
     owner.clear();
     const std::int64_t base = stamp_base;
     for (I s : seeds) {
       if (mark[s] >= base) continue;  // reached already by an earlier seed's search
-      const std::int64_t id = static_cast<std::int64_t>(search.size());
-      search.push_back({{s}, 0});
-      owner.push_back(id);
-      mark[s] = base + id;
+      if (n_search == search.size()) search.emplace_back();
+      search[n_search].seen.assign(1, s);
+      search[n_search].head = 0;
+      owner.push_back(static_cast<std::int64_t>(n_search));
+      mark[s] = base + static_cast<std::int64_t>(n_search);
+      ++n_search;
     }
-    stamp_base += static_cast<std::int64_t>(search.size()) + 1;
+    stamp_base += static_cast<std::int64_t>(n_search) + 1;
     // Groups of searches that met; a group is done when none of its searches
     // has pores left to expand.
-    std::int64_t active = static_cast<std::int64_t>(search.size());
-    std::vector<std::int64_t> alive(search.size(), 1);
-    std::vector<std::int64_t> finished_groups;
+    std::int64_t active = static_cast<std::int64_t>(n_search);
+    alive.assign(n_search, 1);
+    finished_groups.clear();
     while (active > 1) {
       bool progressed = false;
-      for (std::size_t k = 0; k < search.size() && active > 1; ++k) {
+      for (std::size_t k = 0; k < n_search && active > 1; ++k) {
         Search& s = search[k];
         if (s.head >= s.seen.size()) continue;
         const I p = s.seen[s.head++];
         progressed = true;
-        g.for_each_throat(p, [&](I, I q) {
-          if (!def[q]) return;
+        g.for_each_throat(p, [&](I r, I q) {
+          if (!def[q] || g.is_cut(r)) return;
           if (mark[q] >= base) {
             const std::int64_t a = root(static_cast<std::int64_t>(k));
             const std::int64_t b = root(mark[q] - base);
@@ -89,7 +98,7 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
     for (std::int64_t r : finished_groups) {
       const std::int64_t c = n_comp++;
       std::int64_t res = 0;
-      for (std::size_t k = 0; k < search.size(); ++k)
+      for (std::size_t k = 0; k < n_search; ++k)
         if (root(static_cast<std::int64_t>(k)) == r)
           for (I p : search[k].seen) {
             comp[p] = c;
@@ -114,8 +123,8 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
     for (std::size_t k = first; k < seq.size(); ++k) {
       const I p = seq[k];
       if (comp[p] < 0) continue;
-      g.for_each_throat(p, [&](I, I q) {
-        if (def[q]) by_comp.push_back({comp[q], q});
+      g.for_each_throat(p, [&](I r, I q) {
+        if (def[q] && !g.is_cut(r)) by_comp.push_back({comp[q], q});
       });
     }
     std::sort(by_comp.begin(), by_comp.end());

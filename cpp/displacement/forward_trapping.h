@@ -12,7 +12,7 @@ namespace tetrapore {
 
 /// Invasion by threshold levels (as invasion_events) with trapping applied
 /// after every event, found forwards: when an event removes pores from the
-/// defending graph, searches start from their defending neighbours, one step
+/// defending graph (its pores through open throats that are not cut), searches start from their defending neighbours, one step
 /// each in turn, and stop when all but one have run out; the pieces they ran
 /// out on are the ones split off (relabelled, and trapped if they hold no
 /// reservoir pore). Each pore is relabelled only as part of a piece no larger

@@ -1,4 +1,4 @@
-// Imbibition with wetting films: see imbibition.h.
+// Imbibition with or without wetting films: see imbibition.h.
 #include "displacement/imbibition.h"
 
 #include <algorithm>
@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "displacement/forward_trapping.h"
 #include "displacement/invasion_events.h"
 #include "displacement/reverse_trapping.h"
 #include "displacement/threshold_graph.h"
@@ -23,7 +24,7 @@ struct Element {
 };
 
 template <class I>
-ImbibitionEngineResult run(const std::int64_t* tp, const std::uint8_t* open, const double* snap,
+ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* open, const double* snap,
                            std::int64_t nt, const std::uint8_t* role, const double* fill,
                            const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                            std::int64_t m, double pc_start, double tie_rtol) {
@@ -147,13 +148,80 @@ ImbibitionEngineResult run(const std::int64_t* tp, const std::uint8_t* open, con
   return out;
 }
 
+// Without films: the wetting phase advances from the pores linked to the
+// wetting reservoir, pore by pore, each at its own filling threshold (a
+// pore-keyed invasion, Pc falling, so thresholds enter as -Pc). A wetting
+// cluster cut off at the start joins the advancing phase, with its whole
+// cluster, when a pore next to it fills; the non-wetting phase is trapped
+// forwards (the clusters that join make the reverse pass unsound).
+template <class I>
+ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t* open,
+                                     std::int64_t nt, const std::uint8_t* role,
+                                     const double* fill, const std::uint8_t* initial_nw,
+                                     const std::uint8_t* initial_cut, std::int64_t m,
+                                     double pc_start, double tie_rtol) {
+  const std::size_t mm = static_cast<std::size_t>(m);
+  std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
+  std::vector<double> order_value(mm);
+  for (std::size_t p = 0; p < mm; ++p) {
+    excluded[p] = role[p] == kExcluded;
+    nw_res[p] = role[p] == kNwReservoir;
+    nw[p] = nw_res[p] || (role[p] == kInterior && initial_nw[p]);
+    w_res[p] = role[p] == kWReservoir;
+    wetting[p] = w_res[p] || (role[p] == kInterior && !nw[p]);
+    const bool fills = role[p] == kInterior && nw[p] && fill[p] > kNever;
+    order_value[p] = fills ? -fill[p] : std::numeric_limits<double>::infinity();
+  }
+  ThresholdGraph<I> g =
+      pore_keyed_graph<I>(tp, open, nt, order_value.data(), excluded.data(), m, tie_rtol);
+  g.set_cut(tp, nt, nw, initial_cut);
+  const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
+  const std::vector<std::uint8_t> w_linked = reached_from(g, wetting.data(), w_res.data());
+  std::vector<I> sources;
+  std::vector<std::uint8_t> free(mm), joins(mm);
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (w_linked[p]) sources.push_back(static_cast<I>(p));
+    joins[p] = role[p] == kInterior && wetting[p] && !w_linked[p];
+    free[p] = joins[p] || (nw_linked[p] && std::isfinite(order_value[p]));
+  }
+  ImbibitionEngineResult out;
+  out.w_cluster_count = label_components(g, joins.data(), out.w_cluster);
+
+  InvasionEvents<I> ev;
+  Trapping trapping;
+  forward_trapping(g, free, sources, joins.data(), nw.data(), nw_res.data(), ev, trapping);
+  const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, -pc_start);
+
+  out.filling_pc.assign(mm, kNever);
+  out.snap_pc.assign(static_cast<std::size_t>(nt), kNever);
+  out.w_rejoin_pc.assign(static_cast<std::size_t>(out.w_cluster_count), kNever);
+  for (std::size_t e = 0; e < ev.count(); ++e)
+    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) {
+      const I p = ev.pores[k];
+      const double pc = -event_pc[e];
+      if (joins[p]) {
+        out.w_rejoin_pc[out.w_cluster[p]] = pc;
+      } else if (trapping.cluster[p] < 0) {
+        out.filling_pc[p] = pc;
+        out.order.push_back(p);
+      }
+    }
+  for (std::int64_t e : trapping.cluster_event) {
+    out.cluster_pc.push_back(e < 0 ? pc_start : -event_pc[e]);
+    out.cluster_at_start.push_back(e < 0);
+  }
+  out.cluster = std::move(trapping.cluster);
+  return out;
+}
+
 }  // namespace
 
 ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::uint8_t* throat_open,
                                   const double* snap_pc, std::int64_t n_throats,
                                   const std::uint8_t* role, const double* fill_pc,
                                   const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
-                                  std::int64_t n_pores, double pc_start, double tie_rtol) {
+                                  std::int64_t n_pores, double pc_start, double tie_rtol,
+                                  bool films) {
   check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!std::isfinite(pc_start))
     throw std::invalid_argument("pc_start must be a finite capillary pressure (Pa)");
@@ -174,12 +242,25 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   "] is NaN or +inf; a snap-off threshold is a finite Pc in Pa "
                                   "(-inf: never snaps off)");
   }
-  constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
-  if (n_pores < small && 2 * n_throats < small)
-    return run<std::int32_t>(throat_pores, throat_open, snap_pc, n_throats, role, fill_pc,
-                             initial_nw, initial_cut, n_pores, pc_start, tie_rtol);
-  return run<std::int64_t>(throat_pores, throat_open, snap_pc, n_throats, role, fill_pc,
-                           initial_nw, initial_cut, n_pores, pc_start, tie_rtol);
+  // The pore-keyed graph has two arcs a throat: 32-bit ids while they fit.
+  constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 4;
+  const bool narrow = n_pores < small && 2 * n_throats < small;
+  if (!films)
+    return narrow ? without_films<std::int32_t>(throat_pores, throat_open, n_throats, role,
+                                                fill_pc, initial_nw, initial_cut, n_pores,
+                                                pc_start, tie_rtol)
+                  : without_films<std::int64_t>(throat_pores, throat_open, n_throats, role,
+                                                fill_pc, initial_nw, initial_cut, n_pores,
+                                                pc_start, tie_rtol);
+  ImbibitionEngineResult out =
+      narrow ? with_films<std::int32_t>(throat_pores, throat_open, snap_pc, n_throats, role,
+                                        fill_pc, initial_nw, initial_cut, n_pores, pc_start,
+                                        tie_rtol)
+             : with_films<std::int64_t>(throat_pores, throat_open, snap_pc, n_throats, role,
+                                        fill_pc, initial_nw, initial_cut, n_pores, pc_start,
+                                        tie_rtol);
+  out.w_cluster.assign(static_cast<std::size_t>(n_pores), -1);  // the films reach every pore
+  return out;
 }
 
 }  // namespace tetrapore

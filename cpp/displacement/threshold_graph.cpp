@@ -9,13 +9,14 @@
 namespace tetrapore {
 namespace {
 
-// Key of a non-negative double whose unsigned order is the numeric order
-// (-0 maps to +0, so that it ties with 0 as it compares equal).
+// Key of a double whose unsigned order is the numeric order (-0 maps to +0,
+// so that it ties with 0 as it compares equal; +inf is the largest).
 inline std::uint64_t order_key(double x) {
-  if (x == 0.0) return 0;
+  constexpr std::uint64_t sign = std::uint64_t{1} << 63;
+  if (x == 0.0) return sign;
   std::uint64_t k;
   std::memcpy(&k, &x, sizeof k);
-  return k;
+  return (k & sign) ? ~k : k | sign;
 }
 
 struct KeyId {
@@ -85,46 +86,46 @@ void radix_sort(std::vector<KeyId>& a) {
     lsd_sort(a.data() + start[k], b.data() + start[k], start[k + 1] - start[k]);
 }
 
-}  // namespace
+// A link to rank: a throat (in the adjacency of both its pores) or an arc
+// (in the adjacency of its source pore a only).
+struct Link {
+  std::int64_t throat;
+  std::int64_t a, b;
+  double value;  // the threshold it is ranked by
+};
 
-template <class I>
-ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std::int64_t nt,
-                                  const std::uint8_t* excluded, std::int64_t m,
-                                  double tie_rtol) {
-  const std::size_t mm = static_cast<std::size_t>(m);
+// Ranks the links by (value, id), splits the sorted values into levels and
+// builds the adjacency, in id order for each pore (the order in which
+// trapped clusters are found depends on it). `link(id)` gives link `id`;
+// `ids` are those that take part, ascending, with their keys. Links are
+// made on the fly so that no copy of them is held: O(n) sorting (radix)
+// plus O(M + n), with n_ids entries of rank_of.
+template <class I, class LinkOf>
+ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&& link,
+                             std::size_t mm, double tie_rtol, bool arcs) {
   const I never = std::numeric_limits<I>::max();
   ThresholdGraph<I> g;
-
-  // A throat conducts (either phase) when its threshold is finite and neither
-  // end is excluded: a closed throat (inf) has no opening for any fluid.
-  std::vector<KeyId> by_rank;
-  by_rank.reserve(static_cast<std::size_t>(nt));
-  for (std::int64_t t = 0; t < nt; ++t)
-    if (std::isfinite(pe[t]) && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]])
-      by_rank.push_back({order_key(pe[t]), static_cast<std::uint64_t>(t)});
-  radix_sort(by_rank);
-  const std::size_t n_open = g.n_open = by_rank.size();
-  std::vector<I> rank_of(static_cast<std::size_t>(nt), never);
+  radix_sort(ids);
+  const std::size_t n_open = g.n_open = ids.size();
+  std::vector<I> rank_of(n_ids, never);
   g.ends.resize(2 * n_open);
   g.throat_of.resize(n_open);
-  for (std::size_t r = 0; r < n_open; ++r) {
-    const std::int64_t t = static_cast<std::int64_t>(by_rank[r].id);
-    rank_of[t] = static_cast<I>(r);
-    g.throat_of[r] = static_cast<I>(t);
-    g.ends[2 * r] = static_cast<I>(tp[2 * t]);
-    g.ends[2 * r + 1] = static_cast<I>(tp[2 * t + 1]);
-  }
-  std::vector<KeyId>().swap(by_rank);
-
-  // Threshold levels. Thresholds of one level are one threshold (equal
-  // causes, or equal to round-off); the level's pressure is its largest
-  // member, so that no pore ever drains below its own throat's threshold.
-  // The split is a property of the set of values alone: labels do not enter
-  // it, and relative differences do not change with the length unit.
   g.level_of.resize(n_open);
   for (std::size_t r = 0; r < n_open; ++r) {
-    const double v = pe[g.throat_of[r]];
-    if (r == 0 || v - g.level_pc.back() > tie_rtol * v) {
+    const Link l = link(ids[r].id);
+    rank_of[ids[r].id] = static_cast<I>(r);
+    g.throat_of[r] = static_cast<I>(l.throat);
+    g.ends[2 * r] = static_cast<I>(l.a);
+    g.ends[2 * r + 1] = static_cast<I>(l.b);
+    // Threshold levels. Thresholds of one level are one threshold (equal
+    // causes, or equal to round-off); the level's pressure is its largest
+    // member, so that no pore is invaded short of its own threshold. The
+    // split is a property of the set of values alone: labels do not enter
+    // it, and relative differences do not change with the length unit.
+    // +inf (an arc into a pore that is never invaded) is a level of its own.
+    const double v = l.value, prev = r ? g.level_pc.back() : v;
+    if (r == 0 || std::isinf(v) != std::isinf(prev) ||
+        v - prev > tie_rtol * std::max(std::fabs(v), std::fabs(prev))) {
       g.level_end.push_back(0);
       g.level_pc.push_back(v);
     }
@@ -132,31 +133,73 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
     g.level_end.back() = static_cast<I>(r + 1);
     g.level_of[r] = static_cast<I>(g.level_end.size() - 1);
   }
+  std::vector<KeyId>().swap(ids);
 
-  // Adjacency (CSR by counting sort), entries (rank, other pore) in throat-id
-  // order for each pore: the order in which trapped clusters are found
-  // depends on it.
+  // Adjacency (CSR by counting sort) of entries (rank, other pore).
   g.offset.assign(mm + 1, 0);
-  for (std::int64_t t = 0; t < nt; ++t) {
-    if (rank_of[t] == never) continue;
-    ++g.offset[tp[2 * t] + 1];
-    ++g.offset[tp[2 * t + 1] + 1];
+  for (std::size_t k = 0; k < n_ids; ++k) {
+    if (rank_of[k] == never) continue;
+    const std::size_t r = static_cast<std::size_t>(rank_of[k]);
+    ++g.offset[g.ends[2 * r] + 1];
+    if (!arcs) ++g.offset[g.ends[2 * r + 1] + 1];
   }
   for (std::size_t p = 0; p < mm; ++p) g.offset[p + 1] += g.offset[p];
   g.adj.resize(2 * static_cast<std::size_t>(g.offset[mm]));
   std::vector<I> fill(g.offset.begin(), g.offset.end() - 1);
-  for (std::int64_t t = 0; t < nt; ++t) {
-    const I r = rank_of[t];
+  for (std::size_t k = 0; k < n_ids; ++k) {
+    const I r = rank_of[k];
     if (r == never) continue;
-    const I a = static_cast<I>(tp[2 * t]), b = static_cast<I>(tp[2 * t + 1]);
+    const I a = g.ends[2 * static_cast<std::size_t>(r)];
+    const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
     const std::size_t ka = 2 * static_cast<std::size_t>(fill[a]++);
-    const std::size_t kb = 2 * static_cast<std::size_t>(fill[b]++);
     g.adj[ka] = r;
     g.adj[ka + 1] = b;
+    if (arcs) continue;
+    const std::size_t kb = 2 * static_cast<std::size_t>(fill[b]++);
     g.adj[kb] = r;
     g.adj[kb + 1] = a;
   }
   return g;
+}
+
+}  // namespace
+
+template <class I>
+ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std::int64_t nt,
+                                  const std::uint8_t* excluded, std::int64_t m,
+                                  double tie_rtol) {
+  // A throat conducts (either phase) when its threshold is finite and neither
+  // end is excluded: a closed throat (inf) has no opening for any fluid.
+  std::vector<KeyId> ids;
+  ids.reserve(static_cast<std::size_t>(nt));
+  for (std::int64_t t = 0; t < nt; ++t)
+    if (std::isfinite(pe[t]) && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]])
+      ids.push_back({order_key(pe[t]), static_cast<std::uint64_t>(t)});
+  auto link = [&](std::uint64_t t) { return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], pe[t]}; };
+  return rank_links<I>(ids, static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
+                       tie_rtol, false);
+}
+
+template <class I>
+ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* open,
+                                   std::int64_t nt, const double* pore_threshold,
+                                   const std::uint8_t* excluded, std::int64_t m,
+                                   double tie_rtol) {
+  // Arc 2t + s of throat t leads from its pore s into its pore 1 - s.
+  auto link = [&](std::uint64_t id) {
+    const std::uint64_t t = id / 2, s = id % 2;
+    const std::int64_t a = tp[2 * t + s], b = tp[2 * t + 1 - s];
+    return Link{static_cast<std::int64_t>(t), a, b, pore_threshold[b]};
+  };
+  std::vector<KeyId> ids;
+  ids.reserve(2 * static_cast<std::size_t>(nt));
+  for (std::int64_t t = 0; t < nt; ++t) {
+    if (!open[t] || excluded[tp[2 * t]] || excluded[tp[2 * t + 1]]) continue;
+    for (std::uint64_t id = 2 * static_cast<std::uint64_t>(t); id < 2 * static_cast<std::uint64_t>(t) + 2; ++id)
+      ids.push_back({order_key(link(id).value), id});
+  }
+  return rank_links<I>(ids, 2 * static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
+                       tie_rtol, true);
 }
 
 template <class I>
@@ -217,5 +260,11 @@ template ThresholdGraph<std::int32_t> threshold_graph(const std::int64_t*, const
 template ThresholdGraph<std::int64_t> threshold_graph(const std::int64_t*, const double*,
                                                       std::int64_t, const std::uint8_t*,
                                                       std::int64_t, double);
+template ThresholdGraph<std::int32_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
+                                                       std::int64_t, const double*,
+                                                       const std::uint8_t*, std::int64_t, double);
+template ThresholdGraph<std::int64_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
+                                                       std::int64_t, const double*,
+                                                       const std::uint8_t*, std::int64_t, double);
 
 }  // namespace tetrapore

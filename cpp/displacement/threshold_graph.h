@@ -68,11 +68,29 @@ std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* me
 /// neighbours differ by more than tie_rtol of the larger. O(T) sorting (radix)
 /// plus O(M + T) for the adjacency.
 /// @param[in] throat_pores  #T by 2 pore ids, checked by the caller
-/// @param[in] threshold     #T thresholds, >= 0 (inf: closed), Pa
+/// @param[in] threshold     #T thresholds, Pa (inf: closed)
 /// @param[in] excluded      #M flags, 1 for a pore that takes no part
 template <class I>
 ThresholdGraph<I> threshold_graph(const std::int64_t* throat_pores, const double* threshold,
                                   std::int64_t n_throats, const std::uint8_t* excluded,
                                   std::int64_t n_pores, double tie_rtol);
+
+/// The graph of a pore-keyed invasion (the invading phase takes a pore at
+/// the pore's own threshold, through any open throat): every open throat
+/// whose ends are not excluded is two arcs, one into each of its pores,
+/// ranked by the threshold of the pore it leads into; ends[2 r] is the
+/// source and ends[2 r + 1] the target of arc r, and a pore's adjacency
+/// holds its outgoing arcs, so each neighbour once. The arcs of a throat
+/// share its throat id and its cut flag. Thresholds are in the order of
+/// the invasion (ascending; a falling Pc passes -Pc), any finite value, or
+/// +inf for a pore never invaded (its arcs stay: they join the defending
+/// phase). O(T) sorting plus O(M + T).
+/// @param[in] open            #T flags, 1 for a throat open to the fluids
+/// @param[in] pore_threshold  #M thresholds (finite, or +inf)
+template <class I>
+ThresholdGraph<I> pore_keyed_graph(const std::int64_t* throat_pores, const std::uint8_t* open,
+                                   std::int64_t n_throats, const double* pore_threshold,
+                                   const std::uint8_t* excluded, std::int64_t n_pores,
+                                   double tie_rtol);
 
 }  // namespace tetrapore

@@ -120,7 +120,8 @@ def cycle(
     theta: float = 0.0,
     *,
     criterion: str = "rings",
-    snap_off: bool = True,
+    films: bool = True,
+    snap_off: bool | None = None,
     window=None,
     sides: str | None = None,
     axis=None,
@@ -145,7 +146,7 @@ def cycle(
         before (the first > 0).
     sigma, theta
         Interfacial tension (N/m) and contact angle (radians).
-    criterion, snap_off
+    criterion, films, snap_off
         As in `imbibition`.
     window, sides, axis, inlet, boundary
         As in `drainage`.
@@ -180,7 +181,7 @@ def cycle(
         else:
             res = imbibition(
                 network, start, sigma, theta, pc_start=pc0, criterion=criterion,
-                snap_off=snap_off, **common,
+                films=films, snap_off=snap_off, **common,
             )  # fmt: skip
             direction = "imbibition"
         branches.append(_branch(direction, res, pc0, pc1))

@@ -37,7 +37,8 @@ def imbibition(
     *,
     pc_start: float | None = None,
     criterion: str = "rings",
-    snap_off: bool = True,
+    films: bool = True,
+    snap_off: bool | None = None,
     pressures=None,
     steps: int | None = None,
     continuous: bool | None = None,
@@ -50,16 +51,20 @@ def imbibition(
 ) -> ImbibitionResult:
     """Imbibition from a drained state: Pc falls and the wetting phase comes back.
 
-    The wetting phase stays connected through the corner films and pendular
-    rings that drainage left behind (the usual assumption for water-wet bead
-    packs), so it reaches every pore. As Pc falls from `pc_start`, a
-    non-wetting pore linked to the inlet fills when Pc drops to its filling
-    threshold (`criterion`), and the non-wetting thread in a throat between
-    two such pores snaps off at its snap-off threshold. A non-wetting cluster
-    cut off from the inlet keeps its volume and never fills: the residual
-    non-wetting saturation. Thresholds within `tie_rtol` of each other are
-    one event (the tie rule of `drainage`, with Pc falling); trapping is
-    applied after every event. O(N log N) in the number of pores.
+    As Pc falls from `pc_start`, a non-wetting pore linked to the inlet fills
+    when Pc drops to its filling threshold (`criterion`) and the wetting
+    phase reaches it. With `films` (the default, the usual assumption for
+    water-wet bead packs) the wetting phase stays connected through the
+    corner films and pendular rings that drainage left behind, so it reaches
+    every pore, and the non-wetting thread in a throat between two linked
+    non-wetting pores snaps off at its snap-off threshold. Without films it
+    reaches a pore only through a throat from a pore it fills that is linked
+    to the outlet, a wetting cluster cut off at the start keeps its volume
+    until a pore next to it fills, and nothing snaps off. A non-wetting
+    cluster cut off from the inlet keeps its volume and never fills: the
+    residual non-wetting saturation. Thresholds within `tie_rtol` of each
+    other are one event (the tie rule of `drainage`, with Pc falling);
+    trapping is applied after every event. O(N log N) in the number of pores.
 
     Parameters
     ----------
@@ -68,7 +73,8 @@ def imbibition(
         The state to start from: a result (its final state; its pressure at
         the end is the default `pc_start`; its cut-off non-wetting clusters
         keep their trapping Pc) or phase codes as for `drainage`. Trapped
-        wetting clusters rejoin the wetting phase through the films.
+        wetting clusters rejoin the wetting phase through the films (with
+        `films`), or when the advancing wetting phase meets them.
     sigma : float
         Interfacial tension, N/m.
     theta : float
@@ -78,9 +84,13 @@ def imbibition(
         when it is a result; required with phase codes.
     criterion : {"rings", "inscribed", "yade"}
         Pore-filling threshold, see `tetrapore.network.pore_filling`.
-    snap_off : bool
+    films : bool
+        Whether the wetting phase reaches every pore along corner films and
+        pendular rings (True), or only through the pores it fills (False).
+    snap_off : bool, optional
         Let throats snap off (thresholds from the throat's cross-section,
-        see `tetrapore.network.snap_off`).
+        see `tetrapore.network.snap_off`). Default: with films; it needs
+        them (the wetting phase swells in the throat's corners).
     pressures : (K,) array_like of float, optional
         Stepped mode at these capillary pressures (Pa, strictly decreasing,
         at most `pc_start`).
@@ -102,8 +112,7 @@ def imbibition(
     sigma = positive_number(sigma, "sigma (N/m)")
     theta = contact_angle(theta)
     tie_rtol = _check_tie_rtol(tie_rtol)
-    if not isinstance(snap_off, bool):
-        raise TypeError(f"snap_off must be True or False, got {snap_off!r}")
+    snap_off = _check_films(films, snap_off)
     m, nt, throats, volume, centroid = _read_network(network)
     bc = _boundary(network, m, boundary, sides, axis, inlet)
     win = _check_window(window)
@@ -131,6 +140,7 @@ def imbibition(
         None if start.cut is None else start.cut.view(np.uint8),
         pc_start,
         tie_rtol,
+        films,
     )
     t2 = time.perf_counter()
     filling, order, cluster = out["filling_pc"], out["order"], out["cluster"]
@@ -138,12 +148,18 @@ def imbibition(
     at_start = out["cluster_at_start"].astype(bool)
     cluster_pc[at_start] = _carried(cluster, at_start, start.pc_trap_nw)[at_start]
     trapped_nw = _clusters(cluster, cluster_pc, volume, weight)
+    w_cluster, rejoin_pc = out["w_cluster"], out["w_rejoin_pc"]
+    every = np.ones(rejoin_pc.shape[0], bool)
+    trapped_w = _clusters(w_cluster, _carried(w_cluster, every, start.pc_trap_w), volume, weight)
 
     state0 = _role_states(role, start.nw)
     state0[_cut_off_at_start(cluster, at_start)] = Phase.TRAPPED_NON_WETTING
+    state0[w_cluster >= 0] = Phase.TRAPPED_WETTING
     state = state0.copy()
     state[order] = Phase.WETTING
     state[cluster >= 0] = Phase.TRAPPED_NON_WETTING
+    joined = np.flatnonzero(w_cluster >= 0)
+    state[joined[np.isfinite(rejoin_pc[w_cluster[joined]])]] = Phase.WETTING
 
     pc, sw = _curve(mode, pressures, steps, pc_start, filling, order, weight, start.nw)
     nw_end = np.isin(state, (Phase.NON_WETTING, Phase.TRAPPED_NON_WETTING))
@@ -160,14 +176,33 @@ def imbibition(
         state=_frozen(state),
         initial_state=_frozen(state0),
         initial_cut=_frozen(_start_cut(start, throats, role)),
+        trapped=trapped_w,
+        rejoin_pc=_frozen(rejoin_pc),
         trapped_nw=trapped_nw,
         residual_nw=residual_nw,
         counted=_frozen(counted),
         pore_volume=_frozen(volume),
         criterion=criterion,
+        films=films,
         snap_off=snap_off,
         **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3)),
     )
+
+
+def _check_films(films, snap_off) -> bool:
+    """The snap-off flag (its default: with films), checked against `films`."""
+    if not isinstance(films, bool):
+        raise TypeError(f"films must be True or False, got {films!r}")
+    if snap_off is None:
+        return films
+    if not isinstance(snap_off, bool):
+        raise TypeError(f"snap_off must be True, False or None, got {snap_off!r}")
+    if snap_off and not films:
+        raise ValueError(
+            "snap_off=True needs films=True: snap-off is the swelling of the wetting phase in "
+            "a throat's corners, which only films supply; drop snap_off or set films=True"
+        )
+    return snap_off
 
 
 def _pc_start(pc_start, initial) -> float:

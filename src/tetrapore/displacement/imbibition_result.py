@@ -36,6 +36,14 @@ class ImbibitionResult:
         `Phase` codes at the end (Pc = the last recorded) and at the start.
     initial_cut : (T,) bool ndarray
         Throats already snapped off at the start.
+    trapped : TrappedClusters
+        Wetting clusters cut off from the outlet at the start (without films
+        only: films link every wetting pore), numbered by lowest pore id, with
+        their trapping Pc (NaN when not known): each keeps its volume at
+        Pw = Pn - Pc_trap until the advancing wetting phase meets it.
+    rejoin_pc : (W,) float64 ndarray
+        Pc in Pa at which each of those clusters joined the linked wetting
+        phase; -inf if it never did.
     trapped_nw : TrappedClusters
         Non-wetting clusters cut off from the non-wetting reservoir: those
         already cut off at the start and those cut off on the way, with the
@@ -47,6 +55,8 @@ class ImbibitionResult:
         As in `DrainageResult`.
     criterion : str
         The pore-filling criterion (`tetrapore.network.pore_filling`).
+    films : bool
+        Whether the wetting phase reached every pore along films.
     snap_off : bool
         Whether throats snapped off.
     pc_start, sigma, theta, mean_diameter, sides, window, axis, inlet,
@@ -63,11 +73,14 @@ class ImbibitionResult:
     state: np.ndarray
     initial_state: np.ndarray
     initial_cut: np.ndarray
+    trapped: TrappedClusters
+    rejoin_pc: np.ndarray
     trapped_nw: TrappedClusters
     residual_nw: float
     counted: np.ndarray
     pore_volume: np.ndarray
     criterion: str
+    films: bool
     snap_off: bool
     pc_start: float
     sigma: float
@@ -90,8 +103,10 @@ class ImbibitionResult:
         """State of every pore in equilibrium at capillary pressure `pc` (Pa) on the way down.
 
         Above `pc_start` the start; below it, pores whose filling Pc is at or
-        above `pc` are wetting, and clusters cut off at or above `pc` are
-        trapped. Returns an (M,) int8 array of `Phase` codes.
+        above `pc` are wetting, non-wetting clusters cut off at or above `pc`
+        are trapped, and wetting clusters cut off at the start have rejoined
+        if they did so at or above `pc`. Returns an (M,) int8 array of
+        `Phase` codes.
         """
         if isinstance(pc, bool) or not isinstance(pc, (int, float, np.floating, np.integer)):
             raise TypeError(f"pc must be a real number in Pa, got {pc!r}")
@@ -104,6 +119,9 @@ class ImbibitionResult:
         idx = np.flatnonzero(cl >= 0)
         cut = self.trapped_nw.pc_trap[cl[idx]]
         s[idx[~(cut < pc)]] = Phase.TRAPPED_NON_WETTING  # cut off at or above pc (or before)
+        wl = self.trapped.pore_cluster
+        joined = np.flatnonzero(wl >= 0)
+        s[joined[self.rejoin_pc[wl[joined]] >= pc]] = Phase.WETTING
         return s
 
     def cut_at(self, pc: float) -> np.ndarray:
@@ -124,28 +142,35 @@ class ImbibitionResult:
 
         Gauge pressures with the wetting reservoir at 0: wetting pores at 0,
         non-wetting pores linked to the inlet at Pc, a cut-off non-wetting
-        cluster at its Pc_trap (NaN if unknown), excluded pores NaN. `pc`
-        defaults to the end of the branch.
+        cluster at its Pc_trap and a cut-off wetting one at Pc - Pc_trap (NaN
+        if unknown), excluded pores NaN. `pc` defaults to the end of the
+        branch.
         """
         pc = self.default_pn() if pc is None else float(pc)
         state = self.state_at(pc) if state is None else state
         p = np.full(state.shape, np.nan)
         p[np.isin(state, WETTING_PHASES)] = 0.0
         p[(state == Phase.NON_WETTING) | (state == Phase.NW_RESERVOIR)] = pc
+        tw = np.flatnonzero(state == Phase.TRAPPED_WETTING)
+        p[tw] = self.trapped.pw(pc)[self.trapped.pore_cluster[tw]]
         tn = np.flatnonzero(state == Phase.TRAPPED_NON_WETTING)
         p[tn] = self.trapped_nw.pc_trap[self.trapped_nw.pore_cluster[tn]]
         return p
 
     def pore_arrays(self, pc=None) -> dict:
         """Per-pore arrays at `pc` (Pa, default the end), as the ParaView file holds them:
-        ``phase``, ``filling_pc`` (Pa, -inf never), ``nw_cluster`` (cut-off
-        non-wetting cluster, -1 none), ``pressure`` (Pa), ``counted``."""
+        ``phase``, ``filling_pc`` (Pa, -inf never), ``cluster`` (cut-off
+        wetting cluster, -1 none), ``nw_cluster`` (cut-off non-wetting
+        cluster, -1 none), ``pressure`` (Pa), ``counted``."""
         pc = self.default_pn() if pc is None else float(pc)
         state = self.state_at(pc)
         cl = self.trapped_nw.pore_cluster
         return {
             "phase": state.astype(np.int32),
             "filling_pc": np.asarray(self.filling_pc, dtype=np.float64),
+            "cluster": np.where(
+                state == Phase.TRAPPED_WETTING, self.trapped.pore_cluster, -1
+            ).astype(np.int64),
             "nw_cluster": np.where(state == Phase.TRAPPED_NON_WETTING, cl, -1).astype(np.int64),
             "pressure": self.phase_pressure(pc, state),
             "counted": np.asarray(self.counted).astype(np.int32),
@@ -177,7 +202,8 @@ class ImbibitionResult:
         inlet = "custom boundary" if self.axis is None else f"inlet {'xyz'[self.axis]}-{self.inlet}"
         return "\n".join(
             [
-                f"imbibition ({self.mode}, {self.criterion} filling, snap-off "
+                f"imbibition ({self.mode}, {self.criterion} filling, films "
+                f"{'on' if self.films else 'off'}, snap-off "
                 f"{'on' if self.snap_off else 'off'}) from Pc = {self.pc_start:.6g} Pa, "
                 f"{self.sides} sides, {inlet}",
                 f"  network: {self.n_pores} pores, {self.n_throats} throats, "

@@ -33,6 +33,7 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
+from tetrapore.network._derived import derived
 
 CRITERIA = ("rings", "inscribed", "yade")
 
@@ -85,14 +86,19 @@ def filling_pressure(
 
 def _kernel(network, theta, rings, threads):
     p = network.packing
-    return _core.pore_filling(
-        p.centres,
-        p.radii,
-        np.ascontiguousarray(p.box),
-        np.ascontiguousarray(network.pore_vertices),
-        theta,
-        rings,
-        check_threads(threads),
+    threads = check_threads(threads)
+    return derived(
+        network,
+        ("pore_filling", theta, rings),
+        lambda: _core.pore_filling(
+            p.centres,
+            p.radii,
+            np.ascontiguousarray(p.box),
+            np.ascontiguousarray(network.pore_vertices),
+            theta,
+            rings,
+            threads,
+        ),
     )
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
+from tetrapore.network._derived import derived
 
 
 def snap_off_radius(network, theta: float = 0.0, *, threads: int = 0) -> np.ndarray:
@@ -27,14 +28,19 @@ def snap_off_radius(network, theta: float = 0.0, *, threads: int = 0) -> np.ndar
     `theta`: contact angle through the wetting phase, radians in [0, pi/2).
     """
     theta = contact_angle(theta)
+    threads = check_threads(threads)
     p = network.packing
-    return _core.snap_off_radii(
-        p.centres,
-        p.radii,
-        np.ascontiguousarray(p.box),
-        np.ascontiguousarray(network.throat_vertices),
-        theta,
-        check_threads(threads),
+    return derived(
+        network,
+        ("snap_off", theta),
+        lambda: _core.snap_off_radii(
+            p.centres,
+            p.radii,
+            np.ascontiguousarray(p.box),
+            np.ascontiguousarray(network.throat_vertices),
+            theta,
+            threads,
+        ),
     )
 
 
