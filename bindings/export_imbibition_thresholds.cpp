@@ -58,6 +58,26 @@ nb::ndarray<nb::numpy, double> snap_off(nb::handle centres, nb::handle radii, nb
   return to_numpy(std::move(r), {static_cast<std::size_t>(f.rows())});
 }
 
+nb::ndarray<nb::numpy, double> ring_meeting(nb::handle centres, nb::handle radii, nb::handle box,
+                                             nb::handle facets, double theta, int threads) {
+  const char* fn = "throat_ring_meeting";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints f(fn, "facets", facets, {-1, 3}, "(T, 3)");
+  require_vertices(f, s.n, "facet");
+  require_contact_angle(fn, "theta", theta);
+  require_threads(fn, threads);
+  std::vector<double> kappa;
+  {
+    nb::gil_scoped_release release;
+    kappa = tetrapore::throat_ring_meeting(
+        s.centres.data(), s.radii.data(),
+        reinterpret_cast<const std::array<std::int64_t, 3>*>(f.data()), f.rows(), theta, threads);
+  }
+  return to_numpy(std::move(kappa), {static_cast<std::size_t>(f.rows())});
+}
+
 }  // namespace
 
 void export_imbibition_thresholds(nb::module_& m) {
@@ -69,4 +89,8 @@ void export_imbibition_thresholds(nb::module_& m) {
         nb::arg("facets"), nb::arg("theta"), nb::arg("threads") = 0,
         "(T,) snap-off radius (m) of every facet: sigma / r is the Pc at which the non-wetting "
         "thread snaps off as Pc falls; 0 where it never does.");
+  m.def("throat_ring_meeting", &ring_meeting, nb::arg("centres"), nb::arg("radii"),
+        nb::arg("box"), nb::arg("facets"), nb::arg("theta"), nb::arg("threads") = 0,
+        "(T,) curvature Pc/sigma (1/m) at which two pendular rings at contacts of each facet's "
+        "spheres first meet as Pc falls; NaN where they never do (see pore_filling.h).");
 }

@@ -384,6 +384,21 @@ CASES = {
         ("theta-negative", lambda n: (n["c"], n["r"], n["box"], n["facets"], -0.5), "contact"),
         ("threads", lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, -2), "threads = -2"),
     ],
+    "throat_ring_meeting": [
+        (
+            "facets-4-columns",
+            lambda n: (n["c"], n["r"], n["box"], n["cells"], 0.0),
+            r"shape \(T, 3\)",
+        ),
+        (
+            "facets-id-too-big",
+            lambda n: (n["c"], n["r"], n["box"], _with(n["facets"], (2, 1), 10**6), 0.0),
+            "out of range",
+        ),
+        ("theta-nan", lambda n: (n["c"], n["r"], n["box"], n["facets"], math.nan), "contact"),
+        ("radii-short", lambda n: (n["c"], n["r"][:-1], n["box"], n["facets"], 0.0), "one radius"),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, -2), "threads = -2"),
+    ],
     "dual_centres": [
         ("radii-too-few", lambda n: (n["c"], n["r"][:-1], n["box"], n["cells"]), "one radius"),
         ("cells-int32", lambda n: (n["c"], n["r"], n["box"], n["cells"].astype(np.int32)),
@@ -475,6 +490,7 @@ def test_the_cases_are_valid_without_their_fault(net):
     assert out["breakthrough_pc"] == 3.0
     _core.pore_filling(c, r, box, net["cells"], 0.3, True, 1)
     _core.snap_off_radii(c, r, box, net["facets"], 0.3, 1)
+    _core.throat_ring_meeting(c, r, box, net["facets"], 0.3, 1)
     out = _core.imbibition(*_imb())
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))

@@ -149,13 +149,51 @@ def test_snap_off_of_the_equilateral_throat():
     eq = np.flatnonzero(touching)
     assert len(eq) > 20
     np.testing.assert_allclose(snap_off_radius(net)[eq], (5 - 2 * math.sqrt(6)) * R, rtol=1e-10)
-    p = snap_off_pressure(net, 0.0728)[eq] * R / 0.0728
+    p = snap_off_pressure(net, 0.0728, model="section")[eq] * R / 0.0728
     np.testing.assert_allclose(p, 1 / (5 - 2 * math.sqrt(6)), rtol=1e-10)  # 9.899
     # Below the entry pressure, and later (lower) with a larger contact angle.
     pe = net.entry_pressure(0.0728)[eq] * R / 0.0728
     assert np.all(p < pe)
-    wetter = snap_off_pressure(net, 0.0728, math.radians(30))[eq]
+    wetter = snap_off_pressure(net, 0.0728, math.radians(30), model="section")[eq]
     assert np.all(wetter * R / 0.0728 < p)
+    # The rings of the three contacts meet at a filling angle of 30 degrees:
+    # r1 = (sec 30 - 1) R, r2 = tan 30 R - r1, Pc R / sigma = 1/r1 - 1/r2 = 4.098,
+    # as in the regular tetrahedral pore, well after the section's arcs touch.
+    r1 = 1 / math.cos(math.radians(30)) - 1
+    r2 = math.tan(math.radians(30)) - r1
+    rings = snap_off_pressure(net, 0.0728)[eq] * R / 0.0728
+    np.testing.assert_allclose(rings, 1 / r1 - 1 / r2, rtol=1e-9)
+    assert np.all(rings < p)
+
+
+def test_ring_snap_off_never_runs_ahead_of_ring_filling(dem_network):
+    # A pore's rings meet first where the rings of one of its faces do, so a
+    # throat's rings meet at or below both its pores' ring thresholds; with
+    # the "rings" criterion snap-off by rings changes nothing.
+    from tetrapore.network.snap_off import ring_meeting_curvature
+
+    net = dem_network
+    kt = ring_meeting_curvature(net)
+    fill = filling_pressure(net, 0.0728, 0.0, "rings") / 0.0728
+    a, b = net.throat_pores.T
+    has = np.isfinite(kt)
+    assert has.mean() > 0.2
+    assert np.all(kt[has] <= fill[a[has]] * (1 + 1e-12))
+    assert np.all(kt[has] <= fill[b[has]] * (1 + 1e-12))
+    drained = tp.drainage(net)
+    with_rings = tp.imbibition(net, drained)
+    without = tp.imbibition(net, drained, snap_off=False)
+    assert with_rings.snap_off == "rings"
+    np.testing.assert_array_equal(with_rings.state, without.state)
+    assert not np.isfinite(with_rings.snap_pc).any()
+    # With YADE's lower pore thresholds (sigma / R_ins) the rings do snap
+    # throats off, and the cut-off phase can only grow.
+    yade = tp.imbibition(net, drained, criterion="yade")
+    assert np.isfinite(yade.snap_pc).sum() > 0
+    assert (
+        yade.residual_nw
+        >= tp.imbibition(net, drained, criterion="yade", snap_off=False).residual_nw
+    )
 
 
 def test_engine_on_a_real_network_equals_the_literal_simulation(dem_network):
@@ -167,7 +205,7 @@ def test_engine_on_a_real_network_equals_the_literal_simulation(dem_network):
 
     net = dem_network
     drained = tp.drainage(net)
-    res = tp.imbibition(net, drained)
+    res = tp.imbibition(net, drained, snap_off="section")
     fake = FakeNetwork(
         net.throat_pores, net.entry_pressure(), net.pore_void_volume, net.pore_centroid,
         net.pore_walls, net.box,
@@ -175,7 +213,7 @@ def test_engine_on_a_real_network_equals_the_literal_simulation(dem_network):
     role = tp.BoundaryConditions.from_walls(net).roles()
     nw0 = drained.state == Phase.NON_WETTING
     fill = filling_pressure(net, 0.0728, 0.0, "rings")
-    snap = snap_off_pressure(net, 0.0728, 0.0)
+    snap = snap_off_pressure(net, 0.0728, 0.0, "section")
     filling, snap_pc, trap = brute_imbibition(
         fake, role, nw0, fill, snap, np.isfinite(fake.pe), res.pc_start
     )
@@ -323,7 +361,7 @@ def test_without_films_on_a_real_network_equals_the_literal_simulation(dem_netwo
     net = dem_network
     drained = tp.drainage(net)
     res = tp.imbibition(net, drained, films=False)
-    assert not res.snap_off and not np.isfinite(res.snap_pc).any()
+    assert res.snap_off == "off" and not np.isfinite(res.snap_pc).any()
     fake = FakeNetwork(
         net.throat_pores, net.entry_pressure(), net.pore_void_volume, net.pore_centroid,
         net.pore_walls, net.box,

@@ -129,26 +129,36 @@ def test_drainage_is_invariant_on_dem_packings(packings):
 
 def test_imbibition_and_snap_off_are_invariant(packings):
     # The falling branch too: filling by meeting rings and snap-off from the
-    # sections give the same states renumbered, rescaled and mirrored.
+    # sections, YADE's filling with snap-off by rings, and imbibition without
+    # films give the same states renumbered, rescaled and mirrored.
     rng = np.random.default_rng(7)
     packing = packings[0]
     net = tp.PoreNetwork.from_packing(packing)
     keys = pore_keys(net, np.arange(packing.n), _identity_walls())
-    ref = tp.imbibition(net, tp.drainage(net))
-    assert np.isfinite(ref.snap_pc).sum() > 10 and len(ref.trapped_nw) > 3
+    options = (
+        {"snap_off": "section"},
+        {"criterion": "yade", "snap_off": "rings"},
+        {"films": False},
+    )
+    drained = tp.drainage(net)
+    refs = [tp.imbibition(net, drained, **opts) for opts in options]
+    assert np.isfinite(refs[0].snap_pc).sum() > 10 and len(refs[0].trapped_nw) > 3
+    assert np.isfinite(refs[1].snap_pc).sum() > 0 and len(refs[2].trapped) > 0
     for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
         if name == "shifted 1 m":
             continue  # gap-set thresholds move with the rounded coordinates (see above)
         onet = tp.PoreNetwork.from_packing(other)
         where = {key: i for i, key in enumerate(pore_keys(onet, smap, wmap))}
         idx = np.array([where[key] for key in keys])
-        got = tp.imbibition(onet, tp.drainage(onet, axis=axis, inlet=inlet), axis=axis,
-                            inlet=inlet)  # fmt: skip
-        np.testing.assert_array_equal(got.state[idx], ref.state, err_msg=name)
-        assert got.residual_nw == pytest.approx(ref.residual_nw, abs=1e-12), name
-        np.testing.assert_allclose(
-            got.filling_pc[idx] * scale, ref.filling_pc, rtol=PC_RTOL_DEFAULT, err_msg=name
-        )
+        odrained = tp.drainage(onet, axis=axis, inlet=inlet)
+        for opts, ref in zip(options, refs, strict=True):
+            what = f"{name}, {opts}"
+            got = tp.imbibition(onet, odrained, axis=axis, inlet=inlet, **opts)
+            np.testing.assert_array_equal(got.state[idx], ref.state, err_msg=what)
+            assert got.residual_nw == pytest.approx(ref.residual_nw, abs=1e-12), what
+            np.testing.assert_allclose(
+                got.filling_pc[idx] * scale, ref.filling_pc, rtol=PC_RTOL_DEFAULT, err_msg=what
+            )
 
 
 def test_snap_off_lies_between_entry_and_inscribed_radius(packings):

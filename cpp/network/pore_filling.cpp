@@ -160,7 +160,49 @@ double meeting_curvature(double Ri, double Rj, double Dj, double Rk, double Dk, 
   return k_mid > 0 && std::isfinite(k_mid) ? k_mid : std::numeric_limits<double>::quiet_NaN();
 }
 
+/// Largest curvature at which two pendular rings at contacts among the
+/// spheres a, b, c meet on one of them (NaN: none). A ring only where the
+/// grains touch.
+double face_ring_meeting(const Vec3* c, const double* R, int a, int b, int cc, double ct,
+                         double st) {
+  const int id[3] = {a, b, cc};
+  double kappa = kNaN;
+  for (int n = 0; n < 3; ++n) {  // sphere id[n], with the other two in their order
+    const int i = id[n], j = id[n == 0 ? 1 : 0], k = id[n == 2 ? 1 : 2];
+    const Vec3 u = sub(c[j], c[i]), w = sub(c[k], c[i]);
+    const double du = norm(u), dw = norm(w);
+    if (du > (R[i] + R[j]) * (1 + 1e-9) || dw > (R[i] + R[k]) * (1 + 1e-9)) continue;
+    const double alpha = std::atan2(norm(cross(u, w)), dot(u, w));
+    const double kk = meeting_curvature(R[i], R[j], du, R[k], dw, ct, st, alpha);
+    if (std::isfinite(kk) && !(kk <= kappa)) kappa = kk;
+  }
+  return kappa;
+}
+
 }  // namespace
+
+std::vector<double> throat_ring_meeting(const double* centres, const double* radii,
+                                        const std::array<std::int64_t, 3>* facets,
+                                        std::int64_t n, double theta, int threads) {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  std::vector<double> out(static_cast<std::size_t>(n), kNaN);
+  parallel_for(n, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t t = begin; t < end; ++t) {
+      Vec3 c[3];
+      double R[3];
+      bool spheres = true;
+      for (int k = 0; k < 3 && spheres; ++k) {
+        const std::int64_t v = facets[t][k];
+        spheres = v >= 0;
+        if (!spheres) break;
+        c[k] = {centres[3 * v], centres[3 * v + 1], centres[3 * v + 2]};
+        R[k] = radii[v];
+      }
+      if (spheres) out[t] = face_ring_meeting(c, R, 0, 1, 2, ct, st);
+    }
+  });
+  return out;
+}
 
 PoreFilling pore_filling(const double* centres, const double* radii, const Box& box,
                          const std::array<std::int64_t, 4>* cells, std::int64_t m, double theta,
@@ -211,17 +253,12 @@ PoreFilling pore_filling(const double* centres, const double* radii, const Box& 
         out.ring_curvature[p] = kappa;
         continue;
       }
+      // Every three of its spheres are a face: the pore's rings meet first
+      // where the rings of one of its faces do.
       for (int i = 0; i < n_real; ++i)
-        for (int j = 0; j < n_real; ++j)
+        for (int j = i + 1; j < n_real; ++j)
           for (int k = j + 1; k < n_real; ++k) {
-            if (j == i || k == i) continue;
-            const Vec3 u = sub(real_c[j], real_c[i]), w = sub(real_c[k], real_c[i]);
-            const double du = norm(u), dw = norm(w);
-            if (du > (real_R[i] + real_R[j]) * (1 + 1e-9) || dw > (real_R[i] + real_R[k]) * (1 + 1e-9))
-              continue;  // a ring only where the grains touch
-            const double alpha = std::atan2(norm(cross(u, w)), dot(u, w));
-            const double kk =
-                meeting_curvature(real_R[i], real_R[j], du, real_R[k], dw, ct, st, alpha);
+            const double kk = face_ring_meeting(real_c, real_R, i, j, k, ct, st);
             if (std::isfinite(kk) && !(kk <= kappa)) kappa = kk;
           }
       out.ring_curvature[p] = kappa;

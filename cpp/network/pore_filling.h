@@ -31,4 +31,14 @@ PoreFilling pore_filling(const double* centres, const double* radii, const Box& 
                          const std::array<std::int64_t, 4>* cells, std::int64_t m, double theta,
                          bool rings, int threads);
 
+/// Curvature Pc / sigma (1/m) at which, as Pc falls, two pendular rings at
+/// contacts of a facet's spheres first meet on one of them (the wetting
+/// phase closes the throat: snap-off with the rings' own geometry); NaN
+/// where there are no two rings on one sphere (a wall among the vertices,
+/// fewer than two contacts) or they never meet. A pore's ring_curvature is
+/// the largest of its faces'. Parallel over facets, O(1) each.
+std::vector<double> throat_ring_meeting(const double* centres, const double* radii,
+                                        const std::array<std::int64_t, 3>* facets,
+                                        std::int64_t n_facets, double theta, int threads);
+
 }  // namespace tetrapore

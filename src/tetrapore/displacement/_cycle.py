@@ -121,7 +121,7 @@ def cycle(
     *,
     criterion: str = "rings",
     films: bool = True,
-    snap_off: bool | None = None,
+    snap_off: bool | str | None = None,
     window=None,
     sides: str | None = None,
     axis=None,

@@ -87,10 +87,12 @@ def imbibition(
     films : bool
         Whether the wetting phase reaches every pore along corner films and
         pendular rings (True), or only through the pores it fills (False).
-    snap_off : bool, optional
-        Let throats snap off (thresholds from the throat's cross-section,
-        see `tetrapore.network.snap_off`). Default: with films; it needs
-        them (the wetting phase swells in the throat's corners).
+    snap_off : {"rings", "section"} or bool, optional
+        Whether and how throats snap off (see `tetrapore.network.snap_off`):
+        "rings" (the pendular rings of the throat meet; True means this),
+        "section" (corner arcs of the MS-P cross-section), False: never.
+        Default: "rings" with films, never without (snap-off needs films:
+        the wetting phase swells in the throat's corners).
     pressures : (K,) array_like of float, optional
         Stepped mode at these capillary pressures (Pa, strictly decreasing,
         at most `pc_start`).
@@ -124,8 +126,8 @@ def imbibition(
     fill = np.ascontiguousarray(filling_pressure(network, sigma, theta, criterion))
     entry = np.asarray(network.entry_pressure(sigma, theta))
     snap = (
-        np.ascontiguousarray(snap_off_pressure(network, sigma, theta))
-        if snap_off
+        np.ascontiguousarray(snap_off_pressure(network, sigma, theta, snap_off))
+        if snap_off != "off"
         else np.full(nt, -np.inf)
     )
     t1 = time.perf_counter()
@@ -189,20 +191,29 @@ def imbibition(
     )
 
 
-def _check_films(films, snap_off) -> bool:
-    """The snap-off flag (its default: with films), checked against `films`."""
+def _check_films(films, snap_off) -> str:
+    """The snap-off model ("rings", "section" or "off"; default "rings" with
+    films, "off" without), checked against `films`."""
+    from tetrapore.network.snap_off import MODELS
+
     if not isinstance(films, bool):
         raise TypeError(f"films must be True or False, got {films!r}")
     if snap_off is None:
-        return films
-    if not isinstance(snap_off, bool):
-        raise TypeError(f"snap_off must be True, False or None, got {snap_off!r}")
-    if snap_off and not films:
+        return "rings" if films else "off"
+    if snap_off is False:
+        return "off"
+    model = "rings" if snap_off is True else snap_off
+    if model not in MODELS:
         raise ValueError(
-            "snap_off=True needs films=True: snap-off is the swelling of the wetting phase in "
-            "a throat's corners, which only films supply; drop snap_off or set films=True"
+            f"snap_off must be True, False, None or one of {', '.join(map(repr, MODELS))}, "
+            f"got {snap_off!r}"
         )
-    return snap_off
+    if not films:
+        raise ValueError(
+            f"snap_off={snap_off!r} needs films=True: snap-off is the swelling of the wetting "
+            "phase in a throat's corners, which only films supply; drop snap_off or set films=True"
+        )
+    return model
 
 
 def _pc_start(pc_start, initial) -> float:

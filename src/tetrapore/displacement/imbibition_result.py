@@ -57,8 +57,8 @@ class ImbibitionResult:
         The pore-filling criterion (`tetrapore.network.pore_filling`).
     films : bool
         Whether the wetting phase reached every pore along films.
-    snap_off : bool
-        Whether throats snapped off.
+    snap_off : {"rings", "section", "off"}
+        The snap-off model (`tetrapore.network.snap_off`), or "off".
     pc_start, sigma, theta, mean_diameter, sides, window, axis, inlet,
     n_pores, n_throats, timings, network
         As in `DrainageResult`.
@@ -81,7 +81,7 @@ class ImbibitionResult:
     pore_volume: np.ndarray
     criterion: str
     films: bool
-    snap_off: bool
+    snap_off: str
     pc_start: float
     sigma: float
     theta: float
@@ -203,8 +203,8 @@ class ImbibitionResult:
         return "\n".join(
             [
                 f"imbibition ({self.mode}, {self.criterion} filling, films "
-                f"{'on' if self.films else 'off'}, snap-off "
-                f"{'on' if self.snap_off else 'off'}) from Pc = {self.pc_start:.6g} Pa, "
+                f"{'on' if self.films else 'off'}, snap-off {self.snap_off}) "
+                f"from Pc = {self.pc_start:.6g} Pa, "
                 f"{self.sides} sides, {inlet}",
                 f"  network: {self.n_pores} pores, {self.n_throats} throats, "
                 f"{int(self.counted.sum())} counted",
