@@ -116,6 +116,40 @@ def test_drain_axis_and_inlet_reach_the_drainage(tmp_path, capsys, axis, inlet):
     assert (summary["axis"], summary["inlet"]) == (axis, inlet)
 
 
+def test_cycle_writes_what_the_api_computes(tmp_path, capsys):
+    packing = tp.generate_packing("culligan2004", 0.45, n=200, seed=5, progress=False)
+    pack = packing.save(tmp_path / "pack.txt")
+    out = tmp_path / "cyc"
+    args = ["cycle", str(pack), "--reversals", "30", "0", "20", "--p-star", "--no-films"]
+    assert main([*args, "--vtk", "-o", str(out)]) == 0
+    assert "capillary cycle: 3 branches" in capsys.readouterr().out
+    net = tp.PoreNetwork.from_packing(tp.read_packing(pack))
+    scale = 0.0728 / net.mean_diameter
+    ref = tp.cycle(net, [30 * scale, 0.0, 20 * scale], films=False)
+    with open(out / "cycle.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["branch"]) for r in rows] == [k for k, b in enumerate(ref.branches) for _ in b.pc]
+    sw = np.concatenate([b.sw for b in ref.branches])
+    assert [float(r["sw"]) for r in rows] == sw.tolist()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["residual_nw"] == ref.residual_nw and summary["films"] is False
+    assert summary["snap_off"] == "off"
+    assert [b["direction"] for b in summary["branches"]] == ["drainage", "imbibition", "drainage"]
+    # The state at every reversal, both trapped phases among the codes.
+    for k, b in enumerate(ref.branches):
+        mesh = meshio.read(out / f"branch_{k}_pores.vtu")
+        cells = {n: np.concatenate(v) for n, v in mesh.cell_data.items()}
+        phase = cells["phase"][np.argsort(cells["pore_id"])]
+        np.testing.assert_array_equal(phase, b.state_at(b.pc_end))
+    ends = np.concatenate([b.state_at(b.pc_end) for b in ref.branches])
+    assert (ends == tp.Phase.TRAPPED_WETTING).any() and (ends == tp.Phase.TRAPPED_NON_WETTING).any()
+    # Reversals that do not alternate, or snap-off without films, end with a message.
+    assert main(["cycle", str(pack), "--reversals", "30", "40", "-o", str(out)]) == 1
+    assert "must be below" in capsys.readouterr().err
+    assert main([*args, "--snap-off", "rings", "-o", str(out)]) == 1
+    assert "needs films=True" in capsys.readouterr().err
+
+
 def test_every_command_has_help(capsys):
     for name in COMMANDS:
         with pytest.raises(SystemExit) as exc:

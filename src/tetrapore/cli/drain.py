@@ -23,6 +23,25 @@ def add_parser(subparsers) -> None:
             "(wetting reservoir). SI units: m, Pa, N/m; the contact angle is given in degrees."
         ),
     )
+    add_displacement_options(p)
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--steps", type=integer, metavar="N", help="N uniform Pc steps up to the last invasion"
+    )
+    mode.add_argument(
+        "--continuous", action="store_true", help="record every Haines jump (the default)"
+    )
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
+    p.add_argument(
+        "--vtk",
+        action="store_true",
+        help="also write DIR/drainage.vtm (spheres and pores with their phase) for ParaView",
+    )
+    p.set_defaults(run=run)
+
+
+def add_displacement_options(p) -> None:
+    """PACKING and the options every displacement command shares (boundary, window, fluids)."""
     p.add_argument("packing", metavar="PACKING", help="packing file (x y z r, with '# box')")
     p.add_argument(
         "--sides",
@@ -46,13 +65,6 @@ def add_parser(subparsers) -> None:
         metavar=("X0", "Y0", "Z0", "X1", "Y1", "Z1"),
         help="measurement window in m (pores counted by their centroid)",
     )
-    mode = p.add_mutually_exclusive_group()
-    mode.add_argument(
-        "--steps", type=integer, metavar="N", help="N uniform Pc steps up to the last invasion"
-    )
-    mode.add_argument(
-        "--continuous", action="store_true", help="record every Haines jump (the default)"
-    )
     p.add_argument(
         "--sigma",
         type=number,
@@ -65,13 +77,6 @@ def add_parser(subparsers) -> None:
         default=0.0,
         help="contact angle through the wetting phase, degrees in [0, 90) (default 0)",
     )
-    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
-    p.add_argument(
-        "--vtk",
-        action="store_true",
-        help="also write DIR/drainage.vtm (spheres and pores with their phase) for ParaView",
-    )
-    p.set_defaults(run=run)
 
 
 def _build_network(packing):
@@ -81,8 +86,9 @@ def _build_network(packing):
     return PoreNetwork.from_packing(packing)
 
 
-def run(args) -> int:
-    from tetrapore import drainage, read_packing
+def load_network(args) -> tuple:
+    """The output folder (checked before any work), the network of PACKING and the timings."""
+    from tetrapore import read_packing
     from tetrapore._files import writable_folder
     from tetrapore.budget import check_spheres
 
@@ -94,6 +100,14 @@ def run(args) -> int:
     t1 = time.perf_counter()
     network = _build_network(packing)
     t2 = time.perf_counter()
+    return outdir, network, {"read_s": t1 - t0, "network_s": t2 - t1}
+
+
+def run(args) -> int:
+    from tetrapore import drainage
+
+    outdir, network, timings = load_network(args)
+    t2 = time.perf_counter()
     result = drainage(
         network,
         sigma=args.sigma,
@@ -104,8 +118,7 @@ def run(args) -> int:
         axis=args.axis,
         inlet=args.inlet,
     )
-    t3 = time.perf_counter()
-    timings = {"read_s": t1 - t0, "network_s": t2 - t1, "drainage_s": t3 - t2}
+    timings["drainage_s"] = time.perf_counter() - t2
     written = write_outputs(result, outdir, timings)
     if args.vtk:
         written += list(result.to_vtk(outdir / "drainage", network).values())

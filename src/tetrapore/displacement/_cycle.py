@@ -52,6 +52,13 @@ class Branch:
         lo, hi = sorted((self.pc_start, self.pc_end))
         return self.result.state_at(min(max(float(pc), lo), hi))
 
+    def to_vtk(self, path, network=None, *, binary: bool = True) -> dict:
+        """Write the state at the branch's reversal as ParaView files (`tetrapore.results.vtk`)."""
+        from tetrapore.results.vtk import write_vtk
+
+        network = self.result.network if network is None else network
+        return write_vtk(path, network, self.result.pore_arrays(self.pc_end), binary=binary)
+
 
 @dataclass(frozen=True, eq=False)
 class CycleResult:
