@@ -36,46 +36,53 @@ nb::tuple pore_filling(nb::handle centres, nb::handle radii, nb::handle box, nb:
                         to_numpy(std::move(f.ring_curvature), {m}));
 }
 
+// The arguments of a per-facet kernel, checked: spheres in the box, (T, 3)
+// facets, the contact angle and the thread count.
+struct FacetArgs {
+  Spheres s;
+  tetrapore::Box box;
+  Ints facets;
+  FacetArgs(const char* fn, nb::handle centres, nb::handle radii, nb::handle box_obj,
+            nb::handle facets_obj, double theta, int threads)
+      : s(fn, centres, radii, 1),
+        box(require_box(fn, box_obj)),
+        facets(fn, "facets", facets_obj, {-1, 3}, "(T, 3)") {
+    s.require_inside(box);
+    require_vertices(facets, s.n, "facet");
+    require_contact_angle(fn, "theta", theta);
+    require_threads(fn, threads);
+  }
+  const std::array<std::int64_t, 3>* data() const {
+    return reinterpret_cast<const std::array<std::int64_t, 3>*>(facets.data());
+  }
+  std::size_t rows() const { return static_cast<std::size_t>(facets.rows()); }
+};
+
 nb::ndarray<nb::numpy, double> snap_off(nb::handle centres, nb::handle radii, nb::handle box,
                                          nb::handle facets, double theta, int threads) {
   const char* fn = "snap_off_radii";
-  const Spheres s(fn, centres, radii, 1);
-  const tetrapore::Box b = require_box(fn, box);
-  s.require_inside(b);
-  const Ints f(fn, "facets", facets, {-1, 3}, "(T, 3)");
-  require_vertices(f, s.n, "facet");
-  require_contact_angle(fn, "theta", theta);
-  require_threads(fn, threads);
+  const FacetArgs a(fn, centres, radii, box, facets, theta, threads);
   std::vector<double> r;
   try {
     nb::gil_scoped_release release;
-    r = tetrapore::throat_snap_off(s.centres.data(), s.radii.data(), b,
-                                   reinterpret_cast<const std::array<std::int64_t, 3>*>(f.data()),
-                                   f.rows(), theta, threads);
+    r = tetrapore::throat_snap_off(a.s.centres.data(), a.s.radii.data(), a.box, a.data(),
+                                   a.facets.rows(), theta, threads);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
-  return to_numpy(std::move(r), {static_cast<std::size_t>(f.rows())});
+  return to_numpy(std::move(r), {a.rows()});
 }
 
 nb::ndarray<nb::numpy, double> ring_meeting(nb::handle centres, nb::handle radii, nb::handle box,
                                              nb::handle facets, double theta, int threads) {
-  const char* fn = "throat_ring_meeting";
-  const Spheres s(fn, centres, radii, 1);
-  const tetrapore::Box b = require_box(fn, box);
-  s.require_inside(b);
-  const Ints f(fn, "facets", facets, {-1, 3}, "(T, 3)");
-  require_vertices(f, s.n, "facet");
-  require_contact_angle(fn, "theta", theta);
-  require_threads(fn, threads);
+  const FacetArgs a("throat_ring_meeting", centres, radii, box, facets, theta, threads);
   std::vector<double> kappa;
   {
     nb::gil_scoped_release release;
-    kappa = tetrapore::throat_ring_meeting(
-        s.centres.data(), s.radii.data(),
-        reinterpret_cast<const std::array<std::int64_t, 3>*>(f.data()), f.rows(), theta, threads);
+    kappa = tetrapore::throat_ring_meeting(a.s.centres.data(), a.s.radii.data(), a.data(),
+                                           a.facets.rows(), theta, threads);
   }
-  return to_numpy(std::move(kappa), {static_cast<std::size_t>(f.rows())});
+  return to_numpy(std::move(kappa), {a.rows()});
 }
 
 }  // namespace

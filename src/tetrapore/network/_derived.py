@@ -11,6 +11,10 @@ from __future__ import annotations
 
 import weakref
 
+import numpy as np
+
+from tetrapore import _core
+
 _store: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 #: Entries kept per network (different contact angles or kinds); oldest go first.
@@ -34,3 +38,22 @@ def derived(network, key: tuple, compute):
             entries.pop(next(iter(entries)))
         entries[key] = value
     return entries[key]
+
+
+def packing_kernel(network, kernel: str, vertices, *args, threads: int):
+    """`_core.<kernel>(centres, radii, box, vertices, *args, threads)` on the network's
+    packing, kept by `derived` under (kernel, *args): the thread count does not
+    change the result."""
+    p = network.packing
+    return derived(
+        network,
+        (kernel, *args),
+        lambda: getattr(_core, kernel)(
+            p.centres,
+            p.radii,
+            np.ascontiguousarray(p.box),
+            np.ascontiguousarray(vertices),
+            *args,
+            threads,
+        ),
+    )

@@ -31,9 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
-from tetrapore.network._derived import derived
+from tetrapore.network._derived import packing_kernel
 
 CRITERIA = ("rings", "inscribed", "yade")
 
@@ -85,20 +84,8 @@ def filling_pressure(
 
 
 def _kernel(network, theta, rings, threads):
-    p = network.packing
-    threads = check_threads(threads)
-    return derived(
-        network,
-        ("pore_filling", theta, rings),
-        lambda: _core.pore_filling(
-            p.centres,
-            p.radii,
-            np.ascontiguousarray(p.box),
-            np.ascontiguousarray(network.pore_vertices),
-            theta,
-            rings,
-            threads,
-        ),
+    return packing_kernel(
+        network, "pore_filling", network.pore_vertices, theta, rings, threads=check_threads(threads)
     )
 
 

@@ -36,9 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
-from tetrapore.network._derived import derived
+from tetrapore.network._derived import packing_kernel
 
 
 def snap_off_radius(network, theta: float = 0.0, *, threads: int = 0) -> np.ndarray:
@@ -47,19 +46,8 @@ def snap_off_radius(network, theta: float = 0.0, *, threads: int = 0) -> np.ndar
     `theta`: contact angle through the wetting phase, radians in [0, pi/2).
     """
     theta = contact_angle(theta)
-    threads = check_threads(threads)
-    p = network.packing
-    return derived(
-        network,
-        ("snap_off", theta),
-        lambda: _core.snap_off_radii(
-            p.centres,
-            p.radii,
-            np.ascontiguousarray(p.box),
-            np.ascontiguousarray(network.throat_vertices),
-            theta,
-            threads,
-        ),
+    return packing_kernel(
+        network, "snap_off_radii", network.throat_vertices, theta, threads=check_threads(threads)
     )
 
 
@@ -112,17 +100,10 @@ def ring_meeting_curvature(network, theta: float = 0.0, *, threads: int = 0) -> 
     NaN where they never do. `theta`: contact angle, radians in [0, pi/2).
     """
     theta = contact_angle(theta)
-    threads = check_threads(threads)
-    p = network.packing
-    return derived(
+    return packing_kernel(
         network,
-        ("ring_meeting", theta),
-        lambda: _core.throat_ring_meeting(
-            p.centres,
-            p.radii,
-            np.ascontiguousarray(p.box),
-            np.ascontiguousarray(network.throat_vertices),
-            theta,
-            threads,
-        ),
+        "throat_ring_meeting",
+        network.throat_vertices,
+        theta,
+        threads=check_threads(threads),
     )
