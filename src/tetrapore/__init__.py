@@ -26,7 +26,7 @@ from tetrapore.displacement import (
     drainage,
     imbibition,
 )
-from tetrapore.ensembles import EnsembleResult, ensemble
+from tetrapore.ensembles import EnsembleResult, SizeStudyResult, ensemble, size_study
 from tetrapore.flow import PermeabilityResult, permeability, throat_conductances
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
@@ -59,6 +59,7 @@ __all__ = [
     "PermeabilityResult",
     "Phase",
     "PoreNetwork",
+    "SizeStudyResult",
     "TrappedClusters",
     "UnreachablePorosityError",
     "__version__",
@@ -73,5 +74,6 @@ __all__ = [
     "permeability",
     "read_packing",
     "simple_cubic_packing",
+    "size_study",
     "throat_conductances",
 ]

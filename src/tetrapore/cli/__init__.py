@@ -18,7 +18,7 @@ import sys
 from tetrapore import __version__
 
 #: Subcommand modules of tetrapore.cli, in the order --help lists them.
-COMMANDS = ("demo", "run", "pack", "network", "drain", "cycle", "flow")
+COMMANDS = ("demo", "run", "rev", "pack", "network", "drain", "cycle", "flow")
 
 # argparse takes only -1 and -1.5 for negative numbers, not -1e-3: this also
 # accepts the exponent form, so that "--window -1e-3 ..." reads as numbers.
