@@ -100,35 +100,32 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   for (std::size_t k = n_events; k-- > 0;) {
     const S e = static_cast<S>(k);
     const I k0 = ev.start[k], k1 = ev.start[k + 1];
-    // The defending clusters around the event without a link, before undoing it.
+    // Undo the event: its pores defend again, joined to each other and to
+    // their defending neighbours (through throats it had not yet cut), and
+    // its cut throats join their ends again. Each set of right after the
+    // event that this touches is recorded, without a link, before it is
+    // joined: the sets it makes are marked seen, so that only the sets of
+    // right after the event are ever recorded (one find a neighbour).
     touched.clear();
-    // Sets of the defending phase right after the event that touched its
-    // elements right before it (through throats it had not yet cut).
+    auto join = [&](I a, I q) {
+      if (pos[q] > e) record(q, e);
+      unite(a, q);
+      seen[find(a)] = e;
+    };
     for (I i = k0; i < k1; ++i) {
       const I p = ev.pores[i];
       if (pos[p] != e) continue;  // joined, not invaded
-      g.for_each_throat(p, [&](I r, I q) {
-        if (pos[q] > e && (!cuts || cut[r] >= e)) record(q, e);
-      });
+      for_defending_after(p, e - 1, [&](I q) { join(p, q); });
     }
     const bool listed = !ev.throat_start.empty();
     const I t0 = listed ? ev.throat_start[k] : 0, t1 = listed ? ev.throat_start[k + 1] : 0;
     for (I i = t0; i < t1; ++i) {
       const I r = ev.throats[i];
-      for (const I x : {g.ends[2 * static_cast<std::size_t>(r)],
-                        g.ends[2 * static_cast<std::size_t>(r) + 1]})
-        if (pos[x] > e) record(x, e);
-    }
-    // Undo the event: its pores defend again, joined to each other and to
-    // their defending neighbours.
-    for (I i = k0; i < k1; ++i)
-      if (pos[ev.pores[i]] == e)
-        for_defending_after(ev.pores[i], e - 1, [&](I q) { unite(ev.pores[i], q); });
-    for (I i = t0; i < t1; ++i) {  // the cut throats join their ends again
-      const I r = ev.throats[i];
       const I a = g.ends[2 * static_cast<std::size_t>(r)];
       const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
-      if (pos[a] >= e && pos[b] >= e) unite(a, b);
+      if (pos[a] > e) record(a, e);
+      if (pos[a] >= e && pos[b] >= e) join(a, b);
+      else if (pos[b] > e) record(b, e);
     }
     for (const Segment& s : touched)
       if (linked[find(s.root)]) trap(s.first, s.last, e);
