@@ -1,6 +1,7 @@
 // Bindings of the displacement kernels: drainage and imbibition with trapping.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/string.h>
 
 #include <optional>
 #include <stdexcept>
@@ -9,12 +10,20 @@
 #include "arrays.h"
 #include "checks.h"
 #include "displacement/drainage.h"
+#include "displacement/forward_trapping.h"
 #include "displacement/imbibition.h"
 
 namespace nb = nanobind;
 using namespace tetrapore_bindings;
 
 namespace {
+
+tetrapore::JoinTrapping join_trapping(const char* fn, const std::string& name) {
+  if (name == "auto") return tetrapore::JoinTrapping::kAuto;
+  if (name == "forward") return tetrapore::JoinTrapping::kForward;
+  if (name == "reverse") return tetrapore::JoinTrapping::kReverse;
+  fail(fn, "join_trapping must be 'auto', 'forward' or 'reverse', got '" + name + "'");
+}
 
 /// An optional (n,) uint8 flag array into `a` (left empty for None); returns its data.
 const std::uint8_t* optional_flags(const char* fn, const char* name, nb::handle obj,
@@ -31,8 +40,9 @@ const std::uint8_t* optional_flags(const char* fn, const char* name, nb::handle 
 
 nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::handle role_obj,
                   nb::handle initial_nw_obj, nb::handle initial_cut_obj, double pc_start,
-                  double tie_rtol) {
+                  double tie_rtol, const std::string& join_name) {
   constexpr const char* fn = "drainage";
+  const tetrapore::JoinTrapping join = join_trapping(fn, join_name);
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Doubles entry_pc(fn, "entry_pc", entry_pc_obj, {-1}, "(T,)");
   const Bytes role(fn, "role", role_obj, {-1}, "(M,)");
@@ -49,7 +59,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   try {
     nb::gil_scoped_release release;
     r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, cut, m,
-                            pc_start, tie_rtol);
+                            pc_start, tie_rtol, join);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -64,13 +74,16 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   out["nw_cluster"] = to_numpy(std::move(r.nw_cluster), {mm});
   out["n_nw_clusters"] = r.n_nw_clusters;
   out["breakthrough_pc"] = r.breakthrough_pc;
+  out["trapping_passes"] = r.trapping_passes;
   return out;
 }
 
 nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb::handle snap_obj,
                     nb::handle role_obj, nb::handle fill_obj, nb::handle initial_nw_obj,
-                    nb::handle initial_cut_obj, double pc_start, double tie_rtol, bool films) {
+                    nb::handle initial_cut_obj, double pc_start, double tie_rtol, bool films,
+                    const std::string& join_name) {
   constexpr const char* fn = "imbibition";
+  const tetrapore::JoinTrapping join = join_trapping(fn, join_name);
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Bytes throat_open(fn, "throat_open", throat_open_obj, {-1}, "(T,)");
   const Doubles snap(fn, "snap_pc", snap_obj, {-1}, "(T,)");
@@ -93,7 +106,7 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
     nb::gil_scoped_release release;
     r = tetrapore::imbibition(throat_pores.data(), throat_open.data(), snap.data(), nt,
                               role.data(), fill.data(), initial_nw.data(), cut, m, pc_start,
-                              tie_rtol, films);
+                              tie_rtol, films, join);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -109,6 +122,7 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
   out["w_cluster"] = to_numpy(std::move(r.w_cluster), {mm});
   out["w_rejoin_pc"] =
       to_numpy(std::move(r.w_rejoin_pc), {static_cast<std::size_t>(r.w_cluster_count)});
+  out["trapping_passes"] = r.trapping_passes;
   return out;
 }
 
@@ -117,7 +131,7 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
 void export_drainage(nb::module_& m) {
   m.def("drainage", &drainage, nb::arg("throat_pores"), nb::arg("entry_pc"), nb::arg("role"),
         nb::arg("initial_nw").none(), nb::arg("initial_cut").none(), nb::arg("pc_start"),
-        nb::arg("tie_rtol"),
+        nb::arg("tie_rtol"), nb::arg("join_trapping") = "auto",
         "Drainage with trapping on a pore graph from any initial state -> dict of "
         "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), cluster_at_start (C,), "
         "nw_cluster (M,), "
@@ -125,11 +139,13 @@ void export_drainage(nb::module_& m) {
         "2 wetting reservoir, 3 excluded; initial_nw: 1 for an interior pore non-wetting at "
         "the start (None: none); initial_cut: 1 for a throat snapped off between two "
         "non-wetting pores (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "
-        "of each other are one threshold (see drainage.h).");
+        "of each other are one threshold (see drainage.h); join_trapping: 'auto', 'forward' or "
+        "'reverse', how trapping is found when cut-off clusters join (forward_trapping.h; the "
+        "result does not depend on it), trapping_passes: the reverse passes used (0: forward).");
   m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
         nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
         nb::arg("initial_cut").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),
-        nb::arg("films"),
+        nb::arg("films"), nb::arg("join_trapping") = "auto",
         "Imbibition with trapping of the non-wetting phase from a given state, with or "
         "without wetting films -> dict of filling_pc (M,), order (K,), snap_pc (T,), cluster "
         "(M,), cluster_pc (C,), cluster_at_start (C,), w_cluster (M,), w_rejoin_pc (W,). "

@@ -339,6 +339,7 @@ CASES = {
         ("pc-start-inf", lambda n: _graph(pc_start=math.inf), "pc_start"),
         ("tie-rtol-big", lambda n: _graph(rtol=0.5), "tie_rtol"),
         ("role-list", lambda n: _graph(role=[1, 0, 0, 2]), "got list"),
+        ("join-trapping-name", lambda n: (*_graph(), "sideways"), "join_trapping"),
     ],
     "imbibition": [
         ("throat-open-bool", lambda n: _imb(open=np.ones(3, bool)), "uint8"),
@@ -354,6 +355,7 @@ CASES = {
         ("tie-rtol-big", lambda n: _imb(rtol=1.0), "tie_rtol"),
         ("fill-float32", lambda n: _imb(fill=np.zeros(4, np.float32)), "float64"),
         ("cut-int64", lambda n: _imb(cut=np.zeros(3, np.int64)), "uint8"),
+        ("join-trapping-name", lambda n: (*_imb(), "sideways"), "join_trapping"),
     ],
     "pore_filling": [
         (

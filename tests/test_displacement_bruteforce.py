@@ -450,14 +450,16 @@ def initial_state(net, seed, role):
 
 @pytest.mark.parametrize("seed", range(8))
 @pytest.mark.parametrize("ties", [False, True])
-def test_drainage_from_any_state_matches_bruteforce(seed, ties):
+@pytest.mark.parametrize("join", ["forward", "reverse"])  # two ways to the same trapping
+def test_drainage_from_any_state_matches_bruteforce(seed, ties, join):
     net = random_network(50 + seed, ties=ties)
     role = roles(net, "open" if seed % 2 else "closed").astype(np.uint8)
     nw0 = initial_state(net, seed, role)
     # Half the cases start at a Pc above the lowest thresholds (a reversal point).
     pc_start = 0.0 if seed < 4 else float(np.quantile(net.pe[np.isfinite(net.pe)], 0.2))
     nw8 = nw0.astype(np.uint8)
-    out = _core.drainage(net.throat_pores, net.pe, role, nw8, None, pc_start, TIE_RTOL)
+    out = _core.drainage(net.throat_pores, net.pe, role, nw8, None, pc_start, TIE_RTOL, join)
+    assert (out["trapping_passes"] == 0) == (join == "forward")
     inv, trap, still_nw = brute_from_state(net, role, nw0, pc_start)
     np.testing.assert_array_equal(out["invasion_pc"], inv)
     trapped = ~np.isnan(trap)
@@ -481,7 +483,8 @@ def test_primary_drainage_is_drainage_from_the_wetting_state():
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_drainage_with_snapped_off_throats_matches_bruteforce(seed):
+@pytest.mark.parametrize("join", ["forward", "reverse"])
+def test_drainage_with_snapped_off_throats_matches_bruteforce(seed, join):
     # Throats snapped off between non-wetting pores (as an imbibition leaves
     # them) keep the clusters on their two sides apart until entered again.
     net = random_network(90 + seed, ties=bool(seed % 2))
@@ -493,7 +496,7 @@ def test_drainage_with_snapped_off_throats_matches_bruteforce(seed):
     cut0 = (rng.random(net.n_throats) < 0.8) & nw[a] & nw[b]
     out = _core.drainage(
         net.throat_pores, net.pe, role, nw0.astype(np.uint8), cut0.astype(np.uint8), 0.0,
-        TIE_RTOL,
+        TIE_RTOL, join,
     )  # fmt: skip
     inv, trap, still_nw = brute_from_state(net, role, nw0, 0.0, cut0)
     np.testing.assert_array_equal(out["invasion_pc"], inv)

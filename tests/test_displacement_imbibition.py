@@ -251,7 +251,8 @@ def brute_without_films(net, role, nw0, fill, open_, pc_start, cut0=None):
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("ties", [False, True])
 @pytest.mark.parametrize("start", ["drained", "random"])
-def test_imbibition_without_films_matches_bruteforce(seed, ties, start):
+@pytest.mark.parametrize("join", ["forward", "reverse"])  # two ways to the same trapping
+def test_imbibition_without_films_matches_bruteforce(seed, ties, start, join):
     net, role, nw0, fill, _, open_ = case(seed, ties, start)
     if start == "random":  # patches, some throats snapped off by an earlier imbibition
         nw0 = initial_state(net, seed, role) | (nw0 & (net.pore_centroid[:, 2] > 0.7))
@@ -264,8 +265,9 @@ def test_imbibition_without_films_matches_bruteforce(seed, ties, start):
     out = _core.imbibition(
         net.throat_pores, open_.view(np.uint8), np.full(net.n_throats, -np.inf), role, fill,
         nw0.view(np.uint8), None if cut0 is None else cut0.view(np.uint8), pc_start, TIE_RTOL,
-        False,
+        False, join,
     )  # fmt: skip
+    assert (out["trapping_passes"] == 0) == (join == "forward")
     filling, rejoin, trap, cut_off_w = brute_without_films(
         net, role, nw0, fill, open_, pc_start, cut0
     )

@@ -20,7 +20,7 @@ template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
                          const std::uint8_t* initial_cut, std::int64_t m, double pc_start,
-                         double tie_rtol) {
+                         double tie_rtol, JoinTrapping join) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   bool any_nw = false;
@@ -50,6 +50,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 
   InvasionEvents<I> ev;
   Trapping trapping;
+  int passes = 1;
   std::vector<std::uint8_t> free = may_invade;
   if (!any_nw) {
     ev = invasion_events(g, free, sources, nullptr);
@@ -57,12 +58,13 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   } else {
     // Cut-off clusters join through invaded pores only: trapping must be
     // known as the invasion goes (see forward_trapping.h).
-    forward_trapping(g, free, sources, cut_off_nw.data(), wetting.data(), w_res.data(), ev,
-                     trapping);
+    passes = trapping_with_joins(g, free, sources, cut_off_nw.data(), wetting.data(),
+                                 w_res.data(), ev, trapping, join);
   }
   const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, pc_start);
 
   DrainageEngineResult out;
+  out.trapping_passes = passes;
   out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
   for (std::size_t e = 0; e < ev.count(); ++e)
@@ -112,7 +114,8 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
-                              std::int64_t n_pores, double pc_start, double tie_rtol) {
+                              std::int64_t n_pores, double pc_start, double tie_rtol,
+                              JoinTrapping join) {
   check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!(pc_start >= 0 && std::isfinite(pc_start)))
     throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
@@ -130,9 +133,9 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
-                             n_pores, pc_start, tie_rtol);
+                             n_pores, pc_start, tie_rtol, join);
   return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
-                           n_pores, pc_start, tie_rtol);
+                           n_pores, pc_start, tie_rtol, join);
 }
 
 }  // namespace tetrapore

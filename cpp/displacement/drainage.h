@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "displacement/forward_trapping.h"
 #include "displacement/pore_roles.h"
 
 namespace tetrapore {
@@ -70,6 +71,9 @@ struct DrainageEngineResult {
   /// and linked, of max(Pc at which u became so, pressure of the level of
   /// Pe(u, w)); +inf if never.
   double breakthrough_pc = 0.0;
+  /// Reverse passes that found the trapping (1 without cut-off clusters that
+  /// join); 0 when the forward search did (forward_trapping.h).
+  int trapping_passes = 1;
 };
 
 /// Drainage with trapping from any initial state.
@@ -89,11 +93,14 @@ struct DrainageEngineResult {
 ///                          below it is passed at once, at pc_start
 /// @param[in] tie_rtol      relative difference of entry pressures at or below
 ///                          which two thresholds are one (in [0, 1e-3))
+/// @param[in] join          how trapping is found when cut-off clusters join
+///                          (forward_trapping.h); the result does not depend on it
 /// @throws std::invalid_argument on ids out of range, NaN or negative Pe, bad roles,
 ///         pc_start or tie_rtol out of range.
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
-                              std::int64_t n_pores, double pc_start, double tie_rtol);
+                              std::int64_t n_pores, double pc_start, double tie_rtol,
+                              JoinTrapping join);
 
 }  // namespace tetrapore

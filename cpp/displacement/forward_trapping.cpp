@@ -7,11 +7,12 @@
 namespace tetrapore {
 
 template <class I>
-void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                       const std::vector<I>& sources, const std::uint8_t* joins,
                       const std::uint8_t* defending, const std::uint8_t* reservoir,
-                      InvasionEvents<I>& ev, Trapping& trapping) {
+                      InvasionEvents<I>& ev, Trapping& trapping, std::int64_t budget) {
   const std::size_t mm = g.offset.size() - 1;
+  std::int64_t steps = 0;  // search steps, against the budget
   // Components of the defending phase: label, reservoir pores in each, and
   // the event that cut each off (-2: linked; -1: cut off from the start).
   std::vector<std::int64_t> comp;
@@ -44,8 +45,9 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   std::int64_t stamp_base = 0;
   auto split = [&](const std::vector<I>& seeds, std::int64_t event) {
     // Seeds all lie in one component (the removed pores' one); with one
-    // seed nothing is split off.
-    if (seeds.size() < 2) return;
+    // seed nothing is split off. Past the budget the searches stop (the
+    // result is then thrown away).
+    if (seeds.size() < 2 || (budget >= 0 && steps > budget)) return;
     n_search = 0;
     owner.clear();
     const std::int64_t base = stamp_base;
@@ -71,6 +73,7 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
         if (s.head >= s.seen.size()) continue;
         const I p = s.seen[s.head++];
         progressed = true;
+        ++steps;
         g.for_each_throat(p, [&](I r, I q) {
           if (!def[q] || g.is_cut(r)) return;
           if (mark[q] >= base) {
@@ -137,7 +140,9 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
       k = j;
     }
   };
-  invade_by_levels(g, free, sources, joins, ev, not_trapped, split_event);
+  invade_by_levels(g, free, sources, joins, ev, not_trapped, split_event,
+                   [](I) { return true; });
+  if (budget >= 0 && steps > budget) return false;
 
   // Clusters: the components cut off, numbered by the event that cut them off
   // (those cut off from the start first), then by label.
@@ -155,15 +160,75 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   trapping.cluster.assign(mm, -1);
   for (std::size_t p = 0; p < mm; ++p)
     if (def[p] && comp[p] >= 0) trapping.cluster[p] = id[comp[p]];
+  return true;
 }
 
-template void forward_trapping(const ThresholdGraph<std::int32_t>&, std::vector<std::uint8_t>&,
+template <class I>
+int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+                        const std::vector<I>& sources, const std::uint8_t* joins,
+                        const std::uint8_t* defending, const std::uint8_t* reservoir,
+                        InvasionEvents<I>& ev, Trapping& trapping, JoinTrapping method) {
+  const std::size_t mm = g.offset.size() - 1;
+  const std::vector<std::uint8_t> free0 = free;
+  auto forward = [&](std::int64_t budget) {
+    free = free0;
+    ev = InvasionEvents<I>();
+    return forward_trapping(g, free, sources, joins, defending, reservoir, ev, trapping, budget);
+  };
+  if (method == JoinTrapping::kForward) return forward(-1), 0;
+  if (method == JoinTrapping::kAuto &&
+      forward(kForwardBudget * static_cast<std::int64_t>(mm + 2 * g.n_open)))
+    return 0;
+  std::vector<std::uint8_t> blocked(mm, 0), asked(mm, 0);
+  std::vector<I> askers;
+  for (int pass = 0; pass < kJoinPasses; ++pass) {
+    free = free0;
+    ev = InvasionEvents<I>();
+    askers.clear();
+    // Invasion without trapping; a pore of the invading phase proper (not
+    // of a cluster that joined) reaches clusters and crosses cut throats
+    // unless blocked.
+    invade_by_levels(g, free, sources, joins, ev, [](I) { return true; },
+                     [](std::int64_t, std::size_t) {},
+                     [&](I p) {
+                       if (joins[p]) return true;
+                       if (!asked[p]) {
+                         asked[p] = 1;
+                         askers.push_back(p);
+                       }
+                       return !blocked[p];
+                     });
+    trapping = reverse_trapping(g, ev, defending, reservoir);
+    // Consistent when exactly the pores that were trapped before their own
+    // invasion were blocked: then every decision the invasion took is the
+    // one trapping after every event takes, and so is every event.
+    bool consistent = true;
+    for (I p : askers) {
+      const std::uint8_t trapped = trapping.cluster[p] >= 0;
+      consistent = consistent && blocked[p] == trapped;
+      blocked[p] = trapped;
+      asked[p] = 0;
+    }
+    if (consistent) return pass + 1;
+  }
+  return forward(-1), 0;
+}
+
+template int trapping_with_joins(const ThresholdGraph<std::int32_t>&,
+                                  std::vector<std::uint8_t>&, const std::vector<std::int32_t>&,
+                                  const std::uint8_t*, const std::uint8_t*, const std::uint8_t*,
+                                  InvasionEvents<std::int32_t>&, Trapping&, JoinTrapping);
+template int trapping_with_joins(const ThresholdGraph<std::int64_t>&,
+                                  std::vector<std::uint8_t>&, const std::vector<std::int64_t>&,
+                                  const std::uint8_t*, const std::uint8_t*, const std::uint8_t*,
+                                  InvasionEvents<std::int64_t>&, Trapping&, JoinTrapping);
+template bool forward_trapping(const ThresholdGraph<std::int32_t>&, std::vector<std::uint8_t>&,
                                const std::vector<std::int32_t>&, const std::uint8_t*,
                                const std::uint8_t*, const std::uint8_t*,
-                               InvasionEvents<std::int32_t>&, Trapping&);
-template void forward_trapping(const ThresholdGraph<std::int64_t>&, std::vector<std::uint8_t>&,
+                               InvasionEvents<std::int32_t>&, Trapping&, std::int64_t);
+template bool forward_trapping(const ThresholdGraph<std::int64_t>&, std::vector<std::uint8_t>&,
                                const std::vector<std::int64_t>&, const std::uint8_t*,
                                const std::uint8_t*, const std::uint8_t*,
-                               InvasionEvents<std::int64_t>&, Trapping&);
+                               InvasionEvents<std::int64_t>&, Trapping&, std::int64_t);
 
 }  // namespace tetrapore

@@ -159,7 +159,7 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
                                      std::int64_t nt, const std::uint8_t* role,
                                      const double* fill, const std::uint8_t* initial_nw,
                                      const std::uint8_t* initial_cut, std::int64_t m,
-                                     double pc_start, double tie_rtol) {
+                                     double pc_start, double tie_rtol, JoinTrapping join) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   std::vector<double> order_value(mm);
@@ -189,7 +189,8 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
 
   InvasionEvents<I> ev;
   Trapping trapping;
-  forward_trapping(g, free, sources, joins.data(), nw.data(), nw_res.data(), ev, trapping);
+  out.trapping_passes = trapping_with_joins(g, free, sources, joins.data(), nw.data(),
+                                           nw_res.data(), ev, trapping, join);
   const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, -pc_start);
 
   out.filling_pc.assign(mm, kNever);
@@ -221,7 +222,7 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   const std::uint8_t* role, const double* fill_pc,
                                   const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                                   std::int64_t n_pores, double pc_start, double tie_rtol,
-                                  bool films) {
+                                  bool films, JoinTrapping join) {
   check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!std::isfinite(pc_start))
     throw std::invalid_argument("pc_start must be a finite capillary pressure (Pa)");
@@ -248,10 +249,10 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
   if (!films)
     return narrow ? without_films<std::int32_t>(throat_pores, throat_open, n_throats, role,
                                                 fill_pc, initial_nw, initial_cut, n_pores,
-                                                pc_start, tie_rtol)
+                                                pc_start, tie_rtol, join)
                   : without_films<std::int64_t>(throat_pores, throat_open, n_throats, role,
                                                 fill_pc, initial_nw, initial_cut, n_pores,
-                                                pc_start, tie_rtol);
+                                                pc_start, tie_rtol, join);
   ImbibitionEngineResult out =
       narrow ? with_films<std::int32_t>(throat_pores, throat_open, snap_pc, n_throats, role,
                                         fill_pc, initial_nw, initial_cut, n_pores, pc_start,

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "displacement/forward_trapping.h"
 #include "displacement/pore_roles.h"
 
 namespace tetrapore {
@@ -62,6 +63,8 @@ struct ImbibitionEngineResult {
   /// (W) Pc at which each of those clusters joined the linked wetting phase
   /// (Pa); -inf if it never did.
   std::vector<double> w_rejoin_pc;
+  /// As in DrainageEngineResult (1 with films: one reverse pass).
+  int trapping_passes = 1;
 };
 
 /// Imbibition from a given state, with or without wetting films.
@@ -80,6 +83,7 @@ struct ImbibitionEngineResult {
 ///                          above it is passed at once, at pc_start
 /// @param[in] tie_rtol      as in drainage.h
 /// @param[in] films         whether the wetting phase reaches every pore (films)
+/// @param[in] join          as in drainage.h (without films)
 /// @throws std::invalid_argument on ids out of range, NaN thresholds, bad
 ///         roles or flags, a non-finite pc_start or tie_rtol out of range.
 ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::uint8_t* throat_open,
@@ -87,6 +91,6 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   const std::uint8_t* role, const double* fill_pc,
                                   const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                                   std::int64_t n_pores, double pc_start, double tie_rtol,
-                                  bool films);
+                                  bool films, JoinTrapping join);
 
 }  // namespace tetrapore

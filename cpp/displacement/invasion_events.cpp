@@ -11,7 +11,7 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
                                   const std::vector<I>& sources, const std::uint8_t* joins) {
   InvasionEvents<I> ev;
   invade_by_levels(g, free, sources, joins, ev, [](I) { return true; },
-                   [](std::int64_t, std::size_t) {});
+                   [](std::int64_t, std::size_t) {}, [](I) { return true; });
   return ev;
 }
 

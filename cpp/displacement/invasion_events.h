@@ -40,17 +40,26 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
                                   const std::vector<I>& sources, const std::uint8_t* joins);
 
 /// The loop of invasion_events, for engines that decide more as it goes:
-/// a front pore q is taken only if takes(q) (else it stays free), and
-/// after_event(e, first) runs once event e's pores seq[first ..] are known
-/// (before their throats join the front).
-template <class I, class Takes, class AfterEvent>
+/// a front pore q is taken only if takes(q) (else it stays free), a pore p
+/// of an event reaches the cut-off clusters next to it (pulls them in, or
+/// puts its cut throats to them on the front) and puts its cut throats on
+/// the front only if joins_through(p), asked whenever such a throat leads
+/// to a free pore, and
+/// after_event(e, first) runs once event e's
+/// pores seq[first ..] are known (before their throats join the front).
+template <class I, class Takes, class AfterEvent, class JoinsThrough>
 void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                       const std::vector<I>& sources, const std::uint8_t* joins,
-                      InvasionEvents<I>& ev, Takes&& takes, AfterEvent&& after_event) {
+                      InvasionEvents<I>& ev, Takes&& takes, AfterEvent&& after_event,
+                      JoinsThrough&& joins_through) {
   RankFront<I> front(g.n_open);
   auto push_front_of = [&](I p) {
     g.for_each_throat(p, [&](I r, I q) {
-      if (free[q]) front.push(r);
+      if (!free[q]) return;
+      // Into a cut-off cluster, or across a cut throat into another piece
+      // of the defending phase: only where joins_through says.
+      const bool reaches = (joins && joins[q]) || g.is_cut(r);
+      if (!reaches || joins_through(p)) front.push(r);
     });
   };
   for (I p : sources) push_front_of(p);
@@ -74,7 +83,7 @@ void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
     if (joins)  // breadth-first over the clusters met: seq grows as it goes
       for (std::size_t k = first; k < seq.size(); ++k)
         g.for_each_throat(seq[k], [&](I r, I q) {
-          if (joins[q] && free[q] && !g.is_cut(r)) {
+          if (joins[q] && free[q] && !g.is_cut(r) && joins_through(seq[k])) {
             free[q] = 0;
             seq.push_back(q);
           }
