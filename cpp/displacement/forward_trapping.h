@@ -54,8 +54,9 @@ enum class JoinTrapping : int {
 constexpr std::int64_t kForwardBudget = 4;
 
 /// Reverse passes before trapping_with_joins leaves the decision to the
-/// forward search (measured: 1 to 9 on random graphs and on the networks of
-/// bench_cycle).
+/// forward search (measured: 1 to 9 on random graphs, 9 and 20 on the
+/// imbibition without films and the secondary drainage of a 5.8e5-pore
+/// network).
 constexpr int kJoinPasses = 64;
 
 /// The same result as forward_trapping, found by reverse union-find when
