@@ -8,7 +8,10 @@ kept for the network and contact angle) and a second one; the imbibition
 without films; the cycle primary drainage -> main imbibition (Pc = 0) ->
 secondary drainage.
 
-    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2]
+    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2] [--join-trapping]
+
+``--join-trapping`` times the secondary drainage's engine three ways
+(``join_trapping`` = forward, reverse, auto: the same result) instead.
 """
 
 from __future__ import annotations
@@ -66,15 +69,39 @@ def one(n: int, threads: int) -> dict:
     }
 
 
+def join_trapping(n: int, threads: int) -> dict:
+    """Secondary drainage from the end of main imbibition, by each way of trapping."""
+    import numpy as np
+
+    import tetrapore as tp
+    from tetrapore import _core
+
+    net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
+    end = tp.imbibition(net, tp.drainage(net)).state_at(0.0)
+    role = tp.BoundaryConditions.from_walls(net).roles()
+    nw0 = np.isin(end, (tp.Phase.NON_WETTING, tp.Phase.TRAPPED_NON_WETTING)) & (role == 0)
+    pe = net.entry_pressure()
+    row = {"spheres": n, "pores": net.n_pores}
+    for method in ("forward", "reverse", "auto"):
+        t = time.perf_counter()
+        out = _core.drainage(
+            net.throat_pores, pe, role, nw0.view(np.uint8), None, 0.0, 1e-9, method
+        )
+        row[f"{method}_s"] = time.perf_counter() - t
+        row[f"{method}_passes"] = int(out["trapping_passes"])
+    return row
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spheres", type=float, nargs="+", default=[1e5])
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--join-trapping", action="store_true")
     args = ap.parse_args()
     print(f"# {platform.node()} {platform.machine()}, python {platform.python_version()}")
     keys = None
     for n in args.spheres:
-        row = one(int(n), args.threads)
+        row = (join_trapping if args.join_trapping else one)(int(n), args.threads)
         if keys is None:
             keys = list(row)
             print("| " + " | ".join(keys) + " |")
