@@ -22,7 +22,8 @@
 // is applied after every event. Nothing depends on pore or throat numbering
 // or on the length unit.
 //
-// Method, O((M + T) log T) for M pores and T throats, no graph search per step:
+// Method of the primary drainage, O((M + T) log T) for M pores and T throats,
+// no graph search per step:
 //  1. invasion percolation without trapping, event by event (a bitmap front
 //     of throat ranks) gives the events and their levels;
 //  2. union-find over the wetting pores in reverse event order tells, for
@@ -32,6 +33,9 @@
 //     the others unchanged);
 //  3. the invasion pressure of an untrapped pore is the running maximum of
 //     the levels of the events, with an untrapped pore, up to its own.
+// With cut-off non-wetting clusters at the start, step 2 is unsound (a
+// trapped pore could reach a cluster): trapping_with_joins (forward_trapping.h)
+// finds it, not shown O(N log N) on large networks.
 // The brute-force tests in tests/test_displacement_bruteforce.py check this
 // against a literal simulation (a graph search after every single event).
 #pragma once

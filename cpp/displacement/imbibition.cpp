@@ -24,10 +24,11 @@ struct Element {
 };
 
 template <class I>
-ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* open, const double* snap,
-                           std::int64_t nt, const std::uint8_t* role, const double* fill,
-                           const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
-                           std::int64_t m, double pc_start, double tie_rtol) {
+ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* open,
+                                  const double* snap, std::int64_t nt, const std::uint8_t* role,
+                                  const double* fill, const std::uint8_t* initial_nw,
+                                  const std::uint8_t* initial_cut, std::int64_t m,
+                                  double pc_start, double tie_rtol) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm);
   for (std::size_t p = 0; p < mm; ++p) {
@@ -152,8 +153,8 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
 // wetting reservoir, pore by pore, each at its own filling threshold (a
 // pore-keyed invasion, Pc falling, so thresholds enter as -Pc). A wetting
 // cluster cut off at the start joins the advancing phase, with its whole
-// cluster, when a pore next to it fills; the non-wetting phase is trapped
-// forwards (the clusters that join make the reverse pass unsound).
+// cluster, when a pore next to it fills; the clusters that join make the
+// plain reverse pass unsound, so trapping_with_joins finds the trapping.
 template <class I>
 ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t* open,
                                      std::int64_t nt, const std::uint8_t* role,

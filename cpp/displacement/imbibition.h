@@ -28,7 +28,8 @@
 // remove pores (filling) and throats (snap-off). Without films the events
 // are those of an invasion: all the front pores of the highest level fill
 // together (a pore-keyed graph, see threshold_graph.h), and trapping is
-// found forwards (forward_trapping.h). Both O((M + T) log(M + T)).
+// found as with joining clusters in drainage (forward_trapping.h: not
+// shown O(N log N) on large networks).
 #pragma once
 #include <cstdint>
 #include <vector>
