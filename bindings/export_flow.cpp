@@ -10,6 +10,7 @@
 #include "checks.h"
 #include "flow/dual_centres.h"
 #include "flow/throat_shares.h"
+#include "network/throat_geometry.h"
 
 namespace nb = nanobind;
 using namespace tetrapore_bindings;
@@ -74,6 +75,32 @@ nb::tuple throat_shares(nb::handle centres, nb::handle radii, nb::handle box,
                         to_numpy(std::move(out.wall_surface), {t}));
 }
 
+nb::tuple corner_films(nb::handle centres, nb::handle radii, nb::handle box, nb::handle facets,
+                       double theta, nb::handle r, int threads) {
+  const char* fn = "corner_films";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints f(fn, "facets", facets, {-1, 3}, "(T, 3)");
+  require_vertices(f, s.n, "facet");
+  const Doubles radius(fn, "r", r, {f.rows()}, "(T,) with T the rows of facets");
+  require_positive(radius, "m, the meniscus radius sigma / Pc");
+  require_contact_angle(fn, "theta", theta);
+  require_threads(fn, threads);
+  const std::size_t t = static_cast<std::size_t>(f.rows());
+  tetrapore::ThroatFilms out;
+  try {
+    nb::gil_scoped_release release;
+    out = tetrapore::throat_corner_films(
+        s.centres.data(), s.radii.data(), b,
+        reinterpret_cast<const std::array<std::int64_t, 3>*>(f.data()), f.rows(), theta,
+        radius.data(), threads);
+  } catch (const std::invalid_argument& e) {
+    fail(fn, e.what());
+  }
+  return nb::make_tuple(to_numpy(std::move(out.area), {t}), to_numpy(std::move(out.factor), {t}));
+}
+
 }  // namespace
 
 void export_flow(nb::module_& m) {
@@ -86,4 +113,8 @@ void export_flow(nb::module_& m) {
         nb::arg("throat_vertices"), nb::arg("threads") = 0,
         "(void_volume m^3, sphere_surface m^2, wall_surface m^2) of each throat's share of its "
         "two pores.");
+  m.def("corner_films", &corner_films, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
+        nb::arg("facets"), nb::arg("theta"), nb::arg("r"), nb::arg("threads") = 0,
+        "(area m^2, factor m^4) of the wetting corner films of each facet at meniscus radius "
+        "r (T,) m: their total area and the sum over corners of area^3 / wetted^2.");
 }

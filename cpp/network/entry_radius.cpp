@@ -297,79 +297,100 @@ struct Eval {
   double valid;           // min over solid pieces of their signed extent: >= 0 when simple
 };
 
-/// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
-/// With `centres`, also the three menisci's centres (NaN for a dry corner).
-Eval evaluate(const Section& s, double r, V* centres = nullptr) {
+/// Meniscus k (between solids k and k+1) at radius r (normalised units):
+/// its centre m, its contact points p on the first solid and q on the second,
+/// and its angle beta (0 and p = q at the corner point for a dry corner).
+struct Meniscus {
+  V m, p, q;
+  double beta;
+  bool dry;
+};
+
+/// d2[i]: squared distance from grain i's centre to a meniscus centre at r,
+/// inv_d2 its reciprocal (0 for lines); r >= the pair's bridging radius.
+Meniscus meniscus(const Section& s, int k, double r, const double* d2, const double* inv_d2) {
   const double delta = r * s.ct, rs = r * s.st;
-  // Only the squared distances d_i^2 from the grain centres to the meniscus
-  // centres are needed (no square root), and their reciprocals once each.
-  double d2[3], inv_d2[3];
+  const int i = k, j = (k + 1) % 3;
+  V m;
+  switch (s.kind[k]) {
+    case kCC: {
+      const double a = (d2[i] - d2[j] + s.D[k] * s.D[k]) * s.inv_2D[k];
+      const double h = std::sqrt(std::max(0.0, d2[i] - a * a));
+      m = s.c[i] + a * s.e[k] + h * perp(s.e[k]);
+      break;
+    }
+    case kCL: {
+      const double dz = s.hgt[k] - delta;
+      const double t = std::sqrt(std::max(0.0, d2[i] - dz * dz));
+      m = s.c[i] - dz * s.n[j] - t * perp(s.n[j]);
+      break;
+    }
+    case kLC: {
+      const double dz = s.hgt[k] - delta;
+      const double t = std::sqrt(std::max(0.0, d2[j] - dz * dz));
+      m = s.c[j] - dz * s.n[i] + t * perp(s.n[i]);
+      break;
+    }
+    default:
+      m = s.xpt[k] + delta * s.v[k];
+  }
+  // Contact points: the intersection of the meniscus circle with the solid
+  // on the corner side (right of centre->meniscus for the first solid, left
+  // for the second); closed forms of the circle-circle intersection.
+  V p, q;
+  if (!s.line[i]) {
+    const V u = m - s.c[i];
+    const double g = s.R[i] * inv_d2[i];
+    p = s.c[i] + (g * (s.R[i] + delta)) * u - (g * rs) * perp(u);
+  } else {
+    p = m - delta * s.n[i] - rs * perp(s.n[i]);
+  }
+  if (!s.line[j]) {
+    const V u = m - s.c[j];
+    const double g = s.R[j] * inv_d2[j];
+    q = s.c[j] + (g * (s.R[j] + delta)) * u + (g * rs) * perp(u);
+  } else {
+    q = m - delta * s.n[j] + rs * perp(s.n[j]);
+  }
+  const V pm = p - m, qm = q - m;
+  double beta = fast_atan2(cross(pm, qm), dot(pm, qm));
+  // A meniscus of nearly pi (a gap just bridged, theta = 0) is positive when
+  // it faces the corner; atan2 alone cannot tell +pi from -pi.
+  if (beta < -0.5 * kPi && cross(pm, s.w[k]) > 0) beta += 2 * kPi;
+  if (beta < 0) {
+    // The meniscus would turn inside out: a dry corner (see the header).
+    p = q = s.has_x[k] ? s.xpt[k] : 0.5 * (p + q);
+    return {m, p, q, 0.0, true};
+  }
+  return {m, p, q, beta, false};
+}
+
+/// Squared distances from the grain centres to meniscus centres at r (see meniscus).
+void centre_distances(const Section& s, double r, double* d2, double* inv_d2) {
+  // Only the squared distances are needed (no square root), and their reciprocals once each.
+  const double delta = r * s.ct;
   for (int i = 0; i < 3; ++i) {
     d2[i] = s.line[i] ? 0 : s.R[i] * s.R[i] + r * r + 2 * s.R[i] * delta;
     inv_d2[i] = s.line[i] ? 0 : 1.0 / d2[i];
   }
+}
+
+/// The NW boundary at meniscus radius r (normalised units), r > 0 and r >= r_min.
+/// With `centres`, also the three menisci's centres (NaN for a dry corner).
+Eval evaluate(const Section& s, double r, V* centres = nullptr) {
+  double d2[3], inv_d2[3];
+  centre_distances(s, r, d2, inv_d2);
   V pc[3], qc[3];  // pc[i]: contact on solid i of meniscus (i, i+1); qc[j]: of (j-1, j)
   double a2 = 0, lnw = 0;
   for (int k = 0; k < 3; ++k) {
-    const int i = k, j = (k + 1) % 3;
-    V m;
-    switch (s.kind[k]) {
-      case kCC: {
-        const double a = (d2[i] - d2[j] + s.D[k] * s.D[k]) * s.inv_2D[k];
-        const double h = std::sqrt(std::max(0.0, d2[i] - a * a));
-        m = s.c[i] + a * s.e[k] + h * perp(s.e[k]);
-        break;
-      }
-      case kCL: {
-        const double dz = s.hgt[k] - delta;
-        const double t = std::sqrt(std::max(0.0, d2[i] - dz * dz));
-        m = s.c[i] - dz * s.n[j] - t * perp(s.n[j]);
-        break;
-      }
-      case kLC: {
-        const double dz = s.hgt[k] - delta;
-        const double t = std::sqrt(std::max(0.0, d2[j] - dz * dz));
-        m = s.c[j] - dz * s.n[i] + t * perp(s.n[i]);
-        break;
-      }
-      default:
-        m = s.xpt[k] + delta * s.v[k];
+    const Meniscus men = meniscus(s, k, r, d2, inv_d2);
+    if (centres) centres[k] = men.dry ? V{std::numeric_limits<double>::quiet_NaN(), 0.0} : men.m;
+    if (!men.dry) {
+      a2 += r * r * men.beta + cross(men.m, (men.q - men.m) - (men.p - men.m));
+      lnw += r * men.beta;
     }
-    // Contact points: the intersection of the meniscus circle with the solid
-    // on the corner side (right of centre->meniscus for the first solid, left
-    // for the second); closed forms of the circle-circle intersection.
-    V p, q;
-    if (!s.line[i]) {
-      const V u = m - s.c[i];
-      const double g = s.R[i] * inv_d2[i];
-      p = s.c[i] + (g * (s.R[i] + delta)) * u - (g * rs) * perp(u);
-    } else {
-      p = m - delta * s.n[i] - rs * perp(s.n[i]);
-    }
-    if (!s.line[j]) {
-      const V u = m - s.c[j];
-      const double g = s.R[j] * inv_d2[j];
-      q = s.c[j] + (g * (s.R[j] + delta)) * u + (g * rs) * perp(u);
-    } else {
-      q = m - delta * s.n[j] + rs * perp(s.n[j]);
-    }
-    const V pm = p - m, qm = q - m;
-    double beta = fast_atan2(cross(pm, qm), dot(pm, qm));
-    // A meniscus of nearly pi (a gap just bridged, theta = 0) is positive when
-    // it faces the corner; atan2 alone cannot tell +pi from -pi.
-    if (beta < -0.5 * kPi && cross(pm, s.w[k]) > 0) beta += 2 * kPi;
-    if (centres) centres[k] = m;
-    if (beta < 0) {
-      // The meniscus would turn inside out: a dry corner (see the header).
-      p = q = s.has_x[k] ? s.xpt[k] : 0.5 * (p + q);
-      beta = 0;
-      if (centres) centres[k] = {std::numeric_limits<double>::quiet_NaN(), 0.0};
-    } else {
-      a2 += r * r * beta + cross(m, qm - pm);
-      lnw += r * beta;
-    }
-    pc[i] = p;
-    qc[j] = q;
+    pc[k] = men.p;
+    qc[(k + 1) % 3] = men.q;
   }
   double lns = 0, valid = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
@@ -956,6 +977,43 @@ inline double balance(const Section& s, const Eval& ev, double r) {
   return ev.area - r * (ev.lnw + ev.lns * s.ct);
 }
 
+/// Where the wetting corner of pair k meets each of its two solids on the
+/// corner side: their common point when they touch or overlap, else the
+/// ends of the gap along the polygon edge of the pair (normalised units).
+void corner_anchors(const Section& s, int k, V* xi, V* xj) {
+  const int i = k, j = (k + 1) % 3;
+  if (s.has_x[k] || s.kind[k] == kLL) {
+    *xi = *xj = s.xpt[k];
+    return;
+  }
+  switch (s.kind[k]) {
+    case kCC:
+      *xi = s.c[i] + s.R[i] * s.e[k];
+      *xj = s.c[j] - s.R[j] * s.e[k];
+      break;
+    case kCL:
+      *xi = s.c[i] - s.R[i] * s.n[j];
+      *xj = s.c[i] - s.hgt[k] * s.n[j];
+      break;
+    default:  // kLC
+      *xi = s.c[j] - s.hgt[k] * s.n[i];
+      *xj = s.c[j] - s.R[j] * s.n[i];
+  }
+}
+
+/// Twice the Green's integral along solid i from a to b, the void on the
+/// left (clockwise about a circle's centre); adds the length to *length.
+double solid_piece(const Section& s, int i, V a, V b, double* length) {
+  if (s.line[i]) {
+    *length += norm(b - a);
+    return cross(a, b);
+  }
+  const V ar = a - s.c[i], br = b - s.c[i];
+  const double phi = fast_atan2(cross(ar, br), dot(ar, br));
+  *length += s.R[i] * std::fabs(phi);
+  return s.R[i] * s.R[i] * phi + cross(s.c[i], b - a);
+}
+
 }  // namespace
 
 ThroatSection orient_counter_clockwise(const ThroatSection& section) {
@@ -1168,3 +1226,36 @@ double snap_off_radius(const ThroatSection& section, double theta) {
 
 }  // namespace tetrapore
 
+
+namespace tetrapore {
+
+CornerFilms corner_films(const ThroatSection& section, double theta, double r) {
+  const Section s = prepare(section, theta);
+  CornerFilms out{};
+  if (!(r > 0) || !std::isfinite(r))
+    fail("the meniscus radius r must be finite and > 0 (m), got " +
+         std::to_string(r));
+  const double L = s.scale, rn = r / L;
+  double d2[3], inv_d2[3];
+  centre_distances(s, rn, d2, inv_d2);
+  for (int k = 0; k < 3; ++k) {
+    // A gap that a meniscus of radius r cannot bridge holds no corner.
+    if (pair_r_min_metres(section, k, s.ct, s.st) > r) continue;
+    const Meniscus men = meniscus(s, k, rn, d2, inv_d2);
+    if (men.dry) continue;
+    // The corner's boundary, the corner on the left: the meniscus from q
+    // back to p, solid i to the corner, across a gap, solid j back to q.
+    V xi, xj;
+    corner_anchors(s, k, &xi, &xj);
+    double wetted = 0;
+    double a2 = -(rn * rn * men.beta + cross(men.m, men.q - men.p));
+    a2 += solid_piece(s, k, men.p, xi, &wetted);
+    a2 += cross(xi, xj);
+    a2 += solid_piece(s, (k + 1) % 3, xj, men.q, &wetted);
+    out.area[k] = std::max(0.0, 0.5 * a2) * L * L;
+    out.wetted[k] = wetted * L;
+  }
+  return out;
+}
+
+}  // namespace tetrapore

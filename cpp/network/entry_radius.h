@@ -127,5 +127,22 @@ ThroatSection orient_counter_clockwise(const ThroatSection& section);
 /// 0.10102 R, Pc R / sigma = 9.899.
 double snap_off_radius(const ThroatSection& section, double theta);
 
+/// The wetting phase left in the corners of a drained section (m^2, m).
+struct CornerFilms {
+  double area[3];    // wetting area of corner k, between solids k and k+1 (m^2)
+  double wetted[3];  // length of solid it wets in the section (m)
+};
+
+/// Corner films of `section` at meniscus radius r (m; Pc = sigma / r): the
+/// wetting area of each corner behind the arc of radius r meeting both solids
+/// at `theta`, bounded by the solids and, across a gap, by the polygon edge.
+/// A corner is empty where the pair's gap is too wide for a meniscus of
+/// radius r (r < the pair's r_min) or the corner stays dry. Valid while the
+/// menisci do not meet (r up to the snap-off radius, or the inscribed radius
+/// where the section has none); with a non-wetting domain of area A_n(r), the
+/// three corners and A_n add up to the void area. Throws std::invalid_argument
+/// like entry_radius, and for r not finite and > 0.
+CornerFilms corner_films(const ThroatSection& section, double theta, double r);
+
 }  // namespace tetrapore
 

@@ -130,5 +130,25 @@ std::vector<double> throat_snap_off(const double* centres, const double* radii, 
   return r;
 }
 
-}  // namespace tetrapore
+ThroatFilms throat_corner_films(const double* centres, const double* radii, const Box& box,
+                                const std::array<std::int64_t, 3>* facets, std::int64_t t,
+                                double theta, const double* r, int threads) {
+  ThroatFilms out;
+  out.area.assign(static_cast<std::size_t>(t), 0.0);
+  out.factor.assign(static_cast<std::size_t>(t), 0.0);
+  parallel_for(t, threads, [&](std::int64_t begin, std::int64_t end) {
+    ThroatSection section;
+    for (std::int64_t k = begin; k < end; ++k) {
+      if (!throat_section(facets[k], centres, radii, box, section)) continue;
+      const CornerFilms c = corner_films(section, theta, r[k]);
+      for (int q = 0; q < 3; ++q) {
+        out.area[k] += c.area[q];
+        if (c.wetted[q] > 0) out.factor[k] += c.area[q] * c.area[q] * c.area[q] /
+                                              (c.wetted[q] * c.wetted[q]);
+      }
+    }
+  });
+  return out;
+}
 
+}  // namespace tetrapore

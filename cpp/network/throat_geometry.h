@@ -41,5 +41,18 @@ std::vector<double> throat_snap_off(const double* centres, const double* radii, 
                                     const std::array<std::int64_t, 3>* facets, std::int64_t t,
                                     double theta, int threads);
 
+struct ThroatFilms {
+  std::vector<double> area;    // (T) wetting area of the corners, m^2
+  std::vector<double> factor;  // (T) sum over corners of area^3 / wetted^2, m^4
+};
+
+/// Corner films (see corner_films) of every facet at its own meniscus radius
+/// r[k] (m, finite, > 0), in parallel with results independent of the thread
+/// count. `factor` is what the corner conductances need: a corner of area A
+/// wetting a length P of solid has hydraulic radius A / P. theta in radians.
+ThroatFilms throat_corner_films(const double* centres, const double* radii, const Box& box,
+                                const std::array<std::int64_t, 3>* facets, std::int64_t t,
+                                double theta, const double* r, int threads);
+
 }  // namespace tetrapore
 
