@@ -8,7 +8,8 @@ The pipeline, one subpackage a step:
 - `tetrapore.displacement`: quasi-static primary drainage with trapping;
 - `tetrapore.results`: figures and ParaView files;
 - `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask);
-- `tetrapore.flow`: single-phase flow, throat conductances and permeability.
+- `tetrapore.flow`: single-phase flow, throat conductances, permeability and
+  the relative permeabilities of the two phases.
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -27,7 +28,13 @@ from tetrapore.displacement import (
     imbibition,
 )
 from tetrapore.ensembles import EnsembleResult, ensemble
-from tetrapore.flow import PermeabilityResult, permeability, throat_conductances
+from tetrapore.flow import (
+    PermeabilityResult,
+    RelativePermeabilityResult,
+    permeability,
+    relative_permeability,
+    throat_conductances,
+)
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -59,6 +66,7 @@ __all__ = [
     "PermeabilityResult",
     "Phase",
     "PoreNetwork",
+    "RelativePermeabilityResult",
     "TrappedClusters",
     "UnreachablePorosityError",
     "__version__",
@@ -72,6 +80,7 @@ __all__ = [
     "imbibition",
     "permeability",
     "read_packing",
+    "relative_permeability",
     "simple_cubic_packing",
     "throat_conductances",
 ]

@@ -224,13 +224,8 @@ def permeability(
             f"{network.n_throats}: pass the conductances of this network"
         )
     inlet, outlet = network.touches(f"{axis}min"), network.touches(f"{axis}max")
-    fixed = np.full(network.n_pores, np.nan)
-    fixed[inlet], fixed[outlet] = dp, 0.0
-    g = conductances.conductance
-    tp = network.throat_pores
-    matrix, b, free = pressure_system(network.n_pores, tp, g, fixed)
-    pressure, flux, q_in, q_out, balance, info = _solve(
-        matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol
+    pressure, flux, q_in, q_out, balance, info = wall_flow(
+        network.throat_pores, conductances.conductance, inlet, outlet, dp, solver, tol
     )
     box = np.asarray(network.box)
     span = box[1] - box[0]
@@ -257,13 +252,45 @@ def permeability(
     )
 
 
-def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol):
+def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
+    """Steady flow through conductances g between pores at delta_p (inlet) and 0 (outlet).
+
+    Parameters
+    ----------
+    tp : (T, 2) int64
+        Throat pores.
+    g : (T,) float64
+        Conductances (m^3 / (Pa s)), >= 0.
+    inlet, outlet : (M,) bool
+        Pores at delta_p and at 0 Pa.
+    delta_p : float
+        Pa.
+    solver, tol
+        As in `permeability`.
+    roundoff : bool
+        Accept a mass balance at the round-off limit of the fluxes when it is
+        above tol (see `_solve`), rather than raising.
+
+    Returns
+    -------
+    pressure (M,) Pa, flux (T,) m^3/s, q_in, q_out (m^3/s), balance, SolverInfo
+    """
+    fixed = np.full(len(inlet), np.nan)
+    fixed[inlet], fixed[outlet] = delta_p, 0.0
+    matrix, b, free = pressure_system(len(inlet), tp, g, fixed)
+    return _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+
+
+def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff=False):
     """Pressures and fluxes with every free pore balanced to tol |Q|.
 
     A residual relative to ||b|| is not enough: b holds the large flows into
     the pores next to the inlet, which nearly cancel, so ||b|| can exceed Q
     by orders of magnitude. The solution is refined by solving for its
     correction from its residual (iterative refinement) until the balance holds.
+    Each flux g (p_i - p_j) carries a round-off of about eps g max|p|; with
+    `roundoff`, a balance within 64 times that of the flow is accepted too
+    (a phase of small Q next to large conductances at the inlet pressure).
     """
     solve = prepare_solver(matrix, solver)
     x, iterations = solve(b, tol)
@@ -276,7 +303,7 @@ def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol):
         q_in, q_out = float(-into[inlet].sum()), float(into[outlet].sum())
         worst = float(np.abs(into[free]).max()) if len(free) else 0.0
         balance = worst / abs(q_in) if q_in else 0.0
-        if balance <= tol:
+        if balance <= tol or (roundoff and balance <= _roundoff(g, pressure, tp, q_in)):
             break
         dx, more = solve(b - matrix @ x, _CORRECTION_RTOL)
         x, iterations = x + dx, iterations + more
@@ -292,6 +319,13 @@ def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol):
 
 _REFINEMENTS = 4
 _CORRECTION_RTOL = 1e-6
+
+
+def _roundoff(g, pressure, tp, q) -> float:
+    """64 eps max |g p| over the throats, relative to |q|: the round-off floor of the balance."""
+    p = np.nan_to_num(np.abs(pressure), nan=0.0)
+    worst = float((g * np.maximum(p[tp[:, 0]], p[tp[:, 1]])).max()) if len(g) else 0.0
+    return 64.0 * np.finfo(float).eps * worst / abs(q) if q else 0.0
 
 
 def _net_inflow(n: int, throat_pores: np.ndarray, flux: np.ndarray) -> np.ndarray:
