@@ -94,9 +94,10 @@ class FilmGeometry:
         self.threads = check_threads(threads)
         if conductances is None:
             conductances = throat_conductances(network, threads=self.threads)
-        elif not isinstance(conductances, Conductances) or len(
-            conductances.conductance
-        ) != network.n_throats:
+        elif (
+            not isinstance(conductances, Conductances)
+            or len(conductances.conductance) != network.n_throats
+        ):
             raise ValueError(
                 "conductances must be the Conductances of this network "
                 "(tetrapore.throat_conductances(network))"
