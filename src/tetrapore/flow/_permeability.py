@@ -252,7 +252,7 @@ def permeability(
     )
 
 
-def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
+def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, max_iterations=500):
     """Steady flow through conductances g between pores at delta_p (inlet) and 0 (outlet).
 
     Parameters
@@ -270,6 +270,8 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
     roundoff : bool
         Accept a mass balance at the round-off limit of the fluxes when it is
         above tol (see `_solve`), rather than raising.
+    max_iterations : int
+        Of each multigrid solve (`prepare_solver`).
 
     Returns
     -------
@@ -278,10 +280,11 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
     fixed = np.full(len(inlet), np.nan)
     fixed[inlet], fixed[outlet] = delta_p, 0.0
     matrix, b, free = pressure_system(len(inlet), tp, g, fixed)
-    return _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+    solve = prepare_solver(matrix, solver, max_iterations=max_iterations)
+    return _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
 
 
-def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff=False):
+def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff):
     """Pressures and fluxes with every free pore balanced to tol |Q|.
 
     A residual relative to ||b|| is not enough: b holds the large flows into
@@ -291,8 +294,8 @@ def _solve(matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff=F
     Each flux g (p_i - p_j) carries a round-off of about eps g max|p|; with
     `roundoff`, a balance within 64 times that of the flow is accepted too
     (a phase of small Q next to large conductances at the inlet pressure).
+    `solve`: the prepared solver of the matrix (`prepare_solver`).
     """
-    solve = prepare_solver(matrix, solver)
     x, iterations = solve(b, tol)
     for _ in range(_REFINEMENTS + 1):
         pressure = fixed.copy()

@@ -172,7 +172,7 @@ def relative_permeability(
     max_points: int = MAX_POINTS,
     delta_p: float = 1.0,
     conductances=None,
-    solver: str = "amg",
+    solver: str = "auto",
     tol: float = 1e-8,
     threads: int = 0,
 ) -> RelativePermeabilityResult:
@@ -206,8 +206,10 @@ def relative_permeability(
         Pressure drop (Pa) of the flow rates, > 0.
     conductances : Conductances, optional
         Single-phase conductances of the network (`throat_conductances`).
-    solver : {"amg", "direct", "cg"}
-        See `permeability`.
+    solver : {"auto", "amg", "direct", "cg"}
+        See `permeability`; "auto" (the default) starts each phase with
+        multigrid and moves it to the direct solver once multigrid needs more
+        than `AUTO_AMG_ITERATIONS` iterations (film-dominated systems).
     tol : float
         Mass balance of every pore relative to the phase's flow (above the
         round-off of its fluxes, which bounds it for small flows).
@@ -242,8 +244,10 @@ def relative_permeability(
     mu_nw = positive_number(mu_nw, "mu_nw (Pa s)")
     delta_p = positive_number(delta_p, "delta_p (Pa)")
     tol = _tol(tol)
-    if solver not in SOLVERS:
-        raise ValueError(f"solver={solver!r} is not known: use one of {', '.join(SOLVERS)}")
+    if solver not in ("auto", *SOLVERS):
+        raise ValueError(
+            f"solver={solver!r} is not known: use 'auto' or one of {', '.join(SOLVERS)}"
+        )
     threads = check_threads(threads)
     if conductances is None:
         conductances = throat_conductances(network, threads=threads)
@@ -253,11 +257,14 @@ def relative_permeability(
     tp = network.throat_pores
     t1 = time.perf_counter()
 
-    def flow(g):
-        return _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol)
+    wetting, non_wetting = _Solver(solver), _Solver(solver)
+
+    def flow(g, phase):
+        return _phase_flow(tp, g, inlet, outlet, delta_p, phase, tol)
 
     taking_part = first.state_at(branches[0].pcs[0]) != Phase.EXCLUDED
-    q_ref, _ = flow(np.where(taking_part[tp[:, 0]] & taking_part[tp[:, 1]], geometry.bulk, 0.0))
+    single = np.where(taking_part[tp[:, 0]] & taking_part[tp[:, 1]], geometry.bulk, 0.0)
+    q_ref, _ = flow(single, _Solver(solver))
     if not q_ref > 0:
         raise ValueError(
             f"no path of pores joins the {axis}min and {axis}max walls: the network has no "
@@ -273,8 +280,8 @@ def relative_permeability(
                 geometry, state, pc, cut=br.result.cut_at(pc), pc_max=br.pc_max, fixed=fixed
             )
             s1 = time.perf_counter()
-            q_w, it_w = flow(g.wetting)
-            q_nw, it_nw = flow(g.non_wetting)
+            q_w, it_w = flow(g.wetting, wetting)
+            q_nw, it_nw = flow(g.non_wetting, non_wetting)
             solves += time.perf_counter() - s1
             films += s1 - s0
             rows.append((b, pc, _saturation(br.result, state), q_w, q_nw, it_w, it_nw, g.capped))
@@ -302,6 +309,44 @@ def relative_permeability(
     )
 
 
+#: "auto": multigrid iterations after which a phase's system goes to the direct solver.
+AUTO_AMG_ITERATIONS = 150
+
+
+class _Solver:
+    """The linear solver of one phase along a curve.
+
+    "auto" starts with multigrid and, once a system defeats it (more than
+    `AUTO_AMG_ITERATIONS`), uses SuperLU for that phase from then on: as the
+    wetting phase retreats into films between trapped clusters, its
+    conductances spread over 15 to 20 orders and its graph thins towards a
+    tree, where multigrid stalls and the direct solver's fill-in is small
+    (benchmarks/results/flow.md).
+    """
+
+    def __init__(self, solver: str):
+        self.auto = solver == "auto"
+        self.solver = "amg" if self.auto else solver
+
+    def wall_flow(self, tp, g, inlet, outlet, delta_p, tol):
+        if self.auto and self.solver == "amg":
+            try:
+                return wall_flow(
+                    tp,
+                    g,
+                    inlet,
+                    outlet,
+                    delta_p,
+                    "amg",
+                    tol,
+                    roundoff=True,
+                    max_iterations=AUTO_AMG_ITERATIONS,
+                )
+            except RuntimeError:
+                self.solver = "direct"
+        return wall_flow(tp, g, inlet, outlet, delta_p, self.solver, tol, roundoff=True)
+
+
 def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
     """(Q in m^3/s for unit viscosity, iterations) of one phase's conductances g.
 
@@ -323,7 +368,9 @@ def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
     if not keep.any():
         return 0.0, 0
     g = np.where(keep, g, 0.0)
-    _, _, q_in, _, _, info = wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, roundoff=True)
+    if isinstance(solver, str):
+        solver = _Solver(solver)
+    _, _, q_in, _, _, info = solver.wall_flow(tp, g, inlet, outlet, delta_p, tol)
     return q_in, info.iterations
 
 
