@@ -9,14 +9,17 @@ from tetrapore.network.network import (
     PoreNetwork,
     wall_bit,
 )
+from tetrapore.network.openpnm import OpenPNMNetwork, from_openpnm
 
 __all__ = [
     "FORMAT_VERSION",
     "SIGMA_WATER_AIR",
     "WALLS",
     "NetworkFileError",
+    "OpenPNMNetwork",
     "PoreNetwork",
     "ThroatEntry",
     "entry_radius",
+    "from_openpnm",
     "wall_bit",
 ]
