@@ -9,6 +9,10 @@ to benchmarks/results/flow.md. The direct and Jacobi-CG solvers run only up to S
 spheres.
 
     .venv/bin/python benchmarks/bench_flow.py [--sizes 10000 100000] [--solvers amg cg direct]
+
+With ``--relperm K``: instead, the relative-permeability curve of a primary
+drainage along z (K points at most) on each size's network, written into the
+"Relative permeability" section of flow.md (the rest of the file is kept).
 """
 
 from __future__ import annotations
@@ -65,19 +69,106 @@ def one(n: int, solvers: list[str], threads: int, length: str) -> dict:
     return row
 
 
+def relperm(n: int, points: int, threads: int, length: str) -> dict:
+    import tetrapore as tp
+    from bench_network import dense_packing
+
+    net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
+    t = time.perf_counter()
+    d = tp.drainage(net)
+    drain_s = time.perf_counter() - t
+    cond = tp.throat_conductances(net, length=length, threads=threads)
+    t = time.perf_counter()
+    r = tp.relative_permeability(net, d, max_points=points, conductances=cond, threads=threads)
+    return {
+        "spheres": net.packing.n,
+        "pores": net.n_pores,
+        "throats": net.n_throats,
+        "drainage_s": drain_s,
+        "curve_s": time.perf_counter() - t,
+        "timings": r.timings,
+        "breakthrough_pc": d.breakthrough_pc,
+        "k": r.k,
+        "points": [
+            [
+                float(r.pc[i]),
+                float(r.sw[i]),
+                float(r.kr_w[i]),
+                float(r.kr_nw[i]),
+                int(r.iterations[i, 0]),
+                int(r.iterations[i, 1]),
+                float(r.seconds[i]),
+            ]
+            for i in range(len(r.pc))
+        ],
+        "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+    }
+
+
+def relperm_section(rows: list, args) -> list[str]:
+    cpu = platform.processor() or platform.machine()
+    lines = [
+        f"## Relative permeability curve ({args.length} throat lengths)",
+        "",
+        f"Machine: {cpu}, {len(os.sched_getaffinity(0))} cores shared with other jobs (not "
+        f"quiet), Python {platform.python_version()}. Threads: {args.threads}.",
+        f"Command: `.venv/bin/python benchmarks/bench_flow.py --sizes "
+        f"{' '.join(map(str, args.sizes))} --relperm {args.relperm} --length {args.length}`",
+        "",
+        "A primary drainage (continuous) along z, then `relative_permeability` at most K of "
+        "its points spread evenly in Sw, solver 'auto', tol 1e-8. Per point: the state, the "
+        "corner films, the wetting and the non-wetting solve (iterations: multigrid; 0 = "
+        "SuperLU or nothing to solve).",
+        "",
+    ]
+    for r in rows:
+        tm = r["timings"]
+        lines += [
+            f"### {r['spheres']} spheres, {r['pores']} pores, {r['throats']} throats",
+            "",
+            f"Drainage {r['drainage_s']:.2f} s; curve {r['curve_s']:.1f} s (geometry "
+            f"{tm['geometry']:.2f} s, films {tm['films']:.2f} s, solves {tm['solves']:.1f} s); "
+            f"k = {r['k']:.6g} m^2; breakthrough {r['breakthrough_pc']:.6g} Pa; peak "
+            f"{r['peak_mib']:.0f} MiB.",
+            "",
+            "| Pc (Pa) | Sw | kr_w | kr_nw | it. w | it. nw | s |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {pc:.6g} | {sw:.4f} | {kw:.4g} | {kn:.4g} | {iw} | {inw} | {s:.2f} |"
+            for pc, sw, kw, kn, iw, inw, s in r["points"]
+        ]
+        lines.append("")
+    return lines
+
+
+def write_section(path: Path, lines: list[str]) -> None:
+    """Replace (or add) the section that `lines` starts with, keeping the rest of the file."""
+    old = path.read_text().splitlines() if path.exists() else []
+    head = lines[0].split(" (")[0]
+    start = next((i for i, s in enumerate(old) if s.startswith(head)), len(old))
+    end = next((i for i in range(start + 1, len(old)) if old[i].startswith("## ")), len(old))
+    path.write_text("\n".join([*old[:start], *lines, *old[end:]]).rstrip() + "\n")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000])
     ap.add_argument("--solvers", nargs="+", default=["amg", "cg", "direct"])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--length", choices=["dual", "centroid"], default="dual")
+    ap.add_argument("--relperm", type=int, metavar="K", help="kr curve of K points instead")
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "flow.md"))
     args = ap.parse_args()
     if args.one:
-        print(json.dumps(one(args.one, args.solvers, args.threads, args.length)))
+        if args.relperm:
+            print(json.dumps(relperm(args.one, args.relperm, args.threads, args.length)))
+        else:
+            print(json.dumps(one(args.one, args.solvers, args.threads, args.length)))
         return
     rows = []
+    mode = ["--relperm", str(args.relperm)] if args.relperm else ["--solvers", *args.solvers]
     for n in args.sizes:
         res = subprocess.run(
             [
@@ -89,8 +180,7 @@ def main() -> None:
                 str(args.threads),
                 "--length",
                 args.length,
-                "--solvers",
-                *args.solvers,
+                *mode,
             ],
             capture_output=True,
             text=True,
@@ -98,6 +188,10 @@ def main() -> None:
         )
         rows.append(json.loads(res.stdout.strip().splitlines()[-1]))
         print(rows[-1], flush=True)
+    if args.relperm:
+        write_section(Path(args.out), relperm_section(rows, args))
+        print(f"written to {args.out}")
+        return
     cpu = platform.processor() or platform.machine()
     lines = [
         f"# Flow benchmark: permeability along z, {args.length} throat lengths",

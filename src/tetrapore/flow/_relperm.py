@@ -55,7 +55,10 @@ class RelativePermeabilityResult:
     delta_p : float
         Pressure drop (Pa).
     iterations : (K, 2) int64
-        Solver iterations of the wetting and the non-wetting solve of each point.
+        Multigrid iterations of the wetting and the non-wetting solve of each
+        point (0: solved by SuperLU, or nothing to solve).
+    seconds : (K,) float64
+        Wall time of each point (state, films, both solves).
     capped : (K,) int64
         Throats whose film conductance was capped (`PhaseConductances.capped`).
     timings : dict
@@ -77,6 +80,7 @@ class RelativePermeabilityResult:
     mu_nw: float
     delta_p: float
     iterations: np.ndarray
+    seconds: np.ndarray
     capped: np.ndarray
     timings: dict = field(default_factory=dict)
 
@@ -282,10 +286,12 @@ def relative_permeability(
             s1 = time.perf_counter()
             q_w, it_w = flow(g.wetting, wetting)
             q_nw, it_nw = flow(g.non_wetting, non_wetting)
-            solves += time.perf_counter() - s1
+            s2 = time.perf_counter()
+            solves += s2 - s1
             films += s1 - s0
-            rows.append((b, pc, _saturation(br.result, state), q_w, q_nw, it_w, it_nw, g.capped))
-    data = np.array(rows, dtype=float).reshape(-1, 8)
+            sw = _saturation(br.result, state)
+            rows.append((b, pc, sw, q_w, q_nw, it_w, it_nw, g.capped, s2 - s0))
+    data = np.array(rows, dtype=float).reshape(-1, 9)
     box = np.asarray(network.box)
     span = box[1] - box[0]
     area = float(np.prod(np.delete(span, a)))
@@ -304,6 +310,7 @@ def relative_permeability(
         mu_nw=mu_nw,
         delta_p=delta_p,
         iterations=_frozen(data[:, 5:7].astype(np.int64)),
+        seconds=_frozen(data[:, 8]),
         capped=_frozen(data[:, 7].astype(np.int64)),
         timings={"geometry": t1 - t0, "films": films, "solves": solves},
     )
