@@ -35,9 +35,25 @@ def test_all_axes(packing_file, capsys):
 
 @pytest.mark.parametrize(
     "args, message",
-    [(["--mu", "0"], "--mu must be > 0"), (["--delta-p", "0"], "--delta-p must be nonzero")],
+    [
+        (["--mu", "0"], "--mu must be > 0"),
+        (["--delta-p", "0"], "--delta-p must be nonzero"),
+        (["--relperm", "kr.csv", "--axis", "all"], "--relperm needs one flow axis"),
+        (["--relperm", "/no/such/folder/kr.csv"], "folder of --relperm"),
+        (["--relperm", "kr.csv", "--points", "1"], "--points must be an integer >= 2"),
+    ],
 )
 def test_bad_values_are_one_line_errors(packing_file, capsys, args, message):
     assert main(["flow", str(packing_file), *args]) == 1
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_relperm_curve_is_written(packing_file, tmp_path, capsys):
+    out = tmp_path / "kr.csv"
+    assert main(["flow", str(packing_file), "--relperm", str(out), "--points", "6"]) == 0
+    assert "relative permeability along z" in capsys.readouterr().out
+    rows = out.read_text().splitlines()
+    assert rows[0] == "branch,direction,pc_pa,sw,kr_w,kr_nw" and 3 <= len(rows) <= 7
+    first = rows[1].split(",")
+    assert float(first[3]) == 1.0 and float(first[4]) == pytest.approx(1.0, abs=1e-9)

@@ -107,6 +107,7 @@ _RANGES = {
     "workers": ("--workers", lambda v: v >= 1, "must be an integer >= 1"),
     "runs": ("--runs", lambda v: v >= 1, "must be an integer >= 1"),
     "steps": ("--steps", lambda v: v >= 1, "must be an integer >= 1"),
+    "points": ("--points", lambda v: v >= 2, "must be an integer >= 2"),
     "mu": ("--mu", lambda v: v > 0, "must be > 0 (Pa s)"),
     "delta_p": ("--delta-p", lambda v: v != 0, "must be nonzero (Pa)"),
 }

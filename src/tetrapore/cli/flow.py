@@ -1,4 +1,5 @@
-"""`tetrapore flow PACKING`: single-phase permeability of a packing's network."""
+"""`tetrapore flow PACKING`: permeability of a packing's network, and with --relperm the
+relative permeabilities along a primary drainage."""
 
 from __future__ import annotations
 
@@ -31,13 +32,33 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--vtk", metavar="STEM", help="write ParaView files STEM_pores.vtu ... with the pressures"
     )
+    p.add_argument(
+        "--relperm",
+        metavar="FILE.csv",
+        help="also drain the network along AXIS (non-wetting phase from its high wall, open "
+        "sides, theta 0) and write kr_w and kr_nw against Sw to FILE.csv",
+    )
+    p.add_argument("--sigma", type=number, default=0.0728, help="for --relperm: N/m (0.0728)")
+    p.add_argument(
+        "--points", type=integer, default=40, help="for --relperm: points of the curve (40)"
+    )
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    from pathlib import Path
+
     import tetrapore as tp
+    from tetrapore._files import writable_folder
     from tetrapore.budget import check_spheres
 
+    if args.relperm:
+        if args.axis == "all":
+            raise ValueError("--relperm needs one flow axis: give --axis x, y or z")
+        out = Path(args.relperm)
+        if out.is_dir():
+            raise IsADirectoryError(f"--relperm {out} is a folder: give a file name, e.g. kr.csv")
+        writable_folder(out.parent, "folder of --relperm")
     packing = tp.read_packing(args.packing)
     check_spheres(packing.n)
     net = tp.PoreNetwork.from_packing(packing, threads=args.threads)
@@ -54,4 +75,18 @@ def run(args) -> int:
             stem = args.vtk if len(axes) == 1 else f"{args.vtk}_{axis}"
             paths = res.write_vtk(stem)
             print(f"  ParaView files: {paths['multiblock']}")
+    if args.relperm:
+        drained = tp.drainage(net, args.sigma, axis=args.axis)
+        kr = tp.relative_permeability(
+            net,
+            drained,
+            mu_w=args.mu,
+            max_points=args.points,
+            conductances=cond,
+            solver="auto" if args.solver == "amg" else args.solver,
+            threads=args.threads,
+        )
+        kr.to_csv(args.relperm)
+        print(kr.summary())
+        print(f"  curve written to {args.relperm}")
     return 0

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tetrapore._files import atomic_path
 from tetrapore._validation import check_threads, positive_number
 from tetrapore.displacement.curves import write_curve_csv
 from tetrapore.displacement.phases import WETTING_PHASES, Phase
@@ -102,18 +103,20 @@ class RelativePermeabilityResult:
         return out[0], out[1]
 
     def to_csv(self, path) -> None:
-        """Write the points: columns branch, direction, pc_pa, sw, kr_w, kr_nw."""
-        write_curve_csv(
-            path,
-            {
-                "branch": self.branch,
-                "direction": [self.directions[b] for b in self.branch],
-                "pc_pa": self.pc,
-                "sw": self.sw,
-                "kr_w": self.kr_w,
-                "kr_nw": self.kr_nw,
-            },
-        )
+        """Write the points: columns branch, direction, pc_pa, sw, kr_w, kr_nw.
+
+        Under a temporary name renamed when complete: a failure leaves `path` as it was.
+        """
+        columns = {
+            "branch": self.branch,
+            "direction": [self.directions[b] for b in self.branch],
+            "pc_pa": self.pc,
+            "sw": self.sw,
+            "kr_w": self.kr_w,
+            "kr_nw": self.kr_nw,
+        }
+        with atomic_path(path) as tmp:
+            write_curve_csv(tmp, columns)
 
     def plot(self, ax=None, *, log: bool = False):
         """kr_w and kr_nw against Sw, one pair of lines a branch; returns the Axes."""
