@@ -283,17 +283,10 @@ def test_bad_arguments_are_named(net, drained, packing):
         tp.relative_permeability(net, loops, [100.0])
 
 
-def test_solvers_agree_and_a_stalled_multigrid_is_named(net, drained, kr):
+def test_solvers_agree(net, drained, kr):
     pcs = kr.pc[::8]
-    direct = tp.relative_permeability(net, drained, pcs, solver="direct")
-    pick = np.isin(kr.pc, pcs)
-    np.testing.assert_allclose(direct.kr_w, kr.kr_w[pick], rtol=1e-7)
-    np.testing.assert_allclose(direct.kr_nw, kr.kr_nw[pick], rtol=1e-7, atol=1e-12)
-    from tetrapore.flow._linear import NotConverged, prepare_solver
-
-    g = FilmGeometry(net, drained.sigma, drained.theta).bulk
-    fixed = np.full(net.n_pores, np.nan)
-    fixed[net.touches("zmin")], fixed[net.touches("zmax")] = 1.0, 0.0
-    a, b, _ = tp.flow.pressure_system(net.n_pores, net.throat_pores, g, fixed)
-    with pytest.raises(NotConverged, match="after 1 iterations"):
-        prepare_solver(a, "amg", max_iterations=1)(b, 1e-12)
+    for solver in ("direct", "amg"):
+        other = tp.relative_permeability(net, drained, pcs, solver=solver)
+        pick = np.isin(kr.pc, pcs)
+        np.testing.assert_allclose(other.kr_w, kr.kr_w[pick], rtol=1e-7)
+        np.testing.assert_allclose(other.kr_nw, kr.kr_nw[pick], rtol=1e-7, atol=1e-12)

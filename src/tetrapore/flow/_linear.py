@@ -141,24 +141,18 @@ def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
     return x, check_residual(a, b, x, solver, iterations, rtol)
 
 
-def prepare_solver(a, solver: str, *, max_iterations: int = 500):
+def prepare_solver(a, solver: str):
     """A function ``solve(b, rtol) -> (x, iterations)`` for the SPD matrix a.
 
     The setup (multigrid hierarchy, LU factors) is done once here, so that
-    several right-hand sides (the refinements of a solution) share it. With
-    solver "amg", a solve that has not converged after `max_iterations` raises
-    `NotConverged`.
+    several right-hand sides (the refinements of a solution) share it.
     """
     if solver not in SOLVERS:
         raise ValueError(f"solver={solver!r} is not known: use one of {', '.join(SOLVERS)}")
     if a.shape[0] == 0:
         return lambda b, rtol: (np.zeros(0), 0)
     with _one_blas_thread():
-        solve = (
-            _amg(a, max_iterations)
-            if solver == "amg"
-            else {"direct": _direct, "cg": _jacobi_cg}[solver](a)
-        )
+        solve = {"amg": _amg, "direct": _direct, "cg": _jacobi_cg}[solver](a)
 
     def limited(b, rtol):
         with _one_blas_thread():
@@ -204,11 +198,7 @@ def _direct(a):
     return lambda b, rtol: (lu.solve(b), 0)
 
 
-class NotConverged(RuntimeError):
-    """An iterative solve that did not reach its tolerance within its iterations."""
-
-
-def _amg(a, max_iterations: int = 500):
+def _amg(a):
     try:
         import pyamg
     except ImportError:
@@ -222,15 +212,8 @@ def _amg(a, max_iterations: int = 500):
             return np.zeros_like(b), 0
         residuals: list = []
         # pyamg's tolerance is relative to ||b||, like ours; a margin for its own round-off.
-        x = ml.solve(b, tol=0.5 * rtol, accel="cg", maxiter=max_iterations, residuals=residuals)
-        done = len(residuals) - 1
-        if done >= max_iterations and residuals[-1] > rtol * float(np.linalg.norm(b)):
-            raise NotConverged(
-                f"solver 'amg' reached a relative residual of "
-                f"{residuals[-1] / np.linalg.norm(b):.3g} after {done} iterations, not "
-                f"rtol = {rtol:g}: use solver='direct'"
-            )
-        return np.asarray(x), max(done, 0)
+        x = ml.solve(b, tol=0.5 * rtol, accel="cg", maxiter=500, residuals=residuals)
+        return np.asarray(x), max(len(residuals) - 1, 0)
 
     return solve
 

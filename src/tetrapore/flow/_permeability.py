@@ -252,7 +252,7 @@ def permeability(
     )
 
 
-def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, max_iterations=500):
+def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
     """Steady flow through conductances g between pores at delta_p (inlet) and 0 (outlet).
 
     Parameters
@@ -270,8 +270,6 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, max
     roundoff : bool
         Accept a mass balance at the round-off limit of the fluxes when it is
         above tol (see `_solve`), rather than raising.
-    max_iterations : int
-        Of each multigrid solve (`prepare_solver`).
 
     Returns
     -------
@@ -280,7 +278,7 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, max
     fixed = np.full(len(inlet), np.nan)
     fixed[inlet], fixed[outlet] = delta_p, 0.0
     matrix, b, free = pressure_system(len(inlet), tp, g, fixed)
-    solve = prepare_solver(matrix, solver, max_iterations=max_iterations)
+    solve = prepare_solver(matrix, solver)
     return _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
 
 

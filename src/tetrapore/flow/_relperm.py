@@ -214,9 +214,9 @@ def relative_permeability(
     conductances : Conductances, optional
         Single-phase conductances of the network (`throat_conductances`).
     solver : {"auto", "amg", "direct", "cg"}
-        See `permeability`; "auto" (the default) starts each phase with
-        multigrid and moves it to the direct solver once multigrid needs more
-        than `AUTO_AMG_ITERATIONS` iterations (film-dominated systems).
+        See `permeability`; "auto" (the default) chooses per system between
+        SuperLU (tree-like systems: films, thin clusters) and multigrid (see
+        `_Solver`).
     tol : float
         Mass balance of every pore relative to the phase's flow (above the
         round-off of its fluxes, which bounds it for small flows).
@@ -264,14 +264,12 @@ def relative_permeability(
     tp = network.throat_pores
     t1 = time.perf_counter()
 
-    wetting, non_wetting = _Solver(solver), _Solver(solver)
-
-    def flow(g, phase):
-        return _phase_flow(tp, g, inlet, outlet, delta_p, phase, tol)
+    def flow(g):
+        return _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol)
 
     taking_part = first.state_at(branches[0].pcs[0]) != Phase.EXCLUDED
     single = np.where(taking_part[tp[:, 0]] & taking_part[tp[:, 1]], geometry.bulk, 0.0)
-    q_ref, _ = flow(single, _Solver(solver))
+    q_ref, _ = flow(single)
     if not q_ref > 0:
         raise ValueError(
             f"no path of pores joins the {axis}min and {axis}max walls: the network has no "
@@ -287,8 +285,8 @@ def relative_permeability(
                 geometry, state, pc, cut=br.result.cut_at(pc), pc_max=br.pc_max, fixed=fixed
             )
             s1 = time.perf_counter()
-            q_w, it_w = flow(g.wetting, wetting)
-            q_nw, it_nw = flow(g.non_wetting, non_wetting)
+            q_w, it_w = flow(g.wetting)
+            q_nw, it_nw = flow(g.non_wetting)
             s2 = time.perf_counter()
             solves += s2 - s1
             films += s1 - s0
@@ -319,42 +317,40 @@ def relative_permeability(
     )
 
 
-#: "auto": multigrid iterations after which a phase's system goes to the direct solver.
-AUTO_AMG_ITERATIONS = 150
+#: "auto": systems with fewer independent cycles than this per unknown go to SuperLU.
+AUTO_DIRECT_CYCLES = 0.5
+#: "auto": largest system that goes to SuperLU when multigrid does not converge.
+AUTO_DIRECT_FALLBACK = 200_000
 
 
 class _Solver:
-    """The linear solver of one phase along a curve.
+    """The linear solver of one phase's systems along a curve.
 
-    "auto" starts with multigrid and, once a system defeats it (more than
-    `AUTO_AMG_ITERATIONS`), uses SuperLU for that phase from then on: as the
-    wetting phase retreats into films between trapped clusters, its
-    conductances spread over 15 to 20 orders and its graph thins towards a
-    tree, where multigrid stalls and the direct solver's fill-in is small
-    (benchmarks/results/flow.md).
+    "auto" picks by the shape of each system: its independent cycles per
+    unknown, (throats - unknowns) / unknowns, about 1 for the whole network.
+    Below `AUTO_DIRECT_CYCLES` the graph is close to a tree (the wetting phase
+    in films between trapped clusters, a thin percolating non-wetting
+    cluster): its conductances spread over 15 to 20 orders, multigrid stalls,
+    and SuperLU's factor fills little. Above, multigrid (the factor of a 3D
+    graph fills a lot: 11 GiB at 5e5 unknowns); SuperLU takes over from a
+    multigrid that does not converge only up to `AUTO_DIRECT_FALLBACK`
+    unknowns. Measured in benchmarks/results/flow.md and docs/model.md.
     """
 
     def __init__(self, solver: str):
-        self.auto = solver == "auto"
-        self.solver = "amg" if self.auto else solver
+        self.solver = solver
 
-    def wall_flow(self, tp, g, inlet, outlet, delta_p, tol):
-        if self.auto and self.solver == "amg":
-            try:
-                return wall_flow(
-                    tp,
-                    g,
-                    inlet,
-                    outlet,
-                    delta_p,
-                    "amg",
-                    tol,
-                    roundoff=True,
-                    max_iterations=AUTO_AMG_ITERATIONS,
-                )
-            except RuntimeError:
-                self.solver = "direct"
-        return wall_flow(tp, g, inlet, outlet, delta_p, self.solver, tol, roundoff=True)
+    def wall_flow(self, tp, g, inlet, outlet, delta_p, tol, cycles: float, unknowns: int):
+        if self.solver != "auto":
+            return wall_flow(tp, g, inlet, outlet, delta_p, self.solver, tol, roundoff=True)
+        if cycles < AUTO_DIRECT_CYCLES:
+            return wall_flow(tp, g, inlet, outlet, delta_p, "direct", tol, roundoff=True)
+        try:
+            return wall_flow(tp, g, inlet, outlet, delta_p, "amg", tol, roundoff=True)
+        except RuntimeError:
+            if unknowns > AUTO_DIRECT_FALLBACK:
+                raise
+        return wall_flow(tp, g, inlet, outlet, delta_p, "direct", tol, roundoff=True)
 
 
 def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
@@ -378,9 +374,13 @@ def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
     if not keep.any():
         return 0.0, 0
     g = np.where(keep, g, 0.0)
-    if isinstance(solver, str):
-        solver = _Solver(solver)
-    _, _, q_in, _, _, info = solver.wall_flow(tp, g, inlet, outlet, delta_p, tol)
+    touched = np.zeros(n, bool)
+    touched[tp[keep].ravel()] = True
+    unknowns = int(np.count_nonzero(touched & ~inlet & ~outlet))
+    cycles = (np.count_nonzero(keep) - unknowns) / max(unknowns, 1)
+    _, _, q_in, _, _, info = _Solver(solver).wall_flow(
+        tp, g, inlet, outlet, delta_p, tol, cycles, unknowns
+    )
     return q_in, info.iterations
 
 
