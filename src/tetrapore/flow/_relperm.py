@@ -319,49 +319,38 @@ def relative_permeability(
 
 #: "auto": systems with fewer independent cycles than this per unknown go to SuperLU.
 AUTO_DIRECT_CYCLES = 0.5
-#: "auto": systems whose conductances spread over more than this ratio go to SuperLU
-#: when they have at most AUTO_DIRECT_SIZE unknowns.
-AUTO_DIRECT_SPREAD = 1e12
-#: "auto": largest loopy system given to SuperLU (for its spread, or after multigrid failed).
-AUTO_DIRECT_SIZE = 200_000
+#: "auto": largest system that goes to SuperLU when multigrid does not converge.
+AUTO_DIRECT_FALLBACK = 200_000
 
 
 class _Solver:
-    """The linear solver of one phase's system ("auto" or one of `SOLVERS`).
+    """The linear solver of one phase's systems along a curve.
 
-    "auto" picks by the shape of the system. Its independent cycles per
-    unknown, (throats - unknowns) / unknowns, are about 1 for the whole
-    network; below `AUTO_DIRECT_CYCLES` the graph is close to a tree (the
-    wetting phase in films between trapped clusters, a thin percolating
-    non-wetting cluster) and SuperLU's factor fills little. A wetting phase of
-    bulk clusters joined by films spreads its conductances over 15 to 20
-    orders, where multigrid stalls: above `AUTO_DIRECT_SPREAD`, SuperLU too
-    when the system has at most `AUTO_DIRECT_SIZE` unknowns (the factor of a
-    loopy 3D graph fills a lot: 11 GiB at 5e5 unknowns). Otherwise multigrid,
-    and SuperLU after a multigrid that does not converge up to the same size.
-    Measured in benchmarks/results/flow.md and docs/model.md.
+    "auto" picks by the shape of each system: its independent cycles per
+    unknown, (throats - unknowns) / unknowns, about 1 for the whole network.
+    Below `AUTO_DIRECT_CYCLES` the graph is close to a tree (the wetting phase
+    in films between trapped clusters, a thin percolating non-wetting
+    cluster): its conductances spread over 15 to 20 orders, multigrid stalls,
+    and SuperLU's factor fills little. Above, multigrid (the factor of a 3D
+    graph fills a lot: 11 GiB at 5e5 unknowns); SuperLU takes over from a
+    multigrid that does not converge only up to `AUTO_DIRECT_FALLBACK`
+    unknowns. Measured in benchmarks/results/flow.md and docs/model.md.
     """
 
     def __init__(self, solver: str):
         self.solver = solver
 
-    def wall_flow(self, tp, g, inlet, outlet, delta_p, tol, unknowns: int):
-        def run(solver):
-            return wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, roundoff=True)
-
+    def wall_flow(self, tp, g, inlet, outlet, delta_p, tol, cycles: float, unknowns: int):
         if self.solver != "auto":
-            return run(self.solver)
-        live = g[g > 0]
-        cycles = (len(live) - unknowns) / max(unknowns, 1)
-        small = unknowns <= AUTO_DIRECT_SIZE
-        if cycles < AUTO_DIRECT_CYCLES or (small and live.max() > AUTO_DIRECT_SPREAD * live.min()):
-            return run("direct")
+            return wall_flow(tp, g, inlet, outlet, delta_p, self.solver, tol, roundoff=True)
+        if cycles < AUTO_DIRECT_CYCLES:
+            return wall_flow(tp, g, inlet, outlet, delta_p, "direct", tol, roundoff=True)
         try:
-            return run("amg")
+            return wall_flow(tp, g, inlet, outlet, delta_p, "amg", tol, roundoff=True)
         except RuntimeError:
-            if not small:
+            if unknowns > AUTO_DIRECT_FALLBACK:
                 raise
-        return run("direct")
+        return wall_flow(tp, g, inlet, outlet, delta_p, "direct", tol, roundoff=True)
 
 
 def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
@@ -388,7 +377,10 @@ def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
     touched = np.zeros(n, bool)
     touched[tp[keep].ravel()] = True
     unknowns = int(np.count_nonzero(touched & ~inlet & ~outlet))
-    _, _, q_in, _, _, info = _Solver(solver).wall_flow(tp, g, inlet, outlet, delta_p, tol, unknowns)
+    cycles = (np.count_nonzero(keep) - unknowns) / max(unknowns, 1)
+    _, _, q_in, _, _, info = _Solver(solver).wall_flow(
+        tp, g, inlet, outlet, delta_p, tol, cycles, unknowns
+    )
     return q_in, info.iterations
 
 
