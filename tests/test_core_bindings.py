@@ -63,6 +63,11 @@ def _sections(t=2):
     return s
 
 
+def _films_r(n):
+    """A meniscus radius (m) for every facet of the network fixture."""
+    return np.full(len(n["facets"]), 1e-5)
+
+
 def _graph(**change):
     """A chain inlet - pore - pore - outlet: throat_pores, entry_pc, role, initial_nw,
     initial_cut, pc_start, tie_rtol."""
@@ -417,6 +422,41 @@ CASES = {
          "out of range"),
         ("threads", lambda n: _shares(n, threads=-2), "threads = -2"),
     ],
+    "corner_films": [
+        (
+            "r-too-few",
+            lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, _films_r(n)[:-1]),
+            "the rows of facets",
+        ),
+        (
+            "r-zero",
+            lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, _with(_films_r(n), 1, 0.0)),
+            r"r\[1\] is 0",
+        ),
+        (
+            "facets-id-too-big",
+            lambda n: (
+                n["c"], n["r"], n["box"], _with(n["facets"], (2, 1), 10**6), 0.0, _films_r(n)
+            ),
+            "out of range",
+        ),
+        ("theta-big", lambda n: (n["c"], n["r"], n["box"], n["facets"], 2.0, _films_r(n)),
+         "contact"),
+        (
+            "threads",
+            lambda n: (n["c"], n["r"], n["box"], n["facets"], 0.0, _films_r(n), -1),
+            "threads = -1",
+        ),
+    ],
+    "section_corner_films": [
+        ("solids-shape", lambda n: (_sections()[:, :, :5], 0.0, np.full(2, 0.05)),
+         r"shape \(T, 3, 6\)"),
+        ("r-too-few", lambda n: (_sections(), 0.0, np.full(1, 0.05)), "the sections"),
+        ("r-nan", lambda n: (_sections(), 0.0, np.array([0.05, np.nan])), r"r\[1\] is nan"),
+        ("is-line-half", lambda n: (_with(_sections(), (0, 1, 0), 0.5), 0.0, np.full(2, 0.05)),
+         "is_line"),
+        ("theta-negative", lambda n: (_sections(), -0.1, np.full(2, 0.05)), "contact"),
+    ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
         ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
@@ -466,6 +506,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     _core.throat_shares(*_shares(net))
     _core.overlapping_pairs(c, r, 0.0)
     _core.entry_radii(_sections(), np.zeros(2), 1, True)
+    _core.corner_films(c, r, box, net["facets"], 0.3, _films_r(net), 1)
+    _core.section_corner_films(_sections(), 0.3, np.full(2, 0.05))
     out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
     assert out["steps"] == 0
     out = _core.dem_fast(*_dem_args(max_steps=0, relax_max_iterations=0, threads=1))
