@@ -41,6 +41,8 @@ add_library(tetrapore_core STATIC
   cpp/displacement/imbibition.cpp
   cpp/flow/dual_centres.cpp
   cpp/flow/throat_shares.cpp
+  cpp/mechanics/pressure_loads.cpp
+  cpp/mechanics/pendular_rings.cpp
   cpp/packing/loose_placement.cpp
   cpp/packing/force_biased.cpp
   cpp/packing/dem.cpp)
@@ -56,6 +58,7 @@ nanobind_add_module(_core NOMINSIZE
   bindings/export_entry_radius.cpp
   bindings/export_drainage.cpp
   bindings/export_imbibition_thresholds.cpp
-  bindings/export_flow.cpp)
+  bindings/export_flow.cpp
+  bindings/export_mechanics.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

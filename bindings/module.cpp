@@ -6,6 +6,7 @@ namespace nb = nanobind;
 void export_entry_radius(nb::module_& m);
 void export_drainage(nb::module_& m);
 void export_flow(nb::module_& m);
+void export_mechanics(nb::module_& m);
 void export_network(nb::module_& m);
 void export_packing(nb::module_& m);
 void export_imbibition_thresholds(nb::module_& m);
@@ -18,4 +19,5 @@ NB_MODULE(_core, m) {
   export_drainage(m);
   export_imbibition_thresholds(m);
   export_flow(m);
+  export_mechanics(m);
 }

@@ -100,27 +100,28 @@ bool in_tetrahedron(const Vec3* v, const Vec3& x) {
   return true;
 }
 
-/// The ring between sphere i and sphere j whose contact line on sphere i is
-/// at the half filling angle beta (from the axis i -> j), in closed form:
-/// the contact point p = Ri (cos beta, sin beta) in the meridian plane, the
-/// meridian circle's centre m = p + r w with w at the contact angle theta
-/// from the normal there, and |m - c_j| fixed by theta on sphere j, which is
-/// linear in r. Its curvature 1/r - 1/neck (1/m): +inf for a ring too small
-/// to exist (beta inside the lens of overlapping spheres), -inf past the
-/// largest ring (no neck).
-double ring_curvature_at(double Ri, double Rj, double D, double ct, double st, double beta) {
+}  // namespace
+
+RingMeridian ring_meridian(double Ri, double Rj, double D, double ct, double st, double beta) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
   const double cb = std::cos(beta), sb = std::sin(beta);
   const double px = Ri * cb, py = Ri * sb;
   const double wx = ct * cb - st * sb, wy = ct * sb + st * cb;
   const double fx = px - D, fy = py;  // p - c_j
   const double den = 2 * (wx * fx + wy * fy - Rj * ct);
   const double num = Rj * Rj - (fx * fx + fy * fy);
-  if (!(num < 0)) return std::numeric_limits<double>::infinity();  // p inside sphere j
-  if (!(den < 0)) return -std::numeric_limits<double>::infinity();
+  if (!(num < 0)) return {0.0, 0.0, inf};  // p inside sphere j
+  if (!(den < 0)) return {0.0, 0.0, -inf};
   const double r = num / den;
   const double neck = py + r * wy - r;
-  if (!(neck > 0)) return -std::numeric_limits<double>::infinity();
-  return 1.0 / r - 1.0 / neck;
+  if (!(neck > 0)) return {r, neck, -inf};
+  return {r, neck, 1.0 / r - 1.0 / neck};
+}
+
+namespace {
+
+double ring_curvature_at(double Ri, double Rj, double D, double ct, double st, double beta) {
+  return ring_meridian(Ri, Rj, D, ct, st, beta).curvature;
 }
 
 /// Largest curvature at which the rings on pairs i-j and i-k meet on sphere

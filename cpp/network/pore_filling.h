@@ -10,6 +10,22 @@
 
 namespace tetrapore {
 
+/// The meridian of the pendular ring between sphere i (radius Ri, at the
+/// origin) and sphere j (radius Rj, at distance D on the axis) whose contact
+/// line on sphere i is at the half filling angle beta (from the axis i -> j),
+/// in closed form: the contact point p = Ri (cos beta, sin beta) in the
+/// meridian plane, the meridian circle's centre m = p + r w with w at the
+/// contact angle theta (cosine ct, sine st) from the normal there, and
+/// |m - c_j| fixed by theta on sphere j, which is linear in r.
+struct RingMeridian {
+  double r;          ///< radius of the meridian circle (m)
+  double neck;       ///< distance of the ring's neck from the axis (m)
+  /// 1/r - 1/neck (1/m): +inf for a ring too small to exist (beta inside the
+  /// lens of overlapping spheres), -inf past the largest ring (no neck).
+  double curvature;
+};
+RingMeridian ring_meridian(double Ri, double Rj, double D, double ct, double st, double beta);
+
 struct PoreFilling {
   /// (M) radius (m) of the sphere tangent to the pore's four solids (its
   /// spheres externally, its walls on the void side) whose centre lies in the

@@ -1,0 +1,96 @@
+// Bindings of the capillary mechanics kernels: pressure loads of the pores, pendular rings.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "arrays.h"
+#include "checks.h"
+#include "mechanics/pendular_rings.h"
+#include "mechanics/pressure_loads.h"
+
+namespace nb = nanobind;
+using namespace tetrapore_bindings;
+
+namespace {
+
+nb::dict pressure_loads(nb::handle centres, nb::handle radii, nb::handle box, nb::handle cells,
+                        nb::handle pore_pressure, int threads) {
+  const char* fn = "pressure_loads";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
+  require_vertices(c, s.n, "cell");
+  const Doubles p(fn, "pore_pressure", pore_pressure, {c.rows()},
+                  "(M,) with M the rows of cells (Pa)");
+  require_finite(p);
+  require_threads(fn, threads);
+  tetrapore::PressureLoads out;
+  {
+    nb::gil_scoped_release release;
+    out = tetrapore::pressure_loads(
+        s.centres.data(), s.radii.data(), s.n, b,
+        reinterpret_cast<const std::array<std::int64_t, 4>*>(c.data()), c.rows(), p.data(),
+        threads);
+  }
+  const std::size_t n = static_cast<std::size_t>(s.n), m = static_cast<std::size_t>(c.rows());
+  nb::dict d;
+  d["sphere_force"] = to_numpy(std::move(out.sphere_force), {n, 3});
+  d["sphere_moment"] = to_numpy(std::move(out.sphere_moment), {n, 3, 3});
+  d["sphere_volume"] = to_numpy(std::move(out.sphere_volume), {n});
+  d["wall_force"] = to_numpy(std::move(out.wall_force), {6, 3});
+  d["facet_void_area"] = to_numpy(std::move(out.facet_void_area), {m, 4});
+  return d;
+}
+
+nb::dict pendular_rings(nb::handle ri, nb::handle rj, nb::handle distance, nb::handle curvature,
+                        double theta, double sigma, int threads) {
+  const char* fn = "pendular_rings";
+  const Doubles a(fn, "ri", ri, {-1}, "(K,)");
+  require_positive(a, "m");
+  const std::int64_t k = a.rows();
+  const Doubles b(fn, "rj", rj, {k}, "(K,) with K the length of ri");
+  require_positive(b, "m");
+  const Doubles d(fn, "distance", distance, {k}, "(K,) with K the length of ri");
+  require_positive(d, "m");
+  for (std::int64_t q = 0; q < k; ++q)
+    if (!(d[q] > a[q] && d[q] > b[q]))
+      fail(fn, d.at(q) + " = " + num(d[q]) + " is not above both radii (" + num(a[q]) + ", " +
+                   num(b[q]) + "): no centre may lie inside the other sphere");
+  const Doubles kappa(fn, "curvature", curvature, {k}, "(K,) with K the length of ri (1/m)");
+  require_finite(kappa);
+  require_contact_angle(fn, "theta", theta);
+  if (!(sigma > 0) || !std::isfinite(sigma))
+    fail(fn, "sigma = " + num(sigma) + ": the interfacial tension must be finite and > 0 (N/m)");
+  require_threads(fn, threads);
+  tetrapore::PendularRings out;
+  {
+    nb::gil_scoped_release release;
+    out = tetrapore::pendular_rings(a.data(), b.data(), d.data(), kappa.data(), k, theta, sigma,
+                                    threads);
+  }
+  const std::size_t n = static_cast<std::size_t>(k);
+  nb::dict r;
+  r["force"] = to_numpy(std::move(out.force), {n});
+  r["filling_i"] = to_numpy(std::move(out.filling_i), {n});
+  r["filling_j"] = to_numpy(std::move(out.filling_j), {n});
+  r["neck"] = to_numpy(std::move(out.neck), {n});
+  r["area"] = to_numpy(std::move(out.area), {n});
+  return r;
+}
+
+}  // namespace
+
+void export_mechanics(nb::module_& m) {
+  m.def("pressure_loads", &pressure_loads, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
+        nb::arg("cells"), nb::arg("pore_pressure"), nb::arg("threads") = 0,
+        "Pressure loads of the pores: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
+        "sphere_volume (N,) m^3, wall_force (6, 3) N, facet_void_area (M, 4) m^2.");
+  m.def("pendular_rings", &pendular_rings, nb::arg("ri"), nb::arg("rj"), nb::arg("distance"),
+        nb::arg("curvature"), nb::arg("theta"), nb::arg("sigma"), nb::arg("threads") = 0,
+        "Toroidal pendular rings at curvature Pc / sigma (1/m): force (N), filling_i, "
+        "filling_j (rad), neck (m), area (m^2); no ring: force 0, filling NaN.");
+}

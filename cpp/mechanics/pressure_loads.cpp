@@ -1,0 +1,300 @@
+// Pressure loads of the pores on the grains and the walls: see pressure_loads.h.
+#include "mechanics/pressure_loads.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/parallel_for.h"
+#include "common/sphere_grid.h"
+#include "network/ball_polyhedron.h"
+#include "network/pore_geometry.h"
+
+namespace tetrapore {
+namespace {
+
+constexpr int kMaxPolygon = Polyhedron::kMaxFaceSize + 16;
+constexpr int kMaxHalfspaces = 12;
+constexpr int kMaxCandidates = 128;
+
+/// What each face of a pore region is, in the face order of `pore_region`:
+/// the facet opposite a cell vertex (`opposite` >= 0: the real sphere or
+/// wall of that rank among the cell's reals or walls, `of_wall` says which)
+/// or a wall face (`wall` >= 0, the rank of the wall among the cell's).
+struct FaceKind {
+  int opposite;
+  bool of_wall;
+  int wall;
+};
+
+// One row per number of walls (0 to 3), one entry per face.
+constexpr FaceKind kFaces[4][6] = {
+    {{3, false, -1}, {2, false, -1}, {0, false, -1}, {1, false, -1}, {}, {}},
+    {{0, true, -1}, {-1, false, 0}, {2, false, -1}, {0, false, -1}, {1, false, -1}, {}},
+    {{1, false, -1}, {0, false, -1}, {1, true, -1}, {0, true, -1}, {-1, false, 0}, {-1, false, 1}},
+    {{0, true, -1}, {-1, false, 0}, {1, true, -1}, {-1, false, 1}, {2, true, -1}, {-1, false, 2}},
+};
+
+struct Halfspace {
+  Vec3 normal;  // keeps normal . x <= offset
+  double offset;
+};
+
+/// Convex polygon `in` (k vertices) cut to normal . x <= offset (Sutherland-Hodgman).
+int clip_polygon(const Vec3* in, int k, const Halfspace& h, Vec3* out) {
+  int n = 0;
+  for (int e = 0; e < k; ++e) {
+    const Vec3& a = in[e];
+    const Vec3& b = in[(e + 1) % k];
+    const double da = dot(h.normal, a) - h.offset, db = dot(h.normal, b) - h.offset;
+    if (da <= 0 && n < kMaxPolygon) out[n++] = a;
+    if (((da < 0 && db > 0) || (da > 0 && db < 0)) && n < kMaxPolygon) {
+      const double t = da / (da - db);
+      out[n++] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+    }
+  }
+  return n;
+}
+
+/// Adds the circular sector of radius rho from direction a to direction b
+/// (signed angle about the normal) to the area and first moment.
+void add_sector(double rho, const Vec3& normal, const Vec3& a, const Vec3& b, double& area,
+                Vec3& moment) {
+  const double la = norm(a), lb = norm(b);
+  const Vec3 ua = {a[0] / la, a[1] / la, a[2] / la};
+  const Vec3 ub = {b[0] / lb, b[1] / lb, b[2] / lb};
+  const double phi = std::atan2(dot(normal, cross(ua, ub)), dot(ua, ub));
+  area += 0.5 * rho * rho * phi;
+  // Integral of rho^3 / 3 (cos, sin) over the angle: rho^3 / 3 n x (ua - ub).
+  moment = axpy(rho * rho * rho / 3.0, cross(normal, sub(ua, ub)), moment);
+}
+
+}  // namespace
+
+void disc_polygon(const Vec3& origin, double rho, const Vec3& normal, const Vec3* poly, int k,
+                  double& area, Vec3& moment) {
+  area = 0.0;
+  moment = {0.0, 0.0, 0.0};
+  const double r2 = rho * rho;
+  // Signed triangles from the disc's centre to each edge, each cut by the
+  // disc: the edge's part inside the circle makes a triangle, its parts
+  // outside make sectors.
+  for (int e = 0; e < k; ++e) {
+    const Vec3 a = sub(poly[e], origin), b = sub(poly[(e + 1) % k], origin);
+    const Vec3 d = sub(b, a);
+    const double dd = dot(d, d);
+    if (dd == 0.0) continue;
+    const double bq = dot(a, d), cq = dot(a, a) - r2;
+    const double disc = bq * bq - dd * cq;
+    double t1 = 1.0, t2 = 0.0;
+    if (disc > 0.0) {
+      const double sq = std::sqrt(disc);
+      t1 = std::max(0.0, (-bq - sq) / dd);
+      t2 = std::min(1.0, (-bq + sq) / dd);
+    }
+    if (!(t1 < t2)) {
+      add_sector(rho, normal, a, b, area, moment);
+      continue;
+    }
+    const Vec3 p1 = axpy(t1, d, a), p2 = axpy(t2, d, a);
+    if (t1 > 0.0) add_sector(rho, normal, a, p1, area, moment);
+    const double tri = 0.5 * dot(normal, cross(p1, p2));
+    area += tri;
+    moment = axpy(tri / 3.0, {p1[0] + p2[0], p1[1] + p2[1], p1[2] + p2[2]}, moment);
+    if (t2 < 1.0) add_sector(rho, normal, p2, b, area, moment);
+  }
+}
+
+namespace {
+
+/// One pore's load on one solid: a sphere (id >= 0) or a wall (code < 0).
+struct Load {
+  std::int64_t id;
+  double force[3];
+  double moment[9];
+  double volume;
+};
+
+struct PoreLoads {
+  std::vector<Load> loads;
+  double facet_void[4];
+};
+
+inline Vec3 centre_of(const double* centres, std::int64_t i) {
+  return {centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]};
+}
+
+/// The loads of pore c at pressure p.
+void loads_of_pore(const double* centres, const double* radii, const Box& box,
+                   const SphereGrid& grid, double rmax, const std::array<std::int64_t, 4>& cell,
+                   double p, PoreLoads& out) {
+  out.loads.clear();
+  for (double& v : out.facet_void) v = 0.0;
+  Polyhedron region;
+  int n_real;
+  std::int64_t real[4];
+  if (!pore_region(cell, centres, box, region, n_real, real)) return;
+  std::int64_t walls[4];
+  int n_walls = 0, real_rank[4], wall_rank[4];
+  for (int k = 0, nr = 0; k < 4; ++k) {
+    if (is_wall(cell[k])) {
+      wall_rank[n_walls] = k;
+      walls[n_walls++] = cell[k];
+    } else {
+      real_rank[nr++] = k;
+    }
+  }
+  const int nf = region.n_faces;
+  Vec3 normal[Polyhedron::kMaxFaces];
+  double offset[Polyhedron::kMaxFaces], face_area[Polyhedron::kMaxFaces],
+      solid[Polyhedron::kMaxFaces];
+  for (int f = 0; f < nf; ++f) {
+    region.plane(f, normal[f], offset[f]);
+    face_area[f] = 0.5 * norm(region.face_normal(f));
+    solid[f] = 0.0;
+  }
+  const FaceKind* kind = kFaces[n_walls];
+
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = hi[a] = region.vertex[0][a];
+    for (int v = 1; v < region.n_vertices; ++v) {
+      lo[a] = std::min(lo[a], region.vertex[v][a]);
+      hi[a] = std::max(hi[a], region.vertex[v][a]);
+    }
+  }
+  const double qlo[3] = {lo[0] - rmax, lo[1] - rmax, lo[2] - rmax};
+  const double qhi[3] = {hi[0] + rmax, hi[1] + rmax, hi[2] + rmax};
+  std::int64_t cand[kMaxCandidates];
+  int n_cand = 0;
+  grid.for_each_in(qlo, qhi, [&](std::int64_t i) {
+    const Vec3 ci = centre_of(centres, i);
+    const double r = radii[i];
+    for (int a = 0; a < 3; ++a)
+      if (ci[a] + r <= lo[a] || ci[a] - r >= hi[a]) return;
+    for (int f = 0; f < nf; ++f)
+      if (dot(normal[f], ci) - offset[f] >= r) return;  // wholly outside one face
+    if (n_cand < kMaxCandidates) cand[n_cand++] = i;
+  });
+  // Candidates in id order: the sums below then do not depend on the grid.
+  std::sort(cand, cand + n_cand);
+
+  for (int q = 0; q < n_cand; ++q) {
+    const std::int64_t i = cand[q];
+    const Vec3 ci = centre_of(centres, i);
+    const double ri = radii[i];
+    bool vertex = false;
+    for (int k = 0; k < n_real; ++k) vertex = vertex || real[k] == i;
+    // Radical planes of the overlaps whose lens reaches the region.
+    Halfspace cut[kMaxHalfspaces];
+    int n_cut = 0;
+    for (int s = 0; s < n_cand; ++s) {
+      const std::int64_t j = cand[s];
+      if (j == i) continue;
+      const Vec3 cj = centre_of(centres, j);
+      const double rj = radii[j];
+      const Vec3 dij = sub(cj, ci);
+      const double d = norm(dij);
+      if (!(d < ri + rj) || d == 0.0) continue;
+      const Vec3 u = {dij[0] / d, dij[1] / d, dij[2] / d};
+      const double x0 = (d * d + ri * ri - rj * rj) / (2.0 * d);
+      const Vec3 p0 = axpy(x0, u, ci);
+      const double a = std::sqrt(std::max(0.0, ri * ri - x0 * x0));
+      const double reach = std::max({a, ri - x0, rj - (d - x0)});
+      bool meets = true;
+      for (int f = 0; f < nf && meets; ++f) meets = dot(normal[f], p0) - offset[f] < reach;
+      if (meets && n_cut < kMaxHalfspaces) cut[n_cut++] = {u, dot(u, p0)};
+    }
+    Load load{i, {0, 0, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}, 0.0};
+    bool met = vertex, inside = true;
+    for (int f = 0; f < nf; ++f) {
+      const double h = dot(normal[f], ci) - offset[f];
+      inside = inside && h <= 0.0;
+      if (kind[f].wall >= 0 || !(std::fabs(h) < ri)) continue;
+      Vec3 poly[2][kMaxPolygon];
+      int k = region.face_size[f], cur = 0;
+      for (int v = 0; v < k; ++v) poly[0][v] = region.vertex[region.face[f][v]];
+      for (int s = 0; s < n_cut && k >= 3; ++s) {
+        k = clip_polygon(poly[cur], k, cut[s], poly[1 - cur]);
+        cur = 1 - cur;
+      }
+      if (k < 3) continue;
+      const Vec3 foot = axpy(-h, normal[f], ci);
+      double area;
+      Vec3 first;
+      disc_polygon(foot, std::sqrt(ri * ri - h * h), normal[f], poly[cur], k, area, first);
+      if (area == 0.0) continue;
+      met = true;
+      solid[f] += area;
+      const Vec3 arm = axpy(area, sub(foot, ci), first);  // integral of (x - c) over the piece
+      for (int a = 0; a < 3; ++a) {
+        load.force[a] += p * area * normal[f][a];
+        for (int b = 0; b < 3; ++b) load.moment[3 * a + b] += p * arm[a] * normal[f][b];
+      }
+    }
+    if (!met && !inside) continue;
+    Polyhedron cell_part = region;
+    for (int s = 0; s < n_cut; ++s) cell_part = clip(cell_part, cut[s].normal, cut[s].offset);
+    load.volume = ball_polyhedron_volume(ci, ri, cell_part);
+    if (load.volume == 0.0 && !met) continue;
+    // The closed boundary of the grain's cell: its first moment is V I.
+    for (int a = 0; a < 3; ++a) load.moment[4 * a] -= p * load.volume;
+    out.loads.push_back(load);
+  }
+  for (int f = 0; f < nf; ++f) {
+    if (kind[f].wall >= 0) {
+      Load wall{walls[kind[f].wall], {0, 0, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}, 0.0};
+      for (int a = 0; a < 3; ++a) wall.force[a] = p * face_area[f] * normal[f][a];
+      out.loads.push_back(wall);
+    } else {
+      const int rank = kind[f].of_wall ? wall_rank[kind[f].opposite]
+                                       : real_rank[kind[f].opposite];
+      out.facet_void[rank] = std::max(0.0, face_area[f] - solid[f]);
+    }
+  }
+}
+
+}  // namespace
+
+PressureLoads pressure_loads(const double* centres, const double* radii, std::int64_t n,
+                             const Box& box, const std::array<std::int64_t, 4>* cells,
+                             std::int64_t m, const double* pore_pressure, int threads) {
+  PressureLoads out;
+  out.sphere_force.assign(static_cast<std::size_t>(3 * n), 0.0);
+  out.sphere_moment.assign(static_cast<std::size_t>(9 * n), 0.0);
+  out.sphere_volume.assign(static_cast<std::size_t>(n), 0.0);
+  out.wall_force.assign(18, 0.0);
+  out.facet_void_area.assign(static_cast<std::size_t>(4 * m), 0.0);
+  if (n == 0 || m == 0) return out;
+  const double rmax = *std::max_element(radii, radii + n);
+  const SphereGrid grid(centres, n, 2.0 * rmax);
+  // Pores in waves: each computed in parallel into its own slot, then the
+  // slots summed in pore order (deterministic, memory bounded by the wave).
+  const std::int64_t wave = 16384;
+  std::vector<PoreLoads> slot(static_cast<std::size_t>(std::min(wave, m)));
+  for (std::int64_t start = 0; start < m; start += wave) {
+    const std::int64_t count = std::min(wave, m - start);
+    parallel_for(count, threads, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t k = begin; k < end; ++k)
+        loads_of_pore(centres, radii, box, grid, rmax, cells[start + k],
+                      pore_pressure[start + k], slot[static_cast<std::size_t>(k)]);
+    });
+    for (std::int64_t k = 0; k < count; ++k) {
+      const PoreLoads& pl = slot[static_cast<std::size_t>(k)];
+      for (int v = 0; v < 4; ++v) out.facet_void_area[4 * (start + k) + v] = pl.facet_void[v];
+      for (const Load& load : pl.loads) {
+        if (load.id < 0) {
+          const std::int64_t w = -load.id - 1;
+          for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += load.force[a];
+          continue;
+        }
+        const std::int64_t i = load.id;
+        for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += load.force[a];
+        for (int a = 0; a < 9; ++a) out.sphere_moment[9 * i + a] += load.moment[a];
+        out.sphere_volume[i] += load.volume;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace tetrapore
