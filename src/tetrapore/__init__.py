@@ -8,7 +8,8 @@ The pipeline, one subpackage a step:
 - `tetrapore.displacement`: quasi-static primary drainage with trapping;
 - `tetrapore.results`: figures and ParaView files;
 - `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask);
-- `tetrapore.flow`: single-phase flow, throat conductances and permeability.
+- `tetrapore.flow`: single-phase flow, throat conductances and permeability;
+- `tetrapore.mechanics`: capillary forces and stress on the grains, Bishop's chi, a_nw.
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -28,6 +29,13 @@ from tetrapore.displacement import (
 )
 from tetrapore.ensembles import EnsembleResult, ensemble
 from tetrapore.flow import PermeabilityResult, permeability, throat_conductances
+from tetrapore.mechanics import (
+    CapillaryForces,
+    CapillaryPath,
+    capillary_forces,
+    capillary_loads,
+    capillary_path,
+)
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -46,6 +54,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "BoundaryConditions",
+    "CapillaryForces",
+    "CapillaryPath",
     "Case",
     "CaseError",
     "CycleResult",
@@ -62,6 +72,9 @@ __all__ = [
     "TrappedClusters",
     "UnreachablePorosityError",
     "__version__",
+    "capillary_forces",
+    "capillary_loads",
+    "capillary_path",
     "culligan2004",
     "cycle",
     "drainage",

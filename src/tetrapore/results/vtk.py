@@ -123,7 +123,20 @@ def pore_cells(network):
     return points, blocks
 
 
-def write_vtk(path, network, pore_data=None, *, binary=True) -> dict:
+def _sphere_arrays(data, n: int) -> dict:
+    out = {}
+    for name, a in (data or {}).items():
+        a = np.asarray(a, dtype=np.float64)
+        if a.shape not in ((n,), (n, 3)):
+            raise ValueError(
+                f"sphere array {name!r} has shape {a.shape} for a packing of {n} spheres: "
+                "give (N,) or (N, 3) values in sphere order"
+            )
+        out[name] = a
+    return out
+
+
+def write_vtk(path, network, pore_data=None, *, sphere_data=None, binary=True) -> dict:
     """Write the spheres and the pores of a network as ParaView files.
 
     Parameters
@@ -138,6 +151,9 @@ def write_vtk(path, network, pore_data=None, *, binary=True) -> dict:
     pore_data : dict of (M,) arrays, optional
         More per-pore arrays, by name, in pore order (e.g.
         `DrainageResult.pore_arrays`: phase, invasion Pc, cluster, pressure).
+    sphere_data : dict of (N,) or (N, 3) arrays, optional
+        More per-sphere point arrays, by name, in sphere order (e.g. the force
+        vectors of `tetrapore.mechanics.CapillaryForces.sphere_arrays`, N).
     binary : bool
         Binary (zlib) or ASCII XML.
 
@@ -159,6 +175,7 @@ def write_vtk(path, network, pore_data=None, *, binary=True) -> dict:
             "radius": radii,
             "diameter": 2.0 * radii,
             "hidden": np.asarray(network.hidden).astype(np.int32),
+            **_sphere_arrays(sphere_data, len(centres)),
         },
     )
     m = int(network.n_pores)

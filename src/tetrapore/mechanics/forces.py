@@ -1,0 +1,450 @@
+"""Capillary forces on the grains and walls, their stress, Bishop's chi and a_nw.
+
+`capillary_loads` takes a network and any phase state at given pore
+pressures (what a coupled DEM loop has at each step); `capillary_forces`
+takes a displacement result and a capillary pressure on its path. Both
+return a `CapillaryForces`. Units: N, Pa, m, m^2; see docs/model.md,
+"Capillary forces, stress and interfacial area (issue 11)".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tetrapore import _core
+from tetrapore._validation import check_threads, contact_angle, positive_number
+from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
+from tetrapore.mechanics._menisci import Sections, meniscus_loads
+from tetrapore.mechanics._rings import drained_edges, ring_loads
+
+#: Kinds of capillary load, in the order of every per-kind dict.
+KINDS = ("pressure", "menisci", "rings")
+#: Kinds of non-wetting/wetting interface of `CapillaryForces.interface_area`.
+INTERFACES = ("menisci", "contact_rings", "gap_bridges")
+#: Wall names in the row order of `wall_force`.
+WALL_ORDER = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
+
+
+@dataclass(frozen=True, eq=False)
+class CapillaryForces:
+    """Capillary loads of one phase state on the grains and walls.
+
+    Pressures are gauge pressures in Pa (the wetting reservoir at `pw`),
+    forces in N, lengths in m. Arrays are read-only.
+
+    Attributes
+    ----------
+    pn, pw, pc : float
+        Non-wetting and wetting reservoir pressures and Pc = pn - pw (Pa).
+    sigma, theta : float
+        Interfacial tension (N/m) and contact angle (rad).
+    sw : float
+        Wetting saturation of the counted pores in this state (NaN if not known).
+    sphere_force : (N, 3) ndarray
+        Total capillary force on each sphere (N).
+    wall_force : (6, 3) ndarray
+        Total force on each wall, rows `WALL_ORDER` (N).
+    sphere_force_by_kind, wall_force_by_kind : dict of ndarray
+        The same split by `KINDS`: ``pressure`` (pore pressures on the grain
+        surfaces in their regions and on the contact discs), ``menisci``
+        (tension of the throat menisci), ``rings`` (pendular rings).
+    sphere_moment : (N, 3, 3) ndarray
+        Each grain's sum of (x - c) (x) f over its loads (N m): its share of
+        the Love-Weber stress times the volume.
+    sphere_volume : (N,) ndarray
+        Volume of each grain's cell (m^3): its ball in the box, cut at the
+        radical planes of its overlaps (the cells partition the solid).
+    stress, stress_by_kind : (3, 3) ndarray, dict
+        Capillary stress of the grains over the box, sum of
+        `sphere_moment` over the box volume (Pa), tension positive: a uniform
+        pressure p gives -p (1 - porosity) I.
+    measured : (N,) bool ndarray
+        Grains whose pores (as triangulation vertices) are all counted: the
+        grains of `effective_pressure` and `chi`.
+    effective_pressure : float
+        -trace(sum of the measured grains' moments) / (3 their volume) (Pa):
+        the uniform pore pressure that would load them the same on average.
+    chi : float
+        Bishop's parameter (pn - effective_pressure) / (pn - pw): 1 when the
+        grains see only the wetting pressure, 0 when they see only pn; NaN
+        at pc = 0.
+    interface_area : dict of float
+        Non-wetting/wetting interface area in the counted pores by kind
+        (`INTERFACES`) and ``total`` (m^2).
+    a_nw : dict of float
+        `interface_area` over `counted_volume` (1/m).
+    counted_volume : float
+        Volume of the counted pores' regions (m^3; the measurement window
+        when there is one).
+    meniscus_throat, meniscus_nw_pore, meniscus_w_pore : (F,) int64 ndarray
+        Throats holding a meniscus (non-wetting pore on one side, wetting on
+        the other), and those pores.
+    meniscus_area, meniscus_jump : (F,) float64 ndarray
+        Each meniscus's area (m^2) and pressure jump (Pa).
+    ring_pairs : (K, 2) int64 ndarray
+        Sphere pairs inside drained regions with a pendular ring at this Pc.
+    ring_force, ring_area, ring_neck : (K,) float64 ndarray
+        Attraction (N), interface area (m^2) and neck radius (m) of each ring.
+    trapped_area, trapped_nw_area : (C,), (C',) float64 ndarray
+        Meniscus area bounding each trapped wetting and each cut-off
+        non-wetting cluster (m^2); empty when built from a bare state.
+    """
+
+    pn: float
+    pw: float
+    pc: float
+    sigma: float
+    theta: float
+    sw: float
+    sphere_force: np.ndarray
+    wall_force: np.ndarray
+    sphere_force_by_kind: dict
+    wall_force_by_kind: dict
+    sphere_moment: np.ndarray
+    sphere_volume: np.ndarray
+    stress: np.ndarray
+    stress_by_kind: dict
+    measured: np.ndarray
+    effective_pressure: float
+    chi: float
+    interface_area: dict
+    a_nw: dict
+    counted_volume: float
+    meniscus_throat: np.ndarray
+    meniscus_nw_pore: np.ndarray
+    meniscus_w_pore: np.ndarray
+    meniscus_area: np.ndarray
+    meniscus_jump: np.ndarray
+    ring_pairs: np.ndarray
+    ring_force: np.ndarray
+    ring_area: np.ndarray
+    ring_neck: np.ndarray
+    trapped_area: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    trapped_nw_area: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def net_force(self) -> np.ndarray:
+        """(3,) sum of the forces on all grains and walls (N): 0 to round-off."""
+        return self.sphere_force.sum(axis=0) + self.wall_force.sum(axis=0)
+
+    def sphere_arrays(self) -> dict:
+        """Per-sphere arrays for ParaView (`to_vtk`): force vectors (N) by kind and in all,
+        ``force_magnitude`` (N), ``measured`` (1/0), ``cell_volume`` (m^3)."""
+        out = {"capillary_force": self.sphere_force}
+        out.update({f"{k}_force": v for k, v in self.sphere_force_by_kind.items()})
+        out["force_magnitude"] = np.linalg.norm(self.sphere_force, axis=1)
+        out["measured"] = self.measured.astype(np.float64)
+        out["cell_volume"] = self.sphere_volume
+        return out
+
+    def to_vtk(self, path, network, *, binary=True) -> dict:
+        """Write the spheres with `sphere_arrays` and the pores (`tetrapore.results.vtk`)."""
+        from tetrapore.results.vtk import write_vtk
+
+        return write_vtk(path, network, sphere_data=self.sphere_arrays(), binary=binary)
+
+    def summary(self) -> str:
+        """Pressures, saturation, forces, stress, chi and a_nw in a few lines."""
+        f = np.linalg.norm(self.sphere_force, axis=1)
+        s = self.stress
+        lines = [
+            f"CapillaryForces at Pc {self.pc:.6g} Pa (Pn {self.pn:.6g}, Pw {self.pw:.6g}), "
+            f"Sw {self.sw:.4f}",
+            f"  grain force: mean {f.mean() if len(f) else 0:.4g} N, max "
+            f"{f.max() if len(f) else 0:.4g} N; net on grains and walls "
+            f"{np.linalg.norm(self.net_force):.3g} N",
+            f"  menisci {len(self.meniscus_throat)}, rings {len(self.ring_pairs)}",
+            "  stress (Pa, tension +): diag "
+            + " ".join(f"{v:.5g}" for v in np.diag(s))
+            + f", mean {np.trace(s) / 3:.5g}",
+            f"  effective pressure {self.effective_pressure:.6g} Pa over "
+            f"{int(self.measured.sum())} grains, chi {self.chi:.4f}",
+            "  a_nw (1/m): "
+            + ", ".join(f"{k} {self.a_nw[k]:.5g}" for k in (*INTERFACES, "total")),
+        ]
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        return (
+            f"<CapillaryForces pc={self.pc:.6g} Pa sw={self.sw:.4f} chi={self.chi:.4f} "
+            f"spheres={len(self.sphere_force)}>"
+        )
+
+
+def _frozen(a):
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+def _scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """(n, ...) sums of `values` by sphere id, ids < 0 (walls) left out."""
+    out = np.zeros((n, *values.shape[1:]))
+    keep = ids >= 0
+    np.add.at(out, ids[keep], values[keep])
+    return out
+
+
+def _walls(ids: np.ndarray, values: np.ndarray) -> np.ndarray:
+    out = np.zeros((6, 3))
+    keep = ids < 0
+    np.add.at(out, -ids[keep] - 1, values[keep])
+    return out
+
+
+def _facet_void(network, out_void):
+    """(T,) void area of each throat's section from the pore kernel (m^2), read from its
+    first pore (the two sides agree to round-off)."""
+    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
+    k = np.argmax(network.pore_neighbours[a] == b[:, None], axis=1)
+    return out_void[a, k]
+
+
+def _check_state(network, state, pore_pressure):
+    m = network.n_pores
+    state = np.asarray(state)
+    if state.shape != (m,) or not np.issubdtype(state.dtype, np.integer):
+        raise ValueError(
+            f"state must be an (M,) integer array of Phase codes with M = {m} pores, got "
+            f"{state.dtype} of shape {state.shape}; pass result.state_at(pc)"
+        )
+    if state.size and (state.min() < 0 or state.max() > max(Phase)):
+        raise ValueError(
+            f"state holds codes outside 0..{int(max(Phase))}: use tetrapore.Phase codes"
+        )
+    p = np.asarray(pore_pressure, dtype=np.float64)
+    if p.shape != (m,):
+        raise ValueError(f"pore_pressure must have shape ({m},) (Pa), got {p.shape}")
+    bad = np.flatnonzero(~np.isfinite(p))
+    if len(bad):
+        raise ValueError(
+            f"pore_pressure is not finite at pores {bad[:8].tolist()}: give every pore the "
+            "pressure of its fluid in Pa (excluded pores: the wetting reservoir's)"
+        )
+    return state, np.ascontiguousarray(p)
+
+
+def capillary_loads(
+    network,
+    state,
+    pore_pressure,
+    *,
+    pn: float,
+    pw: float = 0.0,
+    sigma: float,
+    theta: float | None = None,
+    counted=None,
+    threads: int = 0,
+) -> CapillaryForces:
+    """Capillary forces of a phase state at given pore pressures.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+        The pores, throats and spheres (m).
+    state : (M,) int ndarray
+        `tetrapore.Phase` code of each pore.
+    pore_pressure : (M,) float ndarray
+        Pressure of the fluid in each pore (Pa), e.g. a result's
+        `phase_pressure` (trapped clusters at their own pressures).
+    pn, pw : float
+        Non-wetting and wetting reservoir pressures (Pa): chi is measured
+        between them, and the pendular rings' liquid is at `pw` (linked to
+        the wetting reservoir through the films).
+    sigma : float
+        Interfacial tension (N/m).
+    theta : float, optional
+        Contact angle through the wetting phase (radians); the network's by
+        default.
+    counted : (M,) bool ndarray, optional
+        Pores counted in Sw and a_nw (default: all that are not reservoir or
+        excluded pores).
+    threads : int
+        Worker threads (0: all cores); results do not depend on it.
+
+    Returns
+    -------
+    CapillaryForces
+
+    Notes
+    -----
+    Cost O(M) for the pressure loads (C++), O(M log M) for the sort of the
+    triangulation's edges that finds the rings; memory O(N + M).
+    """
+    from tetrapore.network import PoreNetwork
+
+    if not isinstance(network, PoreNetwork):
+        raise TypeError(f"network must be a tetrapore.PoreNetwork, got {type(network).__name__}")
+    state, p = _check_state(network, state, pore_pressure)
+    sigma = positive_number(sigma, "sigma (N/m)")
+    theta = network.theta if theta is None else contact_angle(theta)
+    threads = check_threads(threads)
+    pn, pw = (float(x) for x in (pn, pw))
+    if not (math.isfinite(pn) and math.isfinite(pw)):
+        raise ValueError(f"pn and pw must be finite pressures in Pa, got {pn!r}, {pw!r}")
+    if counted is None:
+        counted = ~np.isin(state, (Phase.NW_RESERVOIR, Phase.W_RESERVOIR, Phase.EXCLUDED))
+    counted = np.asarray(counted, dtype=bool)
+    if counted.shape != state.shape:
+        raise ValueError(f"counted must have shape {state.shape}, got {counted.shape}")
+
+    packing = network.packing
+    c, r, n = packing.centres, packing.radii, packing.n
+    kernel = _core.pressure_loads(
+        c, r, np.ascontiguousarray(packing.box), network.pore_vertices, p, threads
+    )
+    forces = {"pressure": kernel["sphere_force"]}
+    walls = {"pressure": kernel["wall_force"]}
+    moments = {"pressure": kernel["sphere_moment"]}
+    non_wetting = np.isin(state, NON_WETTING_PHASES)
+
+    men = _menisci(
+        network, non_wetting, p, _facet_void(network, kernel["facet_void_area"]), sigma, theta
+    )
+    forces["menisci"] = _scatter(n, men["solid"].ravel(), men["force"].reshape(-1, 3))
+    walls["menisci"] = _walls(men["solid"].ravel(), men["force"].reshape(-1, 3))
+    moments["menisci"] = _scatter(n, men["solid"].ravel(), men["moment"].reshape(-1, 3, 3))
+
+    rings = _rings(network, non_wetting, counted, p, pw, theta, sigma, threads)
+    forces["rings"], moments["rings"] = rings["force"], rings["moment"]
+    walls["rings"] = np.zeros((6, 3))
+
+    volume_box = float(np.prod(packing.box[1] - packing.box[0]))
+    stress_by_kind = {k: moments[k].sum(axis=0) / volume_box for k in KINDS}
+    moment = sum(moments[k] for k in KINDS)
+    measured = _measured(network, counted, n)
+    solid = kernel["sphere_volume"]
+    v_measured = solid[measured].sum()
+    effective = (
+        -np.trace(moment[measured].sum(axis=0)) / (3.0 * v_measured) if v_measured > 0 else np.nan
+    )
+    chi = (pn - effective) / (pn - pw) if pn != pw else np.nan
+
+    region = network.pore_region_volume
+    counted_volume = float(region[counted].sum())
+    area = {
+        "menisci": float(men["area"][counted[men["nw_pore"]] & men["is_meniscus"]].sum()),
+        "contact_rings": float((rings["area"] * rings["counted_share"])[rings["contact"]].sum()),
+        "gap_bridges": float((rings["area"] * rings["counted_share"])[~rings["contact"]].sum()),
+    }
+    area["total"] = sum(area[k] for k in INTERFACES)
+    a_nw = {k: v / counted_volume if counted_volume > 0 else np.nan for k, v in area.items()}
+    vol = network.pore_void_volume
+    wet = np.isin(state, WETTING_PHASES)
+    total_void = vol[counted].sum()
+    sw = float(vol[counted & wet].sum() / total_void) if total_void > 0 else np.nan
+
+    is_men = men["is_meniscus"]
+    return CapillaryForces(
+        pn=pn,
+        pw=pw,
+        pc=pn - pw,
+        sigma=sigma,
+        theta=float(theta),
+        sw=sw,
+        sphere_force=_frozen(sum(forces[k] for k in KINDS)),
+        wall_force=_frozen(sum(walls[k] for k in KINDS)),
+        sphere_force_by_kind={k: _frozen(forces[k]) for k in KINDS},
+        wall_force_by_kind={k: _frozen(walls[k]) for k in KINDS},
+        sphere_moment=_frozen(moment),
+        sphere_volume=_frozen(solid),
+        stress=_frozen(sum(stress_by_kind[k] for k in KINDS)),
+        stress_by_kind={k: _frozen(v) for k, v in stress_by_kind.items()},
+        measured=_frozen(measured),
+        effective_pressure=float(effective),
+        chi=float(chi),
+        interface_area=area,
+        a_nw=a_nw,
+        counted_volume=counted_volume,
+        meniscus_throat=_frozen(men["throat"][is_men]),
+        meniscus_nw_pore=_frozen(men["nw_pore"][is_men]),
+        meniscus_w_pore=_frozen(men["w_pore"][is_men]),
+        meniscus_area=_frozen(men["area"][is_men]),
+        meniscus_jump=_frozen(men["jump"][is_men]),
+        ring_pairs=_frozen(rings["pairs"]),
+        ring_force=_frozen(rings["ring_force"]),
+        ring_area=_frozen(rings["area"]),
+        ring_neck=_frozen(rings["neck"]),
+    )
+
+
+def _menisci(network, non_wetting, p, void, sigma, theta) -> dict:
+    """Interfaces in the throats whose two pores differ in phase or pressure."""
+    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
+    differ = non_wetting[a] != non_wetting[b]
+    jump_ab = p[a] - p[b]
+    t = np.flatnonzero(differ | (jump_ab != 0))
+    a, b, jump_ab = a[t], b[t], jump_ab[t]
+    # The high side: the non-wetting pore, or for one phase the higher pressure.
+    a_high = np.where(non_wetting[a] != non_wetting[b], non_wetting[a], jump_ab > 0)
+    high, low = np.where(a_high, a, b), np.where(a_high, b, a)
+    jump = p[high] - p[low]
+    packing = network.packing
+    sec = Sections(packing.centres, packing.radii, packing.box, network.throat_vertices[t])
+    centroid = network.pore_centroid
+    side = np.einsum("ij,ij->i", sec.normal, centroid[low] - centroid[high])
+    toward = sec.normal * np.where(side >= 0, 1.0, -1.0)[:, None]
+    force, moment, cos_a = meniscus_loads(sec, packing.radii, toward, jump, void[t], sigma, theta)
+    return {
+        "throat": t,
+        "nw_pore": high,
+        "w_pore": low,
+        "jump": jump,
+        "is_meniscus": non_wetting[high] & ~non_wetting[low],
+        # A spherical cap on the section at the rim angle alpha: 2 A / (1 + cos alpha).
+        "area": 2.0 * void[t] / (1.0 + cos_a),
+        "solid": sec.solid,
+        "force": force,
+        "moment": moment,
+    }
+
+
+def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
+    """Pendular rings at the sphere pairs all of whose pores are drained."""
+    packing = network.packing
+    c, r, n = packing.centres, packing.radii, packing.n
+    pairs, pn_low, edge_of, pore_of = drained_edges(network.pore_vertices, non_wetting, p, n)
+    g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
+    k = len(pairs)
+    # A ring's area counts by the share of its edge's pores that are counted.
+    share = np.bincount(edge_of, weights=counted[pore_of], minlength=k) / np.maximum(
+        np.bincount(edge_of, minlength=k), 1
+    )
+    f = g["force"][:, None] * g["axis"]
+    force = np.zeros((n, 3))
+    np.add.at(force, pairs[:, 0], f)
+    np.add.at(force, pairs[:, 1], -f)
+    # Love-Weber: the pair's two forces act at the radical plane, x0 from the
+    # first centre; their moments add up to D F u (x) u.
+    d, ri, rj = g["distance"], r[pairs[:, 0]], r[pairs[:, 1]]
+    x0 = (d**2 + ri**2 - rj**2) / (2.0 * d) if k else np.zeros(0)
+    uu = np.einsum("ki,kj->kij", g["axis"], g["axis"]) * g["force"][:, None, None]
+    moment = np.zeros((n, 3, 3))
+    np.add.at(moment, pairs[:, 0], x0[:, None, None] * uu)
+    np.add.at(moment, pairs[:, 1], (d - x0)[:, None, None] * uu)
+    exists = g["force"] > 0
+    return {
+        "pairs": pairs[exists],
+        "ring_force": g["force"][exists],
+        "area": g["area"][exists],
+        "neck": g["neck"][exists],
+        "contact": (d <= ri + rj)[exists],
+        "counted_share": share[exists],
+        "force": force,
+        "moment": moment,
+    }
+
+
+def _measured(network, counted, n) -> np.ndarray:
+    """Spheres all of whose pores (as vertices) are counted."""
+    cells = network.pore_vertices
+    bad = np.zeros(n, dtype=bool)
+    ids = cells[~counted].ravel()
+    bad[ids[ids >= 0]] = True
+    seen = np.zeros(n, dtype=bool)
+    ids = cells.ravel()
+    seen[ids[ids >= 0]] = True
+    return seen & ~bad
