@@ -75,6 +75,23 @@ void disc_polygon(const Vec3& origin, double rho, const Vec3& normal, const Vec3
   area = 0.0;
   moment = {0.0, 0.0, 0.0};
   const double r2 = rho * rho;
+  // Fast path: no edge comes within the disc, which is then wholly inside
+  // the polygon or wholly outside it (the common case for neighbours near a
+  // region's faces).
+  bool crossed = false, inside = true;
+  for (int e = 0; e < k && !crossed; ++e) {
+    const Vec3 a = sub(poly[e], origin), b = sub(poly[(e + 1) % k], origin);
+    const Vec3 d = sub(b, a);
+    const double dd = dot(d, d);
+    const double t = dd > 0.0 ? std::clamp(-dot(a, d) / dd, 0.0, 1.0) : 0.0;
+    const Vec3 closest = axpy(t, d, a);
+    crossed = dot(closest, closest) < r2;
+    inside = inside && dot(normal, cross(a, b)) >= 0.0;
+  }
+  if (!crossed) {
+    if (inside) area = M_PI * r2;
+    return;
+  }
   // Signed triangles from the disc's centre to each edge, each cut by the
   // disc: the edge's part inside the circle makes a triangle, its parts
   // outside make sectors.

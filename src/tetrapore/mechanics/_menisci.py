@@ -15,6 +15,20 @@ import numpy as np
 _TINY = 1e-300
 
 
+def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(K, 3, 3) outer products of rows."""
+    return a[:, :, None] * b[:, None, :]
+
+
+def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """(n, ...) sums of the rows of `values` by id (ids in 0..n-1), with bincount."""
+    flat = values.reshape(len(values), int(np.prod(values.shape[1:])))
+    out = np.stack(
+        [np.bincount(ids, weights=flat[:, c], minlength=n) for c in range(flat.shape[1])], axis=1
+    )
+    return out.reshape((n, *values.shape[1:]))
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
     n = np.linalg.norm(v, axis=-1, keepdims=True)
     return v / np.maximum(n, _TINY)
@@ -161,9 +175,9 @@ def meniscus_loads(sections, radii, toward, jump, void_area, sigma, theta):
     -------
     force : (F, 3, 3) float64
         Force on each solid of each section (N).
-    moment : (F, 3, 3, 3) float64
-        First moment about each sphere's centre, (x - c) (x) f over its
-        contact line (N m); 0 for walls.
+    moment : (N, 3, 3) float64
+        Each sphere's first moment about its centre, the sum of (x - c) (x) f
+        over its contact lines (N m).
     cos_alpha : (F,) float64
         Cosine of the rim angle of a spherical cap on the section that holds
         the jump with the contact line's length, sin(alpha) = jump A / (sigma
@@ -183,17 +197,19 @@ def meniscus_loads(sections, radii, toward, jump, void_area, sigma, theta):
     share = sections.length / np.maximum(total, _TINY)[:, None]
     force -= share[..., None] * residual[:, None, :]
 
-    sphere = sections.solid >= 0
-    rad = np.where(sphere, radii[np.maximum(sections.solid, 0)], 0.0)
-    g, b = sections.gamma, sections.bisector
-    q = np.cross(np.broadcast_to(toward[:, None, :], b.shape), b)
-    bb = np.einsum("fki,fkj->fkij", b, b)
-    qq = np.einsum("fki,fkj->fkij", q, q)
-    wide, narrow = 0.5 * (g + np.sin(g)), 0.5 * (g - np.sin(g))
-    inplane = wide[..., None, None] * bb + narrow[..., None, None] * qq
-    across = np.einsum("fki,fj->fkij", 2.0 * np.sin(0.5 * g)[..., None] * b, toward)
-    moment = rad[..., None, None] ** 2 * (
-        lateral * inplane + pull[:, None, None, None] * across
-    )
+    moment = np.zeros((len(radii), 3, 3))
+    for k in range(3):  # one solid at a time: memory (F, 3, 3), not (F, 3, 3, 3)
+        ids = sections.solid[:, k]
+        sphere = ids >= 0
+        if not sphere.any():
+            continue
+        g, b, t = sections.gamma[sphere, k], sections.bisector[sphere, k], toward[sphere]
+        q = np.cross(t, b)
+        wide, narrow = 0.5 * (g + np.sin(g)), 0.5 * (g - np.sin(g))
+        inplane = wide[:, None, None] * outer(b, b) + narrow[:, None, None] * outer(q, q)
+        across = outer((2.0 * np.sin(0.5 * g))[:, None] * b, t)
+        rad2 = (radii[ids[sphere]] ** 2)[:, None, None]
+        part = rad2 * (lateral * inplane + pull[sphere, None, None] * across)
+        moment += scatter(len(radii), ids[sphere], part)
     sin_a = np.clip(pull / sigma, -1.0, 1.0)
     return force, moment, np.sqrt(1.0 - sin_a**2)

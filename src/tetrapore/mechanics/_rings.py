@@ -58,19 +58,25 @@ def ring_loads(centres, radii, pairs, pc, theta, sigma, threads):
 
     Returns the kernel's dict (`_core.pendular_rings`) plus ``axis`` (K, 3),
     the unit vector from the first sphere to the second, and ``distance``
-    (K,) (m).
+    (K,) (m). A meridian of curvature 1/r1 > Pc / sigma spans a gap of at
+    most 2 r1, so pairs farther apart than 2 sigma / Pc have no ring and are
+    not passed to the kernel.
     """
     d = centres[pairs[:, 1]] - centres[pairs[:, 0]]
     dist = np.linalg.norm(d, axis=1)
-    out = _core.pendular_rings(
-        np.ascontiguousarray(radii[pairs[:, 0]]),
-        np.ascontiguousarray(radii[pairs[:, 1]]),
-        dist,
-        np.ascontiguousarray(np.asarray(pc, dtype=np.float64) / sigma),
-        float(theta),
-        float(sigma),
-        threads,
+    ri, rj = radii[pairs[:, 0]], radii[pairs[:, 1]]
+    kappa = np.asarray(pc, dtype=np.float64) / sigma
+    near = np.flatnonzero((kappa > 0) & (dist - ri - rj < 2.0 / np.maximum(kappa, 1e-300)))
+    rings = _core.pendular_rings(
+        ri[near], rj[near], dist[near], kappa[near], float(theta), float(sigma), threads
     )
+    out = {
+        "force": np.zeros(len(pairs)),
+        "neck": np.zeros(len(pairs)),
+        "area": np.zeros(len(pairs)),
+    }
+    for name in out:
+        out[name][near] = rings[name]
     out["axis"] = d / dist[:, None] if len(dist) else np.zeros((0, 3))
     out["distance"] = dist
     return out

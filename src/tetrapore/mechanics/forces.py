@@ -17,7 +17,7 @@ import numpy as np
 from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
-from tetrapore.mechanics._menisci import Sections, meniscus_loads
+from tetrapore.mechanics._menisci import Sections, meniscus_loads, outer, scatter
 from tetrapore.mechanics._rings import drained_edges, ring_loads
 
 #: Kinds of capillary load, in the order of every per-kind dict.
@@ -162,8 +162,7 @@ class CapillaryForces:
             + f", mean {np.trace(s) / 3:.5g}",
             f"  effective pressure {self.effective_pressure:.6g} Pa over "
             f"{int(self.measured.sum())} grains, chi {self.chi:.4f}",
-            "  a_nw (1/m): "
-            + ", ".join(f"{k} {self.a_nw[k]:.5g}" for k in (*INTERFACES, "total")),
+            "  a_nw (1/m): " + ", ".join(f"{k} {self.a_nw[k]:.5g}" for k in (*INTERFACES, "total")),
         ]
         return "\n".join(lines)
 
@@ -182,17 +181,14 @@ def _frozen(a):
 
 def _scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
     """(n, ...) sums of `values` by sphere id, ids < 0 (walls) left out."""
-    out = np.zeros((n, *values.shape[1:]))
     keep = ids >= 0
-    np.add.at(out, ids[keep], values[keep])
-    return out
+    return scatter(n, ids[keep], values[keep])
 
 
 def _walls(ids: np.ndarray, values: np.ndarray) -> np.ndarray:
-    out = np.zeros((6, 3))
+    """(6, 3) sums of `values` by wall (codes -1 ... -6)."""
     keep = ids < 0
-    np.add.at(out, -ids[keep] - 1, values[keep])
-    return out
+    return scatter(6, -ids[keep] - 1, values[keep])
 
 
 def _facet_void(network, out_void):
@@ -306,7 +302,7 @@ def capillary_loads(
     )
     forces["menisci"] = _scatter(n, men["solid"].ravel(), men["force"].reshape(-1, 3))
     walls["menisci"] = _walls(men["solid"].ravel(), men["force"].reshape(-1, 3))
-    moments["menisci"] = _scatter(n, men["solid"].ravel(), men["moment"].reshape(-1, 3, 3))
+    moments["menisci"] = men["moment"]
 
     rings = _rings(network, non_wetting, counted, p, pw, theta, sigma, threads)
     forces["rings"], moments["rings"] = rings["force"], rings["moment"]
@@ -414,17 +410,15 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
         np.bincount(edge_of, minlength=k), 1
     )
     f = g["force"][:, None] * g["axis"]
-    force = np.zeros((n, 3))
-    np.add.at(force, pairs[:, 0], f)
-    np.add.at(force, pairs[:, 1], -f)
+    force = scatter(n, pairs[:, 0], f) - scatter(n, pairs[:, 1], f)
     # Love-Weber: the pair's two forces act at the radical plane, x0 from the
     # first centre; their moments add up to D F u (x) u.
     d, ri, rj = g["distance"], r[pairs[:, 0]], r[pairs[:, 1]]
     x0 = (d**2 + ri**2 - rj**2) / (2.0 * d) if k else np.zeros(0)
-    uu = np.einsum("ki,kj->kij", g["axis"], g["axis"]) * g["force"][:, None, None]
-    moment = np.zeros((n, 3, 3))
-    np.add.at(moment, pairs[:, 0], x0[:, None, None] * uu)
-    np.add.at(moment, pairs[:, 1], (d - x0)[:, None, None] * uu)
+    uu = outer(g["axis"], g["axis"]) * g["force"][:, None, None]
+    moment = scatter(n, pairs[:, 0], x0[:, None, None] * uu) + scatter(
+        n, pairs[:, 1], (d - x0)[:, None, None] * uu
+    )
     exists = g["force"] > 0
     return {
         "pairs": pairs[exists],
