@@ -7,11 +7,13 @@ at its pore pressures loads the grains and the walls.
   pressure on its path;
 - `capillary_loads`: the same from a network, a state and pore pressures
   (what a coupled DEM loop has at each step);
-- `capillary_path`: chi, stress and a_nw along a displacement path.
+- `capillary_path`: chi, stress and a_nw along a displacement path;
+- `pendular_rings`: toroidal liquid bridges between two spheres at a Pc.
 
 Forces in N, pressures and stresses in Pa (tension positive), lengths in m.
 """
 
+from tetrapore.mechanics._rings import pendular_rings
 from tetrapore.mechanics.forces import (
     INTERFACES,
     KINDS,
@@ -30,4 +32,5 @@ __all__ = [
     "capillary_forces",
     "capillary_loads",
     "capillary_path",
+    "pendular_rings",
 ]

@@ -80,3 +80,50 @@ def ring_loads(centres, radii, pairs, pc, theta, sigma, threads):
     out["axis"] = d / dist[:, None] if len(dist) else np.zeros((0, 3))
     out["distance"] = dist
     return out
+
+
+def pendular_rings(r1, r2, distance, pc, *, sigma: float, theta: float = 0.0) -> dict:
+    """Toroidal pendular rings between pairs of spheres at capillary pressures `pc`.
+
+    Parameters
+    ----------
+    r1, r2, distance : (K,) array_like
+        The spheres' radii and the distance of their centres (m); each
+        distance above both radii (no centre inside the other sphere).
+    pc : (K,) array_like or float
+        Capillary pressure Pn - Pw of each ring (Pa).
+    sigma : float
+        Interfacial tension (N/m).
+    theta : float
+        Contact angle through the liquid on both spheres (radians, [0, pi/2)).
+
+    Returns
+    -------
+    dict of (K,) float64 ndarray
+        ``force``: attraction along the axis by the gorge method, 2 pi sigma
+        neck + pi neck^2 Pc (N), 0 where no ring exists at that Pc (ruptured
+        or not formed); ``neck`` (m); ``area`` of the interface (m^2);
+        ``filling_1``, ``filling_2``: half filling angles on each sphere
+        (rad, NaN without a ring).
+
+    Notes
+    -----
+    The ring is the stable root (on the falling branch of the curvature
+    against the filling angle) of 1/r - 1/neck = Pc / sigma for the toroidal
+    meridian; see docs/model.md. As the ring vanishes between touching
+    spheres the force tends to 2 pi R sigma cos(theta), R = 2 r1 r2 / (r1 + r2).
+    """
+    from tetrapore._validation import contact_angle, positive_number
+
+    sigma = positive_number(sigma, "sigma (N/m)")
+    theta = contact_angle(theta)
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in (r1, r2, distance, pc)))
+    r1, r2, distance, pc = (np.ascontiguousarray(a.ravel()) for a in arrays)
+    out = _core.pendular_rings(r1, r2, distance, pc / sigma, theta, sigma, 0)
+    return {
+        "force": out["force"],
+        "neck": out["neck"],
+        "area": out["area"],
+        "filling_1": out["filling_i"],
+        "filling_2": out["filling_j"],
+    }
