@@ -85,26 +85,21 @@ Ring ring(double Ri, double Rj, double D, double ct, double st, double kappa) {
   const double px = Ri * cb, py = Ri * sb;
   const double mx = px + r * (ct * cb - st * sb), my = py + r * (ct * sb + st * cb);
   // The meridian arc x = mx + r sin(psi), y = my - r cos(psi) runs from the
-  // contact point on sphere i past the neck (psi = 0) to the first point
-  // where it meets sphere j.
+  // contact point on sphere i past the neck (psi = 0) to sphere j.
   auto psi_of = [&](double x, double y) { return std::atan2(x - mx, -(y - my)); };
   const double psi_i = psi_of(px, py);
+  // The meridian circle meets sphere j at the contact angle: in the triangle
+  // (c_j, m, p_j) the angle at p_j is pi - theta, so the angle at c_j between
+  // m and p_j is asin(r sin(theta) / |m - c_j|) (the law of sines; at theta =
+  // 0 the circles touch and p_j lies on the line c_j m: no ill-conditioned
+  // intersection of two tangent circles).
   const double ex = mx - D, ey = my, dm = std::hypot(ex, ey);
-  const double a = (dm * dm + Rj * Rj - r * r) / (2.0 * dm);
-  const double h = std::sqrt(std::max(0.0, Rj * Rj - a * a));
-  double psi_j = kNaN, qx = 0.0, qy = 0.0;
-  for (int s : {-1, 1}) {
-    const double x = D + (a * ex - s * h * ey) / dm, y = (a * ey + s * h * ex) / dm;
-    const double psi = psi_of(x, y);
-    if (psi > psi_i && !(psi >= psi_j)) {
-      psi_j = psi;
-      qx = x;
-      qy = y;
-    }
-  }
-  if (std::isnan(psi_j)) return out;
+  const double beta_j = std::atan2(ey, -ex) - std::asin(std::min(1.0, r * st / dm));
+  const double qx = D - Rj * std::cos(beta_j), qy = Rj * std::sin(beta_j);
+  const double psi_j = psi_of(qx, qy);
+  if (!(psi_j > psi_i)) return out;
   out.beta_i = beta;
-  out.beta_j = std::atan2(qy, D - qx);
+  out.beta_j = beta_j;
   out.neck = mer.neck;
   out.area = 2.0 * M_PI * r * (my * (psi_j - psi_i) - r * (std::sin(psi_j) - std::sin(psi_i)));
   return out;
