@@ -106,6 +106,22 @@ def _shares(n, **change):
     return tuple(args.values())
 
 
+def _loads(n, **change):
+    """Arguments of pressure_loads, one of them changed."""
+    args = {"c": n["c"], "r": n["r"], "box": n["box"], "cells": n["cells"],
+            "p": np.ones(len(n["cells"])), "threads": 1}
+    args.update(change)
+    return tuple(args.values())
+
+
+def _rings(**change):
+    """Arguments of pendular_rings (two touching unit spheres), one of them changed."""
+    args = {"ri": np.ones(2), "rj": np.ones(2), "d": np.full(2, 2.0), "k": np.full(2, 10.0),
+            "theta": 0.0, "sigma": 0.07, "threads": 1}
+    args.update(change)
+    return tuple(args.values())
+
+
 def _dem_args(**options):
     return (np.full(8, 1e-4), np.zeros(3), np.full(3, 1e-3), options, None)
 
@@ -433,6 +449,30 @@ CASES = {
          "out of range"),
         ("threads", lambda n: _shares(n, threads=-2), "threads = -2"),
     ],
+    "pressure_loads": [
+        ("radii-too-few", lambda n: _loads(n, r=n["r"][:-1]), "one radius"),
+        ("cells-3-columns", lambda n: _loads(n, cells=n["cells"][:, :3]), r"shape \(M, 4\)"),
+        ("cells-out-of-range", lambda n: _loads(n, cells=_with(n["cells"], (0, 0), 99)),
+         "out of range"),
+        ("pressure-short", lambda n: _loads(n, p=np.ones(len(n["cells"]) - 1)),
+         r"pore_pressure must have shape"),
+        ("pressure-nan", lambda n: _loads(n, p=_with(np.ones(len(n["cells"])), 2, np.nan)),
+         r"pore_pressure\[2\] is nan"),
+        ("pressure-int", lambda n: _loads(n, p=np.ones(len(n["cells"]), dtype=np.int64)),
+         "float64"),
+        ("centre-outside", lambda n: _loads(n, c=_with(n["c"], (0, 0), -1.0)), "outside the box"),
+        ("threads", lambda n: _loads(n, threads=-1), "threads = -1"),
+    ],
+    "pendular_rings": [
+        ("rj-short", lambda n: _rings(rj=np.ones(1)), r"rj must have shape"),
+        ("ri-zero", lambda n: _rings(ri=np.array([1.0, 0.0])), r"ri\[1\]"),
+        ("distance-inside", lambda n: _rings(d=np.array([2.0, 0.5])), "no centre may lie inside"),
+        ("curvature-nan", lambda n: _rings(k=np.array([1.0, np.nan])), r"curvature\[1\] is nan"),
+        ("curvature-list", lambda n: _rings(k=[1.0, 2.0]), "got list"),
+        ("theta-right-angle", lambda n: _rings(theta=math.pi / 2), "contact angle"),
+        ("sigma-zero", lambda n: _rings(sigma=0.0), "sigma = 0"),
+        ("threads", lambda n: _rings(threads=-3), "threads = -3"),
+    ],
     "entry_radii": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], np.zeros(2)), r"shape \(T, 3, 6\)"),
         ("solids-float32", lambda n: (_sections().astype(np.float32), np.zeros(2)), "float64"),
@@ -494,6 +534,9 @@ def test_the_cases_are_valid_without_their_fault(net):
     out = _core.imbibition(*_imb())
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))
+    loads = _core.pressure_loads(*_loads(net))
+    assert np.abs(loads["sphere_force"]).max() < 1e-12  # a uniform pressure of 1 Pa
+    assert np.all(_core.pendular_rings(*_rings())["force"] > 0)
 
 
 def test_three_radii_for_2000_centres(rng):
@@ -546,6 +589,9 @@ def test_empty_inputs_are_valid(net):
     none = np.zeros((0, 2), np.int64), np.zeros((0, 3), np.int64)
     shares = _core.throat_shares(c, r, box, net["centroid"], net["walls"], *none)
     assert [a.shape for a in shares] == [(0,), (0,), (0,)]
+    loads = _core.pressure_loads(c, r, box, np.zeros((0, 4), np.int64), np.zeros(0))
+    assert loads["facet_void_area"].shape == (0, 4) and not loads["sphere_force"].any()
+    assert _core.pendular_rings(*[np.zeros(0)] * 4, 0.0, 0.07)["force"].shape == (0,)
 
 
 def test_scalar_of_wrong_type_is_a_type_error_naming_the_parameter(net):
