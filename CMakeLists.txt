@@ -42,6 +42,7 @@ add_library(tetrapore_core STATIC
   cpp/flow/dual_centres.cpp
   cpp/flow/throat_shares.cpp
   cpp/mechanics/pressure_loads.cpp
+  cpp/mechanics/menisci.cpp
   cpp/mechanics/pendular_rings.cpp
   cpp/packing/loose_placement.cpp
   cpp/packing/force_biased.cpp

@@ -8,6 +8,7 @@
 
 #include "arrays.h"
 #include "checks.h"
+#include "mechanics/menisci.h"
 #include "mechanics/pendular_rings.h"
 #include "mechanics/pressure_loads.h"
 
@@ -82,6 +83,47 @@ nb::dict pendular_rings(nb::handle ri, nb::handle rj, nb::handle distance, nb::h
   return r;
 }
 
+nb::dict meniscus_loads(nb::handle centres, nb::handle radii, nb::handle box, nb::handle facets,
+                        nb::handle toward, nb::handle jump, nb::handle void_area, double sigma,
+                        double theta) {
+  const char* fn = "meniscus_loads";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box b = require_box(fn, box);
+  s.require_inside(b);
+  const Ints v(fn, "facets", facets, {-1, 3}, "(F, 3)");
+  require_vertices(v, s.n, "facet");
+  const std::int64_t f = v.rows();
+  for (std::int64_t t = 0; t < f; ++t)
+    if (v[3 * t] < 0 && v[3 * t + 1] < 0 && v[3 * t + 2] < 0)
+      fail(fn, "facets row " + std::to_string(t) + " has no sphere: a section needs one");
+  const Doubles dir(fn, "toward", toward, {f, 3}, "(F, 3) with F the rows of facets");
+  require_finite(dir);
+  const Doubles dp(fn, "jump", jump, {f}, "(F,) with F the rows of facets (Pa)");
+  require_finite(dp);
+  const Doubles area(fn, "void_area", void_area, {f}, "(F,) with F the rows of facets (m^2)");
+  require_finite(area);
+  for (std::int64_t t = 0; t < f; ++t)
+    if (area[t] < 0)
+      fail(fn, area.at(t) + " = " + num(area[t]) + ": a void area is >= 0 (m^2)");
+  if (!(sigma > 0) || !std::isfinite(sigma))
+    fail(fn, "sigma = " + num(sigma) + ": the interfacial tension must be finite and > 0 (N/m)");
+  require_contact_angle(fn, "theta", theta);
+  tetrapore::MeniscusLoads out;
+  {
+    nb::gil_scoped_release release;
+    out = tetrapore::meniscus_loads(s.centres.data(), s.radii.data(), s.n, b,
+                                    reinterpret_cast<const std::array<std::int64_t, 3>*>(v.data()),
+                                    dir.data(), dp.data(), area.data(), f, sigma, theta);
+  }
+  const std::size_t n = static_cast<std::size_t>(s.n);
+  nb::dict d;
+  d["sphere_force"] = to_numpy(std::move(out.sphere_force), {n, 3});
+  d["sphere_moment"] = to_numpy(std::move(out.sphere_moment), {n, 3, 3});
+  d["wall_force"] = to_numpy(std::move(out.wall_force), {6, 3});
+  d["cos_rim"] = to_numpy(std::move(out.cos_rim), {static_cast<std::size_t>(f)});
+  return d;
+}
+
 }  // namespace
 
 void export_mechanics(nb::module_& m) {
@@ -89,6 +131,11 @@ void export_mechanics(nb::module_& m) {
         nb::arg("cells"), nb::arg("pore_pressure"), nb::arg("threads") = 0,
         "Pressure loads of the pores: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
         "sphere_volume (N,) m^3, wall_force (6, 3) N, facet_void_area (M, 4) m^2.");
+  m.def("meniscus_loads", &meniscus_loads, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
+        nb::arg("facets"), nb::arg("toward"), nb::arg("jump"), nb::arg("void_area"),
+        nb::arg("sigma"), nb::arg("theta"),
+        "Tension of throat menisci: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
+        "wall_force (6, 3) N, cos_rim (F,).");
   m.def("pendular_rings", &pendular_rings, nb::arg("ri"), nb::arg("rj"), nb::arg("distance"),
         nb::arg("curvature"), nb::arg("theta"), nb::arg("sigma"), nb::arg("threads") = 0,
         "Toroidal pendular rings at curvature Pc / sigma (1/m): force (N), filling_i, "

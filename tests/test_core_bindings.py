@@ -122,6 +122,15 @@ def _rings(**change):
     return tuple(args.values())
 
 
+def _menisci(n, **change):
+    """Arguments of meniscus_loads (the first two facets), one of them changed."""
+    args = {"c": n["c"], "r": n["r"], "box": n["box"], "facets": n["facets"][:2],
+            "toward": np.ones((2, 3)), "jump": np.full(2, 100.0), "area": np.full(2, 1e-8),
+            "sigma": 0.07, "theta": 0.0}
+    args.update(change)
+    return tuple(args.values())
+
+
 def _dem_args(**options):
     return (np.full(8, 1e-4), np.zeros(3), np.full(3, 1e-3), options, None)
 
@@ -463,6 +472,19 @@ CASES = {
         ("centre-outside", lambda n: _loads(n, c=_with(n["c"], (0, 0), -1.0)), "outside the box"),
         ("threads", lambda n: _loads(n, threads=-1), "threads = -1"),
     ],
+    "meniscus_loads": [
+        ("radii-too-few", lambda n: _menisci(n, r=n["r"][:-1]), "one radius"),
+        ("facets-4-columns", lambda n: _menisci(n, facets=n["cells"][:2]), r"shape \(F, 3\)"),
+        ("facets-walls-only", lambda n: _menisci(n, facets=np.array([[-1, -3, -5]] * 2)),
+         "has no sphere"),
+        ("facets-out-of-range", lambda n: _menisci(n, facets=_with(n["facets"][:2], (0, 0), 99)),
+         "out of range"),
+        ("toward-short", lambda n: _menisci(n, toward=np.ones((1, 3))), r"toward must have"),
+        ("jump-nan", lambda n: _menisci(n, jump=np.array([1.0, np.nan])), r"jump\[1\] is nan"),
+        ("area-negative", lambda n: _menisci(n, area=np.array([1.0, -1.0])), "void area is >= 0"),
+        ("sigma-inf", lambda n: _menisci(n, sigma=math.inf), "sigma = inf"),
+        ("theta-negative", lambda n: _menisci(n, theta=-0.1), "contact angle"),
+    ],
     "pendular_rings": [
         ("rj-short", lambda n: _rings(rj=np.ones(1)), r"rj must have shape"),
         ("ri-zero", lambda n: _rings(ri=np.array([1.0, 0.0])), r"ri\[1\]"),
@@ -537,6 +559,12 @@ def test_the_cases_are_valid_without_their_fault(net):
     loads = _core.pressure_loads(*_loads(net))
     assert np.abs(loads["sphere_force"]).max() < 1e-12  # a uniform pressure of 1 Pa
     assert np.all(_core.pendular_rings(*_rings())["force"] > 0)
+    _core.meniscus_loads(*_menisci(net))
+    one = _core.meniscus_loads(*_menisci(net, facets=net["facets"][:1], toward=np.ones((1, 3)),
+                                         jump=np.full(1, 100.0), area=np.full(1, 1e-8)))
+    # The meniscus balances its jump: 100 Pa on 1e-8 m^2 along the facet's normal.
+    total = one["sphere_force"].sum(0) + one["wall_force"].sum(0)
+    assert np.linalg.norm(total) == pytest.approx(1e-6, rel=1e-12)
 
 
 def test_three_radii_for_2000_centres(rng):
@@ -592,6 +620,9 @@ def test_empty_inputs_are_valid(net):
     loads = _core.pressure_loads(c, r, box, np.zeros((0, 4), np.int64), np.zeros(0))
     assert loads["facet_void_area"].shape == (0, 4) and not loads["sphere_force"].any()
     assert _core.pendular_rings(*[np.zeros(0)] * 4, 0.0, 0.07)["force"].shape == (0,)
+    empty = _core.meniscus_loads(c, r, box, np.zeros((0, 3), np.int64), np.zeros((0, 3)),
+                                 np.zeros(0), np.zeros(0), 0.07, 0.0)
+    assert empty["cos_rim"].shape == (0,) and not empty["sphere_force"].any()
 
 
 def test_scalar_of_wrong_type_is_a_type_error_naming_the_parameter(net):

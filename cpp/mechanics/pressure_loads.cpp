@@ -62,10 +62,31 @@ void add_sector(double rho, const Vec3& normal, const Vec3& a, const Vec3& b, do
   const double la = norm(a), lb = norm(b);
   const Vec3 ua = {a[0] / la, a[1] / la, a[2] / la};
   const Vec3 ub = {b[0] / lb, b[1] / lb, b[2] / lb};
-  const double phi = std::atan2(dot(normal, cross(ua, ub)), dot(ua, ub));
+  const double sine = dot(normal, cross(ua, ub)), cosine = dot(ua, ub);
+  // Directions all but equal (a sector along an edge through the disc's
+  // centre): the angle is its sine to 1e-42, no atan2.
+  const double phi = cosine > 0.0 && std::fabs(sine) < 1e-14 ? sine : std::atan2(sine, cosine);
   area += 0.5 * rho * rho * phi;
   // Integral of rho^3 / 3 (cos, sin) over the angle: rho^3 / 3 n x (ua - ub).
   moment = axpy(rho * rho * rho / 3.0, cross(normal, sub(ua, ub)), moment);
+}
+
+/// False when no edge comes within the disc, which is then wholly inside the
+/// polygon (area pi rho^2 set, first moment 0) or wholly outside (area 0).
+bool disc_reaches(const Vec3& origin, double rho, const Vec3& normal, const Vec3* poly, int k,
+                  double& area) {
+  bool inside = true;
+  for (int e = 0; e < k; ++e) {
+    const Vec3 a = sub(poly[e], origin), b = sub(poly[(e + 1) % k], origin);
+    const Vec3 d = sub(b, a);
+    const double dd = dot(d, d);
+    const double t = dd > 0.0 ? std::clamp(-dot(a, d) / dd, 0.0, 1.0) : 0.0;
+    const Vec3 closest = axpy(t, d, a);
+    if (dot(closest, closest) < rho * rho) return true;
+    inside = inside && dot(normal, cross(a, b)) >= 0.0;
+  }
+  area = inside ? M_PI * rho * rho : 0.0;
+  return false;
 }
 
 }  // namespace
@@ -75,23 +96,7 @@ void disc_polygon(const Vec3& origin, double rho, const Vec3& normal, const Vec3
   area = 0.0;
   moment = {0.0, 0.0, 0.0};
   const double r2 = rho * rho;
-  // Fast path: no edge comes within the disc, which is then wholly inside
-  // the polygon or wholly outside it (the common case for neighbours near a
-  // region's faces).
-  bool crossed = false, inside = true;
-  for (int e = 0; e < k && !crossed; ++e) {
-    const Vec3 a = sub(poly[e], origin), b = sub(poly[(e + 1) % k], origin);
-    const Vec3 d = sub(b, a);
-    const double dd = dot(d, d);
-    const double t = dd > 0.0 ? std::clamp(-dot(a, d) / dd, 0.0, 1.0) : 0.0;
-    const Vec3 closest = axpy(t, d, a);
-    crossed = dot(closest, closest) < r2;
-    inside = inside && dot(normal, cross(a, b)) >= 0.0;
-  }
-  if (!crossed) {
-    if (inside) area = M_PI * r2;
-    return;
-  }
+  if (!disc_reaches(origin, rho, normal, poly, k, area)) return;
   // Signed triangles from the disc's centre to each edge, each cut by the
   // disc: the edge's part inside the circle makes a triangle, its parts
   // outside make sectors.
@@ -194,6 +199,30 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
   });
   // Candidates in id order: the sums below then do not depend on the grid.
   std::sort(cand, cand + n_cand);
+  // Keep the spheres that reach into the region: vertices, centres inside,
+  // or a disc meeting a face (uncut by the radical planes, which only take
+  // away).
+  int n_hit = 0;
+  for (int q = 0; q < n_cand; ++q) {
+    const std::int64_t i = cand[q];
+    const Vec3 ci = centre_of(centres, i);
+    const double ri = radii[i];
+    bool meets = false, inside = true;
+    for (int k = 0; k < n_real && !meets; ++k) meets = real[k] == i;
+    for (int f = 0; f < nf && !meets; ++f) {
+      const double h = dot(normal[f], ci) - offset[f];
+      inside = inside && h <= 0.0;
+      if (!(std::fabs(h) < ri)) continue;
+      Vec3 poly[Polyhedron::kMaxFaceSize];
+      const int k = region.face_size[f];
+      for (int v = 0; v < k; ++v) poly[v] = region.vertex[region.face[f][v]];
+      double whole;
+      meets = disc_reaches(axpy(-h, normal[f], ci), std::sqrt(ri * ri - h * h), normal[f], poly,
+                           k, whole) || whole > 0.0;
+    }
+    if (meets || inside) cand[n_hit++] = i;
+  }
+  n_cand = n_hit;
 
   for (int q = 0; q < n_cand; ++q) {
     const std::int64_t i = cand[q];
@@ -249,9 +278,16 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
       }
     }
     if (!met && !inside) continue;
-    Polyhedron cell_part = region;
-    for (int s = 0; s < n_cut; ++s) cell_part = clip(cell_part, cut[s].normal, cut[s].offset);
-    load.volume = ball_polyhedron_volume(ci, ri, cell_part);
+    if (n_cut == 0) {
+      int at = -1;
+      for (int k = 0; k < n_real; ++k)
+        if (real[k] == i) at = k;
+      load.volume = ball_region_volume(region, ci, ri, at);
+    } else {
+      Polyhedron cell_part = region;
+      for (int s = 0; s < n_cut; ++s) cell_part = clip(cell_part, cut[s].normal, cut[s].offset);
+      load.volume = ball_polyhedron_volume(ci, ri, cell_part);
+    }
     if (load.volume == 0.0 && !met) continue;
     // The closed boundary of the grain's cell: its first moment is V I.
     for (int a = 0; a < 3; ++a) load.moment[4 * a] -= p * load.volume;

@@ -170,6 +170,10 @@ double lens_in_region(const Polyhedron& poly, const Planes& planes, const Vec3& 
 
 }  // namespace
 
+double ball_region_volume(const Polyhedron& region, const Vec3& c, double r, int vertex) {
+  return ball_in_region(region, Planes(region), c, r, vertex);
+}
+
 bool pore_region(const std::array<std::int64_t, 4>& cell, const double* centres, const Box& box,
                  Polyhedron& region, int& n_real, std::int64_t real[4]) {
   std::int64_t walls[4];

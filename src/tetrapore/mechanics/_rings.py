@@ -2,26 +2,51 @@
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from tetrapore import _core
 
 _PAIRS = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
 
+# Edge incidences of each network, found once (a sort of 6 M keys): a path or
+# an ensemble asks for the rings of many states of one network.
+_EDGES = weakref.WeakKeyDictionary()
 
-def drained_edges(cells: np.ndarray, non_wetting: np.ndarray, pressure: np.ndarray, n: int):
+
+def _edges(network):
+    """(pairs (E, 2), pore (I,), start (E + 1,)): the triangulation's sphere-sphere edges,
+    ascending, and their pores grouped by edge (edge k's pores are pore[start[k]:start[k+1]])."""
+    cached = _EDGES.get(network)
+    if cached is not None:
+        return cached
+    cells, n = network.pore_vertices, network.packing.n
+    a = np.concatenate([cells[:, i] for i, _ in _PAIRS])
+    b = np.concatenate([cells[:, j] for _, j in _PAIRS])
+    pore = np.tile(np.arange(len(cells), dtype=np.int64), len(_PAIRS))
+    real = (a >= 0) & (b >= 0)
+    key = np.minimum(a, b)[real] * n + np.maximum(a, b)[real]
+    order = np.argsort(key, kind="stable")
+    key, pore = key[order], pore[real][order]
+    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    pairs = np.stack([key[first] // n, key[first] % n], axis=1)
+    cached = (pairs, pore, np.r_[first, len(key)])
+    _EDGES[network] = cached
+    return cached
+
+
+def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
     """Sphere pairs (edges of the triangulation) all of whose pores hold the non-wetting phase.
 
     Parameters
     ----------
-    cells : (M, 4) int64
-        Pore vertices (sphere ids, wall codes < 0).
+    network : PoreNetwork
+        The pores and their vertices.
     non_wetting : (M,) bool
         Pores that hold the non-wetting phase.
     pressure : (M,) float64
         Pressure of each pore's fluid (Pa).
-    n : int
-        Number of spheres.
 
     Returns
     -------
@@ -33,24 +58,23 @@ def drained_edges(cells: np.ndarray, non_wetting: np.ndarray, pressure: np.ndarr
         Every (edge, pore) incidence of those edges: the edge's row in
         `pairs` and the pore.
     """
-    m = len(cells)
-    a = np.concatenate([cells[:, i] for i, _ in _PAIRS])
-    b = np.concatenate([cells[:, j] for _, j in _PAIRS])
-    pore = np.tile(np.arange(m, dtype=np.int64), len(_PAIRS))
-    real = (a >= 0) & (b >= 0)
-    lo, hi, pore = np.minimum(a, b)[real], np.maximum(a, b)[real], pore[real]
-    key = lo * n + hi
-    edges, edge_of = np.unique(key, return_inverse=True)
-    wet_around = np.bincount(edge_of, weights=~non_wetting[pore], minlength=len(edges))
-    drained = wet_around == 0
-    low = np.full(len(edges), np.inf)
-    np.minimum.at(low, edge_of, pressure[pore])
-    keep = np.flatnonzero(drained)
-    remap = np.full(len(edges), -1, dtype=np.int64)
-    remap[keep] = np.arange(len(keep))
-    inc = remap[edge_of] >= 0
-    pairs = np.stack([edges[keep] // n, edges[keep] % n], axis=1).astype(np.int64)
-    return pairs, low[keep], remap[edge_of[inc]], pore[inc]
+    pairs, pore, start = _edges(network)
+    if not len(pairs):
+        empty = np.zeros(0, dtype=np.int64)
+        return np.zeros((0, 2), dtype=np.int64), np.zeros(0), empty, empty
+    wet = np.add.reduceat((~non_wetting[pore]).astype(np.int64), start[:-1])
+    keep = np.flatnonzero(wet == 0)
+    low = np.minimum.reduceat(pressure[pore], start[:-1])[keep]
+    count = np.diff(start)[keep]
+    edge_of = np.repeat(np.arange(len(keep), dtype=np.int64), count)
+    pore_of = pore[np.repeat(start[keep], count) + _ranks(count)]
+    return pairs[keep], low, edge_of, pore_of
+
+
+def _ranks(count: np.ndarray) -> np.ndarray:
+    """0, 1, ..., count[0] - 1, 0, 1, ..., count[1] - 1, ..."""
+    offsets = np.repeat(np.cumsum(count) - count, count)
+    return np.arange(int(count.sum()), dtype=np.int64) - offsets
 
 
 def ring_loads(centres, radii, pairs, pc, theta, sigma, threads):

@@ -17,7 +17,6 @@ import numpy as np
 from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
-from tetrapore.mechanics._menisci import Sections, meniscus_loads, outer, scatter
 from tetrapore.mechanics._rings import drained_edges, ring_loads
 
 #: Kinds of capillary load, in the order of every per-kind dict.
@@ -173,6 +172,20 @@ class CapillaryForces:
         )
 
 
+def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(K, 3, 3) outer products of rows."""
+    return a[:, :, None] * b[:, None, :]
+
+
+def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """(n, ...) sums of the rows of `values` by id (ids in 0..n-1), with bincount."""
+    flat = values.reshape(len(values), int(np.prod(values.shape[1:])))
+    out = np.stack(
+        [np.bincount(ids, weights=flat[:, c], minlength=n) for c in range(flat.shape[1])], axis=1
+    )
+    return out.reshape((n, *values.shape[1:]))
+
+
 def _frozen(a):
     a = np.ascontiguousarray(a)
     a.setflags(write=False)
@@ -300,9 +313,9 @@ def capillary_loads(
     men = _menisci(
         network, non_wetting, p, _facet_void(network, kernel["facet_void_area"]), sigma, theta
     )
-    forces["menisci"] = _scatter(n, men["solid"].ravel(), men["force"].reshape(-1, 3))
-    walls["menisci"] = _walls(men["solid"].ravel(), men["force"].reshape(-1, 3))
-    moments["menisci"] = men["moment"]
+    forces["menisci"] = men["sphere_force"]
+    walls["menisci"] = men["wall_force"]
+    moments["menisci"] = men["sphere_moment"]
 
     rings = _rings(network, non_wetting, counted, p, pw, theta, sigma, threads)
     forces["rings"], moments["rings"] = rings["force"], rings["moment"]
@@ -379,11 +392,18 @@ def _menisci(network, non_wetting, p, void, sigma, theta) -> dict:
     high, low = np.where(a_high, a, b), np.where(a_high, b, a)
     jump = p[high] - p[low]
     packing = network.packing
-    sec = Sections(packing.centres, packing.radii, packing.box, network.throat_vertices[t])
     centroid = network.pore_centroid
-    side = np.einsum("ij,ij->i", sec.normal, centroid[low] - centroid[high])
-    toward = sec.normal * np.where(side >= 0, 1.0, -1.0)[:, None]
-    force, moment, cos_a = meniscus_loads(sec, packing.radii, toward, jump, void[t], sigma, theta)
+    kernel = _core.meniscus_loads(
+        packing.centres,
+        packing.radii,
+        np.ascontiguousarray(packing.box),
+        np.ascontiguousarray(network.throat_vertices[t]),
+        np.ascontiguousarray(centroid[low] - centroid[high]),
+        np.ascontiguousarray(jump),
+        np.ascontiguousarray(void[t]),
+        sigma,
+        theta,
+    )
     return {
         "throat": t,
         "nw_pore": high,
@@ -391,10 +411,8 @@ def _menisci(network, non_wetting, p, void, sigma, theta) -> dict:
         "jump": jump,
         "is_meniscus": non_wetting[high] & ~non_wetting[low],
         # A spherical cap on the section at the rim angle alpha: 2 A / (1 + cos alpha).
-        "area": 2.0 * void[t] / (1.0 + cos_a),
-        "solid": sec.solid,
-        "force": force,
-        "moment": moment,
+        "area": 2.0 * void[t] / (1.0 + kernel["cos_rim"]),
+        **kernel,
     }
 
 
@@ -402,7 +420,7 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     """Pendular rings at the sphere pairs all of whose pores are drained."""
     packing = network.packing
     c, r, n = packing.centres, packing.radii, packing.n
-    pairs, pn_low, edge_of, pore_of = drained_edges(network.pore_vertices, non_wetting, p, n)
+    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p)
     g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
     k = len(pairs)
     # A ring's area counts by the share of its edge's pores that are counted.
