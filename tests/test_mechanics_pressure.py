@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 import tetrapore as tp
 from packings import random_packing
@@ -116,8 +117,6 @@ def test_interior_pore_loads_against_surface_quadrature():
     tetrahedra (no overlaps: the patches are the whole sphere surface in each region)."""
     rng = np.random.default_rng(3)
     c = rng.uniform(0.0, 1.0, (40, 3))
-    from scipy.spatial import cKDTree
-
     d = cKDTree(c).query(c, 2)[0][:, 1]
     r = 0.5 * d * rng.uniform(0.5, 0.95, len(c))
     r = np.minimum(r, np.minimum(c, 1 - c).min(axis=1))

@@ -17,6 +17,7 @@ import numpy as np
 from tetrapore import _core
 from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
+from tetrapore.displacement.result import _frozen
 from tetrapore.mechanics._rings import drained_edges, ring_loads
 
 #: Kinds of capillary load, in the order of every per-kind dict.
@@ -186,24 +187,6 @@ def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
     return out.reshape((n, *values.shape[1:]))
 
 
-def _frozen(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
-def _scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """(n, ...) sums of `values` by sphere id, ids < 0 (walls) left out."""
-    keep = ids >= 0
-    return scatter(n, ids[keep], values[keep])
-
-
-def _walls(ids: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """(6, 3) sums of `values` by wall (codes -1 ... -6)."""
-    keep = ids < 0
-    return scatter(6, -ids[keep] - 1, values[keep])
-
-
 def _facet_void(network, out_void):
     """(T,) void area of each throat's section from the pore kernel (m^2), read from its
     first pore (the two sides agree to round-off)."""
@@ -332,19 +315,13 @@ def capillary_loads(
     )
     chi = (pn - effective) / (pn - pw) if pn != pw else np.nan
 
-    region = network.pore_region_volume
-    counted_volume = float(region[counted].sum())
-    area = {
-        "menisci": float(men["area"][counted[men["nw_pore"]] & men["is_meniscus"]].sum()),
-        "contact_rings": float((rings["area"] * rings["counted_share"])[rings["contact"]].sum()),
-        "gap_bridges": float((rings["area"] * rings["counted_share"])[~rings["contact"]].sum()),
-    }
-    area["total"] = sum(area[k] for k in INTERFACES)
+    counted_volume = float(network.pore_region_volume[counted].sum())
+    area = _interface_areas(men, rings, counted)
     a_nw = {k: v / counted_volume if counted_volume > 0 else np.nan for k, v in area.items()}
     vol = network.pore_void_volume
-    wet = np.isin(state, WETTING_PHASES)
     total_void = vol[counted].sum()
-    sw = float(vol[counted & wet].sum() / total_void) if total_void > 0 else np.nan
+    wet = counted & np.isin(state, WETTING_PHASES)
+    sw = float(vol[wet].sum() / total_void) if total_void > 0 else np.nan
 
     is_men = men["is_meniscus"]
     return CapillaryForces(
@@ -378,6 +355,19 @@ def capillary_loads(
         ring_area=_frozen(rings["area"]),
         ring_neck=_frozen(rings["neck"]),
     )
+
+
+def _interface_areas(men, rings, counted) -> dict:
+    """Interface area by kind in the counted pores (m^2): a meniscus with its non-wetting
+    pore, a ring by the share of its edge's pores that are counted."""
+    ring = rings["area"] * rings["counted_share"]
+    area = {
+        "menisci": float(men["area"][counted[men["nw_pore"]] & men["is_meniscus"]].sum()),
+        "contact_rings": float(ring[rings["contact"]].sum()),
+        "gap_bridges": float(ring[~rings["contact"]].sum()),
+    }
+    area["total"] = sum(area[k] for k in INTERFACES)
+    return area
 
 
 def _menisci(network, non_wetting, p, void, sigma, theta) -> dict:
@@ -443,7 +433,8 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
         "ring_force": g["force"][exists],
         "area": g["area"][exists],
         "neck": g["neck"][exists],
-        "contact": (d <= ri + rj)[exists],
+        # Touching within 1e-9 counts as contact (round-off in lattices), as for packings.
+        "contact": (d <= (ri + rj) * (1 + 1e-9))[exists],
         "counted_share": share[exists],
         "force": force,
         "moment": moment,
