@@ -38,11 +38,15 @@ def one(n: int, threads: int) -> dict:
     pc = float(np.median(result.pc))
     state = result.state_at(pc)
     pressure = np.nan_to_num(result.phase_pressure(pc, state))
+    box = np.ascontiguousarray(packing.box)
+    t = time.perf_counter()
+    _core.pore_geometry(packing.centres, packing.radii, box, net.pore_vertices, threads)
+    geometry = time.perf_counter() - t
     t = time.perf_counter()
     _core.pressure_loads(
         packing.centres,
         packing.radii,
-        np.ascontiguousarray(packing.box),
+        box,
         net.pore_vertices,
         pressure,
         threads,
@@ -59,6 +63,7 @@ def one(n: int, threads: int) -> dict:
         "chi": forces.chi,
         "menisci": len(forces.meniscus_throat),
         "rings": len(forces.ring_pairs),
+        "geometry_s": geometry,
         "kernel_s": kernel,
         "forces_s": total,
         "net_force_rel": float(
@@ -101,17 +106,20 @@ def main() -> None:
         "Packing: bench_network's `dense_packing`; state: a continuous primary drainage "
         "(sigma 0.0728 N/m, theta 0) at the median Pc of its curve. `pressure kernel` is "
         "`_core.pressure_loads` alone; `capillary_forces` the whole call (state, pressures, "
-        "kernel, menisci, rings, stress, chi, a_nw). Peak: the process's, with the network and "
-        "the drainage.",
+        "kernel, menisci, rings, stress, chi, a_nw). `pore geometry` is the network's own "
+        "`_core.pore_geometry` on the same pores just before: a yardstick for the machine's load "
+        "at that moment (it ran in 0.30 s at 1e5 and 3.46 s at 1e6 on the quiet machine, "
+        "network.md). Peak: the process's, with the network and the drainage.",
         "",
-        "| spheres | pores | Pc (Pa) | Sw | chi | menisci | rings | pressure kernel s "
-        "| capillary_forces s | net force / sum abs | peak MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| spheres | pores | Pc (Pa) | Sw | chi | menisci | rings | pore geometry s "
+        "| pressure kernel s | capillary_forces s | net force / sum abs | peak MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['spheres']} | {r['pores']} | {r['pc']:.1f} | {r['sw']:.3f} | {r['chi']:.3f} "
-            f"| {r['menisci']} | {r['rings']} | {r['kernel_s']:.2f} | {r['forces_s']:.2f} "
+            f"| {r['menisci']} | {r['rings']} | {r['geometry_s']:.2f} | {r['kernel_s']:.2f} "
+            f"| {r['forces_s']:.2f} "
             f"| {r['net_force_rel']:.1e} | {r['peak_mib']:.0f} |"
         )
     Path(args.out).write_text("\n".join(lines) + "\n")
