@@ -97,6 +97,25 @@ void disc_polygon(const Vec3& origin, double rho, const Vec3& normal, const Vec3
   moment = {0.0, 0.0, 0.0};
   const double r2 = rho * rho;
   if (!disc_reaches(origin, rho, normal, poly, k, area)) return;
+  // A disc centred on a vertex (a sphere on a face through its centre) whose
+  // circle meets only the two edges at that vertex: the sector of the
+  // polygon's angle there.
+  for (int v = 0; v < k; ++v) {
+    const Vec3 at = sub(poly[v], origin);
+    if (dot(at, at) > 1e-28 * rho * rho) continue;
+    bool clear = true;
+    for (int e = 0; e < k && clear; ++e) {
+      if (e == v || (e + 1) % k == v) continue;
+      const Vec3 a = sub(poly[e], origin), d = sub(poly[(e + 1) % k], poly[e]);
+      const double dd = dot(d, d);
+      const Vec3 closest = axpy(dd > 0.0 ? std::clamp(-dot(a, d) / dd, 0.0, 1.0) : 0.0, d, a);
+      clear = dot(closest, closest) >= rho * rho;
+    }
+    if (!clear) break;
+    const Vec3 next = sub(poly[(v + 1) % k], poly[v]), prev = sub(poly[(v + k - 1) % k], poly[v]);
+    add_sector(rho, normal, next, prev, area, moment);
+    return;
+  }
   // Signed triangles from the disc's centre to each edge, each cut by the
   // disc: the edge's part inside the circle makes a triangle, its parts
   // outside make sectors.
@@ -170,8 +189,12 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
   double offset[Polyhedron::kMaxFaces], face_area[Polyhedron::kMaxFaces],
       solid[Polyhedron::kMaxFaces];
   for (int f = 0; f < nf; ++f) {
-    region.plane(f, normal[f], offset[f]);
-    face_area[f] = 0.5 * norm(region.face_normal(f));
+    // Newell's normal once for the plane and the area (Polyhedron::plane's normal).
+    const Vec3 twice = region.face_normal(f);
+    const double len = norm(twice);
+    face_area[f] = 0.5 * len;
+    normal[f] = len > 0 ? Vec3{twice[0] / len, twice[1] / len, twice[2] / len} : Vec3{0, 0, 0};
+    offset[f] = dot(normal[f], region.vertex[region.face[f][0]]);
     solid[f] = 0.0;
   }
   const FaceKind* kind = kFaces[n_walls];
@@ -282,7 +305,7 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
       int at = -1;
       for (int k = 0; k < n_real; ++k)
         if (real[k] == i) at = k;
-      load.volume = ball_region_volume(region, ci, ri, at);
+      load.volume = ball_region_volume(region, normal, offset, ci, ri, at);
     } else {
       Polyhedron cell_part = region;
       for (int s = 0; s < n_cut; ++s) cell_part = clip(cell_part, cut[s].normal, cut[s].offset);
@@ -319,7 +342,9 @@ PressureLoads pressure_loads(const double* centres, const double* radii, std::in
   out.facet_void_area.assign(static_cast<std::size_t>(4 * m), 0.0);
   if (n == 0 || m == 0) return out;
   const double rmax = *std::max_element(radii, radii + n);
-  const SphereGrid grid(centres, n, 2.0 * rmax);
+  // Cells of one largest radius: the query box (the region grown by it) then spans
+  // fewer spheres than with cells of a diameter.
+  const SphereGrid grid(centres, n, rmax);
   // Pores in waves: each computed in parallel into its own slot, then the
   // slots summed in pore order (deterministic, memory bounded by the wave).
   const std::int64_t wave = 16384;

@@ -27,6 +27,12 @@ struct Planes {
   explicit Planes(const Polyhedron& poly) : n(poly.n_faces) {
     for (int f = 0; f < n; ++f) poly.plane(f, normal[f], offset[f]);
   }
+  Planes(int count, const Vec3* normals, const double* offsets) : n(count) {
+    for (int f = 0; f < n; ++f) {
+      normal[f] = normals[f];
+      offset[f] = offsets[f];
+    }
+  }
   double distance(int f, const Vec3& p) const { return dot(normal[f], p) - offset[f]; }
   // False when the ball lies wholly outside one face's plane.
   bool may_touch(const Vec3& c, double r) const {
@@ -170,8 +176,9 @@ double lens_in_region(const Polyhedron& poly, const Planes& planes, const Vec3& 
 
 }  // namespace
 
-double ball_region_volume(const Polyhedron& region, const Vec3& c, double r, int vertex) {
-  return ball_in_region(region, Planes(region), c, r, vertex);
+double ball_region_volume(const Polyhedron& region, const Vec3* normal, const double* offset,
+                          const Vec3& c, double r, int vertex) {
+  return ball_in_region(region, Planes(region.n_faces, normal, offset), c, r, vertex);
 }
 
 bool pore_region(const std::array<std::int64_t, 4>& cell, const double* centres, const Box& box,

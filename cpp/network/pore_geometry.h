@@ -20,10 +20,12 @@ namespace tetrapore {
 bool pore_region(const std::array<std::int64_t, 4>& cell, const double* centres, const Box& box,
                  Polyhedron& region, int& n_real, std::int64_t real[4]);
 
-/// Volume of ball(c, r) inside a convex region; `vertex` is the index of the
-/// region's vertex at c (closed form by its solid angle when the ball reaches
-/// no face away from it), or -1.
-double ball_region_volume(const Polyhedron& region, const Vec3& c, double r, int vertex);
+/// Volume of ball(c, r) inside a convex region whose faces have the outward
+/// unit normals and offsets given (`Polyhedron::plane`); `vertex` is the
+/// index of the region's vertex at c (closed form by its solid angle when the
+/// ball reaches no face away from it), or -1.
+double ball_region_volume(const Polyhedron& region, const Vec3* normal, const double* offset,
+                          const Vec3& c, double r, int vertex);
 
 struct PoreGeometry {
   std::vector<double> region_volume;  // (M) m^3
