@@ -14,7 +14,7 @@ namespace {
 
 constexpr int kMaxPolygon = Polyhedron::kMaxFaceSize + 16;
 constexpr int kMaxHalfspaces = 12;
-constexpr int kMaxCandidates = 128;
+constexpr int kMaxCandidates = 256;  // as pore_geometry: spheres reaching one region
 
 /// What each face of a pore region is, in the face order of `pore_region`:
 /// the facet opposite a cell vertex (`opposite` >= 0: the real sphere or

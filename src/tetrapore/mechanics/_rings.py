@@ -9,6 +9,7 @@ import numpy as np
 from tetrapore import _core
 
 _PAIRS = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+_FIRST, _SECOND = [i for i, _ in _PAIRS], [j for _, j in _PAIRS]
 
 # Edge incidences of each network, found once (a sort of 6 M keys): a path or
 # an ensemble asks for the rings of many states of one network.
@@ -22,13 +23,12 @@ def _edges(network):
     if cached is not None:
         return cached
     cells, n = network.pore_vertices, network.packing.n
-    a = np.concatenate([cells[:, i] for i, _ in _PAIRS])
-    b = np.concatenate([cells[:, j] for _, j in _PAIRS])
-    pore = np.tile(np.arange(len(cells), dtype=np.int64), len(_PAIRS))
-    real = (a >= 0) & (b >= 0)
-    key = np.minimum(a, b)[real] * n + np.maximum(a, b)[real]
-    order = np.argsort(key, kind="stable")
-    key, pore = key[order], pore[real][order]
+    a, b = cells[:, _FIRST].ravel(), cells[:, _SECOND].ravel()  # pore-major, 6 a pore
+    real = np.flatnonzero((a >= 0) & (b >= 0))
+    key = np.minimum(a[real], b[real]) * n + np.maximum(a[real], b[real])
+    # Any sort will do: an edge's pores are a set (sums and minima over them).
+    order = np.argsort(key)
+    key, pore = key[order], real[order] // len(_PAIRS)
     first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     pairs = np.stack([key[first] // n, key[first] % n], axis=1)
     cached = (pairs, pore, np.r_[first, len(key)])
