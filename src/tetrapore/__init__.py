@@ -9,7 +9,8 @@ The pipeline, one subpackage a step:
 - `tetrapore.results`: figures and ParaView files;
 - `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask);
 - `tetrapore.flow`: single-phase flow, throat conductances, permeability and
-  the relative permeabilities of the two phases.
+  the relative permeabilities of the two phases;
+- `tetrapore.mechanics`: capillary forces and stress on the grains, Bishop's chi, a_nw.
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -35,6 +36,13 @@ from tetrapore.flow import (
     relative_permeability,
     throat_conductances,
 )
+from tetrapore.mechanics import (
+    CapillaryForces,
+    CapillaryPath,
+    capillary_forces,
+    capillary_loads,
+    capillary_path,
+)
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
     GrainSizeDistribution,
@@ -53,6 +61,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "BoundaryConditions",
+    "CapillaryForces",
+    "CapillaryPath",
     "Case",
     "CaseError",
     "CycleResult",
@@ -71,6 +81,9 @@ __all__ = [
     "TrappedClusters",
     "UnreachablePorosityError",
     "__version__",
+    "capillary_forces",
+    "capillary_loads",
+    "capillary_path",
     "culligan2004",
     "cycle",
     "drainage",

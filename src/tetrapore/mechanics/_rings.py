@@ -1,0 +1,153 @@
+"""Pendular rings at the sphere pairs inside drained regions."""
+
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+
+from tetrapore import _core
+
+_PAIRS = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+_FIRST, _SECOND = [i for i, _ in _PAIRS], [j for _, j in _PAIRS]
+
+# Edge incidences of each network, found once (a sort of 6 M keys): a path or
+# an ensemble asks for the rings of many states of one network.
+_EDGES = weakref.WeakKeyDictionary()
+
+
+def _edges(network):
+    """(pairs (E, 2), pore (I,), start (E + 1,)): the triangulation's sphere-sphere edges,
+    ascending, and their pores grouped by edge (edge k's pores are pore[start[k]:start[k+1]])."""
+    cached = _EDGES.get(network)
+    if cached is not None:
+        return cached
+    cells, n = network.pore_vertices, network.packing.n
+    a, b = cells[:, _FIRST].ravel(), cells[:, _SECOND].ravel()  # pore-major, 6 a pore
+    real = np.flatnonzero((a >= 0) & (b >= 0))
+    key = np.minimum(a[real], b[real]) * n + np.maximum(a[real], b[real])
+    # Any sort will do: an edge's pores are a set (sums and minima over them).
+    order = np.argsort(key)
+    key, pore = key[order], real[order] // len(_PAIRS)
+    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    pairs = np.stack([key[first] // n, key[first] % n], axis=1)
+    cached = (pairs, pore, np.r_[first, len(key)])
+    _EDGES[network] = cached
+    return cached
+
+
+def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
+    """Sphere pairs (edges of the triangulation) all of whose pores hold the non-wetting phase.
+
+    Parameters
+    ----------
+    network : PoreNetwork
+        The pores and their vertices.
+    non_wetting : (M,) bool
+        Pores that hold the non-wetting phase.
+    pressure : (M,) float64
+        Pressure of each pore's fluid (Pa).
+
+    Returns
+    -------
+    pairs : (K, 2) int64
+        The edges (i < j), ascending.
+    pn : (K,) float64
+        Lowest non-wetting pressure around each edge (Pa).
+    edge_of, pore_of : (E,) int64
+        Every (edge, pore) incidence of those edges: the edge's row in
+        `pairs` and the pore.
+    """
+    pairs, pore, start = _edges(network)
+    if not len(pairs):
+        empty = np.zeros(0, dtype=np.int64)
+        return np.zeros((0, 2), dtype=np.int64), np.zeros(0), empty, empty
+    wet = np.add.reduceat((~non_wetting[pore]).astype(np.int64), start[:-1])
+    keep = np.flatnonzero(wet == 0)
+    low = np.minimum.reduceat(pressure[pore], start[:-1])[keep]
+    count = np.diff(start)[keep]
+    edge_of = np.repeat(np.arange(len(keep), dtype=np.int64), count)
+    pore_of = pore[np.repeat(start[keep], count) + _ranks(count)]
+    return pairs[keep], low, edge_of, pore_of
+
+
+def _ranks(count: np.ndarray) -> np.ndarray:
+    """0, 1, ..., count[0] - 1, 0, 1, ..., count[1] - 1, ..."""
+    offsets = np.repeat(np.cumsum(count) - count, count)
+    return np.arange(int(count.sum()), dtype=np.int64) - offsets
+
+
+def ring_loads(centres, radii, pairs, pc, theta, sigma, threads):
+    """The toroidal rings of `pairs` at capillary pressures `pc` (Pa, one a pair).
+
+    Returns the kernel's dict (`_core.pendular_rings`) plus ``axis`` (K, 3),
+    the unit vector from the first sphere to the second, and ``distance``
+    (K,) (m). A meridian of curvature 1/r1 > Pc / sigma spans a gap of at
+    most 2 r1, so pairs farther apart than 2 sigma / Pc have no ring and are
+    not passed to the kernel.
+    """
+    d = centres[pairs[:, 1]] - centres[pairs[:, 0]]
+    dist = np.linalg.norm(d, axis=1)
+    ri, rj = radii[pairs[:, 0]], radii[pairs[:, 1]]
+    kappa = np.asarray(pc, dtype=np.float64) / sigma
+    near = np.flatnonzero((kappa > 0) & (dist - ri - rj < 2.0 / np.maximum(kappa, 1e-300)))
+    rings = _core.pendular_rings(
+        ri[near], rj[near], dist[near], kappa[near], float(theta), float(sigma), threads
+    )
+    out = {
+        "force": np.zeros(len(pairs)),
+        "neck": np.zeros(len(pairs)),
+        "area": np.zeros(len(pairs)),
+    }
+    for name in out:
+        out[name][near] = rings[name]
+    out["axis"] = d / dist[:, None] if len(dist) else np.zeros((0, 3))
+    out["distance"] = dist
+    return out
+
+
+def pendular_rings(r1, r2, distance, pc, *, sigma: float, theta: float = 0.0) -> dict:
+    """Toroidal pendular rings between pairs of spheres at capillary pressures `pc`.
+
+    Parameters
+    ----------
+    r1, r2, distance : (K,) array_like
+        The spheres' radii and the distance of their centres (m); each
+        distance above both radii (no centre inside the other sphere).
+    pc : (K,) array_like or float
+        Capillary pressure Pn - Pw of each ring (Pa).
+    sigma : float
+        Interfacial tension (N/m).
+    theta : float
+        Contact angle through the liquid on both spheres (radians, [0, pi/2)).
+
+    Returns
+    -------
+    dict of (K,) float64 ndarray
+        ``force``: attraction along the axis by the gorge method, 2 pi sigma
+        neck + pi neck^2 Pc (N), 0 where no ring exists at that Pc (ruptured
+        or not formed); ``neck`` (m); ``area`` of the interface (m^2);
+        ``filling_1``, ``filling_2``: half filling angles on each sphere
+        (rad, NaN without a ring).
+
+    Notes
+    -----
+    The ring is the stable root (on the falling branch of the curvature
+    against the filling angle) of 1/r - 1/neck = Pc / sigma for the toroidal
+    meridian; see docs/model.md. As the ring vanishes between touching
+    spheres the force tends to 2 pi R sigma cos(theta), R = 2 r1 r2 / (r1 + r2).
+    """
+    from tetrapore._validation import contact_angle, positive_number
+
+    sigma = positive_number(sigma, "sigma (N/m)")
+    theta = contact_angle(theta)
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in (r1, r2, distance, pc)))
+    r1, r2, distance, pc = (np.ascontiguousarray(a.ravel()) for a in arrays)
+    out = _core.pendular_rings(r1, r2, distance, pc / sigma, theta, sigma, 0)
+    return {
+        "force": out["force"],
+        "neck": out["neck"],
+        "area": out["area"],
+        "filling_1": out["filling_i"],
+        "filling_2": out["filling_j"],
+    }
