@@ -23,9 +23,34 @@ key says ``_deg``)::
     sigma = 0.0728          # N/m
     theta_deg = 0.0
     mode = "continuous"     # or "stepped" with steps = N or pressures = [...] (Pa)
+    # p_star_end = 30.0     # with [[steps]] only: where the primary drainage ends
+    # pc_end = 2500.0       # (or in Pa); see below
+
+    [[steps]]               # optional: the capillary cycle after the primary drainage
+    kind = "imbibition"     # Pc falls to the end of the step
+    p_star_end = 0.0        # or pc_end (Pa); P* = Pc Dbar / sigma
+    # criterion = "rings"   # pore filling: "rings", "inscribed" or "yade"
+    # snap_off = true
+    [[steps]]
+    kind = "drainage"       # Pc rises again (secondary drainage)
+    p_star_end = 30.0
 
     [output]
     p_star_grid = [0.0, 30.0, 301]   # start, stop, number of points of the mean curve
+
+Steps: each ``[[steps]]`` table is one branch of `tetrapore.cycle` after the
+primary drainage, imbibition and drainage in turn (the first an imbibition),
+each ending at its ``pc_end`` (Pa, negative for forced imbibition) or
+``p_star_end`` (dimensionless, with the packing's mean diameter Dbar). The
+primary drainage ends at ``drainage.pc_end`` / ``drainage.p_star_end`` (mode
+"continuous" only), else where the drainage of ``[drainage]`` ends: the last
+of ``pressures``, or the Pc of the last invasion (``steps = N`` and
+continuous mode). Imbibition steps take the options of `tetrapore.imbibition`
+(``criterion``, ``snap_off``; unset: its defaults), the same on every
+imbibition step since `tetrapore.cycle` takes one set. The cycle's branches
+are recorded event by event whatever the drainage mode (the mode applies to
+the primary drainage curve of figure 5). Without ``[[steps]]`` a case runs
+the drainage alone.
 
 Unknown keys and bad values are errors that name the key.
 """
@@ -76,11 +101,56 @@ class DrainageSpec:
     mode: str = "continuous"
     steps: int | None = None
     pressures: tuple | None = None
+    pc_end: float | None = None
+    p_star_end: float | None = None
+
+
+#: Options of `tetrapore.imbibition` an imbibition step may set, with the
+#: check of a value (True when valid) and what a valid value is.
+IMBIBITION_OPTIONS = {
+    "criterion": (lambda v: v in _criteria(), "one of 'rings', 'inscribed', 'yade'"),
+    "snap_off": (lambda v: isinstance(v, bool), "true or false"),
+}
+
+
+def _criteria():
+    from tetrapore.network.pore_filling import CRITERIA
+
+    return CRITERIA
+
+
+@dataclass(frozen=True)
+class StepSpec:
+    """One branch of the capillary cycle after the primary drainage (SI units).
+
+    `kind` is "imbibition" (Pc falls) or "drainage" (Pc rises); the branch
+    ends at `pc_end` (Pa) or `p_star_end` (P* = Pc Dbar / sigma). `criterion`
+    and `snap_off` (imbibition only) are passed to `tetrapore.cycle` when set.
+    """
+
+    kind: str
+    pc_end: float | None = None
+    p_star_end: float | None = None
+    criterion: str | None = None
+    snap_off: bool | None = None
+
+    def options(self) -> dict:
+        """The imbibition options this step sets, as keywords of `tetrapore.cycle`."""
+        return {k: getattr(self, k) for k in IMBIBITION_OPTIONS if getattr(self, k) is not None}
+
+
+def _end_pa(spec, dbar: float, sigma: float) -> float | None:
+    """A spec's end in Pa (from pc_end, or p_star_end with Dbar in m, sigma in N/m)."""
+    if spec.pc_end is not None:
+        return spec.pc_end
+    if spec.p_star_end is not None:
+        return spec.p_star_end * sigma / dbar
+    return None
 
 
 @dataclass(frozen=True)
 class Case:
-    """One study: an ensemble of packings, each drained the same way."""
+    """One study: an ensemble of packings, each drained (and cycled) the same way."""
 
     name: str = "case"
     runs: int = 1
@@ -88,12 +158,36 @@ class Case:
     packing: PackingSpec = field(default_factory=PackingSpec)
     drainage: DrainageSpec = field(default_factory=DrainageSpec)
     p_star_grid: tuple = (0.0, 30.0, 301)
+    steps: tuple = ()
 
     def to_dict(self) -> dict:
         """Plain dictionary (JSON- and TOML-friendly), the inverse of `Case.from_dict`."""
         d = asdict(self)
         d["output"] = {"p_star_grid": list(d.pop("p_star_grid"))}
+        if not self.steps:
+            del d["steps"]  # a case without steps is written as before them
         return _drop_none(d)
+
+    def imbibition_options(self) -> dict:
+        """Keywords of `tetrapore.cycle` for its imbibition branches (the same on every step)."""
+        imb = [s for s in self.steps if s.kind == "imbibition"]
+        return imb[0].options() if imb else {}
+
+    def reversals(self, dbar: float, drainage_end: float) -> tuple:
+        """The reversal pressures (Pa) of the cycle of a packing of mean diameter `dbar` (m).
+
+        The first ends the primary drainage: ``drainage.pc_end`` or
+        ``p_star_end`` when given, else `drainage_end` (Pa), where the
+        drainage of the case ended. Raises `CaseError` naming the step that
+        does not go the way its kind says.
+        """
+        if not self.steps:
+            raise CaseError("steps: the case has no [[steps]], so no cycle")
+        own = _end_pa(self.drainage, dbar, self.drainage.sigma)
+        end = float(drainage_end) if own is None else own
+        rev = [end, *(_end_pa(s, dbar, self.drainage.sigma) for s in self.steps)]
+        _check_reversals(self, rev, dbar, given_end=own is not None)
+        return tuple(rev)
 
     @classmethod
     def from_dict(cls, data: dict, *, source: str = "case") -> Case:
@@ -151,16 +245,52 @@ def _drop_none(d):
     return d
 
 
+def _end_key(spec, prefix: str) -> str:
+    return f"{prefix}.{'pc_end' if spec.pc_end is not None else 'p_star_end'}"
+
+
+def _check_reversals(case: Case, rev: list, dbar: float, *, given_end: bool) -> None:
+    """Raise `CaseError` unless the reversals (Pa; None where not known yet)
+    alternate as the steps' kinds say, starting above 0."""
+    to_star = dbar / case.drainage.sigma
+
+    def where(k):
+        if k == 0:
+            why = "" if given_end else ", where the drainage of [drainage] ends"
+            return f"the end of the primary drainage (P* {rev[0] * to_star:.6g}{why})"
+        return f"the end of steps[{k - 1}] (P* {rev[k] * to_star:.6g})"
+
+    if rev[0] is not None and not rev[0] > 0:
+        raise CaseError(
+            f"drainage: the primary drainage ends at Pc = {rev[0]!r} Pa (it drained nothing), "
+            "so no cycle can follow: give drainage.p_star_end > 0 or drop the [[steps]]"
+        )
+    for k, step in enumerate(case.steps, start=1):
+        if rev[k] is None or rev[k - 1] is None:
+            continue
+        down = step.kind == "imbibition"
+        if (rev[k] >= rev[k - 1]) if down else (rev[k] <= rev[k - 1]):
+            raise CaseError(
+                f"{_end_key(step, f'steps[{k - 1}]')}: P* {rev[k] * to_star:.6g} must be "
+                f"{'below' if down else 'above'} {where(k - 1)}: "
+                f"{'an imbibition lowers' if down else 'a drainage raises'} Pc"
+            )
+
+
 #: Why an ensemble of a packing file is refused.
 RUNS_WITH_FILE = (
     "must be 1 when packing.file gives the packing: the drainage is deterministic, so "
     "every run would repeat the same numbers (a spread of 0 that says nothing)"
 )
 
-_TOP = {"name", "runs", "seed", "packing", "drainage", "output"}
+_TOP = {"name", "runs", "seed", "packing", "drainage", "output", "steps"}
 _PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
-_DRAINAGE = {"sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures"}
+_DRAINAGE = {
+    "sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures",
+    "pc_end", "p_star_end",
+}  # fmt: skip
 _OUTPUT = {"p_star_grid"}
+_STEP = {"kind", "pc_end", "p_star_end", *IMBIBITION_OPTIONS}
 
 
 def _parse(data: dict, source: str) -> Case:
@@ -291,12 +421,28 @@ def _parse(data: dict, source: str) -> Case:
             if any(b <= a for a, b in itertools.pairwise(pressures)) or min(pressures) < 0:
                 raise err("drainage.pressures", "must be >= 0 and strictly increasing (Pa)")
 
+    cycle_steps = _parse_steps(data.get("steps", []), err, table, number)
+    ends = {k: d[k] for k in ("pc_end", "p_star_end") if k in d}
+    if ends and not cycle_steps:
+        raise err(
+            f"drainage.{next(iter(ends))}",
+            "ends the primary drainage of a cycle: it goes with [[steps]] (add them or drop it)",
+        )
+    if len(ends) > 1:
+        raise err("drainage.pc_end", "give pc_end (Pa) or p_star_end, not both")
+    if ends and mode != "continuous":
+        raise err(
+            f"drainage.{next(iter(ends))}",
+            "goes with mode = 'continuous' (a stepped drainage ends at its last pressure)",
+        )
+    ends = {k: number(f"drainage.{k}", v, low=0, low_open=True) for k, v in ends.items()}
+
     o = table(data.get("output", {}), "output", _OUTPUT)
     grid = numbers_list("output.p_star_grid", o.get("p_star_grid", [0.0, 30.0, 301]), 3)
     if not (grid[1] > grid[0] and grid[2] >= 2 and grid[2] == int(grid[2])):
         raise err("output.p_star_grid", "must be [start, stop > start, number >= 2]")
 
-    return Case(
+    case = Case(
         name=name,
         runs=runs,
         seed=seed,
@@ -318,6 +464,71 @@ def _parse(data: dict, source: str) -> Case:
             mode=mode,
             steps=steps,
             pressures=pressures,
+            pc_end=ends.get("pc_end"),
+            p_star_end=ends.get("p_star_end"),
         ),
         p_star_grid=(grid[0], grid[1], int(grid[2])),
+        steps=cycle_steps,
     )
+    if cycle_steps and file is None:
+        # What can be checked now is: generated packings have the distribution's Dbar;
+        # the end of a drainage without its own end is known only once it has run.
+        dbar = case.packing.distribution().mean_diameter
+        own = _end_pa(case.drainage, dbar, sigma)
+        first = own if own is not None else (pressures[-1] if pressures else None)
+        rev = [first, *(_end_pa(st, dbar, sigma) for st in cycle_steps)]
+        try:
+            _check_reversals(case, rev, dbar, given_end=own is not None)
+        except CaseError as exc:
+            raise CaseError(f"{source}: {exc}") from None
+    return case
+
+
+def _parse_steps(steps, err, table, number) -> tuple:
+    """The [[steps]] of a case, each checked key by key (see the module docstring)."""
+    if not isinstance(steps, list):
+        raise err("steps", "must be a list of tables ([[steps]] in TOML)")
+    out, options, previous = [], None, 0.0
+    for k, st in enumerate(steps):
+        key = f"steps[{k}]"
+        table(st, key, _STEP)
+        want = "imbibition" if k % 2 == 0 else "drainage"
+        kind = st.get("kind")
+        if kind not in ("imbibition", "drainage"):
+            raise err(f"{key}.kind", f"must be 'imbibition' or 'drainage', got {kind!r}")
+        if kind != want:
+            raise err(
+                f"{key}.kind",
+                f"must be {want!r}: the steps alternate imbibition and drainage, starting "
+                "with an imbibition after the primary drainage",
+            )
+        ends = [e for e in ("pc_end", "p_star_end") if e in st]
+        if len(ends) != 1:
+            raise err(key, "give exactly one of pc_end (Pa) and p_star_end (P* = Pc Dbar / sigma)")
+        end = number(f"{key}.{ends[0]}", st[ends[0]])
+        if kind == "drainage" and previous < 0:
+            raise err(
+                f"{key}.kind",
+                f"a drainage cannot start from the forced imbibition of steps[{k - 1}] "
+                "(Pc < 0): end that imbibition at 0 or above",
+            )
+        given = {}
+        for name, (valid, what) in IMBIBITION_OPTIONS.items():
+            if name not in st:
+                continue
+            if kind != "imbibition":
+                raise err(f"{key}.{name}", "is an option of imbibition steps only")
+            if not valid(st[name]):
+                raise err(f"{key}.{name}", f"must be {what}, got {st[name]!r}")
+            given[name] = st[name]
+        if kind == "imbibition":
+            if options is not None and given != options:
+                raise err(
+                    key,
+                    f"imbibition options {given} differ from those of steps[0] {options}: "
+                    "every imbibition step of a cycle takes the same (give the same keys)",
+                )
+            options = given
+        out.append(StepSpec(kind=kind, **{ends[0]: end}, **given))
+        previous = end  # its sign, which the unit does not change
+    return tuple(out)
