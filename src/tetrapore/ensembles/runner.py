@@ -29,6 +29,7 @@ import numpy as np
 from tetrapore._files import atomic_path, sha256
 from tetrapore.budget import check_ensemble
 from tetrapore.case import RUNS_WITH_FILE, Case, CaseError
+from tetrapore.displacement.curves import write_curve_csv
 
 
 def case_key(case: Case) -> str:
@@ -92,8 +93,30 @@ def drain_packing(case: Case, packing, *, threads: int = 1):
     return network, result
 
 
+def cycle_packing(case: Case, network, result, dbar: float):
+    """The capillary cycle of the case's [[steps]] on a network: a `CycleResult`.
+
+    `result` is the network's drainage as the case says (`drain_packing`):
+    where it ends is the end of the primary drainage unless the case gives
+    one; `dbar` (m) converts the steps' P* to Pa.
+    """
+    import tetrapore as tp
+
+    d = case.drainage
+    return tp.cycle(
+        network,
+        case.reversals(dbar, float(result.pc[-1])),
+        d.sigma,
+        np.radians(d.theta_deg),
+        sides=d.sides,
+        window=case.window(network.packing.box),
+        **case.imbibition_options(),
+    )
+
+
 def run_one(case_dict: dict, index: int) -> dict:
-    """Pack, network and drain run `index` of a case; returns plain data (picklable).
+    """Pack, network, drain (and cycle, with steps) run `index` of a case;
+    returns plain data (picklable).
 
     Runs single-threaded: ensembles get their parallelism from running many
     runs at once.
@@ -133,25 +156,49 @@ def run_one(case_dict: dict, index: int) -> dict:
         "n_trapped_clusters": len(result.trapped),
         "timings": {"packing_s": t1 - t0, "network_and_drainage_s": t2 - t1},
     }
-    return {
+    record = {
         "summary": summary,
         "curve": np.column_stack([result.pc, result.pc * to_star, result.sw]),
         "packing": (packing.centres, packing.radii, packing.box, packing.metadata),
     }
+    if case.steps:
+        loops = cycle_packing(case, network, result, dbar)
+        summary["reversals_pa"] = list(loops.reversals)
+        summary["reversals_p_star"] = [pc * to_star for pc in loops.reversals]
+        summary["residual_nw"] = loops.residual_nw
+        summary["timings"]["cycle_s"] = time.perf_counter() - t2
+        # P* with the case's Dbar, as the drainage curve's (the cycle's own uses the network's).
+        record["branches"] = [
+            BranchCurve(b.direction, b.pc, b.pc * to_star, b.sw) for b in loops.branches
+        ]
+    return record
 
 
 def _finite(x: float):
     return float(x) if np.isfinite(x) else None
 
 
+@dataclass(frozen=True, eq=False)
+class BranchCurve:
+    """One branch of a run's cycle: "drainage" or "imbibition", and its curve
+    pc (Pa), p_star, sw from its start to its reversal."""
+
+    direction: str
+    pc: np.ndarray
+    p_star: np.ndarray
+    sw: np.ndarray
+
+
 @dataclass(frozen=True)
 class RunRecord:
-    """One finished run: its summary (dict) and curve columns pc (Pa), p_star, sw."""
+    """One finished run: its summary (dict), curve columns pc (Pa), p_star, sw
+    of its drainage and, with steps, the branches (`BranchCurve`) of its cycle."""
 
     summary: dict
     pc: np.ndarray
     p_star: np.ndarray
     sw: np.ndarray
+    branches: tuple = ()
 
     @property
     def index(self) -> int:
@@ -178,18 +225,58 @@ def _save_run(out: Path, record: dict) -> RunRecord:
     curve = record["curve"]
     with atomic_path(folder / "curve.csv") as tmp:
         np.savetxt(tmp, curve, delimiter=",", header=CURVE_HEADER, comments="", fmt="%.17g")
-    s = {
-        **s,
-        "files": {
-            "packing.txt": {"sha256": sha256(folder / "packing.txt")},
-            "curve.csv": {"sha256": sha256(folder / "curve.csv"), "rows": len(curve)},
-        },
+    files = {
+        "packing.txt": {"sha256": sha256(folder / "packing.txt")},
+        "curve.csv": {"sha256": sha256(folder / "curve.csv"), "rows": len(curve)},
     }
+    branches = tuple(record.get("branches", ()))
+    if branches:
+        with atomic_path(folder / "branches.csv") as tmp:
+            write_curve_csv(tmp, _branch_columns(branches))
+        rows = sum(len(b.pc) for b in branches)
+        files["branches.csv"] = {"sha256": sha256(folder / "branches.csv"), "rows": rows}
+    s = {**s, "files": files}
     _write_json(folder / "summary.json", s)
-    return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy())
+    return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy(), branches)
 
 
 CURVE_HEADER = "pc_pa,p_star,sw"
+#: Columns of a run's branches.csv, those of `CycleResult.to_csv`.
+BRANCH_COLUMNS = ("branch", "direction", "pc_pa", "p_star", "sw")
+
+
+def _branch_columns(branches) -> dict:
+    index = [k for k, b in enumerate(branches) for _ in b.pc]
+    joined = {c: np.concatenate([getattr(b, c) for b in branches]) for c in ("pc", "p_star", "sw")}
+    return {
+        "branch": index,
+        "direction": [branches[k].direction for k in index],
+        "pc_pa": joined["pc"],
+        "p_star": joined["p_star"],
+        "sw": joined["sw"],
+    }
+
+
+def _read_branches(path: Path, count: int) -> tuple:
+    """The `count` branches of a run's branches.csv; `DamagedRun` if it does not hold them."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or tuple(rows[0]) != BRANCH_COLUMNS:
+        raise DamagedRun(f"{path} does not start with the header {','.join(BRANCH_COLUMNS)}")
+    try:
+        index = np.array([int(r[0]) for r in rows[1:]])
+        values = np.array([[float(x) for x in r[2:]] for r in rows[1:]]).reshape(-1, 3)
+    except (ValueError, IndexError):
+        raise DamagedRun(f"{path} has a row that is not branch,direction,pc,p_star,sw") from None
+    branches = []
+    for k in range(count):
+        rows_k = np.flatnonzero(index == k)
+        direction = "drainage" if k % 2 == 0 else "imbibition"
+        if rows_k.size == 0 or any(rows[1 + i][1] != direction for i in rows_k):
+            raise DamagedRun(f"{path} lacks branch {k} ({direction})")
+        pc, p_star, sw = values[rows_k].T
+        branches.append(BranchCurve(direction, pc, p_star, sw))
+    return tuple(branches)
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -201,12 +288,13 @@ class DamagedRun(Exception):
     """A run folder whose files do not match its summary; the message says which."""
 
 
-def _load_run(folder: Path, key: str) -> RunRecord | None:
+def _load_run(folder: Path, key: str, n_branches: int = 0) -> RunRecord | None:
     """The finished run in `folder`, None if there is none.
 
-    Raises `DamagedRun` (to be recomputed) for a summary that is not valid
-    JSON or files that are missing or differ from the checksums and row
-    count of the summary, and `ValueError` for a run of another case.
+    `n_branches` is the number of branches of the case's cycle (0 without
+    steps). Raises `DamagedRun` (to be recomputed) for a summary that is not
+    valid JSON or files that are missing or differ from the checksums and row
+    counts of the summary, and `ValueError` for a run of another case.
     """
     path = folder / "summary.json"
     if not path.is_file():
@@ -224,7 +312,8 @@ def _load_run(folder: Path, key: str) -> RunRecord | None:
     if "failed" in s:
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     files = s.get("files")
-    if not isinstance(files, dict) or set(files) != {"packing.txt", "curve.csv"}:
+    names = {"packing.txt", "curve.csv"} | ({"branches.csv"} if n_branches else set())
+    if not isinstance(files, dict) or set(files) != names:
         raise DamagedRun(f"{path} lists no checksums of the run's files")
     for name, want in files.items():
         f = folder / name
@@ -238,7 +327,13 @@ def _load_run(folder: Path, key: str) -> RunRecord | None:
             f"{folder / 'curve.csv'} has {curve.shape[0]} rows, the summary says "
             f"{files['curve.csv'].get('rows')}"
         )
-    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2])
+    branches = _read_branches(folder / "branches.csv", n_branches) if n_branches else ()
+    if sum(len(b.pc) for b in branches) != files.get("branches.csv", {}).get("rows", 0):
+        raise DamagedRun(
+            f"{folder / 'branches.csv'} has other rows than the {n_branches} branches the "
+            "summary says"
+        )
+    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2], branches)
 
 
 def _check_out(out: Path, case: Case) -> None:
@@ -313,7 +408,7 @@ def ensemble(
     done, damaged = {}, {}
     for i in range(runs):  # read only: a run of another case stops us before any write
         try:
-            rec = _load_run(run_dir(out, i), key)
+            rec = _load_run(run_dir(out, i), key, len(case.steps) + 1 if case.steps else 0)
         except DamagedRun as exc:
             damaged[i] = str(exc)
             continue
