@@ -1,4 +1,5 @@
-"""The figures and ParaView file of an ensemble (the paper's figures 5, 6 and 7)."""
+"""The figures and ParaView file of an ensemble (the paper's figures 5, 6 and 7, and
+the hysteresis loops of a case with steps)."""
 
 from __future__ import annotations
 
@@ -24,8 +25,10 @@ def slice_pressures(result, count: int = 4) -> np.ndarray:
 
 def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> list[Path]:
     """Write figure 5 (all runs and the mean, P* against Sw, with an experimental
-    curve when `experiment_csv` names one), figures 6 and 7 (slices of run 0)
-    and, with `vtk`, run 0's ParaView files, into the ensemble's folder.
+    curve when `experiment_csv` names one), with steps the hysteresis loops
+    (every run's cycle and each branch's mean, the experiment overlaid),
+    figures 6 and 7 (slices of run 0) and, with `vtk`, run 0's ParaView
+    files, into the ensemble's folder.
 
     Returns the paths written.
     """
@@ -45,6 +48,11 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
     ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings")
     paths += save_figure(ax.figure, out / "figure5_pstar_sw")
     plt.close(ax.figure)
+    if case.steps:
+        ax = ensemble_result.plot_hysteresis(experiment_csv=experiment_csv)
+        ax.set_title(f"{case.name}: capillary cycle of {len(ensemble_result.runs)} packings")
+        paths += save_figure(ax.figure, out / "hysteresis_pstar_sw")
+        plt.close(ax.figure)
 
     first = ensemble_result.runs[0]
     packing = read_packing(run_dir(out, first.index) / "packing.txt")

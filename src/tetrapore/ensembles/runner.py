@@ -591,15 +591,50 @@ class EnsembleResult:
             ax=ax,
         )
 
+    def branch_curves(self) -> list:
+        """Mean and spread of each branch of the cycle (empty without steps).
+
+        Returns a list, one entry a branch in order, of (direction, p_star,
+        mean Sw, standard deviation of Sw): on the points of the case's P*
+        grid that lie within that branch in every run (`branch_mean_curve`).
+        """
+        from tetrapore.results.figures import branch_mean_curve
+
+        out = []
+        for k in range(len(self.runs[0].branches)):
+            direction = self.runs[0].branches[k].direction
+            curves = [(r.branches[k].sw, r.branches[k].p_star) for r in self.runs]
+            falling = direction == "imbibition"
+            out.append(
+                (direction, *branch_mean_curve(curves, self.p_star_grid, falling=falling))
+            )
+        return out
+
+    def plot_hysteresis(self, ax=None, experiment_csv=None):
+        """The hysteresis loops: every run's branches thin, the mean of each branch
+        with one standard deviation, an experimental curve (columns sw, p_star)
+        overlaid when `experiment_csv` is given. Returns the Axes."""
+        from tetrapore.results.figures import plot_hysteresis
+
+        if not self.case.steps:
+            raise ValueError(f"case {self.case.name} has no [[steps]]: there is no cycle to plot")
+        return plot_hysteresis(
+            [[(b.direction, b.sw, b.p_star) for b in r.branches] for r in self.runs],
+            self.branch_curves(),
+            experiment_csv=experiment_csv,
+            ax=ax,
+        )
+
     def _stat(self, key):
         v = np.array([r.summary[key] for r in self.runs if r.summary[key] is not None], float)
         return (float(v.mean()), float(v.std()), len(v)) if len(v) else (None, None, 0)
 
     def headline(self) -> dict:
-        """Mean and spread of the breakthrough P* and of the residual Sw."""
+        """Mean and spread of the breakthrough P* and of the residual Sw, and
+        with steps of the residual non-wetting saturation."""
         bt, bt_sd, n_bt = self._stat("breakthrough_p_star")
         rs, rs_sd, _ = self._stat("residual_sw")
-        return {
+        head = {
             "runs": len(self.runs),
             "runs_with_breakthrough": n_bt,
             "breakthrough_p_star_mean": bt,
@@ -607,6 +642,9 @@ class EnsembleResult:
             "residual_sw_mean": rs,
             "residual_sw_std": rs_sd,
         }
+        if self.case.steps:
+            head["residual_nw_mean"], head["residual_nw_std"], _ = self._stat("residual_nw")
+        return head
 
     def save(self) -> None:
         """Write summary.json, points.csv and mean_curve.csv into `out`."""
@@ -631,6 +669,17 @@ class EnsembleResult:
                 comments="",
                 fmt="%.10g",
             )
+        if self.case.steps:
+            self._save_branch_curves(self.out / "branch_curves.csv")
+
+    def _save_branch_curves(self, path: Path) -> None:
+        means = self.branch_curves()
+        index = [k for k, m in enumerate(means) for _ in m[1]]
+        columns = {"branch": index, "direction": [means[k][0] for k in index]}
+        for name, c in (("p_star", 1), ("sw_mean", 2), ("sw_std", 3)):
+            columns[name] = np.concatenate([m[c] for m in means])
+        with atomic_path(path) as tmp:
+            write_curve_csv(tmp, columns)
 
     def summary(self) -> str:
         h = self.headline()
@@ -644,6 +693,9 @@ class EnsembleResult:
             f"  breakthrough P* {bt} ({h['runs_with_breakthrough']} runs broke through)",
             f"  residual Sw {fmt(h['residual_sw_mean'], h['residual_sw_std'])}",
         ]
+        if self.case.steps:
+            nw = fmt(h["residual_nw_mean"], h["residual_nw_std"])
+            lines.append(f"  residual non-wetting saturation {nw} (end of the first imbibition)")
         if self.damaged:
             runs = ", ".join(f"run {i}" for i in sorted(self.damaged))
             lines.append(f"  {len(self.damaged)} damaged runs recomputed: {runs}")

@@ -181,6 +181,41 @@ def mean_curve(curves, p_star_grid, *, ddof: int = 0):
     return grid, s.mean(axis=0), s.std(axis=0, ddof=ddof)
 
 
+def branch_mean_curve(curves, p_star_grid, *, falling: bool = False, ddof: int = 0):
+    """Mean and standard deviation of Sw over runs along one branch of a cycle.
+
+    Parameters
+    ----------
+    curves : sequence of (sw, p_star) pairs of arrays
+        The branch in each run, in the order of its events: P* non-decreasing
+        along a drainage, non-increasing along an imbibition.
+    p_star_grid : (G,) array_like of float
+        The P* at which to evaluate; only the points within every run's
+        branch (between its start and its reversal) are kept, since outside
+        it a run has no state on that branch.
+    falling : bool
+        True for an imbibition branch: Sw at P is then the state after every
+        event at P* >= P (the step function of `sw_at` with P* negated).
+    ddof : int
+        As in `mean_curve`.
+
+    Returns
+    -------
+    (p_star, mean_sw, std_sw) : three (K,) float64 ndarrays, K <= G
+        K = 0 when no grid point lies within every run's branch.
+    """
+    sign = -1.0 if falling else 1.0
+    runs = _curves([(sw, sign * np.asarray(ps, dtype=np.float64)) for sw, ps in curves])
+    grid = np.asarray(p_star_grid, dtype=np.float64).ravel() * sign
+    lo = max(ps[0] for _, ps in runs)
+    hi = min(ps[-1] for _, ps in runs)
+    inside = grid[(grid >= lo) & (grid <= hi)]
+    if inside.size == 0:
+        return (np.empty(0),) * 3
+    g, mean, std = mean_curve(runs, inside, ddof=ddof)
+    return sign * g, mean, std
+
+
 def _norm(name: str) -> str:
     return re.sub(r"[^a-z0-9*]", "", name.strip().lower())
 
@@ -302,6 +337,90 @@ def plot_ensemble(curves, mean=None, experiment_csv=None, ax=None, *, experiment
         ax.set_xlabel(SW_LABEL)
         ax.set_ylabel(P_STAR_LABEL)
         ax.legend(frameon=False, loc="upper right")
+    return ax
+
+
+#: Colours of the branches of a cycle (Okabe-Ito blue and bluish green: apart in
+#: hue and lightness), and the tinted greys of the single runs behind them.
+BRANCH_COLOURS = {"drainage": "#0072b2", "imbibition": "#009e73"}
+RUN_BRANCH_COLOURS = {"drainage": "#8c9fb0", "imbibition": "#8cb0a3"}
+
+
+def _steps_pre(sw, ps):
+    """The vertices of a recorded branch as a path: Sw holds from one point's
+    P* to the next one's, then jumps (a vertical, then a horizontal segment)."""
+    return np.column_stack([np.repeat(sw, 2)[:-1], np.repeat(ps, 2)[1:]])
+
+
+def plot_hysteresis(runs, means, experiment_csv=None, ax=None, *, experiment_label=None):
+    """The hysteresis loops of an ensemble, P* against Sw.
+
+    Parameters
+    ----------
+    runs : sequence of sequences of (direction, sw, p_star)
+        Each run's branches in order ("drainage" or "imbibition", and its
+        curve); drawn thin, in greys tinted by direction.
+    means : sequence of (direction, p_star, mean_sw, std_sw)
+        The mean of each branch over the runs (`branch_mean_curve`), drawn
+        thick in the colour of its direction with a band of +- one standard
+        deviation in Sw; a later branch of a direction is dashed.
+    experiment_csv : str or Path, optional
+        An experimental curve (see `read_experiment_csv`), drawn as a line
+        with markers.
+    ax : matplotlib Axes, optional
+        Where to draw; a new 9 x 7.5 cm figure when None.
+    experiment_label : str, optional
+        Legend text of the experiment (default "experiment").
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    runs = [list(r) for r in runs]
+    if not runs or not all(runs):
+        raise ValueError("runs must hold one or more runs, each with one or more branches")
+    exp = read_experiment_csv(experiment_csv) if experiment_csv is not None else None
+    plt = _plt()
+    from matplotlib.collections import LineCollection
+
+    if ax is None:
+        _, ax = _new_figure(3.6, 3.0)
+    with plt.rc_context(_STYLE):
+        alpha = float(np.clip(3.0 / np.sqrt(len(runs)), 0.15, 0.6))
+        for direction, colour in RUN_BRANCH_COLOURS.items():
+            paths = [_steps_pre(sw, ps) for run in runs for d, sw, ps in run if d == direction]
+            if paths:
+                ax.add_collection(
+                    LineCollection(paths, colors=colour, linewidths=0.4, alpha=alpha)
+                )
+        ax.plot([], [], color="#9a9a9a", linewidth=0.6, label=f"runs ({len(runs)})")
+        seen = {"drainage": 0, "imbibition": 0}
+        for k, (direction, grid, msw, ssw) in enumerate(means):
+            grid, msw, ssw = (np.asarray(a, dtype=np.float64) for a in (grid, msw, ssw))
+            if not grid.shape == msw.shape == ssw.shape:
+                raise ValueError(f"means[{k}]: p_star, mean and std must be of equal length")
+            colour = BRANCH_COLOURS[direction]
+            name = "primary drainage" if k == 0 else f"{direction} {k}"
+            ax.fill_betweenx(
+                grid, np.clip(msw - ssw, 0, 1), np.clip(msw + ssw, 0, 1),
+                color=colour, alpha=0.2, linewidth=0,
+            )  # fmt: skip
+            ax.plot(
+                msw, grid, color=colour, linewidth=2.0, linestyle="-" if not seen[direction]
+                else "--", label=f"{name}: mean $\\pm$ 1 s.d.",
+            )  # fmt: skip
+            seen[direction] += 1
+        if exp is not None:
+            ax.plot(
+                exp[0], exp[1], color="#d55e00", linewidth=1.5, marker="o", markersize=3,
+                label=experiment_label or "experiment",
+            )  # fmt: skip
+        ax.autoscale_view()
+        ax.set_xlim(0.0, 1.0)
+        ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
+        ax.set_xlabel(SW_LABEL)
+        ax.set_ylabel(P_STAR_LABEL)
+        ax.legend(frameon=False, loc="center right")  # above the plateau of primary drainage
     return ax
 
 
