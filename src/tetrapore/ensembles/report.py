@@ -50,7 +50,7 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
     plt.close(ax.figure)
     if case.steps:
         ax = ensemble_result.plot_hysteresis(experiment_csv=experiment_csv)
-        ax.set_title(f"{case.name}: capillary cycle of {len(ensemble_result.runs)} packings")
+        ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings")
         paths += save_figure(ax.figure, out / "hysteresis_pstar_sw")
         plt.close(ax.figure)
 

@@ -420,7 +420,7 @@ def plot_hysteresis(runs, means, experiment_csv=None, ax=None, *, experiment_lab
         ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
         ax.set_xlabel(SW_LABEL)
         ax.set_ylabel(P_STAR_LABEL)
-        ax.legend(frameon=False, loc="center right")  # above the plateau of primary drainage
+        ax.legend(frameon=False, loc="upper right")  # above the drainage plateau
     return ax
 
 
