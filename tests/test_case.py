@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from tetrapore.case import Case, CaseError
+from tetrapore.case import Case, CaseError, StepSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -16,6 +16,10 @@ def test_shipped_example_parses():
     assert case.packing.start_friction == 0.5
     assert case.drainage.sides == "open" and case.drainage.window_side == 5.0e-3
     assert case.drainage.sigma == 0.0728 and case.drainage.theta_deg == 0.0
+    # Main imbibition from P* = 30 to 0 with the imbibition's own defaults.
+    assert case.drainage.p_star_end == 30.0
+    assert case.steps == (StepSpec("imbibition", p_star_end=0.0),)
+    assert case.imbibition_options() == {}
     # The central 5 mm cube of a 7 mm box.
     import numpy as np
 
@@ -71,6 +75,106 @@ BASE = {"packing": {"n": 50}}
 def test_bad_cases_name_the_key(data, message):
     with pytest.raises(CaseError, match=message):
         Case.from_dict(data)
+
+
+IMB0 = {"kind": "imbibition", "p_star_end": 0.0}
+STEPPED = {"mode": "stepped", "pressures": [0.0, 1000.0, 2000.0]}
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"steps": {"kind": "imbibition"}}, r"steps: must be a list of tables"),
+        ({"steps": [3]}, r"steps\[0\]: must be a table"),
+        ({"steps": [{**IMB0, "colour": 1}]}, r"steps\[0\]\.colour: unknown key"),
+        ({"steps": [{"p_star_end": 0.0}]}, r"steps\[0\]\.kind: must be 'imbibition' or"),
+        ({"steps": [{**IMB0, "kind": "drainage"}]}, r"steps\[0\]\.kind: must be 'imbibition':"),
+        ({"steps": [IMB0, IMB0]}, r"steps\[1\]\.kind: must be 'drainage': the steps alternate"),
+        ({"steps": [{"kind": "imbibition"}]}, r"steps\[0\]: give exactly one of pc_end"),
+        ({"steps": [{**IMB0, "pc_end": 0.0}]}, r"steps\[0\]: give exactly one of pc_end"),
+        ({"steps": [{**IMB0, "p_star_end": "low"}]}, r"steps\[0\]\.p_star_end: must be a finite"),
+        ({"steps": [{**IMB0, "criterion": "ring"}]}, r"steps\[0\]\.criterion: must be one of"),
+        ({"steps": [{**IMB0, "snap_off": 1}]}, r"steps\[0\]\.snap_off: must be true or false"),
+        (
+            {"steps": [IMB0, {"kind": "drainage", "pc_end": 900.0, "snap_off": False}]},
+            r"steps\[1\]\.snap_off: is an option of imbibition steps only",
+        ),
+        (
+            {
+                "steps": [
+                    {**IMB0, "criterion": "inscribed"},
+                    {"kind": "drainage", "p_star_end": 20.0},
+                    {**IMB0, "criterion": "rings"},
+                ]
+            },
+            r"steps\[2\]: imbibition options .* differ from those of steps\[0\]",
+        ),
+        (
+            {"steps": [{"kind": "imbibition", "pc_end": -5.0}, {"kind": "drainage", "pc_end": 9}]},
+            r"steps\[1\]\.kind: a drainage cannot start from the forced imbibition",
+        ),
+        (
+            {"steps": [IMB0, {"kind": "drainage", "p_star_end": 0.0}]},
+            r"steps\[1\]\.p_star_end: 0 Pa \(P\* 0\) must be above the end of steps\[0\], 0 Pa",
+        ),
+        # Pa against P*: 5000 Pa is P* 59.6 for the culligan2004 beads (Dbar 0.8675 mm).
+        (
+            {"drainage": {"p_star_end": 30.0}, "steps": [{"kind": "imbibition", "pc_end": 5000}]},
+            r"steps\[0\]\.pc_end: 5000 Pa \(P\* 59\.58.*\) must be below the end of the primary "
+            r"drainage, 2517\.58 Pa \(P\* 30\): an imbibition lowers Pc",
+        ),
+        (
+            {"drainage": STEPPED, "steps": [{"kind": "imbibition", "pc_end": 2000.0}]},
+            r"steps\[0\]\.pc_end: .*below the end of the primary drainage, .*where the drainage",
+        ),
+        ({"drainage": {"p_star_end": 30.0}}, r"drainage\.p_star_end: ends the primary drainage"),
+        (
+            {"drainage": {"p_star_end": 30.0, "pc_end": 9.0}, "steps": [IMB0]},
+            r"drainage\.pc_end: give pc_end \(Pa\) or p_star_end, not both",
+        ),
+        (
+            {"drainage": {**STEPPED, "p_star_end": 30.0}, "steps": [IMB0]},
+            r"drainage\.p_star_end: goes with mode = 'continuous'",
+        ),
+        ({"drainage": {"pc_end": 0.0}, "steps": [IMB0]}, r"drainage\.pc_end: must be > 0"),
+    ],
+)
+def test_bad_steps_name_the_key(data, message):
+    with pytest.raises(CaseError, match=message):
+        Case.from_dict({**BASE, **data})
+
+
+def test_steps_parse_and_convert_to_pascals():
+    data = {
+        **BASE,
+        "drainage": {"p_star_end": 30.0, "sigma": 0.07},
+        "steps": [
+            {"kind": "imbibition", "p_star_end": 5.0, "criterion": "inscribed", "snap_off": False},
+            {"kind": "drainage", "pc_end": 3000.0},
+            {"kind": "imbibition", "pc_end": -100.0, "criterion": "inscribed", "snap_off": False},
+        ],
+    }
+    case = Case.from_dict(data)
+    assert [s.kind for s in case.steps] == ["imbibition", "drainage", "imbibition"]
+    assert case.imbibition_options() == {"criterion": "inscribed", "snap_off": False}
+    assert Case.from_dict(case.to_dict()) == case
+    dbar = 1.0e-3  # P* = Pc Dbar / sigma
+    assert case.reversals(dbar, 123.0) == pytest.approx((2100.0, 350.0, 3000.0, -100.0))
+    # A drainage without its own end ends where its drainage did (given in Pa).
+    runtime = Case.from_dict({**data, "drainage": {"sigma": 0.07}})
+    assert runtime.reversals(dbar, 2500.0) == pytest.approx((2500.0, 350.0, 3000.0, -100.0))
+    with pytest.raises(CaseError, match=r"p_star_end: 350 Pa \(P\* 5\) must be below .*P\* 3\)"):
+        runtime.reversals(dbar, 210.0)
+    with pytest.raises(CaseError, match=r"drainage: the primary drainage ends at Pc = 0\.0 Pa"):
+        runtime.reversals(dbar, 0.0)
+
+
+def test_a_case_without_steps_is_written_as_before():
+    # The dictionary (and so the case key of ensembles) of a case without steps
+    # holds the keys it held before steps existed.
+    d = Case.from_dict({**BASE, "drainage": STEPPED}).to_dict()
+    assert set(d) == {"name", "runs", "seed", "packing", "drainage", "output"}
+    assert set(d["drainage"]) == {"sides", "sigma", "theta_deg", "mode", "pressures"}
 
 
 def test_bad_files(tmp_path):

@@ -22,6 +22,11 @@ DISK_PER_SPHERE = 200
 DISK_PER_RUN = 4_000
 #: Recorded curve points a sphere (continuous mode records one a Haines jump).
 POINTS_PER_SPHERE = 0.5
+#: A cycle's branches (a case with steps), each: points and bytes of branches.csv
+#: a sphere (the paper's case: 0.49 points a sphere on primary drainage, 0.78 on
+#: main imbibition, 69 bytes a row).
+BRANCH_POINTS_PER_SPHERE = 1.0
+BRANCH_DISK_PER_SPHERE = 70
 #: Wall time of one run on one core, seconds: fixed part and part a sphere (the
 #: packing dominates). The fast generator: 0.3-0.5 s for the paper's 912
 #: spheres, 1.5 ms a sphere at 1e4, 1.8 ms at 1e5 (benchmarks/results/packing.md);
@@ -135,7 +140,9 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
     else:
         n = check_packing(p.distribution(), p.porosity, n=p.n, box=p.box, workers=workers)
     grid = int(case.p_star_grid[2])
-    per_run = n * POINTS_PER_SPHERE * 3 * 8 + 2_000  # a run's curve and summary
+    branches = len(case.steps) + 1 if case.steps else 0
+    points = POINTS_PER_SPHERE + branches * BRANCH_POINTS_PER_SPHERE
+    per_run = n * points * 3 * 8 + 2_000  # a run's curves and summary
     held = runs * per_run + 8 * grid * (runs + 4)  # the curves, then the mean over the grid
     have = MEMORY_SHARE * total_memory() - workers * (BYTES_PER_PROCESS + n * BYTES_PER_SPHERE)
     if held > have:
@@ -148,10 +155,11 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
             f"{_gb(held)} of memory for their curves; this machine has {_gb(total_memory())}: "
             f"use {' or '.join(fixes) or 'fewer runs and grid points'}"
         )
-    disk = runs * (n * DISK_PER_SPHERE + DISK_PER_RUN) + 30 * grid
+    run_disk = n * (DISK_PER_SPHERE + branches * BRANCH_DISK_PER_SPHERE) + DISK_PER_RUN
+    disk = runs * run_disk + 30 * grid * (1 + branches)
     free = free_disk(out)
     if disk > free:
-        fit = int(max(0, free - 30 * grid) // (n * DISK_PER_SPHERE + DISK_PER_RUN))
+        fit = int(max(0, free - 30 * grid * (1 + branches)) // run_disk)
         fewer = f"at most {fit:,} runs or " if fit >= 1 else ""
         raise BudgetError(
             f"{runs:,} run(s) of {n:,} spheres need about {_gb(disk)} of disk in {out}; "

@@ -252,13 +252,14 @@ def _end_key(spec, prefix: str) -> str:
 def _check_reversals(case: Case, rev: list, dbar: float, *, given_end: bool) -> None:
     """Raise `CaseError` unless the reversals (Pa; None where not known yet)
     alternate as the steps' kinds say, starting above 0."""
-    to_star = dbar / case.drainage.sigma
+    def both(pc):
+        return f"{pc:.6g} Pa (P* {pc * dbar / case.drainage.sigma:.6g})"
 
     def where(k):
         if k == 0:
             why = "" if given_end else ", where the drainage of [drainage] ends"
-            return f"the end of the primary drainage (P* {rev[0] * to_star:.6g}{why})"
-        return f"the end of steps[{k - 1}] (P* {rev[k] * to_star:.6g})"
+            return f"the end of the primary drainage, {both(rev[0])}{why}"
+        return f"the end of steps[{k - 1}], {both(rev[k])}"
 
     if rev[0] is not None and not rev[0] > 0:
         raise CaseError(
@@ -271,7 +272,7 @@ def _check_reversals(case: Case, rev: list, dbar: float, *, given_end: bool) -> 
         down = step.kind == "imbibition"
         if (rev[k] >= rev[k - 1]) if down else (rev[k] <= rev[k - 1]):
             raise CaseError(
-                f"{_end_key(step, f'steps[{k - 1}]')}: P* {rev[k] * to_star:.6g} must be "
+                f"{_end_key(step, f'steps[{k - 1}]')}: {both(rev[k])} must be "
                 f"{'below' if down else 'above'} {where(k - 1)}: "
                 f"{'an imbibition lowers' if down else 'a drainage raises'} Pc"
             )
