@@ -58,3 +58,15 @@ def test_ensemble_estimates_and_disk_limit(tmp_path, monkeypatch):
 
 def test_free_disk_of_a_folder_not_made_yet(tmp_path):
     assert budget.free_disk(tmp_path / "a" / "b") == budget.free_disk(tmp_path) > 0
+
+
+def test_ensemble_estimate_counts_the_branches_of_a_cycle(tmp_path):
+    plain = {"runs": 10, "packing": {"n": 500}}
+    steps = [{"kind": "imbibition", "p_star_end": 0.0}, {"kind": "drainage", "p_star_end": 9.0}]
+    a = budget.check_ensemble(Case.from_dict(plain), 10, 2, tmp_path)
+    b = budget.check_ensemble(Case.from_dict({**plain, "steps": steps}), 10, 2, tmp_path)
+    # Three branches a run: their points and their rows of branches.csv.
+    points = 10 * 500 * 3 * budget.BRANCH_POINTS_PER_SPHERE * 3 * 8
+    assert b["memory_bytes"] - a["memory_bytes"] == pytest.approx(points)
+    rows = 10 * 500 * 3 * budget.BRANCH_DISK_PER_SPHERE + 30 * 301 * 3
+    assert b["disk_bytes"] - a["disk_bytes"] == pytest.approx(rows)
