@@ -10,8 +10,9 @@ def add_parser(sub) -> None:
         "demo",
         help="the paper's case: 100 packings of Culligan et al.'s beads, figures in results/demo",
         description="Run the built-in case (src/tetrapore/cases/culligan2004.toml: 7 mm cube, "
-        "porosity 0.34, central 5 mm window, open sides, 100 packings) and write the results, "
-        "figures and a ParaView file to results/demo.",
+        "box porosity 0.41, central 5 mm window, open sides, 100 packings, primary drainage to "
+        "P* = 30 and main imbibition) and write the results, figures and a ParaView file to "
+        "results/demo.",
     )
     add_ensemble_options(p)
     p.set_defaults(run=run, out="results/demo")

@@ -9,9 +9,9 @@ def add_parser(sub) -> None:
     p = sub.add_parser(
         "run",
         help="run the ensemble of a TOML case file (resumable)",
-        description="Pack, network and drain every run of CASE.toml, saving each finished run "
-        "at once; rerunning the same command skips the finished runs and recomputes damaged "
-        "ones.",
+        description="Pack, network and drain every run of CASE.toml (and take it through the "
+        "capillary cycle of its [[steps]], if any), saving each finished run at once; rerunning "
+        "the same command skips the finished runs and recomputes damaged ones.",
     )
     p.add_argument("case", help="TOML case file (see examples/culligan2004.toml)")
     add_ensemble_options(p)

@@ -1,11 +1,12 @@
-"""Ensembles: many random packings of one case, each packed, networked and drained.
+"""Ensembles: many random packings of one case, each packed, networked and drained
+(and, when the case has [[steps]], taken through its capillary cycle).
 
 Each run i of a case uses seed ``case.seed + i`` and depends on nothing else,
 so an ensemble gives the same numbers on one process, many, or a Dask
 cluster. Every finished run is saved at once under ``out/runs/run_NNNN/``
-(packing, curve, summary; the summary is written last and marks the run as
-done), and a rerun of the same case skips finished runs: a kill or Ctrl-C
-loses only the runs under way.
+(packing, curve, the cycle's branches with steps, summary; the summary is
+written last and marks the run as done), and a rerun of the same case skips
+finished runs: a kill or Ctrl-C loses only the runs under way.
 
 Workers compute and return their results; only the calling process writes
 files, so a Dask cluster needs no shared file system.
