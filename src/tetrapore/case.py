@@ -41,7 +41,8 @@ key says ``_deg``)::
 Steps: each ``[[steps]]`` table is one branch of `tetrapore.cycle` after the
 primary drainage, imbibition and drainage in turn (the first an imbibition),
 each ending at its ``pc_end`` (Pa, negative for forced imbibition) or
-``p_star_end`` (dimensionless, with the packing's mean diameter Dbar). The
+``p_star_end`` (dimensionless, with the Dbar of the runs' P*: see
+`tetrapore.ensembles.runner.make_packing`). The
 primary drainage ends at ``drainage.pc_end`` / ``drainage.p_star_end`` (mode
 "continuous" only), else where the drainage of ``[drainage]`` ends: the last
 of ``pressures``, or the Pc of the last invasion (``steps = N`` and
@@ -105,18 +106,22 @@ class DrainageSpec:
     p_star_end: float | None = None
 
 
-#: Options of `tetrapore.imbibition` an imbibition step may set, with the
-#: check of a value (True when valid) and what a valid value is.
-IMBIBITION_OPTIONS = {
-    "criterion": (lambda v: v in _criteria(), "one of 'rings', 'inscribed', 'yade'"),
-    "snap_off": (lambda v: isinstance(v, bool), "true or false"),
-}
-
-
 def _criteria():
+    # Imported when a case is checked: the module loads the compiled core.
     from tetrapore.network.pore_filling import CRITERIA
 
     return CRITERIA
+
+
+#: Options of `tetrapore.imbibition` an imbibition step may set: for each, the
+#: check of a value (True when valid) and what a valid value is.
+IMBIBITION_OPTIONS = {
+    "criterion": (
+        lambda v: v in _criteria(),
+        lambda: "one of " + ", ".join(map(repr, _criteria())),
+    ),
+    "snap_off": (lambda v: isinstance(v, bool), lambda: "true or false"),
+}
 
 
 @dataclass(frozen=True)
@@ -252,6 +257,7 @@ def _end_key(spec, prefix: str) -> str:
 def _check_reversals(case: Case, rev: list, dbar: float, *, given_end: bool) -> None:
     """Raise `CaseError` unless the reversals (Pa; None where not known yet)
     alternate as the steps' kinds say, starting above 0."""
+
     def both(pc):
         return f"{pc:.6g} Pa (P* {pc * dbar / case.drainage.sigma:.6g})"
 
@@ -520,7 +526,7 @@ def _parse_steps(steps, err, table, number) -> tuple:
             if kind != "imbibition":
                 raise err(f"{key}.{name}", "is an option of imbibition steps only")
             if not valid(st[name]):
-                raise err(f"{key}.{name}", f"must be {what}, got {st[name]!r}")
+                raise err(f"{key}.{name}", f"must be {what()}, got {st[name]!r}")
             given[name] = st[name]
         if kind == "imbibition":
             if options is not None and given != options:

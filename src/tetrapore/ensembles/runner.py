@@ -648,7 +648,8 @@ class EnsembleResult:
         return head
 
     def save(self) -> None:
-        """Write summary.json, points.csv and mean_curve.csv into `out`."""
+        """Write summary.json, points.csv, mean_curve.csv and, with steps,
+        branch_curves.csv (`branch_curves`) into `out`."""
         head = self.headline()
         head["case"] = self.case.name
         head["reused_runs"] = self.reused
