@@ -64,6 +64,62 @@ def test_mean_curve_of_one_result_returns_its_points(drained):
         assert mean[i] == res.sw[j]
 
 
+def test_branch_mean_curve_of_an_imbibition_and_its_grid():
+    # Two imbibition branches, P* falling from their reversals (4 and 3.5) to 0.
+    a = (np.array([0.2, 0.3, 0.5, 0.6]), np.array([4.0, 3.0, 1.0, 0.0]))
+    b = (np.array([0.1, 0.4, 0.4]), np.array([3.5, 2.0, 0.0]))
+    grid = np.arange(0.0, 5.0, 0.5)
+    g, mean, std = figures.branch_mean_curve([a, b], grid, falling=True)
+    # Only the points inside both branches: P* 0 .. 3.5.
+    assert np.array_equal(g, grid[grid <= 3.5])
+    # By hand: the state after every event at P* >= g, held as P* falls to the next.
+    sa = np.array([0.6, 0.5, 0.5, 0.3, 0.3, 0.3, 0.3, 0.2])
+    sb = np.array([0.4, 0.4, 0.4, 0.4, 0.4, 0.1, 0.1, 0.1])
+    assert np.allclose(mean, (sa + sb) / 2, rtol=0, atol=1e-15)
+    assert np.allclose(std, np.abs(sa - sb) / 2, rtol=0, atol=1e-15)
+    # A drainage branch is mean_curve on the same points.
+    d = (np.array([0.3, 0.2]), np.array([1.0, 2.0]))
+    e = (np.array([0.4, 0.1]), np.array([0.5, 2.5]))
+    g, mean, _ = figures.branch_mean_curve([d, e], grid)
+    assert np.array_equal(g, [1.0, 1.5, 2.0])
+    assert np.array_equal(mean, figures.mean_curve([d, e], g)[1])
+    # Branches with no common grid point give empty arrays.
+    g, mean, std = figures.branch_mean_curve([d], [0.0, 3.0])
+    assert g.size == mean.size == std.size == 0
+    with pytest.raises(ValueError, match="non-decreasing"):
+        figures.branch_mean_curve([a], grid)  # a falling branch needs falling=True
+
+
+def test_hysteresis_figure(tmp_path):
+    runs = [
+        [("drainage", np.array([1.0, 0.5, 0.2]), np.array([0.0, 1.0, 4.0])),
+         ("imbibition", np.array([0.2, 0.6]), np.array([4.0, 0.0]))],
+        [("drainage", np.array([1.0, 0.3]), np.array([0.0, 4.0])),
+         ("imbibition", np.array([0.3, 0.5]), np.array([4.0, 0.0]))],
+    ]  # fmt: skip
+    grid = np.linspace(0, 4, 9)
+    means = [
+        (d, *figures.branch_mean_curve([r[k][1:] for r in runs], grid, falling=d == "imbibition"))
+        for k, d in enumerate(("drainage", "imbibition"))
+    ]
+    exp = tmp_path / "exp.csv"
+    exp.write_text("sw,p_star\n1,0\n0.3,3\n")
+    ax = figures.plot_hysteresis(runs, means, exp)
+    # One line collection of runs a direction, the two means and the experiment.
+    assert len(ax.collections) == 2 + 2  # and the two bands
+    mean_lines = [ln for ln in ax.lines if ln.get_linewidth() == 2.0]
+    assert [ln.get_color() for ln in mean_lines] == [
+        figures.BRANCH_COLOURS["drainage"],
+        figures.BRANCH_COLOURS["imbibition"],
+    ]
+    # The runs are drawn as steps: Sw holds from one point's P* to the next.
+    path = ax.collections[0].get_segments()[0]
+    assert np.array_equal(path, [[1.0, 0.0], [1.0, 1.0], [0.5, 1.0], [0.5, 4.0], [0.2, 4.0]])
+    _check_image(ax.figure, tmp_path, "hysteresis")
+    with pytest.raises(ValueError, match="one or more runs"):
+        figures.plot_hysteresis([], means)
+
+
 def test_mean_curve_errors():
     with pytest.raises(ValueError, match="empty"):
         figures.mean_curve([], [0.0])
