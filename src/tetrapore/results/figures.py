@@ -390,9 +390,13 @@ def plot_hysteresis(runs, means, experiment_csv=None, ax=None, *, experiment_lab
         for direction, colour in RUN_BRANCH_COLOURS.items():
             paths = [_steps_pre(sw, ps) for run in runs for d, sw, ps in run if d == direction]
             if paths:
+                vertices = sum(len(p) for p in paths)
                 ax.add_collection(
-                    LineCollection(paths, colors=colour, linewidths=0.4, alpha=alpha)
-                )
+                    LineCollection(
+                        paths, colors=colour, linewidths=0.4, alpha=alpha,
+                        rasterized=vertices > 5000,  # as figure 5's points: a light PDF
+                    )
+                )  # fmt: skip
         ax.plot([], [], color="#9a9a9a", linewidth=0.6, label=f"runs ({len(runs)})")
         seen = {"drainage": 0, "imbibition": 0}
         for k, (direction, grid, msw, ssw) in enumerate(means):
