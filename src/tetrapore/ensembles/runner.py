@@ -1,11 +1,12 @@
-"""Ensembles: many random packings of one case, each packed, networked and drained.
+"""Ensembles: many random packings of one case, each packed, networked and drained
+(and, when the case has [[steps]], taken through its capillary cycle).
 
 Each run i of a case uses seed ``case.seed + i`` and depends on nothing else,
 so an ensemble gives the same numbers on one process, many, or a Dask
 cluster. Every finished run is saved at once under ``out/runs/run_NNNN/``
-(packing, curve, summary; the summary is written last and marks the run as
-done), and a rerun of the same case skips finished runs: a kill or Ctrl-C
-loses only the runs under way.
+(packing, curve, the cycle's branches with steps, summary; the summary is
+written last and marks the run as done), and a rerun of the same case skips
+finished runs: a kill or Ctrl-C loses only the runs under way.
 
 Workers compute and return their results; only the calling process writes
 files, so a Dask cluster needs no shared file system.
@@ -29,6 +30,7 @@ import numpy as np
 from tetrapore._files import atomic_path, sha256
 from tetrapore.budget import check_ensemble
 from tetrapore.case import RUNS_WITH_FILE, Case, CaseError
+from tetrapore.displacement.curves import write_curve_csv
 
 
 def case_key(case: Case) -> str:
@@ -92,8 +94,30 @@ def drain_packing(case: Case, packing, *, threads: int = 1):
     return network, result
 
 
+def cycle_packing(case: Case, network, result, dbar: float):
+    """The capillary cycle of the case's [[steps]] on a network: a `CycleResult`.
+
+    `result` is the network's drainage as the case says (`drain_packing`):
+    where it ends is the end of the primary drainage unless the case gives
+    one; `dbar` (m) converts the steps' P* to Pa.
+    """
+    import tetrapore as tp
+
+    d = case.drainage
+    return tp.cycle(
+        network,
+        case.reversals(dbar, float(result.pc[-1])),
+        d.sigma,
+        np.radians(d.theta_deg),
+        sides=d.sides,
+        window=case.window(network.packing.box),
+        **case.imbibition_options(),
+    )
+
+
 def run_one(case_dict: dict, index: int) -> dict:
-    """Pack, network and drain run `index` of a case; returns plain data (picklable).
+    """Pack, network, drain (and cycle, with steps) run `index` of a case;
+    returns plain data (picklable).
 
     Runs single-threaded: ensembles get their parallelism from running many
     runs at once.
@@ -133,25 +157,49 @@ def run_one(case_dict: dict, index: int) -> dict:
         "n_trapped_clusters": len(result.trapped),
         "timings": {"packing_s": t1 - t0, "network_and_drainage_s": t2 - t1},
     }
-    return {
+    record = {
         "summary": summary,
         "curve": np.column_stack([result.pc, result.pc * to_star, result.sw]),
         "packing": (packing.centres, packing.radii, packing.box, packing.metadata),
     }
+    if case.steps:
+        loops = cycle_packing(case, network, result, dbar)
+        summary["reversals_pa"] = list(loops.reversals)
+        summary["reversals_p_star"] = [pc * to_star for pc in loops.reversals]
+        summary["residual_nw"] = loops.residual_nw
+        summary["timings"]["cycle_s"] = time.perf_counter() - t2
+        # P* with the case's Dbar, as the drainage curve's (the cycle's own uses the network's).
+        record["branches"] = [
+            BranchCurve(b.direction, b.pc, b.pc * to_star, b.sw) for b in loops.branches
+        ]
+    return record
 
 
 def _finite(x: float):
     return float(x) if np.isfinite(x) else None
 
 
+@dataclass(frozen=True, eq=False)
+class BranchCurve:
+    """One branch of a run's cycle: "drainage" or "imbibition", and its curve
+    pc (Pa), p_star, sw from its start to its reversal."""
+
+    direction: str
+    pc: np.ndarray
+    p_star: np.ndarray
+    sw: np.ndarray
+
+
 @dataclass(frozen=True)
 class RunRecord:
-    """One finished run: its summary (dict) and curve columns pc (Pa), p_star, sw."""
+    """One finished run: its summary (dict), curve columns pc (Pa), p_star, sw
+    of its drainage and, with steps, the branches (`BranchCurve`) of its cycle."""
 
     summary: dict
     pc: np.ndarray
     p_star: np.ndarray
     sw: np.ndarray
+    branches: tuple = ()
 
     @property
     def index(self) -> int:
@@ -178,18 +226,58 @@ def _save_run(out: Path, record: dict) -> RunRecord:
     curve = record["curve"]
     with atomic_path(folder / "curve.csv") as tmp:
         np.savetxt(tmp, curve, delimiter=",", header=CURVE_HEADER, comments="", fmt="%.17g")
-    s = {
-        **s,
-        "files": {
-            "packing.txt": {"sha256": sha256(folder / "packing.txt")},
-            "curve.csv": {"sha256": sha256(folder / "curve.csv"), "rows": len(curve)},
-        },
+    files = {
+        "packing.txt": {"sha256": sha256(folder / "packing.txt")},
+        "curve.csv": {"sha256": sha256(folder / "curve.csv"), "rows": len(curve)},
     }
+    branches = tuple(record.get("branches", ()))
+    if branches:
+        with atomic_path(folder / "branches.csv") as tmp:
+            write_curve_csv(tmp, _branch_columns(branches))
+        rows = sum(len(b.pc) for b in branches)
+        files["branches.csv"] = {"sha256": sha256(folder / "branches.csv"), "rows": rows}
+    s = {**s, "files": files}
     _write_json(folder / "summary.json", s)
-    return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy())
+    return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy(), branches)
 
 
 CURVE_HEADER = "pc_pa,p_star,sw"
+#: Columns of a run's branches.csv, those of `CycleResult.to_csv`.
+BRANCH_COLUMNS = ("branch", "direction", "pc_pa", "p_star", "sw")
+
+
+def _branch_columns(branches) -> dict:
+    index = [k for k, b in enumerate(branches) for _ in b.pc]
+    joined = {c: np.concatenate([getattr(b, c) for b in branches]) for c in ("pc", "p_star", "sw")}
+    return {
+        "branch": index,
+        "direction": [branches[k].direction for k in index],
+        "pc_pa": joined["pc"],
+        "p_star": joined["p_star"],
+        "sw": joined["sw"],
+    }
+
+
+def _read_branches(path: Path, count: int) -> tuple:
+    """The `count` branches of a run's branches.csv; `DamagedRun` if it does not hold them."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or tuple(rows[0]) != BRANCH_COLUMNS:
+        raise DamagedRun(f"{path} does not start with the header {','.join(BRANCH_COLUMNS)}")
+    try:
+        index = np.array([int(r[0]) for r in rows[1:]])
+        values = np.array([[float(x) for x in r[2:]] for r in rows[1:]]).reshape(-1, 3)
+    except (ValueError, IndexError):
+        raise DamagedRun(f"{path} has a row that is not branch,direction,pc,p_star,sw") from None
+    branches = []
+    for k in range(count):
+        rows_k = np.flatnonzero(index == k)
+        direction = "drainage" if k % 2 == 0 else "imbibition"
+        if rows_k.size == 0 or any(rows[1 + i][1] != direction for i in rows_k):
+            raise DamagedRun(f"{path} lacks branch {k} ({direction})")
+        pc, p_star, sw = values[rows_k].T
+        branches.append(BranchCurve(direction, pc, p_star, sw))
+    return tuple(branches)
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -201,12 +289,13 @@ class DamagedRun(Exception):
     """A run folder whose files do not match its summary; the message says which."""
 
 
-def _load_run(folder: Path, key: str) -> RunRecord | None:
+def _load_run(folder: Path, key: str, n_branches: int = 0) -> RunRecord | None:
     """The finished run in `folder`, None if there is none.
 
-    Raises `DamagedRun` (to be recomputed) for a summary that is not valid
-    JSON or files that are missing or differ from the checksums and row
-    count of the summary, and `ValueError` for a run of another case.
+    `n_branches` is the number of branches of the case's cycle (0 without
+    steps). Raises `DamagedRun` (to be recomputed) for a summary that is not
+    valid JSON or files that are missing or differ from the checksums and row
+    counts of the summary, and `ValueError` for a run of another case.
     """
     path = folder / "summary.json"
     if not path.is_file():
@@ -224,7 +313,8 @@ def _load_run(folder: Path, key: str) -> RunRecord | None:
     if "failed" in s:
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     files = s.get("files")
-    if not isinstance(files, dict) or set(files) != {"packing.txt", "curve.csv"}:
+    names = {"packing.txt", "curve.csv"} | ({"branches.csv"} if n_branches else set())
+    if not isinstance(files, dict) or set(files) != names:
         raise DamagedRun(f"{path} lists no checksums of the run's files")
     for name, want in files.items():
         f = folder / name
@@ -238,7 +328,13 @@ def _load_run(folder: Path, key: str) -> RunRecord | None:
             f"{folder / 'curve.csv'} has {curve.shape[0]} rows, the summary says "
             f"{files['curve.csv'].get('rows')}"
         )
-    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2])
+    branches = _read_branches(folder / "branches.csv", n_branches) if n_branches else ()
+    if sum(len(b.pc) for b in branches) != files.get("branches.csv", {}).get("rows", 0):
+        raise DamagedRun(
+            f"{folder / 'branches.csv'} has other rows than the {n_branches} branches the "
+            "summary says"
+        )
+    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2], branches)
 
 
 def _check_out(out: Path, case: Case) -> None:
@@ -313,7 +409,7 @@ def ensemble(
     done, damaged = {}, {}
     for i in range(runs):  # read only: a run of another case stops us before any write
         try:
-            rec = _load_run(run_dir(out, i), key)
+            rec = _load_run(run_dir(out, i), key, len(case.steps) + 1 if case.steps else 0)
         except DamagedRun as exc:
             damaged[i] = str(exc)
             continue
@@ -496,15 +592,50 @@ class EnsembleResult:
             ax=ax,
         )
 
+    def branch_curves(self) -> list:
+        """Mean and spread of each branch of the cycle (empty without steps).
+
+        Returns a list, one entry a branch in order, of (direction, p_star,
+        mean Sw, standard deviation of Sw): on the points of the case's P*
+        grid that lie within that branch in every run (`branch_mean_curve`).
+        """
+        from tetrapore.results.figures import branch_mean_curve
+
+        out = []
+        for k in range(len(self.runs[0].branches)):
+            direction = self.runs[0].branches[k].direction
+            curves = [(r.branches[k].sw, r.branches[k].p_star) for r in self.runs]
+            falling = direction == "imbibition"
+            out.append(
+                (direction, *branch_mean_curve(curves, self.p_star_grid, falling=falling))
+            )
+        return out
+
+    def plot_hysteresis(self, ax=None, experiment_csv=None):
+        """The hysteresis loops: every run's branches thin, the mean of each branch
+        with one standard deviation, an experimental curve (columns sw, p_star)
+        overlaid when `experiment_csv` is given. Returns the Axes."""
+        from tetrapore.results.figures import plot_hysteresis
+
+        if not self.case.steps:
+            raise ValueError(f"case {self.case.name} has no [[steps]]: there is no cycle to plot")
+        return plot_hysteresis(
+            [[(b.direction, b.sw, b.p_star) for b in r.branches] for r in self.runs],
+            self.branch_curves(),
+            experiment_csv=experiment_csv,
+            ax=ax,
+        )
+
     def _stat(self, key):
         v = np.array([r.summary[key] for r in self.runs if r.summary[key] is not None], float)
         return (float(v.mean()), float(v.std()), len(v)) if len(v) else (None, None, 0)
 
     def headline(self) -> dict:
-        """Mean and spread of the breakthrough P* and of the residual Sw."""
+        """Mean and spread of the breakthrough P* and of the residual Sw, and
+        with steps of the residual non-wetting saturation."""
         bt, bt_sd, n_bt = self._stat("breakthrough_p_star")
         rs, rs_sd, _ = self._stat("residual_sw")
-        return {
+        head = {
             "runs": len(self.runs),
             "runs_with_breakthrough": n_bt,
             "breakthrough_p_star_mean": bt,
@@ -512,9 +643,13 @@ class EnsembleResult:
             "residual_sw_mean": rs,
             "residual_sw_std": rs_sd,
         }
+        if self.case.steps:
+            head["residual_nw_mean"], head["residual_nw_std"], _ = self._stat("residual_nw")
+        return head
 
     def save(self) -> None:
-        """Write summary.json, points.csv and mean_curve.csv into `out`."""
+        """Write summary.json, points.csv, mean_curve.csv and, with steps,
+        branch_curves.csv (`branch_curves`) into `out`."""
         head = self.headline()
         head["case"] = self.case.name
         head["reused_runs"] = self.reused
@@ -536,6 +671,17 @@ class EnsembleResult:
                 comments="",
                 fmt="%.10g",
             )
+        if self.case.steps:
+            self._save_branch_curves(self.out / "branch_curves.csv")
+
+    def _save_branch_curves(self, path: Path) -> None:
+        means = self.branch_curves()
+        index = [k for k, m in enumerate(means) for _ in m[1]]
+        columns = {"branch": index, "direction": [means[k][0] for k in index]}
+        for name, c in (("p_star", 1), ("sw_mean", 2), ("sw_std", 3)):
+            columns[name] = np.concatenate([m[c] for m in means])
+        with atomic_path(path) as tmp:
+            write_curve_csv(tmp, columns)
 
     def summary(self) -> str:
         h = self.headline()
@@ -549,6 +695,9 @@ class EnsembleResult:
             f"  breakthrough P* {bt} ({h['runs_with_breakthrough']} runs broke through)",
             f"  residual Sw {fmt(h['residual_sw_mean'], h['residual_sw_std'])}",
         ]
+        if self.case.steps:
+            nw = fmt(h["residual_nw_mean"], h["residual_nw_std"])
+            lines.append(f"  residual non-wetting saturation {nw} (end of the first imbibition)")
         if self.damaged:
             runs = ", ".join(f"run {i}" for i in sorted(self.damaged))
             lines.append(f"  {len(self.damaged)} damaged runs recomputed: {runs}")
