@@ -94,7 +94,12 @@ STEPPED = {"mode": "stepped", "pressures": [0.0, 1000.0, 2000.0]}
         ({"steps": [{**IMB0, "pc_end": 0.0}]}, r"steps\[0\]: give exactly one of pc_end"),
         ({"steps": [{**IMB0, "p_star_end": "low"}]}, r"steps\[0\]\.p_star_end: must be a finite"),
         ({"steps": [{**IMB0, "criterion": "ring"}]}, r"steps\[0\]\.criterion: must be one of"),
-        ({"steps": [{**IMB0, "snap_off": 1}]}, r"steps\[0\]\.snap_off: must be true or false"),
+        (
+            {"steps": [{**IMB0, "snap_off": 1}]},
+            r"steps\[0\]\.snap_off: must be true, false or one of",
+        ),
+        ({"steps": [{**IMB0, "snap_off": "arcs"}]}, r"steps\[0\]\.snap_off: must be true, false"),
+        ({"steps": [{**IMB0, "films": "yes"}]}, r"steps\[0\]\.films: must be true or false"),
         (
             {"steps": [IMB0, {"kind": "drainage", "pc_end": 900.0, "snap_off": False}]},
             r"steps\[1\]\.snap_off: is an option of imbibition steps only",
@@ -157,6 +162,10 @@ def test_steps_parse_and_convert_to_pascals():
     case = Case.from_dict(data)
     assert [s.kind for s in case.steps] == ["imbibition", "drainage", "imbibition"]
     assert case.imbibition_options() == {"criterion": "inscribed", "snap_off": False}
+    films = {**data, "steps": [{"kind": "imbibition", "pc_end": 0.0, "films": False}]}
+    assert Case.from_dict(films).imbibition_options() == {"films": False}
+    section = {**data, "steps": [{"kind": "imbibition", "pc_end": 0.0, "snap_off": "section"}]}
+    assert Case.from_dict(section).imbibition_options() == {"snap_off": "section"}
     assert Case.from_dict(case.to_dict()) == case
     dbar = 1.0e-3  # P* = Pc Dbar / sigma
     assert case.reversals(dbar, 123.0) == pytest.approx((2100.0, 350.0, 3000.0, -100.0))

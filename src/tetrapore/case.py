@@ -30,7 +30,8 @@ key says ``_deg``)::
     kind = "imbibition"     # Pc falls to the end of the step
     p_star_end = 0.0        # or pc_end (Pa); P* = Pc Dbar / sigma
     # criterion = "rings"   # pore filling: "rings", "inscribed" or "yade"
-    # snap_off = true
+    # films = true          # the wetting phase reaches every pore along films
+    # snap_off = "rings"    # or "section", true (rings) or false
     [[steps]]
     kind = "drainage"       # Pc rises again (secondary drainage)
     p_star_end = 30.0
@@ -47,7 +48,7 @@ primary drainage ends at ``drainage.pc_end`` / ``drainage.p_star_end`` (mode
 "continuous" only), else where the drainage of ``[drainage]`` ends: the last
 of ``pressures``, or the Pc of the last invasion (``steps = N`` and
 continuous mode). Imbibition steps take the options of `tetrapore.imbibition`
-(``criterion``, ``snap_off``; unset: its defaults), the same on every
+(``criterion``, ``films``, ``snap_off``; unset: its defaults), the same on every
 imbibition step since `tetrapore.cycle` takes one set. The cycle's branches
 are recorded event by event whatever the drainage mode (the mode applies to
 the primary drainage curve of figure 5). Without ``[[steps]]`` a case runs
@@ -113,6 +114,12 @@ def _criteria():
     return CRITERIA
 
 
+def _snap_off_models():
+    from tetrapore.network.snap_off import MODELS
+
+    return MODELS
+
+
 #: Options of `tetrapore.imbibition` an imbibition step may set: for each, the
 #: check of a value (True when valid) and what a valid value is.
 IMBIBITION_OPTIONS = {
@@ -120,7 +127,11 @@ IMBIBITION_OPTIONS = {
         lambda v: v in _criteria(),
         lambda: "one of " + ", ".join(map(repr, _criteria())),
     ),
-    "snap_off": (lambda v: isinstance(v, bool), lambda: "true or false"),
+    "films": (lambda v: isinstance(v, bool), lambda: "true or false"),
+    "snap_off": (
+        lambda v: isinstance(v, bool) or v in _snap_off_models(),
+        lambda: "true, false or one of " + ", ".join(map(repr, _snap_off_models())),
+    ),
 }
 
 
@@ -129,15 +140,17 @@ class StepSpec:
     """One branch of the capillary cycle after the primary drainage (SI units).
 
     `kind` is "imbibition" (Pc falls) or "drainage" (Pc rises); the branch
-    ends at `pc_end` (Pa) or `p_star_end` (P* = Pc Dbar / sigma). `criterion`
-    and `snap_off` (imbibition only) are passed to `tetrapore.cycle` when set.
+    ends at `pc_end` (Pa) or `p_star_end` (P* = Pc Dbar / sigma). `criterion`,
+    `films` and `snap_off` (imbibition only) are passed to `tetrapore.cycle`
+    when set.
     """
 
     kind: str
     pc_end: float | None = None
     p_star_end: float | None = None
     criterion: str | None = None
-    snap_off: bool | None = None
+    films: bool | None = None
+    snap_off: bool | str | None = None
 
     def options(self) -> dict:
         """The imbibition options this step sets, as keywords of `tetrapore.cycle`."""
