@@ -9,7 +9,6 @@ import numpy as np
 from tetrapore.displacement._drainage import drainage
 from tetrapore.displacement._imbibition import imbibition
 from tetrapore.displacement.curves import curve_axes, write_curve_csv
-from tetrapore.displacement.phases import Phase
 
 
 @dataclass(frozen=True)
@@ -103,7 +102,8 @@ class CycleResult:
         colours = {"drainage": "C3", "imbibition": "C0"}
         for k, b in enumerate(self.branches):
             y = b.p_star if dimensionless else b.pc
-            ax.step(b.sw, y, where="post", color=colours[b.direction], label=f"{k}: {b.direction}")
+            # Each jump of Sw happens at its point's Pc: up (or down) to it, then across.
+            ax.step(b.sw, y, where="pre", color=colours[b.direction], label=f"{k}: {b.direction}")
         ax.legend(frameon=False)
         return ax
 
@@ -212,10 +212,9 @@ def _branch(direction, res, pc0, pc1) -> Branch:
     """The part of a displacement's curve between its start and the reversal pc1."""
     pc, sw = np.asarray(res.pc), np.asarray(res.sw)
     keep = pc <= pc1 if direction == "drainage" else pc >= pc1
-    state = res.state_at(pc1)
-    w = np.where(res.counted, res.pore_volume, 0.0)
-    wet = np.isin(state, (Phase.WETTING, Phase.TRAPPED_WETTING, Phase.W_RESERVOIR))
-    sw_end = float(w[wet].sum() / w.sum())
+    # Nothing happens between the last point kept and the reversal: the state
+    # there is the one at pc1 (the continuous curve starts at the branch's start).
+    sw_end = float(sw[keep][-1])
     pc_b = np.append(pc[keep], pc1)
     sw_b = np.append(sw[keep], sw_end)
     scale = res.mean_diameter / res.sigma
