@@ -149,6 +149,20 @@ def test_bad_steps_name_the_key(data, message):
         Case.from_dict({**BASE, **data})
 
 
+@pytest.mark.parametrize(
+    ("flow", "message"),
+    [
+        ({"permeability": "yes"}, r"flow\.permeability: must be true or false"),
+        ({"permeability": True, "axis": "w"}, r"flow\.axis: must be 'x', 'y' or 'z'"),
+        ({"permeability": True, "mu": -1.0}, r"flow\.mu"),
+        ({"viscosity": 1e-3}, r"flow\.viscosity: unknown key"),
+    ],
+)
+def test_bad_flow_names_the_key(flow, message):
+    with pytest.raises(CaseError, match=message):
+        Case.from_dict({**BASE, "flow": flow})
+
+
 def test_steps_parse_and_convert_to_pascals():
     data = {
         **BASE,

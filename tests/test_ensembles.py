@@ -236,3 +236,30 @@ def test_unreachable_packings_are_failed_runs_not_a_crash(tmp_path, monkeypatch)
     assert "1 runs failed" in res.summary()
     again = ensemble(SMALL, runs=3, workers=1, out=tmp_path / "b", progress=False)
     assert again.reused == 3  # a failure is a property of the seed: not retried
+
+
+def test_permeability_of_every_run(tmp_path):
+    # Each run's k is the permeability of its own network (rebuilt here from the
+    # run's saved packing), and the headline aggregates the runs.
+    import tetrapore as tp
+    from tetrapore.flow import kozeny_carman
+
+    case = {**SMALL, "runs": 2, "flow": {"permeability": True, "axis": "x", "mu": 2e-3}}
+    res = ensemble(case, workers=1, out=tmp_path, progress=False)
+    ks = []
+    for r in res.runs:
+        packing = tp.read_packing(run_dir(tmp_path, r.index) / "packing.txt")
+        k = tp.permeability(tp.PoreNetwork.from_packing(packing), axis="x", mu=2e-3)
+        assert r.summary["permeability_m2"] == pytest.approx(k.k, rel=1e-9)
+        assert r.summary["permeability_darcy"] == pytest.approx(k.k / tp.flow.DARCY, rel=1e-9)
+        ratio = r.summary["kozeny_carman_ratio"]
+        assert ratio == pytest.approx(r.summary["permeability_m2"] / kozeny_carman(packing))
+        assert 0.1 < ratio < 10  # a porous medium of these grains, not a unit slip
+        ks.append(r.summary["permeability_m2"])
+    head = res.headline()
+    assert head["permeability_m2_mean"] == pytest.approx(np.mean(ks), rel=1e-12)
+    assert head["permeability_m2_std"] == pytest.approx(np.std(ks), rel=1e-9, abs=1e-30)
+    assert "permeability k (x)" in res.summary()
+    # Without [flow] nothing changes: no key, no permeability.
+    assert "flow" not in Case.from_dict(SMALL).to_dict()
+    assert "permeability_m2" not in run_one(Case.from_dict(SMALL).to_dict(), 0)["summary"]

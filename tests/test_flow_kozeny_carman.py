@@ -1,18 +1,10 @@
 """DEM packings of the paper's distribution against Kozeny-Carman (docs/model.md records the
 measured ratios; only a broad physical band is asserted)."""
 
-import numpy as np
 import pytest
 
 import tetrapore as tp
-
-
-def kozeny_carman(packing) -> float:
-    """eps^3 d^2 / (180 (1 - eps)^2) (m^2), d the Sauter mean diameter sum(d^3) / sum(d^2)."""
-    d = 2.0 * packing.radii
-    sauter = np.sum(d**3) / np.sum(d**2)
-    eps = packing.porosity
-    return eps**3 * sauter**2 / (180.0 * (1.0 - eps) ** 2)
+from tetrapore.flow import kozeny_carman
 
 
 @pytest.mark.slow

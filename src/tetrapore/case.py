@@ -36,6 +36,11 @@ key says ``_deg``)::
     kind = "drainage"       # Pc rises again (secondary drainage)
     p_star_end = 30.0
 
+    [flow]                  # optional: single-phase flow on every packing
+    permeability = true     # the permeability k (m^2) of each run's network
+    axis = "z"              # between the two walls of this axis
+    mu = 1.0e-3             # Pa s (k does not depend on it; the flow rates do)
+
     [output]
     p_star_grid = [0.0, 30.0, 301]   # start, stop, number of points of the mean curve
 
@@ -105,6 +110,16 @@ class DrainageSpec:
     pressures: tuple | None = None
     pc_end: float | None = None
     p_star_end: float | None = None
+
+
+@dataclass(frozen=True)
+class FlowSpec:
+    """Single-phase flow on each packing's network (SI units): the permeability
+    along `axis` with pressure on its two walls, viscosity `mu` in Pa s."""
+
+    permeability: bool = False
+    axis: str = "z"
+    mu: float = 1e-3
 
 
 def _criteria():
@@ -177,6 +192,7 @@ class Case:
     drainage: DrainageSpec = field(default_factory=DrainageSpec)
     p_star_grid: tuple = (0.0, 30.0, 301)
     steps: tuple = ()
+    flow: FlowSpec = field(default_factory=FlowSpec)
 
     def to_dict(self) -> dict:
         """Plain dictionary (JSON- and TOML-friendly), the inverse of `Case.from_dict`."""
@@ -184,6 +200,8 @@ class Case:
         d["output"] = {"p_star_grid": list(d.pop("p_star_grid"))}
         if not self.steps:
             del d["steps"]  # a case without steps is written as before them
+        if self.flow == FlowSpec():
+            del d["flow"]  # nor does a case without flow change
         return _drop_none(d)
 
     def imbibition_options(self) -> dict:
@@ -303,13 +321,14 @@ RUNS_WITH_FILE = (
     "every run would repeat the same numbers (a spread of 0 that says nothing)"
 )
 
-_TOP = {"name", "runs", "seed", "packing", "drainage", "output", "steps"}
+_TOP = {"name", "runs", "seed", "packing", "drainage", "output", "steps", "flow"}
 _PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
 _DRAINAGE = {
     "sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures",
     "pc_end", "p_star_end",
 }  # fmt: skip
 _OUTPUT = {"p_star_grid"}
+_FLOW = {"permeability", "axis", "mu"}
 _STEP = {"kind", "pc_end", "p_star_end", *IMBIBITION_OPTIONS}
 
 
@@ -457,6 +476,17 @@ def _parse(data: dict, source: str) -> Case:
         )
     ends = {k: number(f"drainage.{k}", v, low=0, low_open=True) for k, v in ends.items()}
 
+    f = table(data.get("flow", {}), "flow", _FLOW)
+    flow = FlowSpec(
+        permeability=f.get("permeability", False),
+        axis=f.get("axis", "z"),
+        mu=number("flow.mu", f.get("mu", 1e-3), low=0, low_open=True),
+    )
+    if not isinstance(flow.permeability, bool):
+        raise err("flow.permeability", f"must be true or false, got {flow.permeability!r}")
+    if flow.axis not in ("x", "y", "z"):
+        raise err("flow.axis", f"must be 'x', 'y' or 'z', got {flow.axis!r}")
+
     o = table(data.get("output", {}), "output", _OUTPUT)
     grid = numbers_list("output.p_star_grid", o.get("p_star_grid", [0.0, 30.0, 301]), 3)
     if not (grid[1] > grid[0] and grid[2] >= 2 and grid[2] == int(grid[2])):
@@ -489,6 +519,7 @@ def _parse(data: dict, source: str) -> Case:
         ),
         p_star_grid=(grid[0], grid[1], int(grid[2])),
         steps=cycle_steps,
+        flow=flow,
     )
     if cycle_steps and file is None:
         # What can be checked now is: generated packings have the distribution's Dbar;

@@ -115,6 +115,19 @@ def cycle_packing(case: Case, network, result, dbar: float):
     )
 
 
+def permeability_summary(case: Case, network) -> dict:
+    """The single-phase permeability of a run's network along the case's flow axis:
+    k in m^2 and darcy, and its ratio to Kozeny-Carman of the packing."""
+    from tetrapore.flow import kozeny_carman, permeability
+
+    k = permeability(network, axis=case.flow.axis, mu=case.flow.mu, threads=1)
+    return {
+        "permeability_m2": k.k,
+        "permeability_darcy": k.k_darcy,
+        "kozeny_carman_ratio": k.k / kozeny_carman(network.packing),
+    }
+
+
 def run_one(case_dict: dict, index: int) -> dict:
     """Pack, network, drain (and cycle, with steps) run `index` of a case;
     returns plain data (picklable).
@@ -162,6 +175,9 @@ def run_one(case_dict: dict, index: int) -> dict:
         "curve": np.column_stack([result.pc, result.pc * to_star, result.sw]),
         "packing": (packing.centres, packing.radii, packing.box, packing.metadata),
     }
+    if case.flow.permeability:
+        summary.update(permeability_summary(case, network))
+        summary["timings"]["permeability_s"] = time.perf_counter() - t2
     if case.steps:
         loops = cycle_packing(case, network, result, dbar)
         summary["reversals_pa"] = list(loops.reversals)
@@ -645,6 +661,9 @@ class EnsembleResult:
         }
         if self.case.steps:
             head["residual_nw_mean"], head["residual_nw_std"], _ = self._stat("residual_nw")
+        if self.case.flow.permeability:
+            for key in ("permeability_m2", "kozeny_carman_ratio"):
+                head[f"{key}_mean"], head[f"{key}_std"], _ = self._stat(key)
         return head
 
     def save(self) -> None:
@@ -698,6 +717,12 @@ class EnsembleResult:
         if self.case.steps:
             nw = fmt(h["residual_nw_mean"], h["residual_nw_std"])
             lines.append(f"  residual non-wetting saturation {nw} (end of the first imbibition)")
+        if self.case.flow.permeability:
+            k = fmt(h["permeability_m2_mean"], h["permeability_m2_std"])
+            kc = fmt(h["kozeny_carman_ratio_mean"], h["kozeny_carman_ratio_std"])
+            lines.append(
+                f"  permeability k ({self.case.flow.axis}) {k} m^2, k / Kozeny-Carman {kc}"
+            )
         if self.damaged:
             runs = ", ".join(f"run {i}" for i in sorted(self.damaged))
             lines.append(f"  {len(self.damaged)} damaged runs recomputed: {runs}")

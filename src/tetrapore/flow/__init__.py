@@ -3,7 +3,7 @@
 - `throat_conductances`: g = A_f R_h^2 / (2 mu L) of the pore-scale
   finite-volume model (Chareyre et al. 2012, Transp. Porous Media 92:473);
 - `permeability`: steady Stokes flow between two opposite walls, k in m^2
-  and darcy, pore pressures and throat fluxes;
+  and darcy, pore pressures and throat fluxes; `kozeny_carman`, the reference;
 - `phase_conductances`: the throat conductances of each phase in a
   displacement state, with the wetting films in the corners of drained throats;
 - `relative_permeability`: kr_w and kr_nw along a drainage, an imbibition or
@@ -11,7 +11,7 @@
 """
 
 from tetrapore.flow._linear import SOLVERS, SolverInfo, pressure_system, solve_spd
-from tetrapore.flow._permeability import DARCY, PermeabilityResult, permeability
+from tetrapore.flow._permeability import DARCY, PermeabilityResult, kozeny_carman, permeability
 from tetrapore.flow._relperm import RelativePermeabilityResult, relative_permeability
 from tetrapore.flow.conductance import (
     LENGTHS,
@@ -33,6 +33,7 @@ __all__ = [
     "PhaseConductances",
     "RelativePermeabilityResult",
     "SolverInfo",
+    "kozeny_carman",
     "permeability",
     "phase_conductances",
     "pressure_system",

@@ -334,3 +334,16 @@ def _net_inflow(n: int, throat_pores: np.ndarray, flux: np.ndarray) -> np.ndarra
     return np.bincount(throat_pores[:, 1], flux, minlength=n) - np.bincount(
         throat_pores[:, 0], flux, minlength=n
     )
+
+
+def kozeny_carman(packing) -> float:
+    """Kozeny-Carman permeability of a packing, eps^3 d^2 / (180 (1 - eps)^2), in m^2.
+
+    eps is the packing's (box) porosity and d its Sauter mean diameter
+    sum(d^3) / sum(d^2) (m): the reference that `permeability` is compared
+    with (docs/model.md records the ratios).
+    """
+    d = 2.0 * np.asarray(packing.radii, dtype=np.float64)
+    sauter = float(np.sum(d**3) / np.sum(d**2))
+    eps = float(packing.porosity)
+    return eps**3 * sauter**2 / (180.0 * (1.0 - eps) ** 2)
