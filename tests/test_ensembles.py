@@ -263,3 +263,44 @@ def test_permeability_of_every_run(tmp_path):
     # Without [flow] nothing changes: no key, no permeability.
     assert "flow" not in Case.from_dict(SMALL).to_dict()
     assert "permeability_m2" not in run_one(Case.from_dict(SMALL).to_dict(), 0)["summary"]
+
+
+def test_relative_permeabilities_of_every_run(tmp_path):
+    # Each run's kr points are those of tetrapore.relative_permeability on its
+    # own network and cycle; the ensemble's curves are their means on the Sw grid.
+    import tetrapore as tp
+    from tetrapore.ensembles.report import write_figures
+
+    steps = [{"kind": "imbibition", "p_star_end": 0.0}]
+    case = {**SMALL, "runs": 2, "steps": steps, "drainage": {"p_star_end": 30.0},
+            "flow": {"relperm_points": 4}}  # fmt: skip
+    res = ensemble(case, workers=1, out=tmp_path, progress=False)
+    for r in res.runs:
+        packing = tp.read_packing(run_dir(tmp_path, r.index) / "packing.txt")
+        net = tp.PoreNetwork.from_packing(packing)
+        loops = tp.cycle(net, r.summary["reversals_pa"])
+        kr = tp.relative_permeability(net, loops, axis="z", max_points=4)
+        np.testing.assert_allclose(r.relperm[:, 2], kr.sw, rtol=1e-12)
+        np.testing.assert_allclose(r.relperm[:, 3:], np.column_stack([kr.kr_w, kr.kr_nw]),
+                                   rtol=1e-6, atol=1e-12)  # fmt: skip
+        assert np.all(r.relperm[:, 3] + r.relperm[:, 4] <= 1 + 1e-9)
+    curves = res.relperm_curves(np.linspace(0, 1, 11))
+    assert [c[0] for c in curves] == ["drainage", "imbibition"]
+    _, sw, mw, sdw, _, _ = curves[0]
+    by_hand = []
+    for r in res.runs:
+        pts = r.relperm[r.relperm[:, 0] == 0]
+        order = np.argsort(pts[:, 2], kind="stable")  # points of equal Sw keep their order
+        by_hand.append(np.interp(sw, pts[order, 2], pts[order, 3]))
+    np.testing.assert_allclose(mw, np.mean(by_hand, axis=0), rtol=1e-12)
+    np.testing.assert_allclose(sdw, np.std(by_hand, axis=0), rtol=1e-9, atol=1e-15)
+    assert (tmp_path / "relperm_curves.csv").is_file()
+    assert any(p.name == "relperm_sw.png" for p in write_figures(res, vtk=False))
+    # A resume reads the points back; a damaged kr file is recomputed.
+    again = ensemble(case, workers=1, out=tmp_path, progress=False)
+    assert again.reused == 2
+    np.testing.assert_array_equal(again.runs[0].relperm, res.runs[0].relperm)
+    with open(run_dir(tmp_path, 1) / "relperm.csv", "a") as f:
+        f.write("0,1,1,1,1\n")
+    third = ensemble(case, workers=1, out=tmp_path, progress=False)
+    assert third.reused == 1 and 1 in third.damaged

@@ -33,6 +33,9 @@ BRANCH_DISK_PER_SPHERE = 70
 #: REFD is about ten times slower near the paper's case.
 SECONDS_PER_RUN = 0.3
 SECONDS_PER_SPHERE = 1.5e-3
+#: One point of relative permeability (two solves), seconds a sphere (1.6 s for 10
+#: points of a 912-sphere network of the paper's case, SuperLU and multigrid).
+RELPERM_SECONDS_PER_SPHERE_POINT = 1.8e-4
 #: Share of the machine's memory a job may plan to use.
 MEMORY_SHARE = 0.8
 
@@ -165,7 +168,9 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
             f"{runs:,} run(s) of {n:,} spheres need about {_gb(disk)} of disk in {out}; "
             f"{_gb(free)} are free: use {fewer}a folder on a larger disk"
         )
-    seconds = runs * (SECONDS_PER_RUN + n * SECONDS_PER_SPHERE) / max(1, workers)
+    kr_points = case.flow.relperm_points * max(1, branches)
+    per_sphere = SECONDS_PER_SPHERE + kr_points * RELPERM_SECONDS_PER_SPHERE_POINT
+    seconds = runs * (SECONDS_PER_RUN + n * per_sphere) / max(1, workers)
     return {
         "spheres": n,
         "memory_bytes": held,

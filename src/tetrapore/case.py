@@ -40,6 +40,7 @@ key says ``_deg``)::
     permeability = true     # the permeability k (m^2) of each run's network
     axis = "z"              # between the two walls of this axis
     mu = 1.0e-3             # Pa s (k does not depend on it; the flow rates do)
+    # relperm_points = 10   # kr_w and kr_nw at 10 points a branch (about 1.6 s a packing)
 
     [output]
     p_star_grid = [0.0, 30.0, 301]   # start, stop, number of points of the mean curve
@@ -114,12 +115,15 @@ class DrainageSpec:
 
 @dataclass(frozen=True)
 class FlowSpec:
-    """Single-phase flow on each packing's network (SI units): the permeability
-    along `axis` with pressure on its two walls, viscosity `mu` in Pa s."""
+    """Flow on each packing's network (SI units): the permeability along `axis`
+    with pressure on its two walls, viscosity `mu` in Pa s, and with
+    `relperm_points` > 0 the relative permeabilities at that many points a
+    branch of the drainage (or of the cycle)."""
 
     permeability: bool = False
     axis: str = "z"
     mu: float = 1e-3
+    relperm_points: int = 0
 
 
 def _criteria():
@@ -328,7 +332,7 @@ _DRAINAGE = {
     "pc_end", "p_star_end",
 }  # fmt: skip
 _OUTPUT = {"p_star_grid"}
-_FLOW = {"permeability", "axis", "mu"}
+_FLOW = {"permeability", "axis", "mu", "relperm_points"}
 _STEP = {"kind", "pc_end", "p_star_end", *IMBIBITION_OPTIONS}
 
 
@@ -481,6 +485,7 @@ def _parse(data: dict, source: str) -> Case:
         permeability=f.get("permeability", False),
         axis=f.get("axis", "z"),
         mu=number("flow.mu", f.get("mu", 1e-3), low=0, low_open=True),
+        relperm_points=integer("flow.relperm_points", f.get("relperm_points", 0), 0),
     )
     if not isinstance(flow.permeability, bool):
         raise err("flow.permeability", f"must be true or false, got {flow.permeability!r}")

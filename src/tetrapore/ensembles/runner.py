@@ -178,6 +178,7 @@ def run_one(case_dict: dict, index: int) -> dict:
     if case.flow.permeability:
         summary.update(permeability_summary(case, network))
         summary["timings"]["permeability_s"] = time.perf_counter() - t2
+    loops = None
     if case.steps:
         loops = cycle_packing(case, network, result, dbar)
         summary["reversals_pa"] = list(loops.reversals)
@@ -188,7 +189,23 @@ def run_one(case_dict: dict, index: int) -> dict:
         record["branches"] = [
             BranchCurve(b.direction, b.pc, b.pc * to_star, b.sw) for b in loops.branches
         ]
+    if case.flow.relperm_points:
+        t3 = time.perf_counter()
+        record["relperm"] = relperm_points(case, network, result if loops is None else loops)
+        summary["timings"]["relperm_s"] = time.perf_counter() - t3
     return record
+
+
+def relperm_points(case: Case, network, displacement) -> np.ndarray:
+    """(K, 5) columns branch, pc_pa, sw, kr_w, kr_nw of a run's drainage or cycle,
+    at the case's number of points a branch."""
+    from tetrapore.flow import relative_permeability
+
+    kr = relative_permeability(
+        network, displacement, axis=case.flow.axis, max_points=case.flow.relperm_points,
+        threads=1,
+    )  # fmt: skip
+    return np.column_stack([kr.branch, kr.pc, kr.sw, kr.kr_w, kr.kr_nw])
 
 
 def _finite(x: float):
@@ -216,6 +233,8 @@ class RunRecord:
     p_star: np.ndarray
     sw: np.ndarray
     branches: tuple = ()
+    #: (K, 5) branch, pc_pa, sw, kr_w, kr_nw (`RELPERM_HEADER`), or None
+    relperm: np.ndarray | None = None
 
     @property
     def index(self) -> int:
@@ -252,12 +271,20 @@ def _save_run(out: Path, record: dict) -> RunRecord:
             write_curve_csv(tmp, _branch_columns(branches))
         rows = sum(len(b.pc) for b in branches)
         files["branches.csv"] = {"sha256": sha256(folder / "branches.csv"), "rows": rows}
+    kr = record.get("relperm")
+    if kr is not None:
+        with atomic_path(folder / "relperm.csv") as tmp:
+            np.savetxt(tmp, kr, delimiter=",", header=RELPERM_HEADER, comments="", fmt="%.17g")
+        files["relperm.csv"] = {"sha256": sha256(folder / "relperm.csv"), "rows": len(kr)}
     s = {**s, "files": files}
     _write_json(folder / "summary.json", s)
-    return RunRecord(s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy(), branches)
+    return RunRecord(
+        s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy(), branches, kr
+    )
 
 
 CURVE_HEADER = "pc_pa,p_star,sw"
+RELPERM_HEADER = "branch,pc_pa,sw,kr_w,kr_nw"
 #: Columns of a run's branches.csv, those of `CycleResult.to_csv`.
 BRANCH_COLUMNS = ("branch", "direction", "pc_pa", "p_star", "sw")
 
@@ -305,12 +332,15 @@ class DamagedRun(Exception):
     """A run folder whose files do not match its summary; the message says which."""
 
 
-def _load_run(folder: Path, key: str, n_branches: int = 0) -> RunRecord | None:
+def _load_run(
+    folder: Path, key: str, n_branches: int = 0, relperm: bool = False
+) -> RunRecord | None:
     """The finished run in `folder`, None if there is none.
 
     `n_branches` is the number of branches of the case's cycle (0 without
-    steps). Raises `DamagedRun` (to be recomputed) for a summary that is not
-    valid JSON or files that are missing or differ from the checksums and row
+    steps); `relperm`, whether the case computes relative permeabilities.
+    Raises `DamagedRun` (to be recomputed) for a summary that is not valid
+    JSON or files that are missing or differ from the checksums and row
     counts of the summary, and `ValueError` for a run of another case.
     """
     path = folder / "summary.json"
@@ -330,6 +360,7 @@ def _load_run(folder: Path, key: str, n_branches: int = 0) -> RunRecord | None:
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     files = s.get("files")
     names = {"packing.txt", "curve.csv"} | ({"branches.csv"} if n_branches else set())
+    names |= {"relperm.csv"} if relperm else set()
     if not isinstance(files, dict) or set(files) != names:
         raise DamagedRun(f"{path} lists no checksums of the run's files")
     for name, want in files.items():
@@ -350,7 +381,15 @@ def _load_run(folder: Path, key: str, n_branches: int = 0) -> RunRecord | None:
             f"{folder / 'branches.csv'} has other rows than the {n_branches} branches the "
             "summary says"
         )
-    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2], branches)
+    kr = None
+    if relperm:
+        kr = np.loadtxt(folder / "relperm.csv", delimiter=",", skiprows=1, ndmin=2)
+        if kr.shape != (files["relperm.csv"].get("rows"), 5):
+            raise DamagedRun(
+                f"{folder / 'relperm.csv'} has {kr.shape[0]} rows, the summary says "
+                f"{files['relperm.csv'].get('rows')}"
+            )
+    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2], branches, kr)
 
 
 def _check_out(out: Path, case: Case) -> None:
@@ -425,7 +464,12 @@ def ensemble(
     done, damaged = {}, {}
     for i in range(runs):  # read only: a run of another case stops us before any write
         try:
-            rec = _load_run(run_dir(out, i), key, len(case.steps) + 1 if case.steps else 0)
+            rec = _load_run(
+                run_dir(out, i),
+                key,
+                len(case.steps) + 1 if case.steps else 0,
+                relperm=bool(case.flow.relperm_points),
+            )
         except DamagedRun as exc:
             damaged[i] = str(exc)
             continue
@@ -627,6 +671,49 @@ class EnsembleResult:
             )
         return out
 
+    def relperm_curves(self, sw_grid=None) -> list:
+        """Mean and spread of kr_w and kr_nw over the runs, one entry a branch
+        (empty without ``flow.relperm_points``).
+
+        Each run's points of a branch are interpolated linearly in Sw on
+        `sw_grid` (default 101 points in [0, 1]); kept are the grid points
+        within that branch in every run. Returns a list of (direction, Sw,
+        mean kr_w, std kr_w, mean kr_nw, std kr_nw).
+        """
+        if not self.case.flow.relperm_points:
+            return []
+        grid = np.linspace(0.0, 1.0, 101) if sw_grid is None else np.asarray(sw_grid, float)
+        directions = [b.direction for b in self.runs[0].branches] or ["drainage"]
+        out = []
+        for k, direction in enumerate(directions):
+            krs = []
+            for r in self.runs:
+                pts = r.relperm[r.relperm[:, 0] == k]
+                order = np.argsort(pts[:, 2], kind="stable")
+                sw = pts[order, 2]
+                krs.append(
+                    [np.interp(grid, sw, pts[order, c], left=np.nan, right=np.nan) for c in (3, 4)]
+                )
+            krs = np.asarray(krs)  # (runs, 2, grid)
+            keep = np.isfinite(krs).all(axis=(0, 1))
+            kr = krs[:, :, keep]
+            out.append(
+                (direction, grid[keep], kr[:, 0].mean(0), kr[:, 0].std(0), kr[:, 1].mean(0),
+                 kr[:, 1].std(0))
+            )  # fmt: skip
+        return out
+
+    def plot_relperm(self, ax=None):
+        """kr_w and kr_nw against Sw: every run's points, and the mean of each
+        branch with one standard deviation. Returns the Axes."""
+        from tetrapore.results.figures import plot_relperm
+
+        if not self.case.flow.relperm_points:
+            raise ValueError(
+                f"case {self.case.name} has no flow.relperm_points: no relative permeabilities"
+            )
+        return plot_relperm([r.relperm for r in self.runs], self.relperm_curves(), ax=ax)
+
     def plot_hysteresis(self, ax=None, experiment_csv=None):
         """The hysteresis loops: every run's branches thin, the mean of each branch
         with one standard deviation, an experimental curve (columns sw, p_star)
@@ -667,8 +754,9 @@ class EnsembleResult:
         return head
 
     def save(self) -> None:
-        """Write summary.json, points.csv, mean_curve.csv and, with steps,
-        branch_curves.csv (`branch_curves`) into `out`."""
+        """Write summary.json, points.csv, mean_curve.csv, with steps
+        branch_curves.csv (`branch_curves`) and with relative permeabilities
+        relperm_curves.csv (`relperm_curves`) into `out`."""
         head = self.headline()
         head["case"] = self.case.name
         head["reused_runs"] = self.reused
@@ -692,6 +780,16 @@ class EnsembleResult:
             )
         if self.case.steps:
             self._save_branch_curves(self.out / "branch_curves.csv")
+        if self.case.flow.relperm_points:
+            columns = {"branch": [], "direction": [], "sw": [], "kr_w_mean": [], "kr_w_std": [],
+                       "kr_nw_mean": [], "kr_nw_std": []}  # fmt: skip
+            for k, (direction, *values) in enumerate(self.relperm_curves()):
+                columns["branch"] += [k] * len(values[0])
+                columns["direction"] += [direction] * len(values[0])
+                for name, v in zip(list(columns)[2:], values, strict=True):
+                    columns[name] = np.concatenate([columns[name], v])
+            with atomic_path(self.out / "relperm_curves.csv") as tmp:
+                write_curve_csv(tmp, columns)
 
     def _save_branch_curves(self, path: Path) -> None:
         means = self.branch_curves()

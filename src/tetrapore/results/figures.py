@@ -428,6 +428,54 @@ def plot_hysteresis(runs, means, experiment_csv=None, ax=None, *, experiment_lab
     return ax
 
 
+def plot_relperm(runs, means, ax=None):
+    """Relative permeabilities of an ensemble against Sw (log axis of kr).
+
+    Parameters
+    ----------
+    runs : sequence of (K, 5) arrays
+        Each run's points: branch, pc_pa, sw, kr_w, kr_nw; drawn as small dots.
+    means : sequence of (direction, sw, kr_w mean, kr_w std, kr_nw mean, kr_nw std)
+        The mean of each branch over the runs, drawn thick with a band of +-
+        one standard deviation: kr_w solid, kr_nw dashed, in the colour of the
+        branch's direction (a later branch of a direction lighter).
+    ax : matplotlib Axes, optional
+        Where to draw; a new 9 x 7.5 cm figure when None.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    plt = _plt()
+    if ax is None:
+        _, ax = _new_figure(3.6, 3.0)
+    with plt.rc_context(_STYLE):
+        pts = np.vstack([np.asarray(r, dtype=np.float64) for r in runs])
+        for c in (3, 4):
+            ok = pts[:, c] > 0
+            ax.plot(pts[ok, 2], pts[ok, c], ".", color="#9a9a9a", markersize=1.5)
+        ax.plot([], [], ".", color="#9a9a9a", label=f"runs ({len(runs)})")
+        seen = {"drainage": 0, "imbibition": 0}
+        for k, (direction, sw, mw, sdw, mn, sdn) in enumerate(means):
+            colour = BRANCH_COLOURS[direction]
+            alpha = 1.0 if not seen[direction] else 0.5
+            name = "primary drainage" if k == 0 else f"{direction} {k}"
+            for m, sd, style, phase in ((mw, sdw, "-", "w"), (mn, sdn, "--", "nw")):
+                lo = np.clip(m - sd, 1e-12, 1.0)
+                ax.fill_between(sw, lo, np.clip(m + sd, 1e-12, 1.0), color=colour,
+                                alpha=0.15 * alpha, linewidth=0)  # fmt: skip
+                ax.plot(sw, np.clip(m, 1e-12, None), style, color=colour, alpha=alpha,
+                        linewidth=1.8, label=f"kr_{phase}, {name}")  # fmt: skip
+            seen[direction] += 1
+        ax.set_yscale("log")
+        ax.set_xlim(0.0, 1.0)
+        ax.set_ylim(1e-4, 1.5)
+        ax.set_xlabel(SW_LABEL)
+        ax.set_ylabel("relative permeability $k_r$")
+        ax.legend(frameon=False, loc="lower center", fontsize="small")
+    return ax
+
+
 # -- figures 6 and 7: slices -----------------------------------------------------
 
 
