@@ -304,3 +304,28 @@ def test_relative_permeabilities_of_every_run(tmp_path):
         f.write("0,1,1,1,1\n")
     third = ensemble(case, workers=1, out=tmp_path, progress=False)
     assert third.reused == 1 and 1 in third.damaged
+
+
+def test_chi_of_every_run(tmp_path):
+    # Each run's chi points are tetrapore.capillary_path on its own network at the
+    # pressures it picked; chi = 1 at Sw = 1 and in [0, 1] along the drainage.
+    import tetrapore as tp
+    from tetrapore.ensembles.report import write_figures
+
+    case = {**SMALL, "runs": 2, "mechanics": {"chi_points": 5}}
+    res = ensemble(case, workers=1, out=tmp_path, progress=False)
+    for r in res.runs:
+        packing = tp.read_packing(run_dir(tmp_path, r.index) / "packing.txt")
+        net = tp.PoreNetwork.from_packing(packing)
+        path = tp.capillary_path(net, tp.drainage(net), r.chi[:, 0])
+        np.testing.assert_allclose(r.chi[:, 2], path.chi, rtol=1e-9)
+        np.testing.assert_allclose(r.chi[:, 3], path.a_nw["total"], rtol=1e-9)
+        ok = np.isfinite(r.chi[:, 2])
+        assert np.all((r.chi[ok, 2] >= -1e-9) & (r.chi[ok, 2] <= 1 + 1e-9))
+        assert r.chi[0, 1] == 1.0 and r.chi[0, 3] == 0.0  # the start: Sw = 1, no interface
+    sw, mc, sdc, ma, sda = res.chi_curve(np.linspace(0, 1, 21))
+    assert len(sw) and np.all(sdc >= 0) and np.all(sda >= 0) and np.all(ma >= 0)
+    assert np.all((mc >= -1e-9) & (mc <= 1 + 1e-9))
+    assert (tmp_path / "chi_curve.csv").is_file()
+    assert any(p.name == "chi_sw.png" for p in write_figures(res, vtk=False))
+    assert ensemble(case, workers=1, out=tmp_path, progress=False).reused == 2

@@ -36,6 +36,8 @@ SECONDS_PER_SPHERE = 1.5e-3
 #: One point of relative permeability (two solves), seconds a sphere (1.6 s for 10
 #: points of a 912-sphere network of the paper's case, SuperLU and multigrid).
 RELPERM_SECONDS_PER_SPHERE_POINT = 1.8e-4
+#: One point of capillary forces and chi, seconds a sphere (55 ms on the paper's case).
+CHI_SECONDS_PER_SPHERE_POINT = 6e-5
 #: Share of the machine's memory a job may plan to use.
 MEMORY_SHARE = 0.8
 
@@ -169,7 +171,11 @@ def check_ensemble(case, runs: int, workers: int, out) -> dict:
             f"{_gb(free)} are free: use {fewer}a folder on a larger disk"
         )
     kr_points = case.flow.relperm_points * max(1, branches)
-    per_sphere = SECONDS_PER_SPHERE + kr_points * RELPERM_SECONDS_PER_SPHERE_POINT
+    per_sphere = (
+        SECONDS_PER_SPHERE
+        + kr_points * RELPERM_SECONDS_PER_SPHERE_POINT
+        + case.mechanics.chi_points * CHI_SECONDS_PER_SPHERE_POINT
+    )
     seconds = runs * (SECONDS_PER_RUN + n * per_sphere) / max(1, workers)
     return {
         "spheres": n,

@@ -42,6 +42,9 @@ key says ``_deg``)::
     mu = 1.0e-3             # Pa s (k does not depend on it; the flow rates do)
     # relperm_points = 10   # kr_w and kr_nw at 10 points a branch (about 1.6 s a packing)
 
+    [mechanics]             # optional: capillary forces on the grains
+    chi_points = 10         # Bishop's chi and a_nw at 10 points of the primary drainage
+
     [output]
     p_star_grid = [0.0, 30.0, 301]   # start, stop, number of points of the mean curve
 
@@ -126,6 +129,14 @@ class FlowSpec:
     relperm_points: int = 0
 
 
+@dataclass(frozen=True)
+class MechanicsSpec:
+    """Capillary mechanics on each packing: Bishop's chi and a_nw at `chi_points`
+    points of the primary drainage (0: none)."""
+
+    chi_points: int = 0
+
+
 def _criteria():
     # Imported when a case is checked: the module loads the compiled core.
     from tetrapore.network.pore_filling import CRITERIA
@@ -197,6 +208,7 @@ class Case:
     p_star_grid: tuple = (0.0, 30.0, 301)
     steps: tuple = ()
     flow: FlowSpec = field(default_factory=FlowSpec)
+    mechanics: MechanicsSpec = field(default_factory=MechanicsSpec)
 
     def to_dict(self) -> dict:
         """Plain dictionary (JSON- and TOML-friendly), the inverse of `Case.from_dict`."""
@@ -206,6 +218,8 @@ class Case:
             del d["steps"]  # a case without steps is written as before them
         if self.flow == FlowSpec():
             del d["flow"]  # nor does a case without flow change
+        if self.mechanics == MechanicsSpec():
+            del d["mechanics"]
         return _drop_none(d)
 
     def imbibition_options(self) -> dict:
@@ -325,7 +339,7 @@ RUNS_WITH_FILE = (
     "every run would repeat the same numbers (a spread of 0 that says nothing)"
 )
 
-_TOP = {"name", "runs", "seed", "packing", "drainage", "output", "steps", "flow"}
+_TOP = {"name", "runs", "seed", "packing", "drainage", "output", "steps", "flow", "mechanics"}
 _PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
 _DRAINAGE = {
     "sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures",
@@ -333,6 +347,7 @@ _DRAINAGE = {
 }  # fmt: skip
 _OUTPUT = {"p_star_grid"}
 _FLOW = {"permeability", "axis", "mu", "relperm_points"}
+_MECHANICS = {"chi_points"}
 _STEP = {"kind", "pc_end", "p_star_end", *IMBIBITION_OPTIONS}
 
 
@@ -492,6 +507,11 @@ def _parse(data: dict, source: str) -> Case:
     if flow.axis not in ("x", "y", "z"):
         raise err("flow.axis", f"must be 'x', 'y' or 'z', got {flow.axis!r}")
 
+    mech = table(data.get("mechanics", {}), "mechanics", _MECHANICS)
+    mechanics = MechanicsSpec(
+        chi_points=integer("mechanics.chi_points", mech.get("chi_points", 0), 0)
+    )
+
     o = table(data.get("output", {}), "output", _OUTPUT)
     grid = numbers_list("output.p_star_grid", o.get("p_star_grid", [0.0, 30.0, 301]), 3)
     if not (grid[1] > grid[0] and grid[2] >= 2 and grid[2] == int(grid[2])):
@@ -525,6 +545,7 @@ def _parse(data: dict, source: str) -> Case:
         p_star_grid=(grid[0], grid[1], int(grid[2])),
         steps=cycle_steps,
         flow=flow,
+        mechanics=mechanics,
     )
     if cycle_steps and file is None:
         # What can be checked now is: generated packings have the distribution's Dbar;

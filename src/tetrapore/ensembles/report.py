@@ -28,6 +28,7 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
     curve when `experiment_csv` names one), with steps the hysteresis loops
     (every run's cycle and each branch's mean, the experiment overlaid),
     with relative permeabilities kr_w and kr_nw against Sw (runs and means),
+    with chi Bishop's chi against Sw,
     figures 6 and 7 (slices of run 0) and, with `vtk`, run 0's ParaView
     files, into the ensemble's folder.
 
@@ -53,6 +54,11 @@ def write_figures(ensemble_result, experiment_csv=None, *, vtk: bool = True) -> 
         ax = ensemble_result.plot_hysteresis(experiment_csv=experiment_csv)
         ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings")
         paths += save_figure(ax.figure, out / "hysteresis_pstar_sw")
+        plt.close(ax.figure)
+    if case.mechanics.chi_points:
+        ax = ensemble_result.plot_chi()
+        ax.set_title(f"{case.name}: {len(ensemble_result.runs)} packings")
+        paths += save_figure(ax.figure, out / "chi_sw")
         plt.close(ax.figure)
     if case.flow.relperm_points:
         ax = ensemble_result.plot_relperm()

@@ -21,7 +21,7 @@ import os
 import signal
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -189,10 +189,16 @@ def run_one(case_dict: dict, index: int) -> dict:
         record["branches"] = [
             BranchCurve(b.direction, b.pc, b.pc * to_star, b.sw) for b in loops.branches
         ]
+    record["extras"] = {}
     if case.flow.relperm_points:
         t3 = time.perf_counter()
-        record["relperm"] = relperm_points(case, network, result if loops is None else loops)
+        displacement = result if loops is None else loops
+        record["extras"]["relperm"] = relperm_points(case, network, displacement)
         summary["timings"]["relperm_s"] = time.perf_counter() - t3
+    if case.mechanics.chi_points:
+        t3 = time.perf_counter()
+        record["extras"]["chi"] = chi_points(case, network, result)
+        summary["timings"]["chi_s"] = time.perf_counter() - t3
     return record
 
 
@@ -206,6 +212,30 @@ def relperm_points(case: Case, network, displacement) -> np.ndarray:
         threads=1,
     )  # fmt: skip
     return np.column_stack([kr.branch, kr.pc, kr.sw, kr.kr_w, kr.kr_nw])
+
+
+def chi_points(case: Case, network, drainage) -> np.ndarray:
+    """(K, 4) columns pc_pa, sw, chi, a_nw_per_m of a run's primary drainage at
+    the case's number of points, spread evenly over its recorded points."""
+    from tetrapore.mechanics import capillary_path
+
+    pc = np.asarray(drainage.pc)
+    pick = np.unique(np.linspace(0, len(pc) - 1, case.mechanics.chi_points).round().astype(int))
+    path = capillary_path(network, drainage, pc[pick], threads=1)
+    return np.column_stack([path.pc, path.sw, path.chi, path.a_nw["total"]])
+
+
+#: The extra per-run curves: name -> (file, header, columns), and whether a case has each.
+EXTRAS = {
+    "relperm": ("relperm.csv", "branch,pc_pa,sw,kr_w,kr_nw", 5),
+    "chi": ("chi.csv", "pc_pa,sw,chi,a_nw_per_m", 4),
+}
+
+
+def case_extras(case: Case) -> tuple:
+    """Names of the extra per-run curves (`EXTRAS`) the case computes."""
+    on = {"relperm": case.flow.relperm_points, "chi": case.mechanics.chi_points}
+    return tuple(name for name in EXTRAS if on[name])
 
 
 def _finite(x: float):
@@ -233,8 +263,18 @@ class RunRecord:
     p_star: np.ndarray
     sw: np.ndarray
     branches: tuple = ()
-    #: (K, 5) branch, pc_pa, sw, kr_w, kr_nw (`RELPERM_HEADER`), or None
-    relperm: np.ndarray | None = None
+    #: The extra curves of the case (`EXTRAS`), name -> array.
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def relperm(self) -> np.ndarray | None:
+        """(K, 5) branch, pc_pa, sw, kr_w, kr_nw, or None."""
+        return self.extras.get("relperm")
+
+    @property
+    def chi(self) -> np.ndarray | None:
+        """(K, 4) pc_pa, sw, chi, a_nw_per_m along the primary drainage, or None."""
+        return self.extras.get("chi")
 
     @property
     def index(self) -> int:
@@ -271,20 +311,20 @@ def _save_run(out: Path, record: dict) -> RunRecord:
             write_curve_csv(tmp, _branch_columns(branches))
         rows = sum(len(b.pc) for b in branches)
         files["branches.csv"] = {"sha256": sha256(folder / "branches.csv"), "rows": rows}
-    kr = record.get("relperm")
-    if kr is not None:
-        with atomic_path(folder / "relperm.csv") as tmp:
-            np.savetxt(tmp, kr, delimiter=",", header=RELPERM_HEADER, comments="", fmt="%.17g")
-        files["relperm.csv"] = {"sha256": sha256(folder / "relperm.csv"), "rows": len(kr)}
+    extras = record.get("extras", {})
+    for name, values in extras.items():
+        file, header, _ = EXTRAS[name]
+        with atomic_path(folder / file) as tmp:
+            np.savetxt(tmp, values, delimiter=",", header=header, comments="", fmt="%.17g")
+        files[file] = {"sha256": sha256(folder / file), "rows": len(values)}
     s = {**s, "files": files}
     _write_json(folder / "summary.json", s)
     return RunRecord(
-        s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy(), branches, kr
+        s, curve[:, 0].copy(), curve[:, 1].copy(), curve[:, 2].copy(), branches, dict(extras)
     )
 
 
 CURVE_HEADER = "pc_pa,p_star,sw"
-RELPERM_HEADER = "branch,pc_pa,sw,kr_w,kr_nw"
 #: Columns of a run's branches.csv, those of `CycleResult.to_csv`.
 BRANCH_COLUMNS = ("branch", "direction", "pc_pa", "p_star", "sw")
 
@@ -332,13 +372,11 @@ class DamagedRun(Exception):
     """A run folder whose files do not match its summary; the message says which."""
 
 
-def _load_run(
-    folder: Path, key: str, n_branches: int = 0, relperm: bool = False
-) -> RunRecord | None:
+def _load_run(folder: Path, key: str, n_branches: int = 0, extras=()) -> RunRecord | None:
     """The finished run in `folder`, None if there is none.
 
     `n_branches` is the number of branches of the case's cycle (0 without
-    steps); `relperm`, whether the case computes relative permeabilities.
+    steps); `extras`, the names of the case's extra curves (`EXTRAS`).
     Raises `DamagedRun` (to be recomputed) for a summary that is not valid
     JSON or files that are missing or differ from the checksums and row
     counts of the summary, and `ValueError` for a run of another case.
@@ -360,7 +398,7 @@ def _load_run(
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
     files = s.get("files")
     names = {"packing.txt", "curve.csv"} | ({"branches.csv"} if n_branches else set())
-    names |= {"relperm.csv"} if relperm else set()
+    names |= {EXTRAS[name][0] for name in extras}
     if not isinstance(files, dict) or set(files) != names:
         raise DamagedRun(f"{path} lists no checksums of the run's files")
     for name, want in files.items():
@@ -381,15 +419,17 @@ def _load_run(
             f"{folder / 'branches.csv'} has other rows than the {n_branches} branches the "
             "summary says"
         )
-    kr = None
-    if relperm:
-        kr = np.loadtxt(folder / "relperm.csv", delimiter=",", skiprows=1, ndmin=2)
-        if kr.shape != (files["relperm.csv"].get("rows"), 5):
+    loaded = {}
+    for name in extras:
+        file, _, columns = EXTRAS[name]
+        values = np.loadtxt(folder / file, delimiter=",", skiprows=1, ndmin=2)
+        if values.shape != (files[file].get("rows"), columns):
             raise DamagedRun(
-                f"{folder / 'relperm.csv'} has {kr.shape[0]} rows, the summary says "
-                f"{files['relperm.csv'].get('rows')}"
+                f"{folder / file} has {values.shape[0]} rows, the summary says "
+                f"{files[file].get('rows')}"
             )
-    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2], branches, kr)
+        loaded[name] = values
+    return RunRecord(s, curve[:, 0], curve[:, 1], curve[:, 2], branches, loaded)
 
 
 def _check_out(out: Path, case: Case) -> None:
@@ -468,7 +508,7 @@ def ensemble(
                 run_dir(out, i),
                 key,
                 len(case.steps) + 1 if case.steps else 0,
-                relperm=bool(case.flow.relperm_points),
+                extras=case_extras(case),
             )
         except DamagedRun as exc:
             damaged[i] = str(exc)
@@ -593,6 +633,27 @@ class _Bar:
             self.bar.close()
 
 
+def _mean_on_sw_grid(runs, sw_grid=None):
+    """Mean and standard deviation over runs of curves given at points of Sw.
+
+    `runs`: one (sw, y1, y2, ...) a run. Each y is interpolated linearly in Sw
+    on `sw_grid` (default 101 points in [0, 1]; points of equal Sw in their
+    order along the path); kept are the grid points within every run's range.
+    Returns (grid kept, [(mean, std) of each y]).
+    """
+    grid = np.linspace(0.0, 1.0, 101) if sw_grid is None else np.asarray(sw_grid, float)
+    values = []
+    for sw, *ys in runs:
+        order = np.argsort(sw, kind="stable")
+        values.append(
+            [np.interp(grid, sw[order], y[order], left=np.nan, right=np.nan) for y in ys]
+        )
+    values = np.asarray(values)  # (runs, ys, grid)
+    keep = np.isfinite(values).all(axis=(0, 1))
+    kept = values[:, :, keep]
+    return grid[keep], [(kept[:, j].mean(0), kept[:, j].std(0)) for j in range(kept.shape[1])]
+
+
 class EnsembleResult:
     """The runs of an ensemble and their aggregate.
 
@@ -682,26 +743,38 @@ class EnsembleResult:
         """
         if not self.case.flow.relperm_points:
             return []
-        grid = np.linspace(0.0, 1.0, 101) if sw_grid is None else np.asarray(sw_grid, float)
         directions = [b.direction for b in self.runs[0].branches] or ["drainage"]
         out = []
         for k, direction in enumerate(directions):
-            krs = []
-            for r in self.runs:
-                pts = r.relperm[r.relperm[:, 0] == k]
-                order = np.argsort(pts[:, 2], kind="stable")
-                sw = pts[order, 2]
-                krs.append(
-                    [np.interp(grid, sw, pts[order, c], left=np.nan, right=np.nan) for c in (3, 4)]
-                )
-            krs = np.asarray(krs)  # (runs, 2, grid)
-            keep = np.isfinite(krs).all(axis=(0, 1))
-            kr = krs[:, :, keep]
-            out.append(
-                (direction, grid[keep], kr[:, 0].mean(0), kr[:, 0].std(0), kr[:, 1].mean(0),
-                 kr[:, 1].std(0))
-            )  # fmt: skip
+            picks = [r.relperm[r.relperm[:, 0] == k] for r in self.runs]
+            sw, ((mw, sdw), (mn, sdn)) = _mean_on_sw_grid(
+                [(p[:, 2], p[:, 3], p[:, 4]) for p in picks], sw_grid
+            )
+            out.append((direction, sw, mw, sdw, mn, sdn))
         return out
+
+    def chi_curve(self, sw_grid=None):
+        """Mean and spread of Bishop's chi and of a_nw (1/m) over the runs along the
+        primary drainage, on `sw_grid` as `relperm_curves` does; None without
+        ``mechanics.chi_points``. Returns (Sw, mean chi, std chi, mean a_nw, std a_nw)."""
+        if not self.case.mechanics.chi_points:
+            return None
+        runs = []
+        for r in self.runs:
+            ok = np.isfinite(r.chi[:, 2])  # chi is NaN at Pc = 0
+            runs.append((r.chi[ok, 1], r.chi[ok, 2], r.chi[ok, 3]))
+        sw, ((mc, sdc), (ma, sda)) = _mean_on_sw_grid(runs, sw_grid)
+        return sw, mc, sdc, ma, sda
+
+    def plot_chi(self, ax=None):
+        """Bishop's chi against Sw along the primary drainage: every run's points and
+        the mean with one standard deviation (the line chi = Sw for reference).
+        Returns the Axes."""
+        from tetrapore.results.figures import plot_chi
+
+        if not self.case.mechanics.chi_points:
+            raise ValueError(f"case {self.case.name} has no mechanics.chi_points: no chi")
+        return plot_chi([r.chi for r in self.runs], self.chi_curve(), ax=ax)
 
     def plot_relperm(self, ax=None):
         """kr_w and kr_nw against Sw: every run's points, and the mean of each
@@ -756,7 +829,7 @@ class EnsembleResult:
     def save(self) -> None:
         """Write summary.json, points.csv, mean_curve.csv, with steps
         branch_curves.csv (`branch_curves`) and with relative permeabilities
-        relperm_curves.csv (`relperm_curves`) into `out`."""
+        relperm_curves.csv (`relperm_curves`) and with chi chi_curve.csv into `out`."""
         head = self.headline()
         head["case"] = self.case.name
         head["reused_runs"] = self.reused
@@ -780,6 +853,11 @@ class EnsembleResult:
             )
         if self.case.steps:
             self._save_branch_curves(self.out / "branch_curves.csv")
+        if self.case.mechanics.chi_points:
+            sw, mc, sdc, ma, sda = self.chi_curve()
+            with atomic_path(self.out / "chi_curve.csv") as tmp:
+                write_curve_csv(tmp, {"sw": sw, "chi_mean": mc, "chi_std": sdc,
+                                      "a_nw_mean_per_m": ma, "a_nw_std_per_m": sda})  # fmt: skip
         if self.case.flow.relperm_points:
             columns = {"branch": [], "direction": [], "sw": [], "kr_w_mean": [], "kr_w_std": [],
                        "kr_nw_mean": [], "kr_nw_std": []}  # fmt: skip

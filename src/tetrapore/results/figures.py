@@ -428,6 +428,43 @@ def plot_hysteresis(runs, means, experiment_csv=None, ax=None, *, experiment_lab
     return ax
 
 
+def plot_chi(runs, mean, ax=None):
+    """Bishop's chi of an ensemble against Sw.
+
+    Parameters
+    ----------
+    runs : sequence of (K, 4) arrays
+        Each run's points: pc_pa, sw, chi, a_nw; drawn as small dots.
+    mean : (sw, chi mean, chi std, a_nw mean, a_nw std)
+        The mean over the runs, drawn thick with a band of +- one standard
+        deviation; the line chi = Sw is drawn thin for reference.
+    ax : matplotlib Axes, optional
+        Where to draw; a new 9 x 7.5 cm figure when None.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    plt = _plt()
+    if ax is None:
+        _, ax = _new_figure(3.6, 3.0)
+    with plt.rc_context(_STYLE):
+        pts = np.vstack([np.asarray(r, dtype=np.float64) for r in runs])
+        ax.plot(pts[:, 1], pts[:, 2], ".", color="#9a9a9a", markersize=1.5,
+                label=f"runs ({len(runs)})")  # fmt: skip
+        sw, m, sd = (np.asarray(a, dtype=np.float64) for a in mean[:3])
+        colour = BRANCH_COLOURS["drainage"]
+        ax.fill_between(sw, m - sd, m + sd, color=colour, alpha=0.2, linewidth=0)
+        ax.plot(sw, m, color=colour, linewidth=2.0, label="primary drainage: mean $\\pm$ 1 s.d.")
+        ax.plot([0, 1], [0, 1], ":", color="black", linewidth=0.8, label="$\\chi = S_w$")
+        ax.set_xlim(0.0, 1.0)
+        ax.set_ylim(0.0, 1.05)
+        ax.set_xlabel(SW_LABEL)
+        ax.set_ylabel("Bishop's $\\chi$")
+        ax.legend(frameon=False, loc="upper left")
+    return ax
+
+
 def plot_relperm(runs, means, ax=None):
     """Relative permeabilities of an ensemble against Sw (log axis of kr).
 
