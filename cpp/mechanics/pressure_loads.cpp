@@ -200,13 +200,7 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
   const FaceKind* kind = kFaces[n_walls];
 
   double lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = hi[a] = region.vertex[0][a];
-    for (int v = 1; v < region.n_vertices; ++v) {
-      lo[a] = std::min(lo[a], region.vertex[v][a]);
-      hi[a] = std::max(hi[a], region.vertex[v][a]);
-    }
-  }
+  region.bounds(lo, hi);
   const double qlo[3] = {lo[0] - rmax, lo[1] - rmax, lo[2] - rmax};
   const double qhi[3] = {hi[0] + rmax, hi[1] + rmax, hi[2] + rmax};
   std::int64_t cand[kMaxCandidates];

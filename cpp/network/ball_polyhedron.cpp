@@ -114,6 +114,16 @@ Vec3 Polyhedron::face_normal(int f) const {
   return nrm;
 }
 
+void Polyhedron::bounds(double lo[3], double hi[3]) const {
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = hi[a] = vertex[0][a];
+    for (int v = 1; v < n_vertices; ++v) {
+      lo[a] = std::min(lo[a], vertex[v][a]);
+      hi[a] = std::max(hi[a], vertex[v][a]);
+    }
+  }
+}
+
 void Polyhedron::orient_outward() {
   Vec3 inner = {0, 0, 0};
   for (int i = 0; i < n_vertices; ++i) inner = axpy(1.0 / n_vertices, vertex[i], inner);

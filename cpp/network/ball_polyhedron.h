@@ -33,6 +33,8 @@ struct Polyhedron {
   void plane(int f, Vec3& normal, double& offset) const;
   /// Twice the area vector of face f (Newell), along its outward normal.
   Vec3 face_normal(int f) const;
+  /// Bounding box of the vertices.
+  void bounds(double lo[3], double hi[3]) const;
 };
 
 /// Volume of ball(centre, radius) intersected with the polyhedron.
