@@ -8,10 +8,12 @@ kept for the network and contact angle) and a second one; the imbibition
 without films; the cycle primary drainage -> main imbibition (Pc = 0) ->
 secondary drainage.
 
-    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2] [--join-trapping]
+    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2]
+                                     [--join-trapping [auto forward reverse]]
 
-``--join-trapping`` times the secondary drainage's engine three ways
-(``join_trapping`` = forward, reverse, auto: the same result) instead.
+``--join-trapping`` times the secondary drainage's engine by the ways given
+(``join_trapping`` = auto, forward, reverse; all three when none is named),
+checking that they give the same result, instead.
 """
 
 from __future__ import annotations
@@ -69,8 +71,14 @@ def one(n: int, threads: int) -> dict:
     }
 
 
-def join_trapping(n: int, threads: int) -> dict:
-    """Secondary drainage from the end of main imbibition, by each way of trapping."""
+def join_trapping(n: int, threads: int, methods: list[str]) -> dict:
+    """Secondary drainage from the end of main imbibition, by each way of trapping.
+
+    The primary drainage's engine (from full wetting saturation) is timed too, for
+    the ratio; wall and CPU time (the engines run on one thread: on a loaded machine
+    the CPU time is the fairer measure). Also checks that every way gives the same
+    drainage pressures.
+    """
     import numpy as np
 
     import tetrapore as tp
@@ -82,13 +90,23 @@ def join_trapping(n: int, threads: int) -> dict:
     nw0 = np.isin(end, (tp.Phase.NON_WETTING, tp.Phase.TRAPPED_NON_WETTING)) & (role == 0)
     pe = net.entry_pressure()
     row = {"spheres": n, "pores": net.n_pores}
-    for method in ("forward", "reverse", "auto"):
-        t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
+    _core.drainage(net.throat_pores, pe, role, None, None, 0.0, 1e-9, "auto")
+    row["primary_s"] = time.perf_counter() - t
+    row["primary_cpu_s"] = time.process_time() - c
+    first = None
+    for method in methods:
+        t, c = time.perf_counter(), time.process_time()
         out = _core.drainage(
             net.throat_pores, pe, role, nw0.view(np.uint8), None, 0.0, 1e-9, method
         )
         row[f"{method}_s"] = time.perf_counter() - t
+        row[f"{method}_cpu_s"] = time.process_time() - c
         row[f"{method}_passes"] = int(out["trapping_passes"])
+        if first is None:
+            first = out["invasion_pc"]
+        elif not np.array_equal(first, out["invasion_pc"]):
+            raise SystemExit(f"join_trapping={method} gave other drainage pressures")
     return row
 
 
@@ -96,12 +114,21 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spheres", type=float, nargs="+", default=[1e5])
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--join-trapping", action="store_true")
+    ap.add_argument(
+        "--join-trapping",
+        nargs="*",
+        choices=("auto", "forward", "reverse"),
+        help="time the secondary drainage's engine by these ways (none given: all three)",
+    )
     args = ap.parse_args()
     print(f"# {platform.node()} {platform.machine()}, python {platform.python_version()}")
     keys = None
     for n in args.spheres:
-        row = (join_trapping if args.join_trapping else one)(int(n), args.threads)
+        if args.join_trapping is None:
+            row = one(int(n), args.threads)
+        else:
+            methods = args.join_trapping or ["auto", "forward", "reverse"]
+            row = join_trapping(int(n), args.threads, methods)
         if keys is None:
             keys = list(row)
             print("| " + " | ".join(keys) + " |")

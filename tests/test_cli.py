@@ -143,7 +143,16 @@ def test_cycle_writes_what_the_api_computes(tmp_path, capsys):
         np.testing.assert_array_equal(phase, b.state_at(b.pc_end))
     ends = np.concatenate([b.state_at(b.pc_end) for b in ref.branches])
     assert (ends == tp.Phase.TRAPPED_WETTING).any() and (ends == tp.Phase.TRAPPED_NON_WETTING).any()
+    # Stepped: 4 steps a branch, 5 equilibria each, as the API gives them.
+    assert main([*args, "--steps", "4", "-o", str(tmp_path / "steps")]) == 0
+    with open(tmp_path / "steps" / "cycle.csv") as f:
+        rows = list(csv.DictReader(f))
+    ref4 = tp.cycle(net, [30 * scale, 0.0, 20 * scale], films=False, steps=4)
+    assert [float(r["sw"]) for r in rows] == np.concatenate([b.sw for b in ref4.branches]).tolist()
+    assert len(rows) == 15
     # Reversals that do not alternate, or snap-off without films, end with a message.
+    assert main([*args, "--steps", "0", "-o", str(out)]) == 1
+    assert "--steps must be an integer >= 1" in capsys.readouterr().err
     assert main(["cycle", str(pack), "--reversals", "30", "40", "-o", str(out)]) == 1
     assert "must be below" in capsys.readouterr().err
     assert main([*args, "--snap-off", "rings", "-o", str(out)]) == 1

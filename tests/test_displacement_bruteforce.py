@@ -450,7 +450,7 @@ def initial_state(net, seed, role):
 
 @pytest.mark.parametrize("seed", range(8))
 @pytest.mark.parametrize("ties", [False, True])
-@pytest.mark.parametrize("join", ["forward", "reverse"])  # two ways to the same trapping
+@pytest.mark.parametrize("join", ["auto", "forward", "reverse"])  # three ways to one trapping
 def test_drainage_from_any_state_matches_bruteforce(seed, ties, join):
     net = random_network(50 + seed, ties=ties)
     role = roles(net, "open" if seed % 2 else "closed").astype(np.uint8)
@@ -483,7 +483,7 @@ def test_primary_drainage_is_drainage_from_the_wetting_state():
 
 
 @pytest.mark.parametrize("seed", range(6))
-@pytest.mark.parametrize("join", ["forward", "reverse"])
+@pytest.mark.parametrize("join", ["auto", "forward", "reverse"])
 def test_drainage_with_snapped_off_throats_matches_bruteforce(seed, join):
     # Throats snapped off between non-wetting pores (as an imbibition leaves
     # them) keep the clusters on their two sides apart until entered again.

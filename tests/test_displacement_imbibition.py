@@ -251,7 +251,7 @@ def brute_without_films(net, role, nw0, fill, open_, pc_start, cut0=None):
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("ties", [False, True])
 @pytest.mark.parametrize("start", ["drained", "random"])
-@pytest.mark.parametrize("join", ["forward", "reverse"])  # two ways to the same trapping
+@pytest.mark.parametrize("join", ["auto", "forward", "reverse"])  # three ways to one trapping
 def test_imbibition_without_films_matches_bruteforce(seed, ties, start, join):
     net, role, nw0, fill, _, open_ = case(seed, ties, start)
     if start == "random":  # patches, some throats snapped off by an earlier imbibition

@@ -430,3 +430,25 @@ def test_a_cycle_without_films_carries_the_trapped_wetting_phase(dem_network):
     np.testing.assert_array_equal(rest.filling_pc[later], full.filling_pc[later])
     with pytest.raises(ValueError, match="films"):
         tp.imbibition(net, cyc.branches[0].result, films=False, snap_off=True)
+
+
+def test_a_stepped_cycle_samples_the_continuous_one(dem_network):
+    """Each branch in steps ends in the states of the continuous branch at its step pressures."""
+    net = dem_network
+    pmax = float(tp.drainage(net).pc[-1])
+    reversals = [pmax, 0.25 * pmax, 0.8 * pmax, 0.0]
+    cont = tp.cycle(net, reversals)
+    stepped = tp.cycle(net, reversals, steps=7)
+    for b, c in zip(stepped.branches, cont.branches, strict=True):
+        assert b.direction == c.direction
+        assert b.pc.shape == (8,)
+        np.testing.assert_allclose(b.pc, np.linspace(b.pc_start, b.pc_end, 8), rtol=1e-15)
+        for p, sw in zip(b.pc, b.sw, strict=True):
+            np.testing.assert_array_equal(b.state_at(p), c.state_at(p))
+            # The continuous curve's step function at p: the last point reached.
+            reached = c.pc <= p if c.direction == "drainage" else c.pc >= p
+            assert sw == pytest.approx(c.sw[reached][-1], abs=1e-12)
+    assert stepped.residual_nw == pytest.approx(cont.residual_nw, abs=1e-12)
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(ValueError, match="steps must be a positive integer"):
+            tp.cycle(net, [pmax, 0.0], steps=bad)

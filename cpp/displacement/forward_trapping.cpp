@@ -7,12 +7,11 @@
 namespace tetrapore {
 
 template <class I>
-bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                       const std::vector<I>& sources, const std::uint8_t* joins,
                       const std::uint8_t* defending, const std::uint8_t* reservoir,
-                      InvasionEvents<I>& ev, Trapping& trapping, std::int64_t budget) {
+                      InvasionEvents<I>& ev, Trapping& trapping) {
   const std::size_t mm = g.offset.size() - 1;
-  std::int64_t steps = 0;  // search steps, against the budget
   // Components of the defending phase: label, reservoir pores in each, and
   // the event that cut each off (-2: linked; -1: cut off from the start).
   std::vector<std::int64_t> comp;
@@ -45,9 +44,8 @@ bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   std::int64_t stamp_base = 0;
   auto split = [&](const std::vector<I>& seeds, std::int64_t event) {
     // Seeds all lie in one component (the removed pores' one); with one
-    // seed nothing is split off. Past the budget the searches stop (the
-    // result is then thrown away).
-    if (seeds.size() < 2 || (budget >= 0 && steps > budget)) return;
+    // seed nothing is split off.
+    if (seeds.size() < 2) return;
     n_search = 0;
     owner.clear();
     const std::int64_t base = stamp_base;
@@ -73,7 +71,6 @@ bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
         if (s.head >= s.seen.size()) continue;
         const I p = s.seen[s.head++];
         progressed = true;
-        ++steps;
         g.for_each_throat(p, [&](I r, I q) {
           if (!def[q] || g.is_cut(r)) return;
           if (mark[q] >= base) {
@@ -142,7 +139,6 @@ bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   };
   invade_by_levels(g, free, sources, joins, ev, not_trapped, split_event,
                    [](I) { return true; });
-  if (budget >= 0 && steps > budget) return false;
 
   // Clusters: the components cut off, numbered by the event that cut them off
   // (those cut off from the start first), then by label.
@@ -160,8 +156,180 @@ bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   trapping.cluster.assign(mm, -1);
   for (std::size_t p = 0; p < mm; ++p)
     if (def[p] && comp[p] >= 0) trapping.cluster[p] = id[comp[p]];
-  return true;
 }
+
+namespace {
+
+/// Whether a pore of the event being built was linked to a defending
+/// reservoir pore just before that event (not trapped), asked of the pores
+/// that would reach cut-off clusters or cross cut throats.
+///
+/// The defending graph asked is that of the invasion without trapping, which
+/// also holds the invasions of trapped pores; removing trapped pores cuts no
+/// path between an untrapped pore and the reservoir, so the answer is the one
+/// of the invasion with trapping.
+///
+/// Certificates: a snapshot takes the hop distance of every defending pore
+/// not invaded yet to the reservoir (breadth-first), and orders the pores by
+/// it, then by id. A pore is vouched for while a neighbour before it is (a
+/// reservoir pore always is): every chain of vouchers ends on the reservoir,
+/// through pores still there. An invaded pore stops vouching, and a pore
+/// whose last voucher stops does too, in turn: O(M + T) a snapshot in all.
+/// A question searches from its pore, nearest to the reservoir first, for a
+/// vouched pore: found, linked, and the pores the search went through are
+/// vouched for from it on (they come after it); run out, the pore is
+/// trapped, and so is every pore met, for good (later searches stop on
+/// them: the searches that run out cost O(M) together). When the searches
+/// have cost as much as the snapshot, it is taken again, so that they cost
+/// at most about as much as the snapshots (O(M + T) each); how many are
+/// needed is measured (benchmarks/results/cycle.md), not bounded.
+template <class I>
+class LinkQuery {
+ public:
+  LinkQuery(const ThresholdGraph<I>& g, const std::uint8_t* defending,
+            const std::uint8_t* reservoir)
+      : g_(g), st_(g.offset.size() - 1) {
+    for (std::size_t p = 0; p < st_.size(); ++p) {
+      st_[p].defending = defending[p];
+      st_[p].reservoir = reservoir[p];
+    }
+    snapshot();
+  }
+
+  /// Pore q is invaded by event e (the one being built).
+  void take(I q, I e) {
+    st_[q].taken_in = e;
+    stop_vouching(q);
+  }
+
+  /// True unless pore p of the event being built was trapped before it.
+  bool linked(I p) {
+    if (!st_[p].defending) return true;  // of the invading phase from the start
+    if (st_[p].answer < 0) st_[p].answer = search(p);
+    return st_[p].answer == 1;
+  }
+
+ private:
+  void snapshot() {
+    std::vector<I> order;
+    for (std::size_t p = 0; p < st_.size(); ++p) {
+      st_[p].hops = st_[p].reservoir ? 0 : kFar;
+      st_[p].vouchers = 0;
+      if (st_[p].reservoir) order.push_back(static_cast<I>(p));
+    }
+    for (std::size_t k = 0; k < order.size(); ++k)
+      g_.for_each_throat(order[k], [&](I r, I q) {
+        if (st_[q].hops != kFar || !st_[q].defending || st_[q].taken_in >= 0 || g_.is_cut(r)) return;
+        st_[q].hops = st_[order[k]].hops + 1;
+        order.push_back(q);
+      });
+    for (I q : order)
+      g_.for_each_throat(q, [&](I r, I n) {
+        if (st_[n].hops != kFar && before(q, n) && !g_.is_cut(r)) ++st_[n].vouchers;
+      });
+    snapshot_cost_ = static_cast<std::int64_t>(order.size());
+    steps_ = 0;
+  }
+
+  bool vouched(I q) const { return st_[q].reservoir || st_[q].vouchers > 0; }
+  // The order pores vouch in: by hops, then by id (a strict order, so that
+  // every chain of vouchers ends on the reservoir).
+  bool before(I a, I b) const { return st_[a].hops < st_[b].hops || (st_[a].hops == st_[b].hops && a < b); }
+
+  void stop_vouching(I q) {
+    if (!vouched(q) || st_[q].hops == kFar) return;
+    st_[q].vouchers = 0;
+    stack_.assign(1, q);
+    while (!stack_.empty()) {
+      const I u = stack_.back();
+      stack_.pop_back();
+      g_.for_each_throat(u, [&](I r, I n) {
+        if (st_[n].hops != kFar && before(u, n) && !g_.is_cut(r) && st_[n].vouchers > 0 &&
+            --st_[n].vouchers == 0)
+          stack_.push_back(n);
+      });
+    }
+  }
+
+  std::int8_t search(I p) {
+    if (st_[p].trapped) return 0;
+    if (steps_ > snapshot_cost_) snapshot();
+    const I e = st_[p].taken_in;
+    // Present before event e: defending, not invaded by an earlier event.
+    auto present = [&](I q) { return st_[q].defending && (st_[q].taken_in < 0 || st_[q].taken_in >= e); };
+    met_.assign(1, p);
+    st_[p].seen = p;
+    heap_.assign(1, {st_[p].hops, p});
+    bool trapped_met = false;
+    while (!heap_.empty() && !trapped_met) {
+      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+      const I q = heap_.back().second;
+      heap_.pop_back();
+      ++steps_;
+      st_[q].popped = p;
+      if (st_[q].taken_in < 0 && vouched(q)) {
+        vouch_from(q, p);
+        return 1;
+      }
+      g_.for_each_throat(q, [&](I r, I n) {
+        if (st_[n].seen == p || g_.is_cut(r) || !present(n)) return;
+        trapped_met = trapped_met || st_[n].trapped;  // in a piece found trapped
+        st_[n].seen = p;
+        met_.push_back(n);
+        heap_.push_back({st_[n].hops, n});
+        std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+      });
+    }
+    for (I q : met_) st_[q].trapped = 1;
+    return 0;
+  }
+
+  // The search from p found the vouched pore v: the pores it went through
+  // that stay after this event are vouched for from v on, breadth-first
+  // (each by the one it was reached from, and by every other vouched
+  // neighbour before it), and vouch in turn for their vouched neighbours
+  // after them, so that the counts stay exact.
+  void vouch_from(I v, I p) {
+    queue_.assign(1, v);
+    for (std::size_t k = 0; k < queue_.size(); ++k) {
+      const I u = queue_[k];
+      g_.for_each_throat(u, [&](I r, I n) {
+        if (g_.is_cut(r) || st_[n].popped != p || n == p || st_[n].taken_in >= 0 || vouched(n)) return;
+        st_[n].hops = st_[u].hops + 1;
+        std::uint8_t count = 0;
+        g_.for_each_throat(n, [&](I r2, I m) {
+          if (g_.is_cut(r2) || st_[m].hops == kFar || !vouched(m)) return;
+          if (before(m, n))
+            ++count;
+          else if (!st_[m].reservoir)
+            ++st_[m].vouchers;
+        });
+        st_[n].vouchers = count;
+        queue_.push_back(n);
+      });
+    }
+  }
+
+  static constexpr I kFar = std::numeric_limits<I>::max();
+  const ThresholdGraph<I>& g_;
+  // What the searches read of a pore, together (one cache line for most).
+  struct Pore {
+    I hops = kFar;             // hops to the reservoir at the snapshot, kFar: none
+    I taken_in = -1;           // event that invaded the pore, -1: none yet
+    I seen = -1;               // the search (by its pore) that met the pore
+    I popped = -1;             // the search (by its pore) that went through it
+    std::uint8_t vouchers = 0; // neighbours before it that vouch for it
+    std::uint8_t trapped = 0;  // found in a trapped piece (for good)
+    std::uint8_t defending = 0, reservoir = 0;
+    std::int8_t answer = -1;   // if asked: 1 linked, 0 trapped
+  };
+  std::vector<Pore> st_;
+  std::int64_t snapshot_cost_ = 0, steps_ = 0;
+  std::vector<I> met_, stack_, queue_;
+  std::vector<std::pair<I, I>> heap_;  // (hops, pore), the nearest first
+};
+
+}  // namespace
 
 template <class I>
 int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
@@ -170,15 +338,24 @@ int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& f
                         InvasionEvents<I>& ev, Trapping& trapping, JoinTrapping method) {
   const std::size_t mm = g.offset.size() - 1;
   const std::vector<std::uint8_t> free0 = free;
-  auto forward = [&](std::int64_t budget) {
+  auto forward = [&] {
     free = free0;
     ev = InvasionEvents<I>();
-    return forward_trapping(g, free, sources, joins, defending, reservoir, ev, trapping, budget);
-  };
-  if (method == JoinTrapping::kForward) return forward(-1), 0;
-  if (method == JoinTrapping::kAuto &&
-      forward(kForwardBudget * static_cast<std::int64_t>(mm + 2 * g.n_open)))
+    forward_trapping(g, free, sources, joins, defending, reservoir, ev, trapping);
     return 0;
+  };
+  if (method == JoinTrapping::kForward) return forward();
+  if (method == JoinTrapping::kAuto) {
+    free = free0;
+    ev = InvasionEvents<I>();
+    LinkQuery<I> link(g, defending, reservoir);
+    invade_by_levels(g, free, sources, joins, ev,
+                     [&](I q) { return link.take(q, static_cast<I>(ev.level.size())), true; },
+                     [](std::int64_t, std::size_t) {},
+                     [&](I p) { return joins[p] || link.linked(p); });
+    trapping = reverse_trapping(g, ev, defending, reservoir);
+    return 1;
+  }
   std::vector<std::uint8_t> blocked(mm, 0), asked(mm, 0);
   std::vector<I> askers;
   for (int pass = 0; pass < kJoinPasses; ++pass) {
@@ -211,7 +388,7 @@ int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& f
     }
     if (consistent) return pass + 1;
   }
-  return forward(-1), 0;
+  return forward();
 }
 
 template int trapping_with_joins(const ThresholdGraph<std::int32_t>&,
@@ -222,13 +399,13 @@ template int trapping_with_joins(const ThresholdGraph<std::int64_t>&,
                                   std::vector<std::uint8_t>&, const std::vector<std::int64_t>&,
                                   const std::uint8_t*, const std::uint8_t*, const std::uint8_t*,
                                   InvasionEvents<std::int64_t>&, Trapping&, JoinTrapping);
-template bool forward_trapping(const ThresholdGraph<std::int32_t>&, std::vector<std::uint8_t>&,
+template void forward_trapping(const ThresholdGraph<std::int32_t>&, std::vector<std::uint8_t>&,
                                const std::vector<std::int32_t>&, const std::uint8_t*,
                                const std::uint8_t*, const std::uint8_t*,
-                               InvasionEvents<std::int32_t>&, Trapping&, std::int64_t);
-template bool forward_trapping(const ThresholdGraph<std::int64_t>&, std::vector<std::uint8_t>&,
+                               InvasionEvents<std::int32_t>&, Trapping&);
+template void forward_trapping(const ThresholdGraph<std::int64_t>&, std::vector<std::uint8_t>&,
                                const std::vector<std::int64_t>&, const std::uint8_t*,
                                const std::uint8_t*, const std::uint8_t*,
-                               InvasionEvents<std::int64_t>&, Trapping&, std::int64_t);
+                               InvasionEvents<std::int64_t>&, Trapping&);
 
 }  // namespace tetrapore

@@ -23,7 +23,7 @@ namespace tetrapore {
 /// defending pores next to an invaded one can be joined only by long
 /// detours. Measured on the secondary drainage of bench_cycle's networks:
 /// 8.3e6 search steps for 5.8e5 pores, 8.4e7 for 1.8e6 (about M^2 in the
-/// non-splitting searches); hence the budget and trapping_with_joins.
+/// non-splitting searches). Kept as an independent way for the tests.
 /// Needed when the invading phase has cut-off clusters that join it (`joins`):
 /// they must join only through pores that are really invaded. The events
 /// returned hold only the pores really invaded or joined.
@@ -32,44 +32,39 @@ namespace tetrapore {
 /// @param[in]     joins      #M, pores of cut-off clusters of the invading phase
 /// @param[in]     defending  #M, pores of the defending phase
 /// @param[in]     reservoir  #M, defending-reservoir pores
-/// @param[in]     budget     search steps allowed (< 0: no limit)
-/// @return false when the budget ran out (the results are then meaningless)
 template <class I>
-bool forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
+void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                       const std::vector<I>& sources, const std::uint8_t* joins,
                       const std::uint8_t* defending, const std::uint8_t* reservoir,
-                      InvasionEvents<I>& events, Trapping& trapping, std::int64_t budget = -1);
+                      InvasionEvents<I>& events, Trapping& trapping);
 
 /// How trapping_with_joins finds the trapping (the result is the same).
 enum class JoinTrapping : int {
-  kAuto = 0,     ///< forward within a budget, then reverse passes, then forward
-  kForward = 1,  ///< forward_trapping only
+  kAuto = 0,     ///< the invasion asks, where a pore would join, whether it is linked
+  kForward = 1,  ///< forward_trapping
   kReverse = 2,  ///< reverse passes, forward if they do not agree
 };
 
-/// Search steps of forward_trapping, per pore and open throat (M + 2T),
-/// before kAuto turns to reverse passes: about one reverse pass of time.
-/// Measured on secondary drainage: 2.9 (M + 2T) steps at 5.8e5 pores, 9.5 at
-/// 1.8e6, growing with size, while the passes stay few.
-constexpr std::int64_t kForwardBudget = 4;
-
-/// Reverse passes before trapping_with_joins leaves the decision to the
-/// forward search (measured: 1 to 9 on random graphs, 9 and 20 on the
-/// imbibition without films and the secondary drainage of a 5.8e5-pore
-/// network).
+/// Reverse passes before kReverse leaves the decision to the forward search
+/// (measured: 1 to 9 on random graphs, 9 and 20 on the imbibition without
+/// films and the secondary drainage of a 5.8e5-pore network).
 constexpr int kJoinPasses = 64;
 
-/// The same result as forward_trapping, found by reverse union-find when
-/// the forward search is too slow: the invasion without trapping (whose
-/// invasions of trapped pores change nothing, but for the clusters of
-/// `joins` they could reach and the pores across cut throats, which may lie
-/// in other pieces of the defending phase) is redone with the pores trapped
-/// before their own invasion blocked from reaching those, until the blocked
-/// pores are exactly the trapped ones that asked: then every decision is the
-/// one trapping after every event takes. Each pass costs one primary
-/// drainage, O((M + T) log T). The events may hold pores invaded after they
-/// were trapped (cluster >= 0), as a primary drainage's do.
-/// @return the reverse passes that agreed, 0 when forward_trapping decided
+/// The same result as forward_trapping, three ways. kAuto: the invasion
+/// without trapping runs once, and where a pore of an event would reach a
+/// cut-off cluster of `joins` or cross a cut throat, a search asks whether
+/// that pore was linked to the reservoir just before the event (the only
+/// decisions trapping changes: invading trapped pores otherwise changes
+/// nothing); then reverse union-find finds the trapping of the events, in
+/// one pass (see LinkQuery in forward_trapping.cpp for the searches and
+/// their cost). kReverse: passes of the invasion without trapping, with the
+/// pores found trapped before their own invasion in the last pass blocked
+/// from reaching clusters and crossing cut throats, until the blocked pores
+/// are exactly the trapped ones that asked; each pass costs one primary
+/// drainage, O((M + T) log T), and the passes grow with size. kForward:
+/// forward_trapping. The events of kAuto and kReverse may hold pores
+/// invaded after they were trapped (cluster >= 0), as a primary drainage's do.
+/// @return the reverse union-find passes used, 0 when forward_trapping decided
 template <class I>
 int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                         const std::vector<I>& sources, const std::uint8_t* joins,

@@ -52,6 +52,13 @@ def add_parser(subparsers) -> None:
         default=None,
         help="snap-off model of imbibition (default rings with films, off without)",
     )
+    p.add_argument(
+        "--steps",
+        type=int,
+        default=None,
+        metavar="N",
+        help="stepped mode: N uniform pressure steps per branch (default: every event)",
+    )
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output directory")
     p.add_argument(
         "--vtk",
@@ -82,6 +89,7 @@ def run(args) -> int:
         window=args.window,
         axis=args.axis,
         inlet=args.inlet,
+        steps=args.steps,
     )
     timings["cycle_s"] = time.perf_counter() - t0
     written = [outdir / "cycle.csv", outdir / "summary.json"]
@@ -105,6 +113,7 @@ def run(args) -> int:
         ],
         "criterion": args.criterion,
         "films": not args.no_films,
+        "steps_per_branch": args.steps,
         "snap_off": next(
             (b.result.snap_off for b in result.branches if b.direction == "imbibition"), None
         ),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -134,6 +135,7 @@ def cycle(
     axis=None,
     inlet: str | None = None,
     boundary=None,
+    steps: int | None = None,
 ) -> CycleResult:
     """A capillary cycle from full wetting saturation through the given reversals.
 
@@ -157,6 +159,11 @@ def cycle(
         As in `imbibition`.
     window, sides, axis, inlet, boundary
         As in `drainage`.
+    steps : int, optional
+        Stepped mode: every branch in `steps` uniform pressure steps from
+        its start to its reversal (steps + 1 equilibria). Nothing drains
+        below Pc = 0, so a drainage branch from below 0 starts its steps at
+        0. Default: continuous, every event.
 
     Returns
     -------
@@ -178,17 +185,29 @@ def cycle(
                 f"reversal {k} ({rev[k]!r} Pa) must be {'above' if up else 'below'} "
                 f"reversal {k - 1} ({rev[k - 1]!r} Pa): branches alternate drainage and imbibition"
             )
+    if steps is not None and (
+        isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1
+    ):
+        raise ValueError(f"steps must be a positive integer (steps per branch), got {steps!r}")
     common = {"window": window, "sides": sides, "axis": axis, "inlet": inlet, "boundary": boundary}
     branches = []
     start, pc0 = None, 0.0
     for k, pc1 in enumerate(rev):
         if k % 2 == 0:
-            res = drainage(network, sigma, theta, initial=start, pc_start=pc0, **common)
+            # Below Pc = 0 nothing drains (theta < 90 degrees): the steps start
+            # at 0, and a branch that stays below 0 is its start and its end.
+            pressures = None
+            if steps is not None and pc1 > 0:
+                pressures = np.linspace(max(pc0, 0.0), pc1, steps + 1)
+            res = drainage(
+                network, sigma, theta, initial=start, pc_start=pc0, pressures=pressures, **common
+            )
             direction = "drainage"
         else:
+            pressures = None if steps is None else np.linspace(pc0, pc1, steps + 1)
             res = imbibition(
                 network, start, sigma, theta, pc_start=pc0, criterion=criterion,
-                films=films, snap_off=snap_off, **common,
+                films=films, snap_off=snap_off, pressures=pressures, **common,
             )  # fmt: skip
             direction = "imbibition"
         branches.append(_branch(direction, res, pc0, pc1))
@@ -213,9 +232,10 @@ def _branch(direction, res, pc0, pc1) -> Branch:
     pc, sw = np.asarray(res.pc), np.asarray(res.sw)
     keep = pc <= pc1 if direction == "drainage" else pc >= pc1
     # Nothing happens between the last point kept and the reversal: the state
-    # there is the one at pc1 (the continuous curve starts at the branch's start).
-    sw_end = float(sw[keep][-1])
-    pc_b = np.append(pc[keep], pc1)
-    sw_b = np.append(sw[keep], sw_end)
+    # there is the one at pc1 (the continuous curve starts at the branch's start;
+    # a stepped one ends at pc1 already).
+    pc_b, sw_b = pc[keep], sw[keep]
+    if pc_b[-1] != pc1:
+        pc_b, sw_b = np.append(pc_b, pc1), np.append(sw_b, sw_b[-1])
     scale = res.mean_diameter / res.sigma
     return Branch(direction, float(pc0), float(pc1), pc_b, pc_b * scale, sw_b, res)
