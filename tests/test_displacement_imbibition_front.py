@@ -287,6 +287,131 @@ def test_rings_meet_where_an_independent_ring_model_says(theta_deg):
     assert kappa[0] == pytest.approx(expect, rel=1e-9)
 
 
+def _wall_ring_by_meridian_radius(R, h, theta, r):
+    """Independent toroidal ring between a sphere (radius R, centre h from a
+    wall) and the wall: meridian circle of radius r whose centre is r cos(theta)
+    from the plane and sqrt(R^2 + r^2 + 2 R r cos(theta)) from the sphere's
+    centre; returns (curvature 1/r - 1/neck, half filling angle on the sphere,
+    radius of the contact line on the wall)."""
+    d = math.sqrt(R**2 + r**2 + 2 * R * r * math.cos(theta))
+    down = h - r * math.cos(theta)  # from the sphere's centre toward the wall
+    across = math.sqrt(d**2 - down**2)
+    gamma = math.acos(min(1.0, (R**2 + d**2 - r**2) / (2 * R * d)))
+    return 1 / r - 1 / (across - r), math.atan2(across, down) - gamma, across - r * math.sin(theta)
+
+
+def _radius_at(curvature_of_r, kappa, scale):
+    """The meridian radius at which a ring's curvature comes down to kappa."""
+    from scipy.optimize import brentq
+
+    lo = hi = 1e-9 * scale
+    while curvature_of_r(hi) > kappa:
+        lo, hi = hi, 2 * hi
+    return brentq(lambda r: curvature_of_r(r) - kappa, lo, hi, xtol=1e-20, rtol=1e-15)
+
+
+def _wall_meeting(R, feet, theta):
+    """Curvature at which the wall rings of two spheres touching a wall, their
+    feet `feet` apart, touch on the wall (their contact lines' radii add up)."""
+    from scipy.optimize import brentq
+
+    def reach(i, kap):
+        def ring(r):
+            return _wall_ring_by_meridian_radius(R[i], R[i], theta, r)
+
+        return ring(_radius_at(lambda r: ring(r)[0], kap, R[i]))[2]
+
+    return brentq(
+        lambda kap: reach(0, kap) + reach(1, kap) - feet, 0.2 / max(R), 200 / min(R),
+        xtol=1e-12, rtol=1e-13,
+    )  # fmt: skip
+
+
+def _one_pore(centres, radii, cell, theta, side=10e-3):
+    from tetrapore import _core
+
+    box = np.array([[0.0] * 3, [side] * 3])
+    c = np.asarray(centres, dtype=np.float64).reshape(-1, 3)
+    r = np.asarray(radii, dtype=np.float64)
+    return _core.pore_filling(c, r, box, np.array([cell]), theta, True, 1)[1][0]
+
+
+def test_sphere_wall_rings_meeting_in_a_corner():
+    # A sphere touching the walls x = 0 and y = 0: its two wall rings meet on it
+    # at filling angles of 45 degrees; theta = 0 in closed form, r1 = (3 - 2
+    # sqrt 2) R and neck (4 sqrt 2 - 5) R, so Pc R / sigma = 4.30602.
+    R = 1e-3
+    cell = [0, -1, -3, -5]  # the sphere, walls x lo, y lo, z lo (5 R away)
+    kappa = _one_pore([R, R, 5 * R], [R], cell, 0.0)
+    expect = (3 + 2 * math.sqrt(2)) - (4 * math.sqrt(2) + 5) / 7
+    assert kappa * R == pytest.approx(expect, rel=1e-12)
+    assert expect == pytest.approx(4.306019, abs=1e-6)
+    theta = math.radians(30)
+    kappa = _one_pore([R, R, 5 * R], [R], cell, theta)
+    r = _radius_at(lambda r: _wall_ring_by_meridian_radius(R, R, theta, r)[0], kappa, R)
+    assert _wall_ring_by_meridian_radius(R, R, theta, r)[1] == pytest.approx(math.pi / 4, rel=1e-9)
+    # The same corner in metres and in micrometres: the curvature scales.
+    assert _one_pore([1.0, 1.0, 5.0], [1.0], cell, theta, side=10.0) == pytest.approx(
+        kappa * R, rel=1e-12
+    )
+
+
+@pytest.mark.parametrize("theta_deg", [0.0, 25.0])
+def test_a_sphere_sphere_ring_meets_a_sphere_wall_ring(theta_deg):
+    # Two touching spheres of radii 1 and 0.6 mm on the wall z = 0: on each
+    # sphere the ring with the other sphere and the ring with the wall meet
+    # where their filling angles add up to the angle between the two contacts;
+    # the pore fills at the larger of the two spheres' curvatures.
+    from scipy.optimize import brentq
+
+    theta = math.radians(theta_deg)
+    R = np.array([1.0, 0.6]) * 1e-3
+    dx = 2 * math.sqrt(R[0] * R[1])  # feet apart when both touch the wall and each other
+    c = np.array([[4e-3, 4e-3, R[0]], [4e-3 + dx, 4e-3, R[1]]])
+    kappa = _one_pore(c, R, [0, 1, -5, -2], theta)  # walls z lo (touched) and x hi (far)
+
+    def on_sphere(i):
+        j = 1 - i
+        u = (c[j] - c[i]) / np.linalg.norm(c[j] - c[i])
+        alpha = math.acos(-u[2])  # between the contact with j and the wall below
+
+        def g(kap):
+            def ss(r):
+                return _ring_by_meridian_radius(R[i], R[j], R[0] + R[1], theta, r)
+
+            def sw(r):
+                return _wall_ring_by_meridian_radius(R[i], R[i], theta, r)
+
+            r_ss = _radius_at(lambda r: ss(r)[0], kap, R[i])
+            r_sw = _radius_at(lambda r: sw(r)[0], kap, R[i])
+            return ss(r_ss)[1] + sw(r_sw)[1] - alpha
+
+        return brentq(g, 0.5 / R.max(), 200 / R.min(), xtol=1e-12, rtol=1e-13)
+
+    # The two wall rings meet on the wall too, beneath the spheres' contact
+    # (first, here: the pore fills at the largest of the three).
+    on_wall = _wall_meeting(R, dx, theta)
+    assert on_wall > max(on_sphere(0), on_sphere(1))
+    assert kappa == pytest.approx(max(on_sphere(0), on_sphere(1), on_wall), rel=1e-9)
+
+
+@pytest.mark.parametrize("theta_deg", [0.0, 25.0])
+def test_two_wall_rings_meet_on_the_wall(theta_deg):
+    # Spheres of radii 1 and 0.6 mm on the wall z = 0, 0.3 mm apart: no ring
+    # between them, and one ring each on the wall, whose contact lines there
+    # (circles about the feet) touch when their radii add up to the feet's
+    # distance at one curvature.
+    theta = math.radians(theta_deg)
+    R = np.array([1.0, 0.6]) * 1e-3
+    dx = math.sqrt((R[0] + R[1] + 0.3e-3) ** 2 - (R[0] - R[1]) ** 2)
+    c = np.array([[3e-3, 4e-3, R[0]], [3e-3 + dx, 4e-3, R[1]]])
+    kappa = _one_pore(c, R, [0, 1, -5, -2], theta)
+    assert kappa == pytest.approx(_wall_meeting(R, dx, theta), rel=1e-9)
+    # Lifted off the wall, the spheres have no rings at all: the pore falls back.
+    lifted = c + np.array([0, 0, 0.01e-3])
+    assert math.isnan(_one_pore(lifted, R, [0, 1, -5, -2], theta))
+
+
 def test_going_on_from_a_state_of_an_imbibition_changes_nothing(dem_network):
     net = dem_network
     drained = tp.drainage(net)

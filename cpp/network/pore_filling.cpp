@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+Vec3 times(double a, const Vec3& v) { return {a * v[0], a * v[1], a * v[2]}; }
+
 struct Solid {
   bool wall;
   Vec3 c;    // sphere centre, or a point of the wall plane
@@ -118,23 +120,47 @@ RingMeridian ring_meridian(double Ri, double Rj, double D, double ct, double st,
   return {r, neck, 1.0 / r - 1.0 / neck};
 }
 
-namespace {
-
-double ring_curvature_at(double Ri, double Rj, double D, double ct, double st, double beta) {
-  return ring_meridian(Ri, Rj, D, ct, st, beta).curvature;
+RingMeridian ring_meridian_wall(double Ri, double h, double ct, double st, double beta) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double cb = std::cos(beta), sb = std::sin(beta);
+  const double px = Ri * cb, py = Ri * sb;
+  const double wx = ct * cb - st * sb, wy = ct * sb + st * cb;
+  if (!(px < h)) return {0.0, 0.0, inf};  // p beyond the wall plane
+  const double den = wx + ct;
+  if (!(den > 0)) return {0.0, 0.0, -inf};
+  const double r = (h - px) / den;  // the centre r cos(theta) from the plane
+  const double neck = py + r * wy - r;
+  if (!(neck > 0)) return {r, neck, -inf};
+  return {r, neck, 1.0 / r - 1.0 / neck};
 }
 
-/// Largest curvature at which the rings on pairs i-j and i-k meet on sphere
-/// i, whose axes make the angle alpha there: on sphere i their contact lines
+namespace {
+
+/// The solid across a pendular ring on sphere i: another sphere (radius R,
+/// its centre at distance D) or a wall (its plane at distance D), in the
+/// direction `axis` (unit) from sphere i's centre.
+struct Partner {
+  bool wall;
+  double R, D;
+  Vec3 axis;
+};
+
+RingMeridian partner_meridian(double Ri, const Partner& p, double ct, double st, double beta) {
+  return p.wall ? ring_meridian_wall(Ri, p.D, ct, st, beta)
+                : ring_meridian(Ri, p.R, p.D, ct, st, beta);
+}
+
+/// Largest curvature at which the rings of sphere i with partners j and k
+/// meet on sphere i, whose axes make the angle alpha there: on sphere i their contact lines
 /// are at beta and alpha - beta, and the two rings have one curvature. That
 /// curvature falls with beta for the first ring and rises for the second, so
 /// their difference has one root in (0, alpha); NaN if the rings never meet
 /// at a positive curvature.
-double meeting_curvature(double Ri, double Rj, double Dj, double Rk, double Dk, double ct,
-                         double st, double alpha) {
+double meeting_curvature(double Ri, const Partner& j, const Partner& k, double ct, double st,
+                         double alpha) {
   auto diff = [&](double b, double* kappa) {
-    const double kj = ring_curvature_at(Ri, Rj, Dj, ct, st, b);
-    const double kk = ring_curvature_at(Ri, Rk, Dk, ct, st, alpha - b);
+    const double kj = partner_meridian(Ri, j, ct, st, b).curvature;
+    const double kk = partner_meridian(Ri, k, ct, st, alpha - b).curvature;
     *kappa = std::min(kj, kk);
     if (kj == kk) return 0.0;  // both infinite of one sign, or equal
     return kj - kk;            // +-inf where one ring does not exist there
@@ -174,8 +200,115 @@ double face_ring_meeting(const Vec3* c, const double* R, int a, int b, int cc, d
     const double du = norm(u), dw = norm(w);
     if (du > (R[i] + R[j]) * (1 + 1e-9) || dw > (R[i] + R[k]) * (1 + 1e-9)) continue;
     const double alpha = std::atan2(norm(cross(u, w)), dot(u, w));
-    const double kk = meeting_curvature(R[i], R[j], du, R[k], dw, ct, st, alpha);
+    const double kk = meeting_curvature(R[i], {false, R[j], du, {}}, {false, R[k], dw, {}}, ct,
+                                        st, alpha);
     if (std::isfinite(kk) && !(kk <= kappa)) kappa = kk;
+  }
+  return kappa;
+}
+
+// A wall ring's filling angles on its sphere from where it starts (its
+// contact line at the plane; 0 for a touching sphere) to where its curvature
+// comes down to 0 (or to 90 degrees).
+struct WallRing {
+  double Ri, h, ct, st, lo, hi;
+  WallRing(double Ri_, double h_, double ct_, double st_)
+      : Ri(Ri_), h(h_), ct(ct_), st(st_), lo(std::acos(std::min(1.0, h_ / Ri_))), hi(kHalfPi) {
+    double a = lo, b = hi;
+    if (curvature(b) > 0) return;
+    for (int it = 0; it < 100; ++it) {
+      const double m = 0.5 * (a + b);
+      (curvature(m) > 0 ? a : b) = m;
+    }
+    hi = a;
+  }
+  double curvature(double beta) const { return ring_meridian_wall(Ri, h, ct, st, beta).curvature; }
+  // Radius of its contact line on the wall, about the sphere's foot.
+  double reach(double beta) const {
+    const RingMeridian m = ring_meridian_wall(Ri, h, ct, st, beta);
+    const double sb = std::sin(beta), cb = std::cos(beta);
+    return Ri * sb + m.r * (ct * sb + st * cb) - m.r * st;
+  }
+  // The filling angle at curvature kappa > 0 (the curvature falls with it).
+  double angle_at(double kappa) const {
+    double a = lo, b = hi;
+    for (int it = 0; it < 100; ++it) {
+      const double m = 0.5 * (a + b);
+      (curvature(m) > kappa ? a : b) = m;
+    }
+    return 0.5 * (a + b);
+  }
+  static constexpr double kHalfPi = 1.5707963267948966;
+};
+
+/// Largest curvature at which the rings of spheres i and k with one wall
+/// (their centres hi, hk from it, their feet L apart on it) meet on the wall:
+/// where their contact lines there, circles about the feet, touch at one
+/// curvature. Parametrised by the filling angle on sphere i, sphere k's ring
+/// of the same curvature found by bisection; the gap between the circles
+/// closes as the rings grow. NaN where they never meet at a positive
+/// curvature. Bisections of fixed length: the same arithmetic in any order.
+double wall_meeting_curvature(double Ri, double hi, double Rk, double hk, double L, double ct,
+                              double st) {
+  const WallRing a(Ri, hi, ct, st), b(Rk, hk, ct, st);
+  if (!(a.hi > a.lo && b.hi > b.lo)) return kNaN;
+  auto gap = [&](double beta) {
+    return L - a.reach(beta) - b.reach(b.angle_at(a.curvature(beta)));
+  };
+  double lo = a.lo, up = a.hi;
+  if (!(gap(up) < 0) || !(gap(lo + 1e-12 * (up - lo)) > 0)) return kNaN;
+  for (int it = 0; it < 100; ++it) {
+    const double m = 0.5 * (lo + up);
+    (gap(m) > 0 ? lo : up) = m;
+  }
+  const double kappa = a.curvature(up);
+  return kappa > 0 && std::isfinite(kappa) ? kappa : kNaN;
+}
+
+/// Largest curvature at which two pendular rings of a pore meet on a solid
+/// they share (NaN: none): the rings at its contacts, sphere-sphere
+/// (touching or overlapping) and sphere-wall (touching or cutting the wall),
+/// meeting on a sphere or, two sphere-wall rings, on the wall.
+double pore_ring_meeting(const Solid* s, double ct, double st) {
+  double kappa = kNaN;
+  auto keep = [&](double kk) {
+    if (std::isfinite(kk) && !(kk <= kappa)) kappa = kk;
+  };
+  auto wall_distance = [&](int i, int w) { return dot(s[w].n, sub(s[i].c, s[w].c)); };
+  for (int i = 0; i < 4; ++i) {
+    if (s[i].wall) continue;
+    Partner partner[3];
+    int n = 0;
+    for (int j = 0; j < 4; ++j) {
+      if (j == i) continue;
+      if (s[j].wall) {
+        const double h = wall_distance(i, j);
+        if (h <= s[i].R * (1 + 1e-9)) partner[n++] = {true, 0.0, h, times(-1.0, s[j].n)};
+      } else {
+        const Vec3 u = sub(s[j].c, s[i].c);
+        const double d = norm(u);
+        if (d <= (s[i].R + s[j].R) * (1 + 1e-9)) partner[n++] = {false, s[j].R, d, times(1 / d, u)};
+      }
+    }
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        const Vec3& u = partner[a].axis;
+        const Vec3& w = partner[b].axis;
+        const double alpha = std::atan2(norm(cross(u, w)), dot(u, w));
+        keep(meeting_curvature(s[i].R, partner[a], partner[b], ct, st, alpha));
+      }
+  }
+  for (int w = 0; w < 4; ++w) {
+    if (!s[w].wall) continue;
+    for (int i = 0; i < 4; ++i)
+      for (int k = i + 1; k < 4; ++k) {
+        if (s[i].wall || s[k].wall) continue;
+        const double hi = wall_distance(i, w), hk = wall_distance(k, w);
+        if (hi > s[i].R * (1 + 1e-9) || hk > s[k].R * (1 + 1e-9)) continue;
+        const Vec3 d = sub(s[k].c, s[i].c);
+        const double L = norm(sub(d, times(dot(d, s[w].n), s[w].n)));
+        keep(wall_meeting_curvature(s[i].R, hi, s[k].R, hk, L, ct, st));
+      }
   }
   return kappa;
 }
@@ -216,14 +349,12 @@ PoreFilling pore_filling(const double* centres, const double* radii, const Box& 
     for (std::int64_t p = begin; p < end; ++p) {
       Solid s[4];
       Vec3 real_c[4];
-      double real_R[4];
       int n_real = 0;
       for (int k = 0; k < 4; ++k) {
         const std::int64_t v = cells[p][k];
         if (v >= 0) {
           s[k] = {false, {centres[3 * v], centres[3 * v + 1], centres[3 * v + 2]}, radii[v], {}};
-          real_c[n_real] = s[k].c;
-          real_R[n_real++] = radii[v];
+          real_c[n_real++] = s[k].c;
         } else {
           const int axis = wall_axis(v), side = wall_side(v);
           Vec3 point{0, 0, 0}, n{0, 0, 0};
@@ -247,22 +378,9 @@ PoreFilling pore_filling(const double* centres, const double* radii, const Box& 
         if (inside && (best == 0 || rho[k] < best)) best = rho[k];
       }
       out.r_body[p] = best;
-      // Pendular rings at the contacts between the pore's spheres; the pore
-      // fills at the largest curvature at which two of them meet on a sphere.
-      double kappa = kNaN;
-      if (!rings) {
-        out.ring_curvature[p] = kappa;
-        continue;
-      }
-      // Every three of its spheres are a face: the pore's rings meet first
-      // where the rings of one of its faces do.
-      for (int i = 0; i < n_real; ++i)
-        for (int j = i + 1; j < n_real; ++j)
-          for (int k = j + 1; k < n_real; ++k) {
-            const double kk = face_ring_meeting(real_c, real_R, i, j, k, ct, st);
-            if (std::isfinite(kk) && !(kk <= kappa)) kappa = kk;
-          }
-      out.ring_curvature[p] = kappa;
+      // Pendular rings at the pore's contacts; it fills at the largest
+      // curvature at which two of them meet on a solid they share.
+      if (rings) out.ring_curvature[p] = pore_ring_meeting(s, ct, st);
     }
   });
   return out;

@@ -26,15 +26,22 @@ struct RingMeridian {
 };
 RingMeridian ring_meridian(double Ri, double Rj, double D, double ct, double st, double beta);
 
+/// The same for the ring between sphere i and a wall whose plane is at
+/// distance h from its centre (h <= Ri: touching or cut by the wall): the
+/// meridian circle's centre at r cos(theta) from the plane, so r is
+/// (h - p_x) / (w_x + cos theta) in closed form.
+RingMeridian ring_meridian_wall(double Ri, double h, double ct, double st, double beta);
+
 struct PoreFilling {
   /// (M) radius (m) of the sphere tangent to the pore's four solids (its
   /// spheres externally, its walls on the void side) whose centre lies in the
   /// pore's region; 0 where there is none (flat cells: the caller decides).
   std::vector<double> r_body;
   /// (M) curvature Pc / sigma (1/m) at which, as Pc falls, two pendular rings
-  /// at contacts of the pore first meet on a sphere they share; NaN where the
-  /// pore has no two rings on one sphere (no contacts, or walls only) or
-  /// where they never meet (large contact angles).
+  /// at contacts of the pore (sphere-sphere and sphere-wall) first meet on a
+  /// solid they share (a sphere, or the wall of two sphere-wall rings); NaN
+  /// where the pore has no two rings on one solid or where they never meet
+  /// (large contact angles).
   std::vector<double> ring_curvature;
 };
 

@@ -5,12 +5,12 @@ the menisci of its throats) is in place as Pc falls:
 
 ``"rings"`` (default; Haines and Melrose, worked out for sphere packings by
     Gladkikh and Bryant 2005): the pendular rings left at the contacts of
-    the pore's spheres grow as Pc falls; when two of them meet on a sphere
-    they share, the interface in the pore is no longer stable and the pore
-    fills. Toroidal rings at the curvature Pc / sigma = 1/r1 - 1/r_neck,
-    contact angle theta on both grains. A pore with no two rings on one
-    sphere (fewer contacts, or wall pores, whose sphere-wall rings are not
-    modelled) falls back to ``"inscribed"``.
+    the pore's solids (sphere-sphere and sphere-wall) grow as Pc falls; when
+    two of them meet on a solid they share (a sphere, or the wall of two
+    sphere-wall rings), the interface in the pore is no longer stable and
+    the pore fills. Toroidal rings at the curvature Pc / sigma = 1/r1 -
+    1/r_neck, contact angle theta on every solid. A pore with no two rings
+    on one solid (too few contacts) falls back to ``"inscribed"``.
 ``"inscribed"``: the pore fills when Pc drops to 2 sigma cos(theta) / R,
     R the radius of the sphere inscribed in the pore body (tangent to its
     four solids).
@@ -24,7 +24,9 @@ throats (the body is at least as wide as its widest window).
 Closed forms (regular tetrahedral pore of four touching equal spheres,
 theta = 0): R = (sqrt(6)/2 - 1) r = 0.22474 r, so "inscribed" gives
 Pc r / sigma = 8.899; the rings meet at a filling angle of 30 degrees, at
-Pc r / sigma = 1/r1 - 1/r2 = 4.098 (r1 = 0.15470 r, r2 = 0.42265 r).
+Pc r / sigma = 1/r1 - 1/r2 = 4.098 (r1 = 0.15470 r, r2 = 0.42265 r). A sphere
+in a box edge (touching two walls): its two wall rings meet at filling angles of
+45 degrees, r1 = (3 - 2 sqrt 2) r, neck (4 sqrt 2 - 5) r, Pc r / sigma = 4.306.
 """
 
 from __future__ import annotations
