@@ -150,6 +150,44 @@ RingMeridian partner_meridian(double Ri, const Partner& p, double ct, double st,
                 : ring_meridian(Ri, p.R, p.D, ct, st, beta);
 }
 
+/// Narrows [lo, hi] onto the root of a function falling through it, f(lo) =
+/// f_lo > 0 > f_hi = f(hi) (either may be infinite): bisection while an end
+/// is infinite, then regula falsi with the Illinois rule (the value kept at
+/// an end that stays twice is halved), until the bracket is at most `tol`
+/// wide. moved(true) after lo moves, moved(false) after hi does. A fixed
+/// rule: the same arithmetic in any order of the calls.
+template <class F, class Moved>
+void falling_root(F&& f, double& lo, double& hi, double f_lo, double f_hi, double tol,
+                  Moved&& moved) {
+  int last = 0;  // +1: lo moved last, -1: hi did
+  for (int it = 0; it < 200 && hi - lo > tol; ++it) {
+    const bool finite = std::isfinite(f_lo) && std::isfinite(f_hi);
+    const double b = finite ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
+    const double fb = f(b);
+    if (fb == 0) {
+      lo = hi = b;
+      return;
+    }
+    if (fb > 0) {
+      lo = b;
+      f_lo = fb;
+      if (finite && last == 1) f_hi *= 0.5;
+      last = 1;
+    } else {
+      hi = b;
+      f_hi = fb;
+      if (finite && last == -1) f_lo *= 0.5;
+      last = -1;
+    }
+    moved(fb > 0);
+  }
+}
+
+template <class F>
+void falling_root(F&& f, double& lo, double& hi, double f_lo, double f_hi, double tol) {
+  falling_root(f, lo, hi, f_lo, f_hi, tol, [](bool) {});
+}
+
 /// Largest curvature at which the rings of sphere i with partners j and k
 /// meet on sphere i, whose axes make the angle alpha there: on sphere i their contact lines
 /// are at beta and alpha - beta, and the two rings have one curvature. That
@@ -166,24 +204,9 @@ double meeting_curvature(double Ri, const Partner& j, const Partner& k, double c
     return kj - kk;            // +-inf where one ring does not exist there
   };
   double lo = 0, hi = alpha, k_mid = std::numeric_limits<double>::quiet_NaN();
-  double f_lo = diff(lo + 1e-15 * alpha, &k_mid), f_hi = diff(hi - 1e-15 * alpha, &k_mid);
+  const double f_lo = diff(lo + 1e-15 * alpha, &k_mid), f_hi = diff(hi - 1e-15 * alpha, &k_mid);
   if (!(f_lo > 0 && f_hi < 0)) return std::numeric_limits<double>::quiet_NaN();
-  // Bisection while an end is infinite, then regula falsi (Illinois).
-  for (int it = 0; it < 200 && hi - lo > 1e-14 * alpha; ++it) {
-    const bool finite = std::isfinite(f_lo) && std::isfinite(f_hi);
-    const double b = finite ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
-    const double f = diff(b, &k_mid);
-    if (f == 0) break;
-    if (f > 0) {
-      lo = b;
-      f_lo = f;
-      if (finite) f_hi *= 0.5;
-    } else {
-      hi = b;
-      f_hi = f;
-      if (finite) f_lo *= 0.5;
-    }
-  }
+  falling_root([&](double b) { return diff(b, &k_mid); }, lo, hi, f_lo, f_hi, 1e-14 * alpha);
   return k_mid > 0 && std::isfinite(k_mid) ? k_mid : std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -214,13 +237,12 @@ struct WallRing {
   double Ri, h, ct, st, lo, hi;
   WallRing(double Ri_, double h_, double ct_, double st_)
       : Ri(Ri_), h(h_), ct(ct_), st(st_), lo(std::acos(std::min(1.0, h_ / Ri_))), hi(kHalfPi) {
+    const double f_hi = curvature(hi);
+    if (f_hi > 0) return;
     double a = lo, b = hi;
-    if (curvature(b) > 0) return;
-    for (int it = 0; it < 100; ++it) {
-      const double m = 0.5 * (a + b);
-      (curvature(m) > 0 ? a : b) = m;
-    }
-    hi = a;
+    falling_root([&](double beta) { return curvature(beta); }, a, b, curvature(lo), f_hi,
+                 1e-14 * (hi - lo));
+    hi = a;  // the side where the curvature is still positive
   }
   double curvature(double beta) const { return ring_meridian_wall(Ri, h, ct, st, beta).curvature; }
   // Radius of its contact line on the wall, about the sphere's foot.
@@ -229,13 +251,14 @@ struct WallRing {
     const double sb = std::sin(beta), cb = std::cos(beta);
     return Ri * sb + m.r * (ct * sb + st * cb) - m.r * st;
   }
-  // The filling angle at curvature kappa > 0 (the curvature falls with it).
-  double angle_at(double kappa) const {
-    double a = lo, b = hi;
-    for (int it = 0; it < 100; ++it) {
-      const double m = 0.5 * (a + b);
-      (curvature(m) > kappa ? a : b) = m;
-    }
+  // The filling angle at curvature kappa > 0 (the curvature falls with it),
+  // within [a, b] if that brackets it, else within [lo, hi].
+  double angle_at(double kappa, double a, double b) const {
+    auto f = [&](double beta) { return curvature(beta) - kappa; };
+    double fa = f(a), fb = f(b);
+    if (!(fa >= 0 && fb <= 0)) a = lo, b = hi, fa = f(a), fb = f(b);
+    if (fa == 0 || fb == 0) return fa == 0 ? a : b;
+    falling_root(f, a, b, fa, fb, 1e-14 * (hi - lo));
     return 0.5 * (a + b);
   }
   static constexpr double kHalfPi = 1.5707963267948966;
@@ -245,22 +268,27 @@ struct WallRing {
 /// (their centres hi, hk from it, their feet L apart on it) meet on the wall:
 /// where their contact lines there, circles about the feet, touch at one
 /// curvature. Parametrised by the filling angle on sphere i, sphere k's ring
-/// of the same curvature found by bisection; the gap between the circles
+/// of the same curvature found by a root search; the gap between the circles
 /// closes as the rings grow. NaN where they never meet at a positive
-/// curvature. Bisections of fixed length: the same arithmetic in any order.
+/// curvature.
 double wall_meeting_curvature(double Ri, double hi, double Rk, double hk, double L, double ct,
                               double st) {
   const WallRing a(Ri, hi, ct, st), b(Rk, hk, ct, st);
   if (!(a.hi > a.lo && b.hi > b.lo)) return kNaN;
-  auto gap = [&](double beta) {
-    return L - a.reach(beta) - b.reach(b.angle_at(a.curvature(beta)));
+  // Ring k's angles at the ends of the bracket on ring i bracket its angle
+  // anywhere inside (both rings grow as the curvature falls): they narrow
+  // with it, so that each inner search starts close.
+  double lo = a.lo + 1e-12 * (a.hi - a.lo), up = a.hi;
+  double k_lo = b.angle_at(a.curvature(lo), b.lo, b.hi), k_up = b.angle_at(a.curvature(up), b.lo, b.hi);
+  double g_lo = L - a.reach(lo) - b.reach(k_lo), g_up = L - a.reach(up) - b.reach(k_up);
+  if (!(g_up < 0) || !(g_lo > 0)) return kNaN;
+  double k_mid = 0;
+  auto gap = [&](double m) {
+    k_mid = b.angle_at(a.curvature(m), k_lo, k_up);
+    return L - a.reach(m) - b.reach(k_mid);
   };
-  double lo = a.lo, up = a.hi;
-  if (!(gap(up) < 0) || !(gap(lo + 1e-12 * (up - lo)) > 0)) return kNaN;
-  for (int it = 0; it < 100; ++it) {
-    const double m = 0.5 * (lo + up);
-    (gap(m) > 0 ? lo : up) = m;
-  }
+  falling_root(gap, lo, up, g_lo, g_up, 1e-14 * (up - lo),
+               [&](bool lo_moved) { (lo_moved ? k_lo : k_up) = k_mid; });
   const double kappa = a.curvature(up);
   return kappa > 0 && std::isfinite(kappa) ? kappa : kNaN;
 }
