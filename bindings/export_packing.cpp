@@ -76,6 +76,9 @@ tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
       {"relax_growth", &p.relax_growth, 0, inf, false, false},
       {"relax_step", &p.relax_step, 0, 1, false, false},
       {"relax_jam_growth", &p.relax_jam_growth, 0, inf, false, false},
+      {"relax_friction", &p.relax_friction, 0, inf, true, false},
+      {"stress_tol", &p.stress_tol, 0, inf, false, false},
+      {"wall_step", &p.wall_step, 0, inf, false, false},
   };
   struct Count {
     const char* key;
@@ -136,6 +139,25 @@ using DemKernel = tetrapore::DemResult (*)(const double*, std::int64_t, const do
                                             const std::function<bool(const tetrapore::DemProgress&)>&,
                                             double);
 
+// The kernels' progress callback: takes the GIL, checks for Ctrl-C and calls
+// the Python progress function; any Python exception stops the C++ loop and
+// is kept in `error`, to be re-raised once the loop has returned.
+std::function<bool(const tetrapore::DemProgress&)> progress_callback(
+    nb::object progress, std::unique_ptr<nb::python_error>& error) {
+  return [progress, &error](const tetrapore::DemProgress& s) -> bool {
+    nb::gil_scoped_acquire acquire;
+    try {
+      if (PyErr_CheckSignals() != 0) throw nb::python_error();
+      if (!progress.is_none())
+        progress(s.step, s.growth, s.friction, s.unbalanced, s.max_overlap, s.porosity);
+    } catch (nb::python_error& e) {
+      error = std::make_unique<nb::python_error>(std::move(e));
+      return false;
+    }
+    return true;
+  };
+}
+
 nb::dict run_dem(const char* fn, DemKernel kernel, nb::handle radii_obj, nb::handle lo_obj,
                  nb::handle hi_obj, nb::dict options, nb::object progress) {
   const Doubles radii(fn, "radii", radii_obj, {-1}, "(N,)");
@@ -152,23 +174,8 @@ nb::dict run_dem(const char* fn, DemKernel kernel, nb::handle radii_obj, nb::han
     fail(fn, "progress must be None or a callable");
   const tetrapore::DemParams p = dem_params(fn, options);
 
-  // The callback takes the GIL, checks for Ctrl-C and calls the Python
-  // progress function; any Python exception stops the C++ loop and is
-  // re-raised here once the loop has returned.
   std::unique_ptr<nb::python_error> error;
-  std::function<bool(const tetrapore::DemProgress&)> cb =
-      [&](const tetrapore::DemProgress& s) -> bool {
-    nb::gil_scoped_acquire acquire;
-    try {
-      if (PyErr_CheckSignals() != 0) throw nb::python_error();
-      if (!progress.is_none())
-        progress(s.step, s.growth, s.friction, s.unbalanced, s.max_overlap, s.porosity);
-    } catch (nb::python_error& e) {
-      error = std::make_unique<nb::python_error>(std::move(e));
-      return false;
-    }
-    return true;
-  };
+  const auto cb = progress_callback(progress, error);
   tetrapore::DemResult r;
   const std::int64_t n = radii.rows();
   {
@@ -204,6 +211,73 @@ nb::dict dem_fast(nb::handle radii, nb::handle lo, nb::handle hi, nb::dict optio
   return run_dem("dem_fast", &tetrapore::dem_fast, radii, lo, hi, options, progress);
 }
 
+nb::dict dem_relax(nb::handle centres, nb::handle radii, nb::handle box_obj,
+                   nb::handle sphere_load_obj, nb::handle wall_load_obj,
+                   nb::handle spring_pairs_obj, nb::handle springs_obj, bool servo,
+                   double stress, nb::dict options, nb::object progress) {
+  const char* fn = "dem_relax";
+  const Spheres s(fn, centres, radii, 1);
+  const tetrapore::Box box = require_box(fn, box_obj);
+  s.require_inside(box);
+  const Doubles sphere_load(fn, "sphere_load", sphere_load_obj, {-1, 3}, "(N, 3)");
+  if (sphere_load.rows() != s.n)
+    fail(fn, "sphere_load has " + std::to_string(sphere_load.rows()) + " rows but there are " +
+                 std::to_string(s.n) + " spheres: give one load (N) per sphere");
+  require_finite(sphere_load);
+  const Doubles wall_load(fn, "wall_load", wall_load_obj, {6}, "(6,)");
+  require_finite(wall_load);
+  const Ints pairs(fn, "spring_pairs", spring_pairs_obj, {-1, 2}, "(K, 2)");
+  const Doubles springs(fn, "springs", springs_obj, {-1, 3}, "(K, 3)");
+  if (springs.rows() != pairs.rows())
+    fail(fn, "springs has " + std::to_string(springs.rows()) + " rows but spring_pairs " +
+                 std::to_string(pairs.rows()) + ": one spring (m) per pair");
+  require_finite(springs);
+  require_ids(pairs, 0, s.n - 1, "a sphere index (0 to N-1)");
+  if (servo && !(stress > 0 && std::isfinite(stress)))
+    fail(fn, "stress = " + num(stress) +
+                 ": servo walls need a finite confining stress > 0 (Pa); use servo=False for "
+                 "fixed walls");
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    fail(fn, "progress must be None or a callable");
+  const tetrapore::DemParams p = dem_params(fn, options);
+  tetrapore::RelaxWalls walls;
+  walls.servo = servo;
+  walls.stress = servo ? stress : 0.0;
+  std::unique_ptr<nb::python_error> error;
+  const auto cb = progress_callback(progress, error);
+  tetrapore::RelaxResult r;
+  std::string bad;  // the kernel's own checks (order of the springs, parameters)
+  {
+    nb::gil_scoped_release release;
+    try {
+      r = tetrapore::dem_relax(s.centres.data(), s.radii.data(), s.n, box.lo.data(),
+                               box.hi.data(), sphere_load.data(), wall_load.data(), pairs.data(),
+                               springs.data(), pairs.rows(), walls, p, cb, 0.2);
+    } catch (const std::invalid_argument& e) {
+      bad = e.what();
+    }
+  }
+  if (!bad.empty()) fail(fn, bad);
+  if (error) error->restore(), throw nb::python_error();
+  const std::size_t n = static_cast<std::size_t>(s.n), k = r.springs.size() / 3;
+  nb::dict out;
+  out["centres"] = to_numpy(std::move(r.centres), {n, 3});
+  out["box"] = to_numpy(std::vector<double>{r.lo[0], r.lo[1], r.lo[2], r.hi[0], r.hi[1], r.hi[2]},
+                        {2, 3});
+  out["status"] = r.status;
+  out["unbalanced"] = r.unbalanced;
+  out["max_overlap"] = r.max_overlap;
+  out["coordination"] = r.coordination;
+  out["porosity"] = r.porosity;
+  out["wall_force"] = to_numpy(std::vector<double>(r.wall_force, r.wall_force + 6), {6});
+  out["wall_imbalance"] = r.wall_imbalance;
+  out["steps"] = r.steps;
+  out["time_step"] = r.time_step;
+  out["spring_pairs"] = to_numpy(std::move(r.spring_pairs), {k, 2});
+  out["springs"] = to_numpy(std::move(r.springs), {k, 3});
+  return out;
+}
+
 }  // namespace
 
 void export_packing(nb::module_& m) {
@@ -219,4 +293,13 @@ void export_packing(nb::module_& m) {
         nb::arg("hi").none(), nb::arg("options"), nb::arg("progress").none(),
         "Force-biased geometric packing, then the DEM to REFD's static end state, of spheres of "
         "final radii in the box lo..hi (m); options and result as dem_refd.");
+  m.def("dem_relax", &dem_relax, nb::arg("centres").none(), nb::arg("radii").none(),
+        nb::arg("box").none(), nb::arg("sphere_load").none(),
+        nb::arg("wall_load").none(), nb::arg("spring_pairs").none(), nb::arg("springs").none(), nb::arg("servo"),
+        nb::arg("stress"), nb::arg("options"), nb::arg("progress").none(),
+        "Relaxes a packing (centres (N,3), radii (N,), box (2,3), m) under external loads "
+        "(sphere_load (N,3), N) with the DEM's contact law until static; walls fixed or "
+        "servo-controlled: contacts plus wall_load (6,) (outward, N) balance `stress` (Pa) "
+        "times the area; springs (K,3) on spring_pairs (K,2) carry "
+        "the tangential springs between calls. Returns a dict.");
 }

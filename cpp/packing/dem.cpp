@@ -64,11 +64,17 @@ class Dem {
   }
 
   DemResult run(const std::function<bool(const DemProgress&)>& progress, double interval);
+  RelaxResult relax(const double* sphere_load, const double* wall_load,
+                    const std::int64_t* spring_pairs, const double* springs, std::int64_t k,
+                    const RelaxWalls& walls,
+                    const std::function<bool(const DemProgress&)>& progress, double interval);
 
  private:
   void build_neighbours();
-  void step(bool grow);
+  void step(bool grow, bool integrate = true);
   void measure();
+  double wall_contacts(double force[6], double stiffness[6]) const;
+  void servo_walls();
 
   std::int64_t n_;
   DemParams p_;
@@ -85,6 +91,14 @@ class Dem {
   double unbalanced_ = 1, max_overlap_ = 0, mean_overlap_ = 0, coordination_ = 0, porosity_ = 1;
   double vbox_ = 1;
   std::int64_t steps_ = 0;
+  // dem_relax: external loads, servo walls.
+  std::vector<double> ext_;                 // (N,3) load on each sphere (N), empty if none
+  bool servo_ = false;
+  double stress_ = 0;
+  double wall_ext_[6] = {0, 0, 0, 0, 0, 0};  // outward load on each wall besides the spheres (N)
+  double wall_force_[6] = {0, 0, 0, 0, 0, 0};  // spheres' contact force on each wall, outward
+  double wall_imbalance_ = 0;
+  double wall_moved_ = 0;  // largest wall travel since the last neighbour build (m)
 };
 
 void Dem::build_neighbours() {
@@ -110,9 +124,10 @@ void Dem::build_neighbours() {
   pdelta_.assign(np, 0.0);
   xbuild_ = x_;
   growth_since_build_ = 0;
+  wall_moved_ = 0;
 }
 
-void Dem::step(bool grow) {
+void Dem::step(bool grow, bool integrate) {
   if (grow && grow_rate_ != 0.0) {
     const double s_new = s_ * (1.0 + grow_rate_);
     growth_since_build_ += std::fabs(s_new - s_) * rmax_;
@@ -126,7 +141,8 @@ void Dem::step(bool grow) {
     for (int a = 0; a < 3; ++a) d2 += (x_[k + a] - xbuild_[k + a]) * (x_[k + a] - xbuild_[k + a]);
     maxdisp2 = std::max(maxdisp2, d2);
   }
-  if (2.0 * std::sqrt(maxdisp2) + 2.0 * growth_since_build_ >= skin_) build_neighbours();
+  if (2.0 * std::sqrt(maxdisp2) + 2.0 * growth_since_build_ + wall_moved_ >= skin_)
+    build_neighbours();
 
   const double dt = dt_, mu = mu_, E = p_.young, ktr = p_.kt_ratio;
   const std::int64_t np = static_cast<std::int64_t>(pairs_.i.size());
@@ -215,9 +231,12 @@ void Dem::step(bool grow) {
         const double dh = r_[i] - (hi_[a] - x_[3 * i + a]);
         if (dh > 0) f[a] -= kw * dh;
       }
+      if (!ext_.empty())
+        for (int a = 0; a < 3; ++a) f[a] += ext_[3 * i + a];
       for (int a = 0; a < 3; ++a) {
         f_[3 * i + a] = f[a];
         t_[3 * i + a] = t[a];
+        if (!integrate) continue;
         // Cundall: damp each component against the direction of motion.
         const double sv = v_[3 * i + a] > 0 ? 1.0 : (v_[3 * i + a] < 0 ? -1.0 : 0.0);
         const double sw = w_[3 * i + a] > 0 ? 1.0 : (w_[3 * i + a] < 0 ? -1.0 : 0.0);
@@ -229,7 +248,53 @@ void Dem::step(bool grow) {
       }
     }
   });
+  if (!integrate) return;
+  if (servo_) servo_walls();
   ++steps_;
+}
+
+// The spheres' contact force on each wall (outward, N) and the summed
+// stiffness of those contacts (N/m), summed serially in sphere order.
+double Dem::wall_contacts(double force[6], double stiffness[6]) const {
+  for (int w = 0; w < 6; ++w) force[w] = stiffness[w] = 0;
+  double overlap_max = 0;
+  for (std::int64_t i = 0; i < n_; ++i) {
+    const double kw = 2.0 * p_.young * r_[i];
+    for (int a = 0; a < 3; ++a) {
+      const double d[2] = {r_[i] - (x_[3 * i + a] - lo_[a]), r_[i] - (hi_[a] - x_[3 * i + a])};
+      for (int side = 0; side < 2; ++side)
+        if (d[side] > 0) {
+          force[2 * a + side] += kw * d[side];
+          stiffness[2 * a + side] += kw;
+          overlap_max = std::max(overlap_max, d[side]);
+        }
+    }
+  }
+  return overlap_max;
+}
+
+// Moves each high wall (xmax, ymax, zmax; the low ones stay, as the base of
+// a cell: with every wall servo-controlled a net load on the grains, such as
+// the fluids' tangential pulls on the walls, would leave no equilibrium)
+// along its normal towards the balance of the spheres' contact force, its
+// other load (the fluids') and the confining force stress * area: by half
+// the imbalance over the stiffness of its contacts (the spheres held still,
+// it would close half the gap), at most wall_step * rmin a step.
+void Dem::servo_walls() {
+  double force[6], stiffness[6];
+  wall_contacts(force, stiffness);
+  const double cap = p_.wall_step * rmin_;
+  double box_lo[3], box_hi[3];  // the areas before any wall moves
+  for (int a = 0; a < 3; ++a) box_lo[a] = lo_[a], box_hi[a] = hi_[a];
+  for (int a = 0; a < 3; ++a) {
+    const int w = 2 * a + 1, b = (a + 1) % 3, c = (a + 2) % 3;
+    const double area = (box_hi[b] - box_lo[b]) * (box_hi[c] - box_lo[c]);
+    const double net = force[w] + wall_ext_[w] - stress_ * area;  // outward
+    double move = stiffness[w] > 0 ? 0.5 * net / stiffness[w] : (net > 0 ? cap : -cap);
+    move = std::clamp(move, -cap, cap);
+    hi_[a] += move;
+    wall_moved_ += std::fabs(move);
+  }
 }
 
 void Dem::measure() {
@@ -261,6 +326,17 @@ void Dem::measure() {
     }
   }
   const double mean_contact = ncontact ? sum_contact / static_cast<double>(ncontact) : 0.0;
+  double stiffness[6];
+  wall_contacts(wall_force_, stiffness);
+  vbox_ = (hi_[0] - lo_[0]) * (hi_[1] - lo_[1]) * (hi_[2] - lo_[2]);
+  wall_imbalance_ = 0;
+  if (servo_)
+    for (int a = 0; a < 3; ++a) {
+      const int w = 2 * a + 1, b = (a + 1) % 3, c = (a + 2) % 3;
+      const double confining = stress_ * (hi_[b] - lo_[b]) * (hi_[c] - lo_[c]);
+      wall_imbalance_ = std::max(
+          wall_imbalance_, std::fabs(wall_force_[w] + wall_ext_[w] - confining) / confining);
+    }
   const double mean_res = sum_res / static_cast<double>(n_);
   unbalanced_ = mean_contact > 0 ? mean_res / mean_contact : 0.0;
   // Box porosity as Packing.porosity computes it: spheres minus wall caps minus lenses.
@@ -395,6 +471,73 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
   return res;
 }
 
+RelaxResult Dem::relax(const double* sphere_load, const double* wall_load,
+                       const std::int64_t* spring_pairs, const double* springs, std::int64_t k,
+                         const RelaxWalls& walls,
+                         const std::function<bool(const DemProgress&)>& progress,
+                         double interval) {
+  ext_.assign(sphere_load, sphere_load + 3 * n_);
+  for (int w = 0; w < 6; ++w) wall_ext_[w] = wall_load[w];
+  servo_ = walls.servo;
+  stress_ = walls.stress;
+  mu_ = p_.relax_friction;
+  // The springs to start from become the "old" list that build_neighbours carries.
+  pairs_.i.resize(k);
+  pairs_.j.resize(k);
+  us_.assign(springs, springs + 3 * k);
+  for (std::int64_t q = 0; q < k; ++q) pairs_.i[q] = spring_pairs[2 * q], pairs_.j[q] = spring_pairs[2 * q + 1];
+  build_neighbours();
+  const double dmin = 2.0 * rmin_;
+  const int kCheck = 20;
+  auto is_static = [&] {
+    return unbalanced_ < p_.unbalanced_tol && (!servo_ || wall_imbalance_ <= p_.stress_tol);
+  };
+  RelaxResult res;
+  // The forces of the packing as it is: static already means no step at all
+  // (grains too stiff to move under the loads stay exactly where they are).
+  step(false, false);
+  measure();
+  res.status = is_static() ? kDemReached : kDemStepLimit;
+  auto last = std::chrono::steady_clock::now();
+  while (res.status != kDemReached && steps_ < p_.max_steps) {
+    step(false);
+    if (steps_ % kCheck) continue;
+    measure();
+    if (is_static()) {
+      res.status = kDemReached;
+      break;
+    }
+    if (progress) {
+      auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() >= interval) {
+        last = now;
+        if (!progress(DemProgress{steps_, 1.0, mu_, unbalanced_, max_overlap_ / dmin, porosity_})) {
+          res.status = kDemInterrupted;
+          break;
+        }
+      }
+    }
+  }
+  if (res.status == kDemStepLimit && steps_ > 0) measure();
+  res.centres = x_;
+  for (int a = 0; a < 3; ++a) res.lo[a] = lo_[a], res.hi[a] = hi_[a];
+  for (int w = 0; w < 6; ++w) res.wall_force[w] = wall_force_[w];
+  res.unbalanced = unbalanced_;
+  res.max_overlap = max_overlap_;
+  res.coordination = coordination_;
+  res.porosity = porosity_;
+  res.wall_imbalance = wall_imbalance_;
+  res.steps = steps_;
+  res.time_step = dt_;
+  for (std::size_t q = 0; q < pairs_.i.size(); ++q) {
+    if (pdelta_[q] <= 0) continue;
+    res.spring_pairs.push_back(pairs_.i[q]);
+    res.spring_pairs.push_back(pairs_.j[q]);
+    for (int a = 0; a < 3; ++a) res.springs.push_back(us_[3 * q + a]);
+  }
+  return res;
+}
+
 }  // namespace
 
 namespace {
@@ -474,6 +617,61 @@ DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], cons
   DemResult res = dem.run(progress, progress_interval);
   res.relax_iterations = g.iterations;
   return res;
+}
+
+}  // namespace tetrapore
+
+namespace tetrapore {
+
+RelaxResult dem_relax(const double* centres, const double* radii, std::int64_t n,
+                      const double lo[3], const double hi[3], const double* sphere_load,
+                      const double* wall_load, const std::int64_t* spring_pairs,
+                      const double* springs, std::int64_t k, const RelaxWalls& walls,
+                      const DemParams& params,
+                      const std::function<bool(const DemProgress&)>& progress,
+                      double progress_interval) {
+  const std::string fn = "dem_relax";
+  check_dem_input(fn.c_str(), radii, n, lo, hi, params);
+  for (std::int64_t q = 0; q < 3 * n; ++q) {
+    if (!std::isfinite(centres[q]))
+      throw std::invalid_argument("centre " + std::to_string(q / 3) + " is not finite");
+    if (!std::isfinite(sphere_load[q]))
+      throw std::invalid_argument("the load on sphere " + std::to_string(q / 3) +
+                                  " is not finite (N)");
+  }
+  for (int w = 0; w < 6; ++w)
+    if (!std::isfinite(wall_load[w]))
+      throw std::invalid_argument("the load on wall " + std::to_string(w) + " is not finite (N)");
+  if (!(params.relax_friction >= 0) || !(params.stress_tol > 0) || !(params.wall_step > 0) ||
+      !(params.unbalanced_tol > 0))
+    throw std::invalid_argument(
+        "dem_relax parameters out of range: need relax_friction >= 0, stress_tol > 0, "
+        "wall_step > 0, unbalanced_tol > 0");
+  if (walls.servo && !(walls.stress > 0 && std::isfinite(walls.stress)))
+    throw std::invalid_argument(
+        "servo walls need a finite confining stress > 0 (Pa): without one the walls "
+        "would drift away from the spheres");
+  if (k < 0) throw std::invalid_argument("the number of springs must be >= 0");
+  for (std::int64_t q = 0; q < k; ++q) {
+    const std::int64_t i = spring_pairs[2 * q], j = spring_pairs[2 * q + 1];
+    if (!(i >= 0 && i < j && j < n))
+      throw std::invalid_argument("spring pair " + std::to_string(q) +
+                                  " is not two sphere indices i < j < N");
+    if (q > 0) {
+      const std::int64_t pi = spring_pairs[2 * q - 2], pj = spring_pairs[2 * q - 1];
+      if (!(pi < i || (pi == i && pj < j)))
+        throw std::invalid_argument("spring pairs must be sorted by (i, j) without repeats "
+                                    "(as dem_relax returns them); pair " +
+                                    std::to_string(q) + " is not");
+    }
+    for (int a = 0; a < 3; ++a)
+      if (!std::isfinite(springs[3 * q + a]))
+        throw std::invalid_argument("spring " + std::to_string(q) + " is not finite (m)");
+  }
+  std::vector<double> start(centres, centres + 3 * n);
+  Dem dem(radii, n, lo, hi, params, &start, 1.0);
+  return dem.relax(sphere_load, wall_load, spring_pairs, springs, k, walls, progress,
+                   progress_interval);
 }
 
 }  // namespace tetrapore

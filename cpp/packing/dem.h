@@ -52,6 +52,10 @@ struct DemParams {
   std::uint64_t seed = 0;
   int threads = 0;
   std::int64_t parallel_min = 20000;  ///< fewer candidate pairs than this: one thread
+  // dem_relax (a given packing under external loads).
+  double relax_friction = 0.5;    ///< interparticle friction of dem_relax
+  double stress_tol = 1e-2;       ///< servo walls: static when |net wall force| <= this * sigma A
+  double wall_step = 1e-4;        ///< servo walls: largest wall move per step / smallest radius
 };
 
 struct DemProgress {
@@ -88,6 +92,55 @@ struct DemResult {
   std::int64_t relax_iterations = 0;  ///< iterations of the geometric stage (dem_fast)
   double time_step = 0;         ///< dt (s)
 };
+
+/// Walls of dem_relax: fixed, or each servo-controlled to a confining stress.
+struct RelaxWalls {
+  bool servo = false;
+  double stress = 0;  ///< confining stress (Pa) on every servo wall: contacts plus wall_load
+};
+
+/// What dem_relax returns.
+struct RelaxResult {
+  std::vector<double> centres;   ///< (N,3) centres at the end (m)
+  double lo[3], hi[3];           ///< the box at the end (m)
+  int status = kDemReached;      ///< kDemReached (static), kDemInterrupted or kDemStepLimit
+  double unbalanced = 0;         ///< unbalanced force ratio at the end (loads included)
+  double max_overlap = 0;        ///< largest overlap (m)
+  double coordination = 0;       ///< mean sphere-sphere contacts a sphere
+  double porosity = 1;           ///< box porosity
+  double wall_force[6];          ///< contact force of the spheres on each wall, outward (N)
+  double wall_imbalance = 0;     ///< largest |net force| / (stress * area) of a servo wall, else 0
+  std::int64_t steps = 0;
+  double time_step = 0;          ///< dt (s)
+  /// Tangential springs of the contacts at the end: pairs (i < j, sorted) and
+  /// their springs (K,3) (m), to pass to the next dem_relax of the same spheres.
+  std::vector<std::int64_t> spring_pairs;
+  std::vector<double> springs;
+};
+
+/// Relaxes the packing `centres` (N,3) of radii `radii` (N) in the box lo..hi
+/// (m) under external forces, with the contact law of dem_refd (friction
+/// params.relax_friction, radii fixed), until static: unbalanced force ratio
+/// (the external forces counted in the resultants) below params.unbalanced_tol
+/// and, for servo walls, every wall's net force within params.stress_tol of
+/// the confining force. A packing static under the loads at the start is
+/// returned unchanged (no step is made).
+/// `sphere_load` (N,3) (N) acts on each sphere; `wall_load` (6) (N) is the
+/// outward normal load on the walls xmin, xmax, ymin, ymax, zmin, zmax
+/// besides the spheres' contacts (the fluids'). With servo walls the high
+/// walls (xmax, ymax, zmax) move until their contact force plus their load
+/// balance walls.stress times their area, the low ones stay; fixed walls
+/// take any load. `spring_pairs`
+/// (K,2) and `springs` (K,3) are the tangential springs to start from (K may
+/// be 0). `progress` as for dem_refd (growth reported as 1).
+/// @throws std::invalid_argument for bad input.
+RelaxResult dem_relax(const double* centres, const double* radii, std::int64_t n,
+                      const double lo[3], const double hi[3], const double* sphere_load,
+                      const double* wall_load, const std::int64_t* spring_pairs,
+                      const double* springs, std::int64_t k, const RelaxWalls& walls,
+                      const DemParams& params,
+                      const std::function<bool(const DemProgress&)>& progress,
+                      double progress_interval = 0.2);
 
 /// Runs REFD for spheres of radii s * `radii` (N) in the box lo..hi (m), s grown
 /// until the box porosity reaches params.target_porosity.
