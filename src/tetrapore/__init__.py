@@ -10,7 +10,8 @@ The pipeline, one subpackage a step:
 - `tetrapore.ensembles`: the whole pipeline over many packings (local or Dask);
 - `tetrapore.flow`: single-phase flow, throat conductances, permeability and
   the relative permeabilities of the two phases;
-- `tetrapore.mechanics`: capillary forces and stress on the grains, Bishop's chi, a_nw.
+- `tetrapore.mechanics`: capillary forces and stress on the grains, Bishop's chi, a_nw,
+  and the drainage coupled with the DEM.
 
 All quantities are SI: metres, pascals, N/m; angles in radians inside the
 code (the fronts that take angles say which unit they accept).
@@ -39,9 +40,11 @@ from tetrapore.flow import (
 from tetrapore.mechanics import (
     CapillaryForces,
     CapillaryPath,
+    CoupledDrainageResult,
     capillary_forces,
     capillary_loads,
     capillary_path,
+    coupled_drainage,
 )
 from tetrapore.network import PoreNetwork, entry_radius
 from tetrapore.packing import (
@@ -65,6 +68,7 @@ __all__ = [
     "CapillaryPath",
     "Case",
     "CaseError",
+    "CoupledDrainageResult",
     "CycleResult",
     "DrainageResult",
     "EnsembleResult",
@@ -84,6 +88,7 @@ __all__ = [
     "capillary_forces",
     "capillary_loads",
     "capillary_path",
+    "coupled_drainage",
     "culligan2004",
     "cycle",
     "drainage",

@@ -8,12 +8,14 @@ at its pore pressures loads the grains and the walls.
 - `capillary_loads`: the same from a network, a state and pore pressures
   (what a coupled DEM loop has at each step);
 - `capillary_path`: chi, stress and a_nw along a displacement path;
-- `pendular_rings`: toroidal liquid bridges between two spheres at a Pc.
+- `pendular_rings`: toroidal liquid bridges between two spheres at a Pc;
+- `coupled_drainage`: drainage of a packing that the DEM deforms under these loads.
 
 Forces in N, pressures and stresses in Pa (tension positive), lengths in m.
 """
 
 from tetrapore.mechanics._rings import pendular_rings
+from tetrapore.mechanics.coupled import CoupledDrainageResult, coupled_drainage
 from tetrapore.mechanics.forces import (
     INTERFACES,
     KINDS,
@@ -29,8 +31,10 @@ __all__ = [
     "WALL_ORDER",
     "CapillaryForces",
     "CapillaryPath",
+    "CoupledDrainageResult",
     "capillary_forces",
     "capillary_loads",
     "capillary_path",
+    "coupled_drainage",
     "pendular_rings",
 ]
