@@ -18,7 +18,7 @@ import sys
 from tetrapore import __version__
 
 #: Subcommand modules of tetrapore.cli, in the order --help lists them.
-COMMANDS = ("demo", "run", "rev", "pack", "network", "drain", "cycle", "flow")
+COMMANDS = ("demo", "run", "rev", "pack", "network", "drain", "cycle", "flow", "couple")
 
 # argparse takes only -1 and -1.5 for negative numbers, not -1e-3: this also
 # accepts the exponent form, so that "--window -1e-3 ..." reads as numbers.
@@ -110,6 +110,9 @@ _RANGES = {
     "points": ("--points", lambda v: v >= 2, "must be an integer >= 2"),
     "mu": ("--mu", lambda v: v > 0, "must be > 0 (Pa s)"),
     "delta_p": ("--delta-p", lambda v: v != 0, "must be nonzero (Pa)"),
+    "pc_steps": ("--pc-steps", lambda v: v >= 1, "must be an integer >= 1"),
+    "stiffness": ("--stiffness", lambda v: v > 0, "must be > 0 (Pa)"),
+    "confining_stress": ("--confining-stress", lambda v: v > 0, "must be > 0 (Pa)"),
 }
 
 

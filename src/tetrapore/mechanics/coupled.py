@@ -412,14 +412,18 @@ def coupled_drainage(
     }
     opts.update(sides=sides, window=None if window is None else list(window), axis=axis,
                 inlet=inlet)
-    relaxer = _Relaxer(packing.radii, opts)
+    # The loop runs on the spheres sorted by position, so that the DEM's sums
+    # (and with them its chaotic trajectories) do not depend on their numbering.
+    order = np.lexsort((packing.radii, *packing.centres.T))
+    radii = packing.radii[order]
+    relaxer = _Relaxer(radii, opts)
     timings = {"relax_s": 0.0, "network_s": 0.0, "drainage_s": 0.0, "loads_s": 0.0}
     t = time.perf_counter()
-    centres, box = relaxer.relax(packing.centres, packing.box, np.zeros((packing.n, 3)),
+    centres, box = relaxer.relax(packing.centres[order], packing.box, np.zeros((packing.n, 3)),
                                  np.zeros(6), 0.0)[:2]
     ref_centres, ref_box = centres, box
     timings["relax_s"] += time.perf_counter() - t
-    net = _network(centres, packing.radii, box, opts["theta"], timings)
+    net = _network(centres, radii, box, opts["theta"], timings)
     if isinstance(steps_given, int):  # the uncoupled drainage's own uniform steps
         pcs = np.array(drainage(net, **drain_kw, steps=steps_given).pc)
     else:
@@ -470,7 +474,7 @@ def coupled_drainage(
                 ),
             }
             if not _same_geometry((centres, box), (new_centres, new_box)):
-                new_net = _network(new_centres, packing.radii, new_box, opts["theta"], timings)
+                new_net = _network(new_centres, radii, new_box, opts["theta"], timings)
                 carried = _carry(net, new_net, result, state)
                 net, centres, box = new_net, new_centres, new_box
             else:
@@ -481,7 +485,8 @@ def coupled_drainage(
         interrupted = True
     finally:
         bar.close()
-    return _result(rows, ref_centres, ref_box, packing.radii, opts, interrupted, timings)
+    back = np.argsort(order)
+    return _result(rows, ref_centres, ref_box, radii, back, opts, interrupted, timings)
 
 
 def _check_pc_steps(pc_steps):
@@ -644,9 +649,12 @@ def _per_pore(clusters, source, found, new) -> TrappedClusters:
     )
 
 
-def _result(rows, ref_centres, ref_box, radii, opts, interrupted, timings):
-    def stack(key, shape):
-        return _frozen(np.array([r[key] for r in rows]).reshape((len(rows), *shape)))
+def _result(rows, ref_centres, ref_box, radii, back, opts, interrupted, timings):
+    """The result, spheres back in the caller's order (`back` the inverse of the sort)."""
+
+    def stack(key, shape, spheres=False):
+        a = np.array([r[key] for r in rows]).reshape((len(rows), *shape))
+        return _frozen(a[:, back] if spheres else a)
 
     n = len(radii)
     return CoupledDrainageResult(
@@ -657,12 +665,12 @@ def _result(rows, ref_centres, ref_box, radii, opts, interrupted, timings):
         stress=stack("stress", (3, 3)),
         wall_stress=stack("wall_stress", (6,)),
         wall_fluid_stress=stack("wall_fluid_stress", (6,)),
-        centres=stack("centres", (n, 3)),
+        centres=stack("centres", (n, 3), spheres=True),
         box=stack("box", (2, 3)),
-        reference_centres=_frozen(np.array(ref_centres)),
+        reference_centres=_frozen(np.array(ref_centres)[back]),
         reference_box=_frozen(np.array(ref_box)),
-        radii=_frozen(np.array(radii)),
-        sphere_force=stack("sphere_force", (n, 3)),
+        radii=_frozen(np.array(radii)[back]),
+        sphere_force=stack("sphere_force", (n, 3), spheres=True),
         states=tuple(r["state"] for r in rows),
         porosity=stack("porosity", ()),
         unbalanced=stack("unbalanced", ()),
@@ -695,8 +703,8 @@ class _Bar:
             return
         text = f"Pc={row['pc']:.5g} Pa Sw={row['sw']:.4f} DEM steps={row['dem_steps']}"
         if self.bar is not None:
-            self.bar.update(1)
             self.bar.set_postfix_str(text, refresh=False)
+            self.bar.update(1)
         elif time.monotonic() - self.last >= 1.0 or self.done == self.total:
             self.last = time.monotonic()
             print(f"coupled step {self.done}/{self.total} {text}", file=sys.stderr)
