@@ -140,6 +140,19 @@ def _dem_args(**options):
     return (np.full(8, 1e-4), np.zeros(3), np.full(3, 1e-3), options, None)
 
 
+def _relax(n, **change):
+    """dem_relax's arguments for the fcc spheres of `net`, one of them changed."""
+    k = len(n["r"])
+    args = {
+        "centres": n["c"], "radii": n["r"], "box": n["box"], "sphere_load": np.zeros((k, 3)),
+        "wall_load": np.zeros(6), "spring_pairs": np.zeros((0, 2), np.int64),
+        "springs": np.zeros((0, 3)), "servo": False, "stress": 0.0,
+        "options": {"threads": 1}, "progress": None,
+    }
+    args.update(change)
+    return tuple(args.values())
+
+
 # name -> list of (id, callable building the call's arguments from `net`, match)
 CASES = {
     "regular_triangulation": [
@@ -343,6 +356,47 @@ CASES = {
         ),
         ("fast-steps-zero", lambda n: _dem_args(fast_steps=0), r"options\['fast_steps'\]"),
         ("progress-not-callable", lambda n: (*_dem_args()[:4], 3), "progress must be"),
+    ],
+    "dem_relax": [
+        ("radii-too-few", lambda n: _relax(n, radii=n["r"][:3]), "radii has 3 entries"),
+        ("centre-outside", lambda n: _relax(n, centres=n["c"] + 1.0), "outside the box"),
+        ("box-flat", lambda n: _relax(n, box=np.zeros((2, 3))), "min < max"),
+        ("load-rows", lambda n: _relax(n, sphere_load=np.zeros((2, 3))), "one load"),
+        (
+            "load-nan",
+            lambda n: _relax(n, sphere_load=_with(np.zeros((len(n["r"]), 3)), (0, 1), np.nan)),
+            r"sphere_load\[0, 1\]",
+        ),
+        ("wall-load-shape", lambda n: _relax(n, wall_load=np.zeros((6, 3))), r"\(6,\)"),
+        ("wall-load-inf", lambda n: _relax(n, wall_load=_with(np.zeros(6), 2, np.inf)), "wall"),
+        (
+            "springs-rows",
+            lambda n: _relax(n, spring_pairs=np.array([[0, 1]], np.int64)),
+            "one spring",
+        ),
+        (
+            "spring-pair-order",
+            lambda n: _relax(
+                n, spring_pairs=np.array([[1, 0]], np.int64), springs=np.zeros((1, 3))
+            ),
+            "i < j < N",
+        ),
+        (
+            "spring-pairs-unsorted",
+            lambda n: _relax(
+                n, spring_pairs=np.array([[0, 2], [0, 1]], np.int64), springs=np.zeros((2, 3))
+            ),
+            "sorted",
+        ),
+        ("spring-pair-id", lambda n: _relax(
+            n, spring_pairs=np.array([[0, 99]], np.int64), springs=np.zeros((1, 3))), "range"),
+        ("servo-no-stress", lambda n: _relax(n, servo=True, stress=0.0), "confining stress"),
+        ("unknown-option", lambda n: _relax(n, options={"frict": 0.1}), "unknown option"),
+        ("friction-negative", lambda n: _relax(n, options={"relax_friction": -1.0}),
+         r"options\['relax_friction'\]"),
+        ("stress-tol-zero", lambda n: _relax(n, options={"stress_tol": 0.0}),
+         r"options\['stress_tol'\]"),
+        ("progress-not-callable", lambda n: _relax(n, progress=3), "progress must be"),
     ],
     "drainage": [
         ("throat-pores-int32", lambda n: _graph(tp=_graph()[0].astype(np.int32)), "int64"),
@@ -592,6 +646,8 @@ def test_the_cases_are_valid_without_their_fault(net):
     assert out["steps"] == 0
     out = _core.dem_fast(*_dem_args(max_steps=0, relax_max_iterations=0, threads=1))
     assert out["steps"] == 0 and out["relax_iterations"] == 0
+    out = _core.dem_relax(*_relax(net))
+    assert out["status"] == 0 and out["centres"].shape == net["c"].shape
     out = _core.drainage(*_graph())
     assert out["breakthrough_pc"] == 3.0
     _core.pore_filling(c, r, box, net["cells"], 0.3, True, 1)

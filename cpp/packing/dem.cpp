@@ -190,7 +190,9 @@ void Dem::step(bool grow, bool integrate) {
         const double sc = std::sqrt(old2 / new2);
         for (int a = 0; a < 3; ++a) us[a] *= sc;
       }
-      for (int a = 0; a < 3; ++a) us[a] += (vr[a] - vn * nrm[a]) * dt;
+      // A pure evaluation (no integration) lets no time pass: no slip.
+      const double dt_slip = integrate ? dt : 0.0;
+      for (int a = 0; a < 3; ++a) us[a] += (vr[a] - vn * nrm[a]) * dt_slip;
       double ft2 = 0;
       for (int a = 0; a < 3; ++a) ft2 += us[a] * us[a];
       ft2 *= kt * kt;
@@ -338,7 +340,9 @@ void Dem::measure() {
           wall_imbalance_, std::fabs(wall_force_[w] + wall_ext_[w] - confining) / confining);
     }
   const double mean_res = sum_res / static_cast<double>(n_);
-  unbalanced_ = mean_contact > 0 ? mean_res / mean_contact : 0.0;
+  // Loads on spheres without contacts are unbalanced, however small.
+  unbalanced_ = mean_contact > 0 ? mean_res / mean_contact
+                                 : (mean_res > 0 ? std::numeric_limits<double>::infinity() : 0.0);
   // Box porosity as Packing.porosity computes it: spheres minus wall caps minus lenses.
   double solid = 0;
   for (std::int64_t i = 0; i < n_; ++i) {
@@ -504,8 +508,14 @@ RelaxResult Dem::relax(const double* sphere_load, const double* wall_load,
     if (steps_ % kCheck) continue;
     measure();
     if (is_static()) {
-      res.status = kDemReached;
-      break;
+      // The measured forces were those before the last move: judge again
+      // with the forces at the positions returned.
+      step(false, false);
+      measure();
+      if (is_static()) {
+        res.status = kDemReached;
+        break;
+      }
     }
     if (progress) {
       auto now = std::chrono::steady_clock::now();
