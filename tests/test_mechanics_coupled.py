@@ -238,6 +238,7 @@ def test_command_line_writes_what_the_api_computes(packing, servo, tmp_path, cap
         ({"stiffness": 0.0}, "stiffness"),
         ({"friction": -0.1}, "friction"),
         ({"confining_stress": 0.0}, "confining_stress"),
+        ({"confining_stress": 100.0, "stiffness": 1e25}, "round-off of wall positions"),
         ({"unbalanced_tol": 1.5}, "unbalanced_tol must be in"),
         ({"max_dem_steps": 0}, "max_dem_steps"),
         ({"theta": 2.0}, "radians"),

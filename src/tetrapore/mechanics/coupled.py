@@ -25,6 +25,7 @@ Units: m, Pa, N, N/m. See docs/model.md, "Drainage coupled with the DEM".
 
 from __future__ import annotations
 
+import math
 import numbers
 import sys
 import time
@@ -524,8 +525,12 @@ def _settings(packing, stiffness, friction, confining_stress, sigma, theta, unba
     ):
         raise ValueError(f"max_dem_steps must be a positive integer, got {max_dem_steps!r}")
     servo = confining_stress is not None
+    stiffness = positive_number(stiffness, "stiffness (Pa)")
+    if servo:
+        _check_servo_resolution(packing, stiffness,
+                                positive_number(confining_stress, "confining_stress (Pa)"))
     return {
-        "stiffness": positive_number(stiffness, "stiffness (Pa)"),
+        "stiffness": stiffness,
         "friction": positive_number(friction, "friction", allow_zero=True),
         "walls": "servo" if servo else "fixed",
         "confining_stress": (
@@ -537,6 +542,22 @@ def _settings(packing, stiffness, friction, confining_stress, sigma, theta, unba
         "max_dem_steps": int(max_dem_steps),
         "threads": check_threads(threads),
     }
+
+
+def _check_servo_resolution(packing, stiffness, stress) -> None:
+    """Servo walls balance the stress by the overlaps of their contacts, about
+    pi sigma r / (2 E) for a wall tiled by grains of radius r: overlaps within
+    1e-12 of the box are lost in the round-off of the wall positions."""
+    r = float(np.mean(packing.radii))
+    overlap = math.pi * stress * r / (2.0 * stiffness)
+    size = float(np.max(packing.box[1] - packing.box[0]))
+    if overlap < 1e-12 * size:
+        raise ValueError(
+            f"servo walls at {stress:g} Pa on grains of stiffness {stiffness:g} Pa would hold "
+            f"the walls by overlaps of about {overlap:.1e} m, lost in the round-off of wall "
+            f"positions in a {size:.3g} m box: lower the stiffness, raise the confining "
+            "stress, or fix the walls (confining_stress=None)"
+        )
 
 
 class _Relaxer:
