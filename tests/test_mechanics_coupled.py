@@ -281,3 +281,35 @@ def test_dem_relax_keeps_a_static_packing_and_its_springs(packing):
                            np.zeros((packing.n, 3)), np.zeros(6), zero_pairs, zero_springs,
                            False, 0.0, opts, None)
     assert cold["steps"] > 0
+
+
+def test_dem_relax_is_the_same_on_any_thread_count(packing, servo):
+    k = int(np.argmax(servo.dem_steps))
+    centres, box = servo.drained_geometry(k)
+    outs = [
+        _core.dem_relax(centres, servo.radii, np.ascontiguousarray(box),
+                        np.ascontiguousarray(servo.sphere_force[k]), np.zeros(6),
+                        np.zeros((0, 2), np.int64), np.zeros((0, 3)), True, 300.0 + servo.pc[k],
+                        {"young": SOFT, "threads": threads, "parallel_min": 0}, None)
+        for threads in (1, 2)
+    ]
+    assert outs[0]["steps"] > 0
+    for key in ("centres", "box", "springs", "wall_force"):
+        np.testing.assert_array_equal(outs[0][key], outs[1][key])
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "match"),
+    [
+        ("--stiffness", "0", "--stiffness must be > 0"),
+        ("--confining-stress", "-5", "--confining-stress must be > 0"),
+        ("--pc-steps", "0", "--pc-steps must be an integer >= 1"),
+        ("--friction", "-1", "--friction must be >= 0"),
+    ],
+)
+def test_command_line_errors_are_one_line(packing, tmp_path, capsys, option, value, match):
+    path = packing.save(tmp_path / "p.txt")
+    rc = main(["couple", str(path), "-o", str(tmp_path / "out"), option, value])
+    err = capsys.readouterr().err
+    assert rc == 1 and match in err and err.count("\n") == 1
+    assert not (tmp_path / "out").exists()

@@ -587,10 +587,8 @@ class _Relaxer:
             np.ascontiguousarray(wall_load, dtype=np.float64), self.pairs, self.springs,
             self.servo, self.stress + pn, self.options, None,
         )
-        status = int(out["status"])
-        if status == 3:
-            raise KeyboardInterrupt
-        if status != 0:
+        # Ctrl-C comes back as KeyboardInterrupt from the kernel itself.
+        if int(out["status"]) != 0:
             raise RuntimeError(
                 f"the DEM relaxation was not static after {self.max_steps} steps (unbalanced "
                 f"force ratio {out['unbalanced']:.2e}); raise max_dem_steps"
