@@ -52,6 +52,28 @@ def test_grains_too_stiff_to_move_give_the_uncoupled_drainage_exactly(packing):
     assert r.sw[-1] < 0.3  # the steps do drain the packing
 
 
+def test_event_mode_of_stiff_grains_is_the_uncoupled_continuous_drainage(packing):
+    r = tp.coupled_drainage(packing, "events", stiffness=1e25, threads=1, progress=False)
+    order = np.lexsort((packing.radii, *packing.centres.T))
+    reference = tp.Packing(r.reference_centres[order], r.radii[order], r.reference_box)
+    uncoupled = tp.drainage(tp.PoreNetwork.from_packing(reference))
+    jumps = np.unique(uncoupled.invasion_pc[np.isfinite(uncoupled.invasion_pc)])
+    np.testing.assert_array_equal(r.pc, np.r_[0.0, jumps])  # Pc = 0, then every Haines jump
+    for pc, state in zip(r.pc, r.states, strict=True):
+        np.testing.assert_array_equal(state, uncoupled.state_at(pc))
+    assert np.all(r.dem_steps == 0)
+
+
+def test_event_mode_of_soft_grains_has_jumps_the_deformation_triggers():
+    small = tp.generate_packing("culligan2004", 0.45, n=120, seed=4, progress=False)
+    r = tp.coupled_drainage(small, "events", stiffness=SOFT, confining_stress=300.0,
+                            threads=1, progress=False)
+    step = np.diff(r.pc)
+    assert np.all(step >= 0) and np.any(step == 0)  # invasions at an unchanged Pc
+    # Every step drains something: Sw never rises at a constant Pc.
+    assert np.all(np.diff(r.sw)[step == 0] < 0)
+
+
 def _unbalanced(centres, radii, box, load, young):
     """The DEM's unbalanced force ratio from the normal contact forces alone
     (frictionless), computed independently of the kernel."""
@@ -234,7 +256,7 @@ def test_command_line_writes_what_the_api_computes(packing, servo, tmp_path, cap
         ({"pc_steps": [0.0, 200.0, 100.0]}, "strictly increasing"),
         ({"pc_steps": [-5.0, 10.0]}, ">= 0 Pa"),
         ({"pc_steps": []}, "empty"),
-        ({"pc_steps": "many"}, "number of steps or capillary pressures"),
+        ({"pc_steps": "many"}, "number of steps, capillary pressures"),
         ({"stiffness": 0.0}, "stiffness"),
         ({"friction": -0.1}, "friction"),
         ({"confining_stress": 0.0}, "confining_stress"),

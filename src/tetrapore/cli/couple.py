@@ -22,13 +22,15 @@ def add_parser(subparsers) -> None:
         ),
     )
     add_displacement_options(p)
-    p.add_argument(
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument(
         "--pc-steps",
         type=integer,
         default=100,
         metavar="K",
         help="K uniform Pc steps up to the last invasion of the uncoupled drainage (default 100)",
     )
+    mode.add_argument("--events", action="store_true", help="one Haines jump a step")
     p.add_argument(
         "--stiffness",
         type=number,
@@ -65,7 +67,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     result = coupled_drainage(
         packing,
-        args.pc_steps,
+        "events" if args.events else args.pc_steps,
         stiffness=args.stiffness,
         friction=args.friction,
         confining_stress=args.confining_stress,

@@ -25,6 +25,7 @@ Units: m, Pa, N, N/m. See docs/model.md, "Drainage coupled with the DEM".
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
 import sys
@@ -340,11 +341,14 @@ def coupled_drainage(
     ----------
     packing : Packing
         The spheres and box (m); relaxed once without loads first (the reference).
-    pc_steps : int or (K,) array_like of float
+    pc_steps : int, (K,) array_like of float, or "events"
         The capillary pressures (Pa, >= 0, strictly increasing; Pc = 0 is
         not added), or a number K of uniform steps: K + 1 pressures from 0
         to the last invasion of the uncoupled drainage of the reference
-        packing (as ``drainage(steps=K)``).
+        packing (as ``drainage(steps=K)``), or ``"events"``: from Pc = 0,
+        one Haines jump a step (the next threshold on the current front;
+        an invasion that the moved grains bring below the current Pc is a
+        step at that same Pc) until nothing drains any more.
     stiffness : float
         Contact modulus E of the DEM (Pa): normal stiffness 2 E ri rj / (ri + rj)
         (N/m), 2 E r against a wall; default the generator's 1e8.
@@ -425,25 +429,29 @@ def coupled_drainage(
     ref_centres, ref_box = centres, box
     timings["relax_s"] += time.perf_counter() - t
     net = _network(centres, radii, box, opts["theta"], timings)
-    if isinstance(steps_given, int):  # the uncoupled drainage's own uniform steps
+    events = isinstance(steps_given, str)
+    if events:
+        pcs = None
+    elif isinstance(steps_given, int):  # the uncoupled drainage's own uniform steps
         pcs = np.array(drainage(net, **drain_kw, steps=steps_given).pc)
     else:
         pcs = steps_given
 
-    rows, carried = [], None
-    bar = _Bar(progress, len(pcs))
+    rows, carried, pc = [], None, 0.0
+    bar = _Bar(progress, None if events else len(pcs))
     interrupted = False
     try:
-        for k, pc in enumerate(pcs):
-            pc_start = float(pcs[k - 1]) if k else 0.0
+        for k in itertools.count():
             t = time.perf_counter()
-            result = drainage(net, **drain_kw, pressures=[float(pc)], initial=carried,
-                              pc_start=pc_start)
-            state = result.state_at(float(pc))
+            step = _drain_step(drainage, net, drain_kw, carried, pc, k, pcs)
             timings["drainage_s"] += time.perf_counter() - t
+            if step is None:
+                break
+            result, pc = step
+            state = result.state_at(pc)
             t = time.perf_counter()
             loads = capillary_loads(
-                net, state, _pore_pressures(result, float(pc), state), pn=float(pc), pw=0.0,
+                net, state, _pore_pressures(result, pc, state), pn=pc, pw=0.0,
                 sigma=opts["sigma"], theta=opts["theta"], counted=result.counted,
                 threads=opts["threads"],
             )
@@ -451,12 +459,12 @@ def coupled_drainage(
             wall_load = _OUTWARD * loads.wall_force[np.arange(6), np.arange(6) // 2]
             t = time.perf_counter()
             new_centres, new_box, out = relaxer.relax(
-                centres, box, loads.sphere_force, wall_load, float(pc)
+                centres, box, loads.sphere_force, wall_load, pc
             )
             timings["relax_s"] += time.perf_counter() - t
             area = _wall_areas(new_box)
             row = {
-                "pc": float(pc),
+                "pc": pc,
                 "sw": loads.sw,
                 "chi": loads.chi,
                 "effective_pressure": loads.effective_pressure,
@@ -490,15 +498,35 @@ def coupled_drainage(
     return _result(rows, ref_centres, ref_box, radii, back, opts, interrupted, timings)
 
 
+def _drain_step(drainage, net, drain_kw, carried, pc_prev, k, pcs):
+    """Step k's drainage from the carried state at `pc_prev` (Pa) and its Pc: the
+    next of `pcs`, or with `pcs` None the next Haines jump (its Pc may equal
+    pc_prev: an invasion the moved grains caused). None when there is no more."""
+    if k == 0:
+        pc = 0.0 if pcs is None else float(pcs[0])
+        return drainage(net, **drain_kw, pressures=[pc]), pc
+    if pcs is not None:
+        if k == len(pcs):
+            return None
+        pc = float(pcs[k])
+        return drainage(net, **drain_kw, pressures=[pc], initial=carried, pc_start=pc_prev), pc
+    result = drainage(net, **drain_kw, initial=carried, pc_start=pc_prev)
+    new = np.isfinite(result.invasion_pc) & ~np.isin(result.initial_state, NON_WETTING_PHASES)
+    return (result, float(result.invasion_pc[new].min())) if new.any() else None
+
+
 def _check_pc_steps(pc_steps):
-    """An int K >= 1, or the pressures (Pa) as a float array."""
+    """An int K >= 1, "events", or the pressures (Pa) as a float array."""
+    if isinstance(pc_steps, str) and pc_steps == "events":
+        return pc_steps
     if isinstance(pc_steps, numbers.Integral) and not isinstance(pc_steps, bool):
         if pc_steps < 1:
             raise ValueError(f"pc_steps must be a number of steps >= 1, got {pc_steps!r}")
         return int(pc_steps)
     if isinstance(pc_steps, (bool, str)) or pc_steps is None:
         raise ValueError(
-            f"pc_steps must be a number of steps or capillary pressures in Pa, got {pc_steps!r}"
+            "pc_steps must be a number of steps, capillary pressures in Pa or \"events\", got "
+            f"{pc_steps!r}"
         )
     p = as_float_array(pc_steps, "pc_steps (Pa)", ndim=1)
     if p.size == 0:
@@ -726,7 +754,8 @@ class _Bar:
             self.bar.update(1)
         elif time.monotonic() - self.last >= 1.0 or self.done == self.total:
             self.last = time.monotonic()
-            print(f"coupled step {self.done}/{self.total} {text}", file=sys.stderr)
+            of = f"/{self.total}" if self.total else ""
+            print(f"coupled step {self.done}{of} {text}", file=sys.stderr)
 
     def close(self):
         if self.bar is not None:
