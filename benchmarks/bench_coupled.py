@@ -6,7 +6,8 @@ box, box porosity 0.41), drained with the case's fluids, sides and window in
 `tetrapore.coupled_drainage`, each configuration in its own process: fixed
 walls at the generator's stiffness (the column of the experiment), servo
 walls at 1 kPa net stress, soft grains (E = 1e6 Pa) with fixed walls, and
-grains too stiff to move (E = 1e25 Pa: the uncoupled drainage). Writes
+grains too stiff to move (E = 1e25 Pa: the uncoupled drainage), and the
+event mode (one Haines jump a step) with fixed and servo walls. Writes
 benchmarks/results/coupled.md.
 
     .venv/bin/python benchmarks/bench_coupled.py [--steps 100] [--threads 2]
@@ -29,6 +30,8 @@ CONFIGS = {
     "servo 1 kPa, E 1e8": {"stiffness": 1e8, "confining_stress": 1e3},
     "fixed, E 1e6": {"stiffness": 1e6},
     "stiff, E 1e25": {"stiffness": 1e25},
+    "events: fixed, E 1e8": {"stiffness": 1e8, "pc_steps": "events"},
+    "events: servo 1 kPa, E 1e8": {"stiffness": 1e8, "confining_stress": 1e3, "pc_steps": "events"},
 }
 
 
@@ -42,17 +45,18 @@ def one(name: str, steps: int, threads: int) -> dict:
     case = Case.from_toml(Path(tp.__file__).parent / "cases" / "culligan2004.toml")
     packing, _ = make_packing(case, 0)
     d = case.drainage
+    options = dict(CONFIGS[name])
     t = time.perf_counter()
     r = tp.coupled_drainage(
         packing,
-        steps,
+        options.pop("pc_steps", steps),
         sigma=d.sigma,
         theta=math.radians(d.theta_deg),
         sides=d.sides,
         window=case.window(packing.box),
         threads=threads,
         progress=False,
-        **CONFIGS[name],
+        **options,
     )
     total = time.perf_counter() - t
     strain = r.volumetric_strain
@@ -130,12 +134,13 @@ def write_report(rows, args) -> None:
     worst = max(r["seconds"] for r in rows)
     lines += [
         "",
-        f"Target of the issue: under 2 minutes for the paper's case with 100 Pc steps; the "
-        f"slowest configuration here took {worst:.1f} s.",
+        "Target of the issue: the coupled loop of the paper's case (every Haines jump, or 100 "
+        f"Pc steps) in under 2 minutes; the slowest configuration here took {worst:.1f} s.",
         "",
         "Notes.",
-        "- steps counts the equilibria (Pc = 0 and the 100 steps). strain: the box's with servo "
-        "walls, the fitted grain strain with fixed walls (docs/model.md).",
+        "- steps counts the equilibria (Pc = 0 and the Pc steps, or the jumps in event mode). "
+        "strain: the box's with servo walls, the fitted grain strain with fixed walls "
+        "(docs/model.md).",
         "- The loads (`capillary_loads`: pressure kernel, menisci, the rings' edge sort of each "
         "new network) cost about 0.1 s a step and dominate; a relaxation that moves the grains "
         "costs a few hundred to a few thousand DEM steps (about 0.2 ms a step here), more with "
@@ -143,7 +148,8 @@ def write_report(rows, args) -> None:
         "- At E = 1e8 Pa the generator's pre-stress (about 15 kPa on the walls) dwarfs the "
         "capillary stresses (about 1 kPa): strains of a few 1e-5. Grains too stiff to move "
         "never step: the run is the uncoupled drainage plus the loads.",
-        "- No event-by-event mode (one Haines jump a step) is implemented.",
+        "- events: one Haines jump a step (`pc_steps=\"events\"`), as many steps as the "
+        "drainage has jumps, some at an unchanged Pc when the moved grains open a throat.",
         "",
     ]
     out = Path(__file__).parent / "results" / "coupled.md"

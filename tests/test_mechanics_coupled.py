@@ -40,11 +40,9 @@ def test_grains_too_stiff_to_move_give_the_uncoupled_drainage_exactly(packing):
     assert np.all(r.dem_steps == 0)  # static under every load: no DEM step at all
     for k in range(len(r)):
         assert np.array_equal(r.centres[k], r.reference_centres)
-    # The loop runs on the spheres sorted by position (z, y, x, then radius):
-    # the uncoupled drainage on that numbering is the same computation.
-    order = np.lexsort((packing.radii, *packing.centres.T))
-    reference = tp.Packing(r.reference_centres[order], r.radii[order], r.reference_box)
-    uncoupled = tp.drainage(tp.PoreNetwork.from_packing(reference), steps=12)
+    # The network of the reference, spheres numbered as the loop ran them.
+    np.testing.assert_array_equal(r.sphere_order, np.lexsort((packing.radii, *packing.centres.T)))
+    uncoupled = tp.drainage(r.network_at(0), steps=12)
     np.testing.assert_array_equal(r.pc, uncoupled.pc)
     np.testing.assert_allclose(r.sw, uncoupled.sw, rtol=0, atol=1e-13)
     for pc, state in zip(r.pc, r.states, strict=True):
@@ -54,9 +52,7 @@ def test_grains_too_stiff_to_move_give_the_uncoupled_drainage_exactly(packing):
 
 def test_event_mode_of_stiff_grains_is_the_uncoupled_continuous_drainage(packing):
     r = tp.coupled_drainage(packing, "events", stiffness=1e25, threads=1, progress=False)
-    order = np.lexsort((packing.radii, *packing.centres.T))
-    reference = tp.Packing(r.reference_centres[order], r.radii[order], r.reference_box)
-    uncoupled = tp.drainage(tp.PoreNetwork.from_packing(reference))
+    uncoupled = tp.drainage(r.network_at(0))
     jumps = np.unique(uncoupled.invasion_pc[np.isfinite(uncoupled.invasion_pc)])
     np.testing.assert_array_equal(r.pc, np.r_[0.0, jumps])  # Pc = 0, then every Haines jump
     for pc, state in zip(r.pc, r.states, strict=True):
@@ -218,17 +214,19 @@ def test_outputs_csv_and_vtk_series(servo, tmp_path):
     assert text.count("<DataSet") == len(servo)
     k = 5
     spheres = meshio.read(tmp_path / "vtk" / f"step_{k:04d}_spheres.vtu")
-    np.testing.assert_allclose(spheres.points, servo.drained_geometry(k)[0])
-    np.testing.assert_allclose(spheres.point_data["capillary_force"], servo.sphere_force[k])
+    ids = spheres.point_data["sphere_id"].astype(int)  # the caller's index of each sphere
+    np.testing.assert_array_equal(np.sort(ids), np.arange(len(servo.radii)))
+    np.testing.assert_allclose(spheres.points, servo.drained_geometry(k)[0][ids])
+    np.testing.assert_allclose(spheres.point_data["capillary_force"], servo.sphere_force[k][ids])
     np.testing.assert_allclose(
-        spheres.point_data["displacement"], servo.centres[k] - servo.drained_geometry(k)[0]
+        spheres.point_data["displacement"], (servo.centres[k] - servo.drained_geometry(k)[0])[ids]
     )
     pores = meshio.read(tmp_path / "vtk" / f"step_{k:04d}_pores.vtu")
     phase = np.concatenate(pores.cell_data["phase"])
-    assert len(phase) == len(servo.states[k])
-    assert np.bincount(phase, minlength=7).tolist() == np.bincount(
-        servo.states[k], minlength=7
-    ).tolist()
+    pore_id = np.concatenate(pores.cell_data["pore_id"])
+    np.testing.assert_array_equal(np.sort(pore_id), np.arange(len(servo.states[k])))
+    np.testing.assert_array_equal(phase, servo.states[k][pore_id])
+    assert servo.network_at(k).n_pores == len(servo.states[k])
     assert "servo walls" in servo.summary()
 
 

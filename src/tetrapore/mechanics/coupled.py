@@ -89,7 +89,11 @@ class CoupledDrainageResult:
         The capillary load on each sphere at each step (N).
     states : tuple of (M_k,) int8 ndarray
         The drained phase state of each step (`tetrapore.Phase` codes), on
-        the network of the geometry it drained in.
+        the network of the geometry it drained in, its spheres numbered in
+        `sphere_order` (`network_at`).
+    sphere_order : (N,) int64 ndarray
+        The order the loop ran the spheres in (sorted by z, y, x, radius):
+        its sphere i is the caller's sphere ``sphere_order[i]``.
     porosity, unbalanced : (K,) ndarray
         Box porosity and unbalanced force ratio after each relaxation.
     dem_steps : (K,) int64 ndarray
@@ -122,6 +126,7 @@ class CoupledDrainageResult:
     unbalanced: np.ndarray
     dem_steps: np.ndarray
     trapped_volume: np.ndarray
+    sphere_order: np.ndarray
     settings: dict
     interrupted: bool = False
     timings: dict = field(default_factory=dict)
@@ -175,6 +180,18 @@ class CoupledDrainageResult:
         if k == 0:
             return self.reference_centres, self.reference_box
         return self.centres[k - 1], self.box[k - 1]
+
+    def network_at(self, k: int):
+        """The pore network step `k` drained in (`PoreNetwork`), spheres in
+        `sphere_order`: the pores of ``states[k]``."""
+        from tetrapore.network import PoreNetwork
+        from tetrapore.packing import Packing
+
+        centres, box = self.drained_geometry(k)
+        o = self.sphere_order
+        return PoreNetwork.from_packing(
+            Packing(centres[o], self.radii[o], box), theta=self.settings["theta"], progress=False
+        )
 
     def _index(self, k) -> int:
         n = len(self)
@@ -262,36 +279,35 @@ class CoupledDrainageResult:
 
         ``DIR/step_KKKK_spheres.vtu``, ``_pores.vtu`` and ``.vtm`` per step
         (`tetrapore.results.vtk.write_vtk`), in the geometry the step drained
-        in: the pores with their ``phase``, the spheres with
+        in (`network_at`, spheres in `sphere_order`): the pores with their
+        ``phase``, the spheres with ``sphere_id`` (the caller's index),
         ``capillary_force`` (N), ``force_magnitude`` (N), ``displacement``
         (the move of the step's relaxation, m) and ``total_displacement``
         (from the reference to the drained geometry, m); and
         ``DIR/coupled.pvd`` with Pc (Pa) as the time of each step.
         """
-        from tetrapore.network import PoreNetwork
-        from tetrapore.packing import Packing
         from tetrapore.results.vtk import write_vtk
 
         directory = Path(directory)
         directory.mkdir(parents=True, exist_ok=True)
         entries, net, geometry = [], None, None
+        o = self.sphere_order
         for k in range(len(self)):
             centres, box = self.drained_geometry(k)
             if net is None or not _same_geometry(geometry, (centres, box)):
-                net = PoreNetwork.from_packing(
-                    Packing(centres, self.radii, box), theta=self.settings["theta"]
-                )
+                net = self.network_at(k)
                 geometry = (centres, box)
-            force = self.sphere_force[k]
+            force = self.sphere_force[k][o]
             paths = write_vtk(
                 directory / f"step_{k:04d}",
                 net,
                 {"phase": self.states[k]},
                 sphere_data={
+                    "sphere_id": o.astype(np.float64),
                     "capillary_force": force,
                     "force_magnitude": np.linalg.norm(force, axis=1),
-                    "displacement": self.centres[k] - centres,
-                    "total_displacement": centres - self.reference_centres,
+                    "displacement": (self.centres[k] - centres)[o],
+                    "total_displacement": (centres - self.reference_centres)[o],
                 },
                 binary=binary,
             )
@@ -382,8 +398,8 @@ def coupled_drainage(
     Returns
     -------
     CoupledDrainageResult
-        Ctrl-C stops the loop after the step in progress is dropped: the
-        result then holds the finished steps (``interrupted`` True).
+        Ctrl-C drops the step in progress and ends the loop: the result
+        then holds the finished steps (``interrupted`` True).
 
     Raises
     ------
@@ -723,6 +739,7 @@ def _result(rows, ref_centres, ref_box, radii, back, opts, interrupted, timings)
         unbalanced=stack("unbalanced", ()),
         dem_steps=_frozen(np.array([r["dem_steps"] for r in rows], dtype=np.int64)),
         trapped_volume=stack("trapped_volume", ()),
+        sphere_order=_frozen(np.argsort(back)),
         settings=opts,
         interrupted=interrupted,
         timings=dict(timings),
