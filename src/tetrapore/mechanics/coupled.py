@@ -465,43 +465,12 @@ def coupled_drainage(
                 break
             result, pc = step
             state = result.state_at(pc)
-            t = time.perf_counter()
-            loads = capillary_loads(
-                net, state, _pore_pressures(result, pc, state), pn=pc, pw=0.0,
-                sigma=opts["sigma"], theta=opts["theta"], counted=result.counted,
-                threads=opts["threads"],
-            )
-            timings["loads_s"] += time.perf_counter() - t
-            wall_load = _OUTWARD * loads.wall_force[np.arange(6), np.arange(6) // 2]
-            t = time.perf_counter()
-            new_centres, new_box, out = relaxer.relax(
-                centres, box, loads.sphere_force, wall_load, pc
-            )
-            timings["relax_s"] += time.perf_counter() - t
-            area = _wall_areas(new_box)
-            row = {
-                "pc": pc,
-                "sw": loads.sw,
-                "chi": loads.chi,
-                "effective_pressure": loads.effective_pressure,
-                "stress": np.array(loads.stress),
-                "wall_stress": np.asarray(out["wall_force"]) / area,
-                "wall_fluid_stress": wall_load / _wall_areas(box),
-                "centres": new_centres,
-                "box": new_box,
-                "sphere_force": np.array(loads.sphere_force),
-                "state": _frozen(np.asarray(state, dtype=np.int8)),
-                "porosity": float(out["porosity"]),
-                "unbalanced": float(out["unbalanced"]),
-                "dem_steps": int(out["steps"]),
-                "trapped_volume": float(
-                    net.pore_void_volume[state == Phase.TRAPPED_WETTING].sum()
-                ),
-            }
-            if not _same_geometry((centres, box), (new_centres, new_box)):
-                new_net = _network(new_centres, radii, new_box, opts["theta"], timings)
+            row = _load_and_relax(net, result, state, pc, centres, box, relaxer, opts, timings)
+            if not _same_geometry((centres, box), (row["centres"], row["box"])):
+                centres, box = row["centres"], row["box"]
+                new_net = _network(centres, radii, box, opts["theta"], timings)
                 carried = _carry(net, new_net, result, state)
-                net, centres, box = new_net, new_centres, new_box
+                net = new_net
             else:
                 carried = _carry(net, net, result, state)
             rows.append(row)
@@ -512,6 +481,38 @@ def coupled_drainage(
         bar.close()
     back = np.argsort(order)
     return _result(rows, ref_centres, ref_box, radii, back, opts, interrupted, timings)
+
+
+def _load_and_relax(net, result, state, pc, centres, box, relaxer, opts, timings) -> dict:
+    """The loads of the drained `state` at `pc` (Pa) and the relaxation under them:
+    the step's record (the relaxed geometry under ``centres`` and ``box``)."""
+    t = time.perf_counter()
+    loads = capillary_loads(
+        net, state, _pore_pressures(result, pc, state), pn=pc, pw=0.0, sigma=opts["sigma"],
+        theta=opts["theta"], counted=result.counted, threads=opts["threads"],
+    )
+    timings["loads_s"] += time.perf_counter() - t
+    wall_load = _OUTWARD * loads.wall_force[np.arange(6), np.arange(6) // 2]
+    t = time.perf_counter()
+    new_centres, new_box, out = relaxer.relax(centres, box, loads.sphere_force, wall_load, pc)
+    timings["relax_s"] += time.perf_counter() - t
+    return {
+        "pc": pc,
+        "sw": loads.sw,
+        "chi": loads.chi,
+        "effective_pressure": loads.effective_pressure,
+        "stress": np.array(loads.stress),
+        "wall_stress": np.asarray(out["wall_force"]) / _wall_areas(new_box),
+        "wall_fluid_stress": wall_load / _wall_areas(box),
+        "centres": new_centres,
+        "box": new_box,
+        "sphere_force": np.array(loads.sphere_force),
+        "state": _frozen(np.asarray(state, dtype=np.int8)),
+        "porosity": float(out["porosity"]),
+        "unbalanced": float(out["unbalanced"]),
+        "dem_steps": int(out["steps"]),
+        "trapped_volume": float(net.pore_void_volume[state == Phase.TRAPPED_WETTING].sum()),
+    }
 
 
 def _drain_step(drainage, net, drain_kw, carried, pc_prev, k, pcs):
