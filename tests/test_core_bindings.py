@@ -254,6 +254,15 @@ CASES = {
         ),
         ("cells-list", lambda n: (n["cells"].tolist(), n["nbrs"]), "got list"),
     ],
+    "triangulation_edges": [
+        ("cells-3-columns", lambda n: (n["cells"][:, :3], len(n["r"])), r"shape \(M, 4\)"),
+        ("cells-int32", lambda n: (n["cells"].astype(np.int32), len(n["r"])), "int64"),
+        ("sphere-id-too-big", lambda n: (n["cells"], 2), "out of range"),
+        ("wall-code-bad", lambda n: (_with(n["cells"], (1, 2), -7), len(n["r"])), "out of range"),
+        ("n-negative", lambda n: (n["cells"], -1), "number of spheres"),
+        ("repeated-vertex", lambda n: (_with(n["cells"], (0, 1), n["cells"][0, 0]), len(n["r"])),
+         "repeats vertex"),
+    ],
     "throat_geometry": [
         (
             "facets-4-columns",

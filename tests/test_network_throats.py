@@ -105,3 +105,28 @@ def test_chunked_geometry_is_identical_and_shows_progress(monkeypatch, capsys):
         np.testing.assert_array_equal(getattr(whole, name), getattr(chunked, name))
     err = capsys.readouterr().err
     assert "triangulating 300 spheres" in err and "throats" in err
+
+
+def test_triangulation_edges_are_the_sphere_pairs_of_the_cells():
+    # Against a literal listing: every pair of sphere vertices of every cell,
+    # each pair once with the set of its cells.
+    from tetrapore import _core
+
+    packing = tp.generate_packing("culligan2004", 0.45, n=200, seed=3, progress=False)
+    net = tp.PoreNetwork.from_packing(packing)
+    cells = net.pore_vertices
+    pairs, pore, start = _core.triangulation_edges(cells, packing.n)
+    expect = {}
+    for c, row in enumerate(cells.tolist()):
+        for i in range(4):
+            for j in range(i + 1, 4):
+                a, b = row[i], row[j]
+                if a >= 0 and b >= 0:
+                    expect.setdefault((min(a, b), max(a, b)), []).append(c)
+    assert [tuple(p) for p in pairs.tolist()] == sorted(expect)
+    assert start[0] == 0 and start[-1] == len(pore) and np.all(np.diff(start) > 0)
+    for k, key in enumerate(map(tuple, pairs.tolist())):
+        assert pore[start[k] : start[k + 1]].tolist() == expect[key]
+    # Walls only, or no cells: no edges.
+    e = _core.triangulation_edges(np.array([[-1, -2, -3, 0]], dtype=np.int64), 1)
+    assert e[0].shape == (0, 2) and e[2].tolist() == [0]

@@ -1,5 +1,8 @@
 #include "network/network_topology.h"
 
+#include <algorithm>
+#include <utility>
+
 #include "common/box.h"
 
 namespace tetrapore {
@@ -21,6 +24,43 @@ NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
       for (int j = 0; j < 4; ++j)
         if (j != k) out.throat_vertices.push_back(cells[c][j]);
     }
+  }
+  return out;
+}
+
+TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
+                                       std::int64_t n) {
+  static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  // Incidences (higher sphere, pore) bucketed by the lower sphere.
+  std::vector<std::int64_t> offset(static_cast<std::size_t>(n) + 1, 0);
+  auto each = [&](auto&& f) {
+    for (std::int64_t c = 0; c < m; ++c)
+      for (const auto& pr : kPairs) {
+        const std::int64_t a = cells[c][pr[0]], b = cells[c][pr[1]];
+        if (a >= 0 && b >= 0) f(std::min(a, b), std::max(a, b), c);
+      }
+  };
+  each([&](std::int64_t a, std::int64_t, std::int64_t) { ++offset[a + 1]; });
+  for (std::int64_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+  std::vector<std::pair<std::int64_t, std::int64_t>> inc(static_cast<std::size_t>(offset[n]));
+  std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
+  each([&](std::int64_t a, std::int64_t b, std::int64_t c) { inc[fill[a]++] = {b, c}; });
+
+  TriangulationEdges out;
+  out.pore.reserve(inc.size());
+  out.start.push_back(0);
+  for (std::int64_t a = 0; a < n; ++a) {
+    const auto first = inc.begin() + offset[a], last = inc.begin() + offset[a + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      if (it == first || it->first != (it - 1)->first) {
+        if (it != first) out.start.push_back(static_cast<std::int64_t>(out.pore.size()));
+        out.pairs.push_back(a);
+        out.pairs.push_back(it->first);
+      }
+      out.pore.push_back(it->second);
+    }
+    if (first != last) out.start.push_back(static_cast<std::int64_t>(out.pore.size()));
   }
   return out;
 }

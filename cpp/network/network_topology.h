@@ -18,4 +18,19 @@ struct NetworkTopology {
 NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
                                  const std::array<std::int64_t, 4>* neighbours, std::int64_t m);
 
+/// The sphere-sphere edges of the triangulation and the pores around each.
+struct TriangulationEdges {
+  std::vector<std::int64_t> pairs;  ///< (E, 2) row-major, first < second, ascending
+  std::vector<std::int64_t> pore;   ///< the pores of edge k: pore[start[k] .. start[k + 1])
+  std::vector<std::int64_t> start;  ///< (E + 1)
+};
+
+/// Edges between two spheres of the cells (wall vertices have none), each
+/// with its pores in ascending order. Bucketed by the lower sphere (counting
+/// sort), then each bucket (its edges' incidences, a few dozen) sorted:
+/// O(M) time and memory for bounded vertex degrees.
+/// @param n  number of spheres (ids below it)
+TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
+                                       std::int64_t n);
+
 }  // namespace tetrapore

@@ -8,11 +8,8 @@ import numpy as np
 
 from tetrapore import _core
 
-_PAIRS = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
-_FIRST, _SECOND = [i for i, _ in _PAIRS], [j for _, j in _PAIRS]
-
-# Edge incidences of each network, found once (a sort of 6 M keys): a path or
-# an ensemble asks for the rings of many states of one network.
+# Edge incidences of each network, found once: a path or an ensemble asks for
+# the rings of many states of one network.
 _EDGES = weakref.WeakKeyDictionary()
 
 
@@ -20,19 +17,9 @@ def _edges(network):
     """(pairs (E, 2), pore (I,), start (E + 1,)): the triangulation's sphere-sphere edges,
     ascending, and their pores grouped by edge (edge k's pores are pore[start[k]:start[k+1]])."""
     cached = _EDGES.get(network)
-    if cached is not None:
-        return cached
-    cells, n = network.pore_vertices, network.packing.n
-    a, b = cells[:, _FIRST].ravel(), cells[:, _SECOND].ravel()  # pore-major, 6 a pore
-    real = np.flatnonzero((a >= 0) & (b >= 0))
-    key = np.minimum(a[real], b[real]) * n + np.maximum(a[real], b[real])
-    # Any sort will do: an edge's pores are a set (sums and minima over them).
-    order = np.argsort(key)
-    key, pore = key[order], real[order] // len(_PAIRS)
-    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    pairs = np.stack([key[first] // n, key[first] % n], axis=1)
-    cached = (pairs, pore, np.r_[first, len(key)])
-    _EDGES[network] = cached
+    if cached is None:
+        cached = _core.triangulation_edges(network.pore_vertices, network.packing.n)
+        _EDGES[network] = cached
     return cached
 
 
