@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/fast_atan2.h"
 #include "common/parallel_for.h"
 #include "common/sphere_grid.h"
 #include "network/ball_polyhedron.h"
@@ -65,7 +66,7 @@ void add_sector(double rho, const Vec3& normal, const Vec3& a, const Vec3& b, do
   const double sine = dot(normal, cross(ua, ub)), cosine = dot(ua, ub);
   // Directions all but equal (a sector along an edge through the disc's
   // centre): the angle is its sine to 1e-42, no atan2.
-  const double phi = cosine > 0.0 && std::fabs(sine) < 1e-14 ? sine : std::atan2(sine, cosine);
+  const double phi = cosine > 0.0 && std::fabs(sine) < 1e-14 ? sine : fast_atan2(sine, cosine);
   area += 0.5 * rho * rho * phi;
   // Integral of rho^3 / 3 (cos, sin) over the angle: rho^3 / 3 n x (ua - ub).
   moment = axpy(rho * rho * rho / 3.0, cross(normal, sub(ua, ub)), moment);

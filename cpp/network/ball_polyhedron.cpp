@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/fast_atan2.h"
+
 namespace tetrapore {
 namespace {
 
@@ -18,11 +20,11 @@ double right_wedge(double h, double d, double t, double radius) {
   if (d <= 0.0 || t <= 0.0) return 0.0;
   const double r3 = radius * radius * radius;
   const double s0sq = radius * radius - h * h;
-  const double phi_end = std::atan2(t, d);
+  const double phi_end = fast_atan2(t, d);
   // asin(h sin(phi) / sqrt(h^2 + d^2)) at the base point (d, y) in closed form,
   // atan2(h y, d sqrt(h^2 + d^2 + y^2)): no asin of an argument near 1, whose
   // slope is infinite there (a sphere tangent to a face lost 1e-8 of its volume).
-  auto elevation = [&](double y) { return std::atan2(h * y, d * std::sqrt(h * h + d * d + y * y)); };
+  auto elevation = [&](double y) { return fast_atan2(h * y, d * std::sqrt(h * h + d * d + y * y)); };
   // K: the part of the angular range where the base lies beyond the ball.
   auto beyond = [&](double phi_a, double y_a) {
     const double s0sq_pos = std::max(s0sq, 0.0);
@@ -33,7 +35,7 @@ double right_wedge(double h, double d, double t, double radius) {
   if (s0sq > d * d) {
     const double w = std::sqrt(s0sq - d * d);  // half-chord of the section circle at x = d
     if (t <= w) return h * d * t / 6.0;        // the whole pyramid is inside the ball
-    return h * d * w / 6.0 + beyond(std::atan2(w, d), w);
+    return h * d * w / 6.0 + beyond(fast_atan2(w, d), w);
   }
   return beyond(0.0, 0.0);
 }
@@ -249,7 +251,7 @@ Polyhedron clip(const Polyhedron& poly, const Vec3& normal, double offset) {
     double ang[Polyhedron::kMaxVertices];
     for (int k = 0; k < n_cap; ++k) {
       const Vec3 r = sub(out.vertex[cap[k]], mid);
-      ang[k] = std::atan2(dot(r, ortho), dot(r, ref));
+      ang[k] = fast_atan2(dot(r, ortho), dot(r, ref));
     }
     for (int i = 1; i < n_cap; ++i)  // insertion sort: a handful of points
       for (int j = i; j > 0 && ang[j - 1] > ang[j]; --j) {
@@ -270,7 +272,7 @@ double solid_angle(const Vec3& u, const Vec3& v, const Vec3& w) {
   const double lu = norm(u), lv = norm(v), lw = norm(w);
   const double num = std::fabs(dot(u, cross(v, w)));
   const double den = lu * lv * lw + dot(u, v) * lw + dot(u, w) * lv + dot(v, w) * lu;
-  return 2.0 * std::atan2(num, den);  // in [0, 2 pi] for a convex cone
+  return 2.0 * fast_atan2(num, den);  // in [0, 2 pi] for a convex cone
 }
 
 }  // namespace tetrapore
