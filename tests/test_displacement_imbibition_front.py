@@ -350,6 +350,9 @@ def test_sphere_wall_rings_meeting_in_a_corner():
     kappa = _one_pore([R, R, 5 * R], [R], cell, theta)
     r = _radius_at(lambda r: _wall_ring_by_meridian_radius(R, R, theta, r)[0], kappa, R)
     assert _wall_ring_by_meridian_radius(R, R, theta, r)[1] == pytest.approx(math.pi / 4, rel=1e-9)
+    # Touching to round-off (a hair off one wall, a hair into the other): the same.
+    near = _one_pore([R * (1 + 1e-15), R * (1 - 1e-13), 5 * R], [R], cell, 0.0)
+    assert near * R == pytest.approx(expect, rel=1e-6)
     # The same corner in metres and in micrometres: the curvature scales.
     assert _one_pore([1.0, 1.0, 5.0], [1.0], cell, theta, side=10.0) == pytest.approx(
         kappa * R, rel=1e-12
@@ -407,7 +410,10 @@ def test_two_wall_rings_meet_on_the_wall(theta_deg):
     c = np.array([[3e-3, 4e-3, R[0]], [3e-3 + dx, 4e-3, R[1]]])
     kappa = _one_pore(c, R, [0, 1, -5, -2], theta)
     assert kappa == pytest.approx(_wall_meeting(R, dx, theta), rel=1e-9)
-    # Lifted off the wall, the spheres have no rings at all: the pore falls back.
+    # Off the wall by round-off, the same; lifted off it, the spheres have no
+    # rings at all: the pore falls back.
+    hair = _one_pore(c * np.array([1, 1, 1 + 1e-15]), R, [0, 1, -5, -2], theta)
+    assert hair == pytest.approx(kappa, rel=1e-6)
     lifted = c + np.array([0, 0, 0.01e-3])
     assert math.isnan(_one_pore(lifted, R, [0, 1, -5, -2], theta))
 

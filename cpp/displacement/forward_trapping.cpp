@@ -219,7 +219,8 @@ class LinkQuery {
     }
     for (std::size_t k = 0; k < order.size(); ++k)
       g_.for_each_throat(order[k], [&](I r, I q) {
-        if (st_[q].hops != kFar || !st_[q].defending || st_[q].taken_in >= 0 || g_.is_cut(r)) return;
+        const Pore& sq = st_[q];
+        if (sq.hops != kFar || !sq.defending || sq.taken_in >= 0 || g_.is_cut(r)) return;
         st_[q].hops = st_[order[k]].hops + 1;
         order.push_back(q);
       });
@@ -234,7 +235,9 @@ class LinkQuery {
   bool vouched(I q) const { return st_[q].reservoir || st_[q].vouchers > 0; }
   // The order pores vouch in: by hops, then by id (a strict order, so that
   // every chain of vouchers ends on the reservoir).
-  bool before(I a, I b) const { return st_[a].hops < st_[b].hops || (st_[a].hops == st_[b].hops && a < b); }
+  bool before(I a, I b) const {
+    return st_[a].hops < st_[b].hops || (st_[a].hops == st_[b].hops && a < b);
+  }
 
   void stop_vouching(I q) {
     if (!vouched(q) || st_[q].hops == kFar) return;
@@ -256,7 +259,9 @@ class LinkQuery {
     if (steps_ > snapshot_cost_) snapshot();
     const I e = st_[p].taken_in;
     // Present before event e: defending, not invaded by an earlier event.
-    auto present = [&](I q) { return st_[q].defending && (st_[q].taken_in < 0 || st_[q].taken_in >= e); };
+    auto present = [&](I q) {
+      return st_[q].defending && (st_[q].taken_in < 0 || st_[q].taken_in >= e);
+    };
     met_.assign(1, p);
     st_[p].seen = p;
     heap_.assign(1, {st_[p].hops, p});
@@ -294,7 +299,8 @@ class LinkQuery {
     for (std::size_t k = 0; k < queue_.size(); ++k) {
       const I u = queue_[k];
       g_.for_each_throat(u, [&](I r, I n) {
-        if (g_.is_cut(r) || st_[n].popped != p || n == p || st_[n].taken_in >= 0 || vouched(n)) return;
+        if (g_.is_cut(r) || st_[n].popped != p || n == p || st_[n].taken_in >= 0 || vouched(n))
+          return;
         st_[n].hops = st_[u].hops + 1;
         std::uint8_t count = 0;
         g_.for_each_throat(n, [&](I r2, I m) {

@@ -236,7 +236,14 @@ double face_ring_meeting(const Vec3* c, const double* R, int a, int b, int cc, d
 struct WallRing {
   double Ri, h, ct, st, lo, hi;
   WallRing(double Ri_, double h_, double ct_, double st_)
-      : Ri(Ri_), h(h_), ct(ct_), st(st_), lo(std::acos(std::min(1.0, h_ / Ri_))), hi(kHalfPi) {
+      : Ri(Ri_),
+        h(h_),
+        ct(ct_),
+        st(st_),
+        // Just past the start: a sphere a round-off away from the wall has
+        // no ring at exactly 0 (its neck is not positive there).
+        lo(std::acos(std::min(1.0, h_ / Ri_)) + 1e-15 * kHalfPi),
+        hi(kHalfPi) {
     const double f_hi = curvature(hi);
     if (f_hi > 0) return;
     double a = lo, b = hi;
@@ -278,8 +285,9 @@ double wall_meeting_curvature(double Ri, double hi, double Rk, double hk, double
   // Ring k's angles at the ends of the bracket on ring i bracket its angle
   // anywhere inside (both rings grow as the curvature falls): they narrow
   // with it, so that each inner search starts close.
-  double lo = a.lo + 1e-12 * (a.hi - a.lo), up = a.hi;
-  double k_lo = b.angle_at(a.curvature(lo), b.lo, b.hi), k_up = b.angle_at(a.curvature(up), b.lo, b.hi);
+  double lo = a.lo, up = a.hi;
+  double k_lo = b.angle_at(a.curvature(lo), b.lo, b.hi);
+  double k_up = b.angle_at(a.curvature(up), b.lo, b.hi);
   double g_lo = L - a.reach(lo) - b.reach(k_lo), g_up = L - a.reach(up) - b.reach(k_up);
   if (!(g_up < 0) || !(g_lo > 0)) return kNaN;
   double k_mid = 0;
