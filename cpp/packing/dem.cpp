@@ -629,10 +629,6 @@ DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], cons
   return res;
 }
 
-}  // namespace tetrapore
-
-namespace tetrapore {
-
 RelaxResult dem_relax(const double* centres, const double* radii, std::int64_t n,
                       const double lo[3], const double hi[3], const double* sphere_load,
                       const double* wall_load, const std::int64_t* spring_pairs,
