@@ -41,6 +41,12 @@ add_library(tetrapore_core STATIC
   cpp/displacement/imbibition.cpp
   cpp/flow/dual_centres.cpp
   cpp/flow/throat_shares.cpp
+  cpp/flow/csr_matrix.cpp
+  cpp/flow/aggregation.cpp
+  cpp/flow/block_gauss_seidel.cpp
+  cpp/flow/dense_cholesky.cpp
+  cpp/flow/laplacian_check.cpp
+  cpp/flow/amg_solver.cpp
   cpp/mechanics/pressure_loads.cpp
   cpp/mechanics/menisci.cpp
   cpp/mechanics/pendular_rings.cpp
@@ -60,6 +66,7 @@ nanobind_add_module(_core NOMINSIZE
   bindings/export_drainage.cpp
   bindings/export_imbibition_thresholds.cpp
   bindings/export_flow.cpp
+  bindings/export_amg_solver.cpp
   bindings/export_mechanics.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

@@ -1,0 +1,36 @@
+// Pairwise aggregation of the unknowns of a symmetric M-matrix, and the
+// Galerkin coarse matrix of plain (unsmoothed) aggregation.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "flow/csr_matrix.h"
+
+namespace tetrapore {
+
+/// The aggregate of every row of `a` (0 to count - 1), or -1 for a row left
+/// out of the coarse level (see `pair_aggregates`).
+struct Aggregates {
+  std::vector<std::int32_t> of;
+  std::int64_t count = 0;
+};
+
+/// One pass of pairwise aggregation, rows in index order: an unaggregated row
+/// joins the unaggregated neighbour it is most strongly coupled to (the
+/// largest -a_ij, ties to the lowest j) when that coupling is at least
+/// `strength` times the row's strongest; else it stays alone. With
+/// `drop_dominant`, a row whose diagonal is at least 5 times the sum of its
+/// off-diagonal magnitudes (held by fixed pressures, which the smoother
+/// resolves alone) is left out. Off-diagonal entries must be <= 0.
+Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant);
+
+/// The aggregates of `first` grouped again by `second` (the aggregates of
+/// the coarse matrix of `first`).
+Aggregates compose(const Aggregates& first, const Aggregates& second);
+
+/// P^T A P for the 0/1 prolongation P of `agg`: the sum of the entries of A
+/// between every two aggregates (rows left out drop). Each coarse row is
+/// summed in the same order for any thread count.
+CsrMatrix galerkin(const CsrMatrix& a, const Aggregates& agg, int threads);
+
+}  // namespace tetrapore

@@ -1,0 +1,71 @@
+// Conjugate gradients preconditioned by aggregation multigrid, for the
+// pressure systems of flow through conductances (symmetric M-matrices).
+//
+// The hierarchy: double pairwise aggregation (two passes of
+// `pair_aggregates`, aggregates of up to four unknowns) with plain 0/1
+// prolongation and Galerkin coarse matrices, down to at most kCoarsest
+// unknowns, factored densely. The cycle: one forward block Gauss-Seidel
+// sweep, the coarse correction, one backward sweep; on every coarse level
+// the correction is a K-cycle (Notay and Vassilevski 2008, Numer. Linear
+// Algebra Appl. 15:123): up to two steps of flexible CG preconditioned by the
+// next cycle, which plain aggregation needs to converge independently of the
+// number of levels. Outside, flexible CG (the cycle is not a fixed linear
+// operator). Every kernel splits its work in fixed blocks and adds in a
+// fixed order: the same numbers for any thread count.
+#pragma once
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+#include "flow/aggregation.h"
+#include "flow/csr_matrix.h"
+#include "flow/dense_cholesky.h"
+
+namespace tetrapore {
+
+/// Largest coarsest level (unknowns), solved by its dense Cholesky factor.
+constexpr std::int64_t kCoarsest = 400;
+
+struct AmgSolveInfo {
+  int iterations = 0;
+  double residual = 0.0;  ///< ||b - A x|| / ||b|| of the CG recurrence (0 when b = 0)
+};
+
+class AmgSolver {
+ public:
+  /// Checks `a` (see `check_laplacian`, with `dirichlet` the conductance of
+  /// every row to fixed pressures) and builds the hierarchy.
+  /// @param[in] strength  coupling, relative to a row's strongest, below which
+  ///   two unknowns are not paired (0.25)
+  /// @param[in] threads   worker threads (0: all cores); results do not depend on it
+  AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads);
+
+  /// x = A^-1 b to ||b - A x|| <= rtol ||b|| from x = 0, at most
+  /// `max_iterations` CG steps (the info says how far it got).
+  AmgSolveInfo solve(const double* b, double* x, double rtol, int max_iterations);
+
+  /// Unknowns and nonzeros of each level, finest first.
+  std::vector<std::int64_t> level_sizes() const;
+  std::vector<std::int64_t> level_nonzeros() const;
+
+ private:
+  struct Level {
+    CsrMatrix a;
+    std::vector<double> inv_diag;
+    Aggregates to_coarse;  ///< empty on the coarsest level
+    // Work vectors: rhs and sol exchange with the finer level, c v t d w are
+    // the K-cycle's, r and scratch the cycle's.
+    std::vector<double> rhs, sol, c, v, t, d, w, r, scratch;
+  };
+
+  void cycle(std::size_t l, const double* b, double* x);
+  void k_cycle(std::size_t l, const double* b, double* x);
+
+  std::vector<Level> levels_;
+  DenseCholesky coarsest_;
+  std::vector<double> r_, z_, p_, q_;
+  int threads_;
+  std::mutex busy_;
+};
+
+}  // namespace tetrapore
