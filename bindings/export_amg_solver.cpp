@@ -55,7 +55,7 @@ void init(Solver* self, nb::handle indptr, nb::handle indices, nb::handle data,
           nb::handle dirichlet, double strength, int threads) {
   const Doubles fixed(kName, "dirichlet", dirichlet, {-1}, "(n,)");
   require_finite(fixed);
-  if (!(strength > 0.0 && strength <= 100.0))
+  if (!(strength > 0.0 && strength <= 1.0))
     fail(kName, "strength = " + num(strength) + ": a fraction of the strongest coupling, in "
                                                 "(0, 1]");
   require_threads(kName, threads);
@@ -100,7 +100,7 @@ void export_amg_solver(nb::module_& m) {
                      "The hierarchy is built once; solve(b, rtol, max_iterations) -> (x, "
                      "iterations, residual of the CG recurrence relative to ||b||).")
       .def("__init__", &init, nb::arg("indptr"), nb::arg("indices"), nb::arg("data"),
-           nb::arg("dirichlet"), nb::arg("strength") = 0.25, nb::arg("threads") = 0)
+           nb::arg("dirichlet"), nb::arg("strength") = 0.1, nb::arg("threads") = 0)
       .def("solve", &solve, nb::arg("b"), nb::arg("rtol"), nb::arg("max_iterations") = 1000)
       .def_prop_ro("level_sizes", [](const Solver& s) { return s.core->level_sizes(); })
       .def_prop_ro("level_nonzeros", [](const Solver& s) { return s.core->level_nonzeros(); });

@@ -6,65 +6,93 @@
 
 namespace tetrapore {
 
-Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant) {
-  const std::int64_t n = a.n;
-  Aggregates out;
-  out.of.assign(static_cast<std::size_t>(n), -2);  // -2: not yet aggregated
-  std::vector<double> diag(static_cast<std::size_t>(n), 0.0), surplus(diag);
-  for (std::int64_t i = 0; i < n; ++i) {
-    double off = 0.0;
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
-      (a.col[k] == i ? diag[i] : off) += std::abs(a.val[k]);
-    surplus[i] = std::max(0.0, diag[i] - off);
-    if (drop_dominant && diag[i] >= 5.0 * off) out.of[i] = -1;
-  }
-  const bool quality = strength > 1.0;  // EXPERIMENT
-  auto badness = [&](std::int64_t i, std::int64_t j, double w) {
-    if (!quality) return -w;
-    const double held = surplus[i] + surplus[j];
-    const double series = held > 0.0 ? surplus[i] * surplus[j] / held : 0.0;
-    return diag[i] * diag[j] / (diag[i] + diag[j]) / (w + series);
-  };
-  std::int32_t next = 0;
-  std::vector<std::int8_t> size;  // members of each aggregate
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (out.of[i] != -2) continue;
-    double strongest = 0.0;
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
-      if (a.col[k] != i) strongest = std::max(strongest, -a.val[k]);
-    const double threshold = quality ? 0.0 : strength * strongest;
-    const double worst = quality ? strength : 0.0;
-    std::int64_t best = -1, joined = -1;
-    double best_value = 0.0, joined_value = 0.0;
+namespace {
+
+/// A candidate pair: its coupling relative to the two diagonals, and its rows.
+struct Candidate {
+  double key;
+  std::int64_t i, j;
+};
+
+/// The other row of each row's pair (-1: none): the candidates by decreasing
+/// key (ties by rows), each taken when both rows are still free.
+std::vector<std::int64_t> heavy_pairs(const CsrMatrix& a, const std::vector<double>& diag,
+                                      const std::vector<double>& strongest,
+                                      const std::vector<char>& left_out, double strength) {
+  std::vector<Candidate> edges;
+  for (std::int64_t i = 0; i < a.n; ++i) {
+    if (left_out[i]) continue;
     for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
       const std::int64_t j = a.col[k];
       const double w = -a.val[k];
-      if (j == i || out.of[j] == -1 || !(w > 0.0) || w < threshold) continue;
-      const double v = badness(i, j, w);
-      if (quality && v > worst) continue;
-      if (out.of[j] >= 0) {
-        if (joined < 0 || v < joined_value || (v == joined_value && j < joined)) {
-          joined = j;
-          joined_value = v;
-        }
-      } else if (best < 0 || v < best_value || (v == best_value && j < best)) {
-        best = j;
-        best_value = v;
+      if (j <= i || left_out[j] || !(w > 0.0)) continue;
+      if (w < strength * strongest[i] && w < strength * strongest[j]) continue;
+      edges.push_back({w / std::sqrt(diag[i] * diag[j]), i, j});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const Candidate& x, const Candidate& y) {
+    return x.key != y.key ? x.key > y.key : (x.i != y.i ? x.i < y.i : x.j < y.j);
+  });
+  std::vector<std::int64_t> partner(static_cast<std::size_t>(a.n), -1);
+  for (const Candidate& e : edges)
+    if (partner[e.i] < 0 && partner[e.j] < 0) {
+      partner[e.i] = e.j;
+      partner[e.j] = e.i;
+    }
+  return partner;
+}
+
+}  // namespace
+
+Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant) {
+  const std::int64_t n = a.n;
+  std::vector<double> diag(static_cast<std::size_t>(n), 0.0), strongest(diag);
+  std::vector<char> left_out(static_cast<std::size_t>(n), 0);
+  for (std::int64_t i = 0; i < n; ++i) {
+    double off = 0.0;
+    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+      if (a.col[k] == i) {
+        diag[i] += a.val[k];
+      } else {
+        off -= a.val[k];
+        strongest[i] = std::max(strongest[i], -a.val[k]);
       }
     }
-    if (best >= 0) {
-      out.of[i] = out.of[best] = next;
+    if (drop_dominant && diag[i] >= 5.0 * off) left_out[i] = 1;
+  }
+  const std::vector<std::int64_t> partner = heavy_pairs(a, diag, strongest, left_out, strength);
+  // Number the pairs by their first row (which keeps the rows' locality), and
+  // the rows left alone as they come.
+  Aggregates out;
+  out.of.assign(static_cast<std::size_t>(n), -1);
+  std::vector<std::int8_t> size;  // rows of each aggregate
+  std::int32_t next = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (left_out[i] || out.of[i] >= 0) continue;
+    if (partner[i] >= 0) {
+      out.of[i] = out.of[partner[i]] = next++;
       size.push_back(2);
-      ++next;
-    } else if (joined >= 0 && size[out.of[joined]] < 3) {
-      // No free neighbour left: join the strongest neighbour's pair rather
-      // than stay alone, which would stall the coarsening.
+      continue;
+    }
+    // Alone: join the most strongly coupled pair next to it (up to three rows)
+    // rather than stay a coarse unknown of its own, which stalls the coarsening.
+    std::int64_t joined = -1;
+    double joined_w = 0.0;
+    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+      const std::int64_t j = a.col[k];
+      const double w = -a.val[k];
+      if (j == i || partner[j] < 0 || !(w > 0.0) || w < strength * strongest[i]) continue;
+      if (joined < 0 || w > joined_w || (w == joined_w && j < joined)) {
+        joined = j;
+        joined_w = w;
+      }
+    }
+    if (joined >= 0 && out.of[joined] >= 0 && size[out.of[joined]] < 3) {
       out.of[i] = out.of[joined];
       ++size[out.of[i]];
     } else {
-      out.of[i] = next;
+      out.of[i] = next++;
       size.push_back(1);
-      ++next;
     }
   }
   out.count = next;

@@ -15,13 +15,16 @@ struct Aggregates {
   std::int64_t count = 0;
 };
 
-/// One pass of pairwise aggregation, rows in index order: an unaggregated row
-/// joins the unaggregated neighbour it is most strongly coupled to (the
-/// largest -a_ij, ties to the lowest j) when that coupling is at least
-/// `strength` times the row's strongest; else it stays alone. With
-/// `drop_dominant`, a row whose diagonal is at least 5 times the sum of its
-/// off-diagonal magnitudes (held by fixed pressures, which the smoother
-/// resolves alone) is left out. Off-diagonal entries must be <= 0.
+/// One pass of pairwise aggregation. Candidate pairs are the couplings
+/// -a_ij > 0 at least `strength` times the strongest of row i or of row j;
+/// they are matched greedily by decreasing -a_ij / sqrt(a_ii a_jj) (heavy
+/// couplings first, so that the pores a huge conductance joins end up
+/// together whatever their numbers), ties by row. A row left unmatched joins
+/// the pair it is most strongly coupled to (if that pair has room for a
+/// third row), else stays alone. With `drop_dominant`, a row whose diagonal is
+/// at least 5 times the sum of its off-diagonal magnitudes (held by fixed
+/// pressures, which the smoother resolves alone) is left out of the coarse
+/// level. Off-diagonal entries must be <= 0.
 Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant);
 
 /// The aggregates of `first` grouped again by `second` (the aggregates of

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
-#include <cstdio>
 
 #include "flow/block_gauss_seidel.h"
 #include "flow/laplacian_check.h"
@@ -13,6 +12,10 @@ namespace {
 
 /// Stop coarsening when a level keeps more than this fraction of the unknowns.
 constexpr double kStalled = 0.85;
+/// Symmetric pairs of Gauss-Seidel sweeps before and after the coarse
+/// correction: two halved the iterations of the dual-length systems at 5.7e5
+/// unknowns (239 to 106) for less time (benchmarks/results/flow.md).
+constexpr int kSweeps = 2;
 /// A K-cycle takes its second step unless the first reduced the residual to this.
 constexpr double kSecondStep = 0.25;
 
@@ -37,12 +40,6 @@ AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int 
     const CsrMatrix middle = galerkin(fine.a, first, threads);
     const Aggregates second = pair_aggregates(middle, strength, false);
     Aggregates agg = compose(first, second);
-    {  // DEBUG
-      std::int64_t dropped = 0, iso = 0;
-      for (auto g : first.of) dropped += g < 0;
-      for (std::int64_t i = 0; i < fine.a.n; ++i) iso += fine.a.ptr[i + 1] - fine.a.ptr[i] == 1;
-      fprintf(stderr, "n %ld first %ld dropped %ld isolated %ld second %ld\n", (long)fine.a.n, (long)first.count, (long)dropped, (long)iso, (long)second.count);
-    }
     if (agg.count == 0 || agg.count > kStalled * fine.a.n) break;
     CsrMatrix coarse = galerkin(middle, second, threads);
     fine.to_coarse = std::move(agg);
@@ -76,6 +73,10 @@ void AmgSolver::cycle(std::size_t l, const double* b, double* x) {
     return;
   }
   forward_sweep_from_zero(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
+  for (int k = 1; k < kSweeps; ++k) {
+    backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
+    forward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
+  }
   residual(lv.a, x, b, lv.r.data(), threads_);
   Level& next = levels_[l + 1];
   std::fill(next.rhs.begin(), next.rhs.end(), 0.0);
@@ -92,6 +93,10 @@ void AmgSolver::cycle(std::size_t l, const double* b, double* x) {
       if (agg[i] >= 0) x[i] += xc[agg[i]];
   });
   backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
+  for (int k = 1; k < kSweeps; ++k) {
+    forward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
+    backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
+  }
 }
 
 void AmgSolver::k_cycle(std::size_t l, const double* b, double* x) {

@@ -4,8 +4,9 @@
 // The hierarchy: double pairwise aggregation (two passes of
 // `pair_aggregates`, aggregates of up to four unknowns) with plain 0/1
 // prolongation and Galerkin coarse matrices, down to at most kCoarsest
-// unknowns, factored densely. The cycle: one forward block Gauss-Seidel
-// sweep, the coarse correction, one backward sweep; on every coarse level
+// unknowns, factored densely. The cycle: block Gauss-Seidel sweeps forward,
+// backward, forward; the coarse correction; backward, forward, backward (a
+// symmetric operator); on every coarse level
 // the correction is a K-cycle (Notay and Vassilevski 2008, Numer. Linear
 // Algebra Appl. 15:123): up to two steps of flexible CG preconditioned by the
 // next cycle, which plain aggregation needs to converge independently of the
@@ -36,7 +37,7 @@ class AmgSolver {
   /// Checks `a` (see `check_laplacian`, with `dirichlet` the conductance of
   /// every row to fixed pressures) and builds the hierarchy.
   /// @param[in] strength  coupling, relative to a row's strongest, below which
-  ///   two unknowns are not paired (0.25)
+  ///   two unknowns are not paired (0.1)
   /// @param[in] threads   worker threads (0: all cores); results do not depend on it
   AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads);
 

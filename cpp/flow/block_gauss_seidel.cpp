@@ -29,8 +29,11 @@ bool same_colour_elsewhere(std::int64_t j, std::int64_t begin, std::int64_t end,
   return (j < begin || j >= end) && (j / kBlockRows) % 2 == colour;
 }
 
+}  // namespace
+
 void forward_sweep(const CsrMatrix& a, const std::vector<double>& inv_diag, const double* b,
-                   double* x, const double* before, int threads) {
+                   double* x, double* before, int threads) {
+  std::copy(x, x + a.n, before);
   by_colour(a.n, a.nnz(), threads, false, [&](std::int64_t begin, std::int64_t end, std::int64_t c) {
     for (std::int64_t i = begin; i < end; ++i) {
       double s = b[i];
@@ -43,13 +46,10 @@ void forward_sweep(const CsrMatrix& a, const std::vector<double>& inv_diag, cons
   });
 }
 
-}  // namespace
-
 void forward_sweep_from_zero(const CsrMatrix& a, const std::vector<double>& inv_diag,
                              const double* b, double* x, double* before, int threads) {
   // Only `before` is read of other blocks of the same colour: zero, like x.
   std::fill(x, x + a.n, 0.0);
-  std::fill(before, before + a.n, 0.0);
   forward_sweep(a, inv_diag, b, x, before, threads);
 }
 

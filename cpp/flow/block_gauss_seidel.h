@@ -19,6 +19,10 @@ namespace tetrapore {
 void forward_sweep_from_zero(const CsrMatrix& a, const std::vector<double>& inv_diag,
                              const double* b, double* x, double* scratch, int threads);
 
+/// One forward sweep on x for a x = b; `scratch` as above.
+void forward_sweep(const CsrMatrix& a, const std::vector<double>& inv_diag, const double* b,
+                   double* x, double* scratch, int threads);
+
 /// One backward sweep on x for a x = b; `scratch` as above.
 void backward_sweep(const CsrMatrix& a, const std::vector<double>& inv_diag, const double* b,
                     double* x, double* scratch, int threads);
