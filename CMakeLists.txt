@@ -47,6 +47,7 @@ add_library(tetrapore_core STATIC
   cpp/flow/dense_cholesky.cpp
   cpp/flow/laplacian_check.cpp
   cpp/flow/amg_solver.cpp
+  cpp/flow/pressure_system.cpp
   cpp/mechanics/pressure_loads.cpp
   cpp/mechanics/menisci.cpp
   cpp/mechanics/pendular_rings.cpp
@@ -66,7 +67,7 @@ nanobind_add_module(_core NOMINSIZE
   bindings/export_drainage.cpp
   bindings/export_imbibition_thresholds.cpp
   bindings/export_flow.cpp
-  bindings/export_amg_solver.cpp
+  bindings/export_flow_solver.cpp
   bindings/export_mechanics.cpp)
 target_link_libraries(_core PRIVATE tetrapore_core tetrapore_cgal)
 install(TARGETS _core LIBRARY DESTINATION tetrapore)

@@ -3,7 +3,7 @@
 
 namespace nb = nanobind;
 
-void export_amg_solver(nb::module_& m);
+void export_flow_solver(nb::module_& m);
 void export_entry_radius(nb::module_& m);
 void export_drainage(nb::module_& m);
 void export_flow(nb::module_& m);
@@ -20,6 +20,6 @@ NB_MODULE(_core, m) {
   export_drainage(m);
   export_imbibition_thresholds(m);
   export_flow(m);
-  export_amg_solver(m);
+  export_flow_solver(m);
   export_mechanics(m);
 }

@@ -12,9 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Linear solvers: classical algebraic multigrid + CG (pyamg), sparse LU (SciPy's SuperLU),
-#: Jacobi-preconditioned CG (SciPy).
-SOLVERS = ("amg", "direct", "cg")
+#: Linear solvers: aggregation multigrid + CG (compiled, `_core.AmgSolver`), classical
+#: algebraic multigrid + CG (pyamg), sparse LU (SciPy's SuperLU), Jacobi-preconditioned CG (SciPy).
+SOLVERS = ("amg", "pyamg", "direct", "cg")
+
+#: CG steps after which the multigrid solvers give up (the caller then raises or falls back).
+MAX_ITERATIONS = 500
 
 
 def _scipy():
@@ -24,7 +27,7 @@ def _scipy():
         import scipy.sparse.linalg
     except ImportError:
         raise ImportError(
-            "flow needs SciPy (and pyamg for solver='amg'): pip install 'tetrapore[flow]'"
+            "flow needs SciPy (and pyamg for solver='pyamg'): pip install 'tetrapore[flow]'"
         ) from None
     return scipy
 
@@ -51,7 +54,7 @@ class SolverInfo:
     residual: float
 
 
-def pressure_system(n: int, edges: np.ndarray, g: np.ndarray, fixed: np.ndarray):
+def pressure_system(n: int, edges: np.ndarray, g: np.ndarray, fixed: np.ndarray, *, threads=0):
     """The SPD system A p_free = b of steady flow with some node pressures fixed.
 
     Parameters
@@ -59,11 +62,13 @@ def pressure_system(n: int, edges: np.ndarray, g: np.ndarray, fixed: np.ndarray)
     n : int
         Number of nodes.
     edges : (T, 2) int64
-        Node pairs.
+        Node pairs, two different nodes each.
     g : (T,) float64
-        Conductance of each edge (m^3 / (Pa s)), >= 0; flux g (p_i - p_j) from i to j.
+        Conductance of each edge (m^3 / (Pa s)), finite and >= 0; flux g (p_i - p_j) from i to j.
     fixed : (n,) float64
         Fixed pressure of a node (Pa), NaN for a free node.
+    threads : int
+        Worker threads (0: all cores); the result does not depend on it.
 
     Returns
     -------
@@ -75,32 +80,30 @@ def pressure_system(n: int, edges: np.ndarray, g: np.ndarray, fixed: np.ndarray)
         Flux into each free node from its fixed neighbours at p = 0 inside.
     free : (F,) int64
         The node of each unknown.
+
+    Raises
+    ------
+    ValueError
+        For a negative or non-finite conductance, a node id out of range, an
+        edge from a node to itself, or `fixed` not of length n.
     """
-    sp = _scipy()
-    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
-    g = np.asarray(g, dtype=np.float64)
-    is_fixed = ~np.isnan(fixed)
-    live = g > 0
-    e, w = edges[live], g[live]
-    graph = sp.sparse.coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
-    _, label = sp.sparse.csgraph.connected_components(graph, directed=False)
-    reached = np.zeros(label.max() + 1 if n else 0, dtype=bool)
-    reached[label[is_fixed]] = True
-    free = np.nonzero(~is_fixed & reached[label])[0] if n else np.zeros(0, np.int64)
-    index = np.full(n, -1, dtype=np.int64)
-    index[free] = np.arange(len(free))
-    i, j = index[e[:, 0]], index[e[:, 1]]
-    both = (i >= 0) & (j >= 0)
-    rows = np.concatenate([i[both], j[both], i[i >= 0], j[j >= 0]])
-    cols = np.concatenate([j[both], i[both], i[i >= 0], j[j >= 0]])
-    vals = np.concatenate([-w[both], -w[both], w[i >= 0], w[j >= 0]])
-    a = sp.sparse.coo_matrix((vals, (rows, cols)), shape=(len(free),) * 2).tocsr()
-    pf = np.where(is_fixed, fixed, 0.0)
-    to_i = (i >= 0) & is_fixed[e[:, 1]]
-    to_j = (j >= 0) & is_fixed[e[:, 0]]
-    b = np.bincount(i[to_i], w[to_i] * pf[e[to_i, 1]], minlength=len(free))
-    b += np.bincount(j[to_j], w[to_j] * pf[e[to_j, 0]], minlength=len(free))
+    a, b, free, _ = _pressure_system(n, edges, g, fixed, threads)
     return a, b, free
+
+
+def _pressure_system(n, edges, g, fixed, threads=0):
+    """`pressure_system` and the conductance of each unknown to fixed nodes, (F,)."""
+    from tetrapore import _core
+
+    sp = _scipy()
+    fixed = np.asarray(fixed, dtype=np.float64)
+    if fixed.shape != (n,):
+        raise ValueError(f"fixed has shape {fixed.shape}, not ({n},): one entry a node")
+    edges = np.ascontiguousarray(edges, dtype=np.int64).reshape(-1, 2)
+    g = np.ascontiguousarray(g, dtype=np.float64)
+    indptr, indices, data, b, free, dirichlet = _core.pressure_system(edges, g, fixed, threads)
+    a = sp.sparse.csr_matrix((data, indices, indptr), shape=(len(free),) * 2)
+    return a, b, free, dirichlet
 
 
 def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
@@ -112,8 +115,10 @@ def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
         Symmetric positive definite (F, F).
     b : (F,) float64
         Right-hand side.
-    solver : {"amg", "direct", "cg"}
-        See `SOLVERS`.
+    solver : {"amg", "pyamg", "direct", "cg"}
+        See `SOLVERS`; "amg" needs the matrix of a graph of conductances
+        (off-diagonal entries <= 0, rows diagonally dominant), as
+        `pressure_system` makes.
     rtol : float
         Relative residual to reach.
 
@@ -141,18 +146,24 @@ def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
     return x, check_residual(a, b, x, solver, iterations, rtol)
 
 
-def prepare_solver(a, solver: str):
+def prepare_solver(a, solver: str, *, dirichlet=None, threads: int = 0):
     """A function ``solve(b, rtol) -> (x, iterations)`` for the SPD matrix a.
 
     The setup (multigrid hierarchy, LU factors) is done once here, so that
     several right-hand sides (the refinements of a solution) share it.
+    `dirichlet`: the conductance of each unknown to fixed pressures (from
+    `pressure_system`), which tells solver "amg" that the system is not
+    singular; by default the row sums of a. `threads`: of solver "amg" (0:
+    all cores), whose result does not depend on it.
     """
     if solver not in SOLVERS:
         raise ValueError(f"solver={solver!r} is not known: use one of {', '.join(SOLVERS)}")
     if a.shape[0] == 0:
         return lambda b, rtol: (np.zeros(0), 0)
+    if solver == "amg":
+        return _compiled_amg(a, dirichlet, threads)
     with _one_blas_thread():
-        solve = {"amg": _amg, "direct": _direct, "cg": _jacobi_cg}[solver](a)
+        solve = {"pyamg": _pyamg, "direct": _direct, "cg": _jacobi_cg}[solver](a)
 
     def limited(b, rtol):
         with _one_blas_thread():
@@ -198,12 +209,35 @@ def _direct(a):
     return lambda b, rtol: (lu.solve(b), 0)
 
 
-def _amg(a):
+def _compiled_amg(a, dirichlet, threads):
+    from tetrapore import _core
+
+    a = a.tocsr()
+    if not a.has_canonical_format:
+        a = a.copy()
+        a.sum_duplicates()
+    if dirichlet is None:
+        dirichlet = np.maximum(np.asarray(a.sum(axis=1)).ravel(), 0.0)
+    index = np.int64
+    ml = _core.AmgSolver(
+        np.asarray(a.indptr, index), np.asarray(a.indices, index), np.asarray(a.data, float),
+        np.asarray(dirichlet, float), threads=threads,
+    )
+
+    def solve(b, rtol):
+        # A margin for the drift of CG's recurrence residual from the true one.
+        x, iterations, _ = ml.solve(np.ascontiguousarray(b, float), 0.5 * rtol, MAX_ITERATIONS)
+        return x, iterations
+
+    return solve
+
+
+def _pyamg(a):
     try:
         import pyamg
     except ImportError:
         raise ImportError(
-            "solver='amg' needs pyamg: pip install pyamg (or use solver='direct' or 'cg')"
+            "solver='pyamg' needs pyamg: pip install pyamg (or use solver='amg', 'direct' or 'cg')"
         ) from None
     ml = _AMG(pyamg, a)
 
@@ -212,7 +246,7 @@ def _amg(a):
             return np.zeros_like(b), 0
         residuals: list = []
         # pyamg's tolerance is relative to ||b||, like ours; a margin for its own round-off.
-        x = ml.solve(b, tol=0.5 * rtol, accel="cg", maxiter=500, residuals=residuals)
+        x = ml.solve(b, tol=0.5 * rtol, accel="cg", maxiter=MAX_ITERATIONS, residuals=residuals)
         return np.asarray(x), max(len(residuals) - 1, 0)
 
     return solve

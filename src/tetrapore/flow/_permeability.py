@@ -11,8 +11,8 @@ from tetrapore._validation import check_threads
 from tetrapore.flow._linear import (
     SOLVERS,
     SolverInfo,
+    _pressure_system,
     prepare_solver,
-    pressure_system,
     relative_residual,
 )
 from tetrapore.flow.conductance import Conductances, check_network, throat_conductances
@@ -181,10 +181,11 @@ def permeability(
         Throat length rule of the conductances (`throat_lengths`).
     walls : {"no-slip", "free-slip"}
         Whether the walls count as solid surface in the hydraulic radii.
-    solver : {"amg", "direct", "cg"}
-        Classical (Ruge-Stueben) algebraic multigrid as the preconditioner
-        of CG (pyamg; the default, fastest measured), SciPy's sparse LU
-        (SuperLU), or Jacobi-preconditioned CG.
+    solver : {"amg", "pyamg", "direct", "cg"}
+        Aggregation multigrid as the preconditioner of CG, compiled and run
+        on `threads` (the default, fastest measured; docs/model.md),
+        classical (Ruge-Stueben) multigrid and CG from pyamg, SciPy's sparse
+        LU (SuperLU), or Jacobi-preconditioned CG.
     tol : float
         Largest net flux into a pore of unknown pressure, relative to the
         total flow |Q| (mass balance), to reach.
@@ -192,7 +193,8 @@ def permeability(
         Throat conductances to reuse (from `throat_conductances` of this
         network); then `mu`, `length` and `walls` are theirs.
     threads : int
-        Worker threads of the geometry (0: all cores); the result does not depend on it.
+        Worker threads of the geometry and of solver "amg" (0: all cores); the
+        result does not depend on it.
 
     Returns
     -------
@@ -225,7 +227,8 @@ def permeability(
         )
     inlet, outlet = network.touches(f"{axis}min"), network.touches(f"{axis}max")
     pressure, flux, q_in, q_out, balance, info = wall_flow(
-        network.throat_pores, conductances.conductance, inlet, outlet, dp, solver, tol
+        network.throat_pores, conductances.conductance, inlet, outlet, dp, solver, tol,
+        threads=check_threads(threads),
     )
     box = np.asarray(network.box)
     span = box[1] - box[0]
@@ -252,7 +255,7 @@ def permeability(
     )
 
 
-def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
+def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, threads=0):
     """Steady flow through conductances g between pores at delta_p (inlet) and 0 (outlet).
 
     Parameters
@@ -270,6 +273,8 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
     roundoff : bool
         Accept a mass balance at the round-off limit of the fluxes when it is
         above tol (see `_solve`), rather than raising.
+    threads : int
+        Worker threads of the assembly and of solver "amg" (0: all cores).
 
     Returns
     -------
@@ -277,8 +282,8 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
     """
     fixed = np.full(len(inlet), np.nan)
     fixed[inlet], fixed[outlet] = delta_p, 0.0
-    matrix, b, free = pressure_system(len(inlet), tp, g, fixed)
-    solve = prepare_solver(matrix, solver)
+    matrix, b, free, dirichlet = _pressure_system(len(inlet), tp, g, fixed, threads)
+    solve = prepare_solver(matrix, solver, dirichlet=dirichlet, threads=threads)
     return _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
 
 

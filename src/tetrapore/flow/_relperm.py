@@ -213,7 +213,7 @@ def relative_permeability(
         Pressure drop (Pa) of the flow rates, > 0.
     conductances : Conductances, optional
         Single-phase conductances of the network (`throat_conductances`).
-    solver : {"auto", "amg", "direct", "cg"}
+    solver : {"auto", "amg", "pyamg", "direct", "cg"}
         See `permeability`; "auto" (the default) chooses per system between
         SuperLU (tree-like systems: films, thin clusters) and multigrid (see
         `_Solver`).
@@ -221,7 +221,7 @@ def relative_permeability(
         Mass balance of every pore relative to the phase's flow (above the
         round-off of its fluxes, which bounds it for small flows).
     threads : int
-        Worker threads of the geometry (0: all cores).
+        Worker threads of the geometry and the multigrid (0: all cores).
 
     Returns
     -------
@@ -265,7 +265,7 @@ def relative_permeability(
     t1 = time.perf_counter()
 
     def flow(g):
-        return _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol)
+        return _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol, threads)
 
     taking_part = first.state_at(branches[0].pcs[0]) != Phase.EXCLUDED
     single = np.where(taking_part[tp[:, 0]] & taking_part[tp[:, 1]], geometry.bulk, 0.0)
@@ -337,23 +337,29 @@ class _Solver:
     unknowns. Measured in benchmarks/results/flow.md and docs/model.md.
     """
 
-    def __init__(self, solver: str):
+    def __init__(self, solver: str, threads: int):
         self.solver = solver
+        self.threads = threads
 
     def wall_flow(self, tp, g, inlet, outlet, delta_p, tol, cycles: float, unknowns: int):
+        def flow(solver):
+            return wall_flow(
+                tp, g, inlet, outlet, delta_p, solver, tol, roundoff=True, threads=self.threads
+            )
+
         if self.solver != "auto":
-            return wall_flow(tp, g, inlet, outlet, delta_p, self.solver, tol, roundoff=True)
+            return flow(self.solver)
         if cycles < AUTO_DIRECT_CYCLES:
-            return wall_flow(tp, g, inlet, outlet, delta_p, "direct", tol, roundoff=True)
+            return flow("direct")
         try:
-            return wall_flow(tp, g, inlet, outlet, delta_p, "amg", tol, roundoff=True)
+            return flow("amg")
         except RuntimeError:
             if unknowns > AUTO_DIRECT_FALLBACK:
                 raise
-        return wall_flow(tp, g, inlet, outlet, delta_p, "direct", tol, roundoff=True)
+        return flow("direct")
 
 
-def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
+def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol, threads=0):
     """(Q in m^3/s for unit viscosity, iterations) of one phase's conductances g.
 
     Only the connected parts of the phase that touch both walls carry flow;
@@ -378,7 +384,7 @@ def _phase_flow(tp, g, inlet, outlet, delta_p, solver, tol):
     touched[tp[keep].ravel()] = True
     unknowns = int(np.count_nonzero(touched & ~inlet & ~outlet))
     cycles = (np.count_nonzero(keep) - unknowns) / max(unknowns, 1)
-    _, _, q_in, _, _, info = _Solver(solver).wall_flow(
+    _, _, q_in, _, _, info = _Solver(solver, threads).wall_flow(
         tp, g, inlet, outlet, delta_p, tol, cycles, unknowns
     )
     return q_in, info.iterations

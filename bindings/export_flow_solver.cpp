@@ -1,8 +1,10 @@
-// Binding of the multigrid-preconditioned CG of the flow systems.
+// Bindings of the flow systems: their assembly and the multigrid-preconditioned CG.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/vector.h>
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -13,6 +15,7 @@
 #include "arrays.h"
 #include "checks.h"
 #include "flow/amg_solver.h"
+#include "flow/pressure_system.h"
 
 namespace nb = nanobind;
 using namespace tetrapore_bindings;
@@ -90,9 +93,48 @@ nb::tuple solve(Solver& self, nb::handle b, double rtol, int max_iterations) {
                         info.iterations, info.residual);
 }
 
+nb::tuple pressure_system(nb::handle edges, nb::handle g, nb::handle fixed, int threads) {
+  const char* fn = "pressure_system";
+  const Doubles p(fn, "fixed", fixed, {-1}, "(n,)");
+  const std::int64_t n = p.rows();
+  for (std::int64_t i = 0; i < n; ++i)
+    if (std::isinf(p[i]))
+      fail(fn, p.at(i) + " is " + num(p[i]) + ": a fixed pressure (Pa) must be finite (NaN "
+                                              "for a free node)");
+  const Ints e(fn, "edges", edges, {-1, 2}, "(T, 2)");
+  require_ids(e, 0, n - 1, "a node id, 0 to n - 1 = " + std::to_string(n - 1));
+  for (std::int64_t k = 0; k < e.rows(); ++k)
+    if (e[2 * k] == e[2 * k + 1])
+      fail(fn, "edges row " + std::to_string(k) + " joins node " + std::to_string(e[2 * k]) +
+                   " to itself: an edge joins two different nodes");
+  const Doubles c(fn, "g", g, {e.rows()}, "(T,) with T the rows of edges");
+  for (std::int64_t k = 0; k < c.rows(); ++k)
+    if (!(c[k] >= 0.0) || !std::isfinite(c[k]))
+      fail(fn, c.at(k) + " is " + num(c[k]) + ": a conductance (m^3 / (Pa s)) must be finite "
+                                              "and >= 0");
+  require_threads(fn, threads);
+  tetrapore::PressureSystem s;
+  {
+    nb::gil_scoped_release release;
+    s = tetrapore::pressure_system(
+        n, reinterpret_cast<const std::array<std::int64_t, 2>*>(e.data()), c.data(), e.rows(),
+        p.data(), threads);
+  }
+  const std::size_t f = s.free.size(), nnz = s.indices.size();
+  return nb::make_tuple(to_numpy(std::move(s.indptr), {f + 1}),
+                        to_numpy(std::move(s.indices), {nnz}), to_numpy(std::move(s.data), {nnz}),
+                        to_numpy(std::move(s.rhs), {f}), to_numpy(std::move(s.free), {f}),
+                        to_numpy(std::move(s.dirichlet), {f}));
+}
+
 }  // namespace
 
-void export_amg_solver(nb::module_& m) {
+void export_flow_solver(nb::module_& m) {
+  m.def("pressure_system", &pressure_system, nb::arg("edges"), nb::arg("g"), nb::arg("fixed"),
+        nb::arg("threads") = 0,
+        "The SPD system of steady flow through conductances g (T,) m^3/(Pa s) on edges (T, 2), "
+        "node pressures fixed (n,) Pa (NaN: free): (indptr, indices, data, b, free, dirichlet), "
+        "on the free nodes joined to a fixed one by edges of g > 0.");
   nb::class_<Solver>(m, kName,
                      "CG preconditioned by aggregation multigrid for the pressure system A of "
                      "flow through conductances (scipy CSR arrays indptr, indices, data; "
