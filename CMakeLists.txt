@@ -43,7 +43,7 @@ add_library(tetrapore_core STATIC
   cpp/flow/throat_shares.cpp
   cpp/flow/csr_matrix.cpp
   cpp/flow/aggregation.cpp
-  cpp/flow/block_gauss_seidel.cpp
+  cpp/flow/chebyshev_smoother.cpp
   cpp/flow/dense_cholesky.cpp
   cpp/flow/laplacian_check.cpp
   cpp/flow/amg_solver.cpp

@@ -3,12 +3,13 @@
 Each size runs in its own process (so that the peak memory is its own): the
 network of `bench_network.dense_packing(n)`, then the conductances and the
 permeability along z with each solver asked for. Records the wall time of the
-conductances and of each solve (assembly, solver, fluxes), the solver's
-iterations, true relative residual and mass balance, the peak memory, and k,
-to benchmarks/results/flow.md. The direct and Jacobi-CG solvers run only up to SLOW_MAX
-spheres.
+conductances and of each solve (setup: assembly and solver setup; solve: the
+solve, its refinements and the fluxes), the solver's iterations, true relative
+residual and mass balance, the peak memory, and k, into the section of the
+throat-length rule in benchmarks/results/flow.md (the rest of the file is
+kept). The slow solvers run only up to SLOW_MAX spheres.
 
-    .venv/bin/python benchmarks/bench_flow.py [--sizes 10000 100000] [--solvers amg cg direct]
+    .venv/bin/python benchmarks/bench_flow.py [--sizes 10000 100000] [--solvers amg pyamg]
 
 With ``--relperm K``: instead, the relative-permeability curve of a primary
 drainage along z (K points at most) on each size's network, written into the
@@ -31,7 +32,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 # Largest packings (spheres) for the slow solvers: SuperLU's fill-in on these 3D
 # graphs (1 GiB at 6.4e4 pores already) and Jacobi-CG's iteration count (8000 there).
-SLOW_MAX = {"direct": 20_000, "cg": 20_000}
+# pyamg's sequential cycle: 2.7 s an iteration at 6e6 pores.
+SLOW_MAX = {"direct": 20_000, "cg": 20_000, "pyamg": 200_000}
 
 
 def one(n: int, solvers: list[str], threads: int, length: str) -> dict:
@@ -54,11 +56,13 @@ def one(n: int, solvers: list[str], threads: int, length: str) -> dict:
         if n > SLOW_MAX.get(solver, n):
             continue
         t = time.perf_counter()
-        r = tp.permeability(net, "z", solver=solver, conductances=cond)
+        r = tp.permeability(net, "z", solver=solver, conductances=cond, threads=threads)
         row["solves"].append(
             {
                 "solver": solver,
                 "seconds": time.perf_counter() - t,
+                "setup_s": r.solver.setup_seconds,
+                "solve_s": r.solver.solve_seconds,
                 "iterations": r.solver.iterations,
                 "residual": r.solver.residual,
                 "balance": r.mass_balance,
@@ -154,7 +158,7 @@ def write_section(path: Path, lines: list[str]) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000])
-    ap.add_argument("--solvers", nargs="+", default=["amg", "cg", "direct"])
+    ap.add_argument("--solvers", nargs="+", default=["amg", "pyamg"])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--length", choices=["dual", "centroid"], default="dual")
     ap.add_argument("--relperm", type=int, metavar="K", help="kr curve of K points instead")
@@ -192,9 +196,14 @@ def main() -> None:
         write_section(Path(args.out), relperm_section(rows, args))
         print(f"written to {args.out}")
         return
+    write_section(Path(args.out), permeability_section(rows, args))
+    print(f"written to {args.out}")
+
+
+def permeability_section(rows: list, args) -> list[str]:
     cpu = platform.processor() or platform.machine()
     lines = [
-        f"# Flow benchmark: permeability along z, {args.length} throat lengths",
+        f"## Permeability along z, {args.length} throat lengths",
         "",
         f"Machine: {cpu}, {len(os.sched_getaffinity(0))} cores (shared), Python "
         f"{platform.python_version()}. Threads: {args.threads}.",
@@ -202,24 +211,27 @@ def main() -> None:
         f"{' '.join(map(str, args.sizes))} --solvers {' '.join(args.solvers)} "
         f"--length {args.length}`",
         "",
-        "Solve time: pressure system assembly, solver and fluxes (the conductances are "
-        "computed once, in their own column). Residual: true ||b - A p|| / ||b||; balance: "
-        "largest net flux into a free pore over Q. Peak: the whole process (network included).",
+        "Total: the conductances and `permeability` (what the 30 s target counts; the network "
+        "is not); setup: assembly of the system and the solver's setup; solve: the solve, its "
+        "refinements to the mass balance and the fluxes. Residual: true ||b - A p|| / ||b||; "
+        "balance: largest net flux into a free pore over Q. Peak: the whole process (network "
+        "included).",
         "",
-        "| spheres | pores | throats | conductances s | solver | solve s | iterations "
-        "| residual | balance | k (m^2) | network MiB | peak MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| spheres | pores | throats | conductances s | solver | setup s | solve s | total s "
+        "| iterations | residual | balance | k (m^2) | network MiB | peak MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         for s in r["solves"]:
             lines.append(
                 f"| {r['spheres']} | {r['pores']} | {r['throats']} | {r['conductances_s']:.2f} "
-                f"| {s['solver']} | {s['seconds']:.2f} | {s['iterations']} | {s['residual']:.2g} "
-                f"| {s['balance']:.2g} | {s['k']:.6g} | {r['network_mib']:.0f} "
-                f"| {r['peak_mib']:.0f} |"
+                f"| {s['solver']} | {s['setup_s']:.2f} | {s['solve_s']:.2f} "
+                f"| {r['conductances_s'] + s['seconds']:.2f} | {s['iterations']} "
+                f"| {s['residual']:.2g} | {s['balance']:.2g} | {s['k']:.6g} "
+                f"| {r['network_mib']:.0f} | {r['peak_mib']:.0f} |"
             )
-    Path(args.out).write_text("\n".join(lines) + "\n")
-    print(f"written to {args.out}")
+    lines.append("")
+    return lines
 
 
 if __name__ == "__main__":

@@ -5,46 +5,62 @@
 #include <utility>
 
 namespace tetrapore {
-
 namespace {
 
-/// A candidate pair: its coupling relative to the two diagonals, and its rows.
-struct Candidate {
-  double key;
-  std::int64_t i, j;
-};
+/// Rounds of matching; the rows still free after them stay alone or join a pair.
+constexpr int kMatchingRounds = 6;
 
-/// The other row of each row's pair (-1: none): the candidates by decreasing
-/// key (ties by rows), each taken when both rows are still free.
+/// The other row of each row's pair (-1: none), by rounds of locally
+/// dominant matching: every free row points to the free neighbour of the
+/// largest key -a_ij / sqrt(a_ii a_jj) (ties to the lower row) among its
+/// candidates, and two rows that point to each other pair. The heaviest
+/// coupling left is always locally dominant, so each round pairs some rows;
+/// the pairs are those of greedy matching by decreasing key wherever keys do
+/// not chain, found in O(nnz) a round, in parallel.
 std::vector<std::int64_t> heavy_pairs(const CsrMatrix& a, const std::vector<double>& diag,
                                       const std::vector<double>& strongest,
-                                      const std::vector<char>& left_out, double strength) {
-  std::vector<Candidate> edges;
-  for (std::int64_t i = 0; i < a.n; ++i) {
-    if (left_out[i]) continue;
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
-      const std::int64_t j = a.col[k];
-      const double w = -a.val[k];
-      if (j <= i || left_out[j] || !(w > 0.0)) continue;
-      if (w < strength * strongest[i] && w < strength * strongest[j]) continue;
-      edges.push_back({w / std::sqrt(diag[i] * diag[j]), i, j});
+                                      const std::vector<char>& left_out, double strength,
+                                      int threads) {
+  const std::int64_t n = a.n;
+  std::vector<std::int64_t> partner(static_cast<std::size_t>(n), -1),
+      choice(static_cast<std::size_t>(n), -1);
+  for (int round = 0; round < kMatchingRounds; ++round) {
+    for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        choice[i] = -1;
+        if (left_out[i] || partner[i] >= 0) continue;
+        double best = 0.0;
+        for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+          const std::int64_t j = a.col[k];
+          const double w = -a.val[k];
+          if (j == i || left_out[j] || partner[j] >= 0 || !(w > 0.0)) continue;
+          if (w < strength * strongest[i] && w < strength * strongest[j]) continue;
+          const double key = w / std::sqrt(diag[i] * diag[j]);
+          if (choice[i] < 0 || key > best || (key == best && j < choice[i])) {
+            choice[i] = j;
+            best = key;
+          }
+        }
+      }
+    });
+    std::int64_t paired = 0;
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t j = choice[i];
+      if (j > i && choice[j] == i) {
+        partner[i] = j;
+        partner[j] = i;
+        ++paired;
+      }
     }
+    if (paired == 0) break;
   }
-  std::sort(edges.begin(), edges.end(), [](const Candidate& x, const Candidate& y) {
-    return x.key != y.key ? x.key > y.key : (x.i != y.i ? x.i < y.i : x.j < y.j);
-  });
-  std::vector<std::int64_t> partner(static_cast<std::size_t>(a.n), -1);
-  for (const Candidate& e : edges)
-    if (partner[e.i] < 0 && partner[e.j] < 0) {
-      partner[e.i] = e.j;
-      partner[e.j] = e.i;
-    }
   return partner;
 }
 
 }  // namespace
 
-Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant) {
+Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant,
+                           int threads) {
   const std::int64_t n = a.n;
   std::vector<double> diag(static_cast<std::size_t>(n), 0.0), strongest(diag);
   std::vector<char> left_out(static_cast<std::size_t>(n), 0);
@@ -60,7 +76,8 @@ Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_domina
     }
     if (drop_dominant && diag[i] >= 5.0 * off) left_out[i] = 1;
   }
-  const std::vector<std::int64_t> partner = heavy_pairs(a, diag, strongest, left_out, strength);
+  const std::vector<std::int64_t> partner =
+      heavy_pairs(a, diag, strongest, left_out, strength, threads);
   // Number the pairs by their first row (which keeps the rows' locality), and
   // the rows left alone as they come.
   Aggregates out;

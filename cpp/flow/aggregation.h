@@ -17,15 +17,16 @@ struct Aggregates {
 
 /// One pass of pairwise aggregation. Candidate pairs are the couplings
 /// -a_ij > 0 at least `strength` times the strongest of row i or of row j;
-/// they are matched greedily by decreasing -a_ij / sqrt(a_ii a_jj) (heavy
-/// couplings first, so that the pores a huge conductance joins end up
-/// together whatever their numbers), ties by row. A row left unmatched joins
+/// they are matched by rounds of locally dominant matching on the key
+/// -a_ij / sqrt(a_ii a_jj) (heavy couplings first, so that the pores a huge
+/// conductance joins end up together whatever their numbers), ties by row. A row left unmatched joins
 /// the pair it is most strongly coupled to (if that pair has room for a
 /// third row), else stays alone. With `drop_dominant`, a row whose diagonal is
 /// at least 5 times the sum of its off-diagonal magnitudes (held by fixed
 /// pressures, which the smoother resolves alone) is left out of the coarse
 /// level. Off-diagonal entries must be <= 0.
-Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant);
+Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant,
+                           int threads);
 
 /// The aggregates of `first` grouped again by `second` (the aggregates of
 /// the coarse matrix of `first`).

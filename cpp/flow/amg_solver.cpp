@@ -4,7 +4,7 @@
 #include <cmath>
 #include <utility>
 
-#include "flow/block_gauss_seidel.h"
+#include "flow/chebyshev_smoother.h"
 #include "flow/laplacian_check.h"
 
 namespace tetrapore {
@@ -12,20 +12,12 @@ namespace {
 
 /// Stop coarsening when a level keeps more than this fraction of the unknowns.
 constexpr double kStalled = 0.85;
-/// Symmetric pairs of Gauss-Seidel sweeps before and after the coarse
-/// correction: two halved the iterations of the dual-length systems at 5.7e5
-/// unknowns (239 to 106) for less time (benchmarks/results/flow.md).
-constexpr int kSweeps = 2;
+/// Degree of the Chebyshev smoother before and after the coarse correction:
+/// measured best of 2 to 6 in CPU time on the 5.7e5-unknown systems of both
+/// throat lengths (benchmarks/results/flow.md).
+constexpr int kDegree = 4;
 /// A K-cycle takes its second step unless the first reduced the residual to this.
 constexpr double kSecondStep = 0.25;
-
-std::vector<double> inverse_diagonal(const CsrMatrix& a) {
-  std::vector<double> out(static_cast<std::size_t>(a.n));
-  for (std::int64_t i = 0; i < a.n; ++i)
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
-      if (a.col[k] == i) out[i] = 1.0 / a.val[k];
-  return out;
-}
 
 }  // namespace
 
@@ -36,9 +28,9 @@ AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int 
   levels_.back().a = std::move(a);
   while (levels_.back().a.n > kCoarsest) {
     Level& fine = levels_.back();
-    const Aggregates first = pair_aggregates(fine.a, strength, true);
+    const Aggregates first = pair_aggregates(fine.a, strength, true, threads);
     const CsrMatrix middle = galerkin(fine.a, first, threads);
-    const Aggregates second = pair_aggregates(middle, strength, false);
+    const Aggregates second = pair_aggregates(middle, strength, false, threads);
     Aggregates agg = compose(first, second);
     if (agg.count == 0 || agg.count > kStalled * fine.a.n) break;
     CsrMatrix coarse = galerkin(middle, second, threads);
@@ -49,8 +41,8 @@ AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int 
   for (std::size_t l = 0; l < levels_.size(); ++l) {
     Level& lv = levels_[l];
     const std::size_t n = static_cast<std::size_t>(lv.a.n);
-    lv.inv_diag = inverse_diagonal(lv.a);
     for (auto* vec : {&lv.rhs, &lv.sol, &lv.r, &lv.scratch}) vec->assign(n, 0.0);
+    lv.smoother = ChebyshevSmoother(lv.a, kDegree, threads);
     if (l > 0 && l + 1 < levels_.size())
       for (auto* vec : {&lv.c, &lv.v, &lv.t, &lv.d, &lv.w}) vec->assign(n, 0.0);
   }
@@ -62,21 +54,12 @@ AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int 
 
 void AmgSolver::cycle(std::size_t l, const double* b, double* x) {
   Level& lv = levels_[l];
-  if (l + 1 == levels_.size()) {
-    if (coarsest_.size() == lv.a.n) {
-      coarsest_.solve(b, x);
-    } else {
-      // Coarsening stalled above the size of a dense factor: smooth instead.
-      forward_sweep_from_zero(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-      backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-    }
+  if (l + 1 == levels_.size() && coarsest_.size() == lv.a.n) {
+    coarsest_.solve(b, x);
     return;
   }
-  forward_sweep_from_zero(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-  for (int k = 1; k < kSweeps; ++k) {
-    backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-    forward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-  }
+  lv.smoother.smooth(lv.a, b, x, true, lv.r.data(), lv.scratch.data(), threads_);
+  if (l + 1 == levels_.size()) return;  // coarsening stalled above a dense factor's size
   residual(lv.a, x, b, lv.r.data(), threads_);
   Level& next = levels_[l + 1];
   std::fill(next.rhs.begin(), next.rhs.end(), 0.0);
@@ -92,11 +75,7 @@ void AmgSolver::cycle(std::size_t l, const double* b, double* x) {
     for (std::int64_t i = begin; i < end; ++i)
       if (agg[i] >= 0) x[i] += xc[agg[i]];
   });
-  backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-  for (int k = 1; k < kSweeps; ++k) {
-    forward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-    backward_sweep(lv.a, lv.inv_diag, b, x, lv.scratch.data(), threads_);
-  }
+  lv.smoother.smooth(lv.a, b, x, false, lv.r.data(), lv.scratch.data(), threads_);
 }
 
 void AmgSolver::k_cycle(std::size_t l, const double* b, double* x) {

@@ -4,9 +4,9 @@
 // The hierarchy: double pairwise aggregation (two passes of
 // `pair_aggregates`, aggregates of up to four unknowns) with plain 0/1
 // prolongation and Galerkin coarse matrices, down to at most kCoarsest
-// unknowns, factored densely. The cycle: block Gauss-Seidel sweeps forward,
-// backward, forward; the coarse correction; backward, forward, backward (a
-// symmetric operator); on every coarse level
+// unknowns, factored densely. The cycle: Chebyshev smoothing (degree 4 with
+// the diagonal), the coarse correction, the same smoothing again (a symmetric
+// operator); on every coarse level
 // the correction is a K-cycle (Notay and Vassilevski 2008, Numer. Linear
 // Algebra Appl. 15:123): up to two steps of flexible CG preconditioned by the
 // next cycle, which plain aggregation needs to converge independently of the
@@ -20,6 +20,7 @@
 
 #include "flow/aggregation.h"
 #include "flow/csr_matrix.h"
+#include "flow/chebyshev_smoother.h"
 #include "flow/dense_cholesky.h"
 
 namespace tetrapore {
@@ -52,7 +53,7 @@ class AmgSolver {
  private:
   struct Level {
     CsrMatrix a;
-    std::vector<double> inv_diag;
+    ChebyshevSmoother smoother;
     Aggregates to_coarse;  ///< empty on the coarsest level
     // Work vectors: rhs and sol exchange with the finer level, c v t d w are
     // the K-cycle's, r and scratch the cycle's.

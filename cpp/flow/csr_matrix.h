@@ -26,7 +26,7 @@ struct CsrMatrix {
   std::int64_t nnz() const { return ptr.back(); }
 };
 
-/// Rows per block of the parallel kernels (and of the block Gauss-Seidel).
+/// Rows per block of the parallel kernels.
 constexpr std::int64_t kBlockRows = 8192;
 
 /// Blocks of kBlockRows covering n rows.

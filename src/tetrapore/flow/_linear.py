@@ -46,12 +46,18 @@ class SolverInfo:
         Krylov iterations (0 for the direct solver).
     residual : float
         ||b - A x|| / ||b|| of the solution (0 when b = 0).
+    setup_seconds, solve_seconds : float
+        Wall time of the assembly and solver setup (multigrid hierarchy, LU
+        factors), and of the solve with its refinements and fluxes (0 where
+        not measured).
     """
 
     solver: str
     unknowns: int
     iterations: int
     residual: float
+    setup_seconds: float = 0.0
+    solve_seconds: float = 0.0
 
 
 def pressure_system(n: int, edges: np.ndarray, g: np.ndarray, fixed: np.ndarray, *, threads=0):

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -280,11 +282,15 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, thr
     -------
     pressure (M,) Pa, flux (T,) m^3/s, q_in, q_out (m^3/s), balance, SolverInfo
     """
+    start = time.perf_counter()
     fixed = np.full(len(inlet), np.nan)
     fixed[inlet], fixed[outlet] = delta_p, 0.0
     matrix, b, free, dirichlet = _pressure_system(len(inlet), tp, g, fixed, threads)
     solve = prepare_solver(matrix, solver, dirichlet=dirichlet, threads=threads)
-    return _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+    setup = time.perf_counter()
+    *out, info = _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+    seconds = {"setup_seconds": setup - start, "solve_seconds": time.perf_counter() - setup}
+    return (*out, dataclasses.replace(info, **seconds))
 
 
 def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff):
