@@ -141,6 +141,33 @@ def _dem_args(**options):
 
 
 # name -> list of (id, callable building the call's arguments from `net`, match)
+def _amg(**change):
+    """A chain 0 - 1 - 2 with node 0 held by g = 1: indptr, indices, data, dirichlet,
+    strength, threads."""
+    args = {
+        "indptr": np.array([0, 2, 5, 7], dtype=np.int64),
+        "indices": np.array([0, 1, 0, 1, 2, 1, 2], dtype=np.int64),
+        "data": np.array([3.0, -2.0, -2.0, 3.0, -1.0, -1.0, 1.0]),
+        "dirichlet": np.array([1.0, 0.0, 0.0]),
+        "strength": 0.1,
+        "threads": 1,
+    }
+    args.update(change)
+    return tuple(args.values())
+
+
+def _psys(**change):
+    """edges, g, fixed, threads of a chain fixed at both ends."""
+    args = {
+        "edges": np.array([[0, 1], [1, 2]], dtype=np.int64),
+        "g": np.array([1.0, 2.0]),
+        "fixed": np.array([1.0, np.nan, 0.0]),
+        "threads": 1,
+    }
+    args.update(change)
+    return tuple(args.values())
+
+
 CASES = {
     "regular_triangulation": [
         ("radii-too-few", lambda n: (n["c"], n["r"][:3], n["box"]), r"radii has 3 entries"),
@@ -491,6 +518,37 @@ CASES = {
             "threads = -1",
         ),
     ],
+    "AmgSolver": [
+        ("indptr-short", lambda n: _amg(indptr=np.array([0, 2, 5])), r"indptr must have shape"),
+        ("indptr-int32", lambda n: _amg(indptr=np.array([0, 2, 5, 7], np.int32)), "int64"),
+        ("indptr-end", lambda n: _amg(indptr=np.array([0, 2, 5, 6])), "indptr must run"),
+        ("indptr-decreasing", lambda n: _amg(indptr=np.array([0, 5, 2, 7])), "decreases"),
+        ("column-out-of-range", lambda n: _amg(indices=_with(_amg()[1], 6, 3)), "out of range"),
+        ("data-short", lambda n: _amg(data=np.ones(6)), r"data must have shape"),
+        ("data-nan", lambda n: _amg(data=_with(_amg()[2], 4, np.nan)), r"data\[4\] is nan"),
+        ("data-positive-off", lambda n: _amg(data=_with(_amg()[2], 1, 2.0)), "must be >= 0"),
+        ("asymmetric", lambda n: _amg(data=_with(_amg()[2], 2, -1.5)), "symmetric"),
+        ("diagonal-zero", lambda n: _amg(data=_with(_amg()[2], 0, 0.0)),
+         "needs a positive diagonal entry"),
+        ("dirichlet-nan", lambda n: _amg(dirichlet=np.array([1.0, np.nan, 0.0])),
+         r"dirichlet\[1\] is nan"),
+        ("dirichlet-wrong", lambda n: _amg(dirichlet=np.array([0.5, 0.0, 0.0])), "their sum"),
+        ("singular", lambda n: _amg(data=_with(_amg()[2], 0, 2.0), dirichlet=np.zeros(3)),
+         "singular"),
+        ("strength-zero", lambda n: _amg(strength=0.0), "strength = 0"),
+        ("threads", lambda n: _amg(threads=-1), "threads = -1"),
+    ],
+    "pressure_system": [
+        ("edges-3-columns", lambda n: _psys(edges=np.zeros((2, 3), np.int64)), r"shape \(T, 2\)"),
+        ("edges-out-of-range", lambda n: _psys(edges=np.array([[0, 1], [1, 3]])), "out of range"),
+        ("edges-self", lambda n: _psys(edges=np.array([[0, 1], [1, 1]])), "to itself"),
+        ("g-short", lambda n: _psys(g=np.ones(1)), "the rows of edges"),
+        ("g-negative", lambda n: _psys(g=np.array([1.0, -2.0])), r"g\[1\] is -2"),
+        ("g-nan", lambda n: _psys(g=np.array([np.nan, 2.0])), r"g\[0\] is nan"),
+        ("fixed-inf", lambda n: _psys(fixed=np.array([np.inf, np.nan, 0.0])), "finite"),
+        ("fixed-int", lambda n: _psys(fixed=np.array([1, 0, 0])), "float64"),
+        ("threads", lambda n: _psys(threads=-1), "threads = -1"),
+    ],
     "section_corner_films": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], 0.0, np.full(2, 0.05)),
          r"shape \(T, 3, 6\)"),
@@ -588,6 +646,11 @@ def test_the_cases_are_valid_without_their_fault(net):
     _core.entry_radii(_sections(), np.zeros(2), 1, True)
     _core.corner_films(c, r, box, net["facets"], 0.3, _films_r(net), 1)
     _core.section_corner_films(_sections(), 0.3, np.full(2, 0.05))
+    x, _, _ = _core.AmgSolver(*_amg()).solve(np.array([1.0, 0.0, 0.0]), 1e-12)
+    np.testing.assert_allclose(x, np.ones(3), rtol=1e-12)  # 1 m^3/s into g = 1 at 0 Pa
+    _, _, data, b, free, dirichlet = _core.pressure_system(*_psys())
+    # One free node between g = 1 to 1 Pa and g = 2 to 0 Pa.
+    assert (list(data), list(b), list(free), list(dirichlet)) == ([3.0], [1.0], [1], [3.0])
     out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
     assert out["steps"] == 0
     out = _core.dem_fast(*_dem_args(max_steps=0, relax_max_iterations=0, threads=1))
@@ -667,6 +730,11 @@ def test_empty_inputs_are_valid(net):
     empty = _core.meniscus_loads(c, r, box, np.zeros((0, 3), np.int64), np.zeros((0, 3)),
                                  np.zeros(0), np.zeros(0), 0.07, 0.0)
     assert empty["cos_rim"].shape == (0,) and not empty["sphere_force"].any()
+    system = _core.pressure_system(np.zeros((0, 2), np.int64), np.zeros(0), np.zeros(0))
+    assert [a.shape for a in system] == [(1,), (0,), (0,), (0,), (0,), (0,)]
+    zero = np.zeros(0)
+    solver = _core.AmgSolver(np.zeros(1, np.int64), np.zeros(0, np.int64), zero, zero)
+    assert solver.solve(zero, 1e-10)[0].shape == (0,)
 
 
 def test_scalar_of_wrong_type_is_a_type_error_naming_the_parameter(net):

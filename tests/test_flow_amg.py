@@ -56,7 +56,7 @@ def test_random_graphs_match_a_direct_solve(rng, spread):
     fixed = np.full(n, np.nan)
     held = rng.choice(n, 30, replace=False)
     fixed[held] = rng.uniform(-50.0, 200.0, 30)  # Pa
-    a, b, free = pressure_system(n, edges, g, fixed)
+    a, b, _ = pressure_system(n, edges, g, fixed)
     x, info = solve_spd(a, b, solver="amg", rtol=1e-12)
     exact = scipy.sparse.linalg.spsolve(a.tocsc(), b)
     assert info.residual <= 1e-10
@@ -85,7 +85,7 @@ def test_network_systems_match_a_direct_solve(net, extra):
     fixed = np.full(net.n_pores, np.nan)
     fixed[net.touches("zmin")], fixed[net.touches("zmax")] = 1000.0, 0.0
     a, b, _ = pressure_system(net.n_pores, net.throat_pores, g, fixed)
-    x, info = solve_spd(a, b, solver="amg", rtol=1e-13)
+    x, _ = solve_spd(a, b, solver="amg", rtol=1e-13)
     exact = scipy.sparse.linalg.spsolve(a.tocsc(), b)
     np.testing.assert_allclose(x, exact, rtol=0, atol=1e-8 * 1000.0)
 
@@ -107,7 +107,7 @@ def test_long_chain_is_poiseuille_in_series(rng):
     edges = np.stack([np.arange(n - 1), np.arange(1, n)], 1)
     fixed = np.full(n, np.nan)
     fixed[0], fixed[-1] = 300.0, 0.0
-    a, b, free = pressure_system(n, edges, g, fixed)
+    a, b, _ = pressure_system(n, edges, g, fixed)
     x, info = solve_spd(a, b, solver="amg", rtol=1e-12)
     q = 300.0 / np.sum(1.0 / g)
     p = np.concatenate([[300.0], x, [0.0]])
@@ -128,16 +128,16 @@ def test_threads_give_the_same_bits(rng):
 
 
 def test_permeability_is_the_same_for_any_thread_count():
-    net = tp.PoreNetwork.from_packing(tp.fcc_packing(4, radius=0.5e-3))
-    one = tp.permeability(net, "z", threads=1)
-    two = tp.permeability(net, "z", threads=2)
+    net = tp.PoreNetwork.from_packing(tp.fcc_packing(6, radius=0.5e-3))
+    one = tp.permeability(net, "z", length="centroid", threads=1)
+    two = tp.permeability(net, "z", length="centroid", threads=2)
     np.testing.assert_array_equal(one.pore_pressure, two.pore_pressure)
     assert one.solver.solver == "amg"
 
 
 def test_zero_right_hand_side_gives_zero():
     a = scipy.sparse.csr_matrix(np.array([[2.0, -1.0], [-1.0, 2.0]]))
-    x, iterations, residual = _solver(a, np.array([1.0, 1.0])).solve(np.zeros(2), 1e-10)
+    x, iterations, _ = _solver(a, np.array([1.0, 1.0])).solve(np.zeros(2), 1e-10)
     np.testing.assert_array_equal(x, [0.0, 0.0])
     assert iterations == 0
 
@@ -155,7 +155,7 @@ def _laplacian(values=None):
     "spoil, match",
     [
         (lambda a, d: (a.indptr, a.indices, _nan(a.data), d), r"data\[\d\] is nan"),
-        (lambda a, d: (a.indptr, a.indices, a.data, 0 * d), "singular"),
+        (lambda a, d: (a.indptr, a.indices, _no_fixed_pressure(a), 0 * d), "singular"),
         (lambda a, d: (a.indptr, a.indices, _positive_off(a), d), "conductance must be >= 0"),
         (lambda a, d: (a.indptr, a.indices, _asymmetric(a), d), "must be symmetric"),
         (lambda a, d: (a.indptr, a.indices, a.data, 2 * d), "the diagonal must be their sum"),
@@ -175,6 +175,12 @@ def test_bad_systems_are_refused(spoil, match):
 def _nan(data):
     out = data.copy()
     out[1] = np.nan
+    return out
+
+
+def _no_fixed_pressure(a):
+    out = a.data.copy()
+    out[0] = 2.0  # row 0 without its conductance to the fixed pressure: a pure Laplacian
     return out
 
 
