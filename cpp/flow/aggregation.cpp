@@ -8,7 +8,7 @@ namespace tetrapore {
 namespace {
 
 /// Rounds of matching; the rows still free after them stay alone or join a pair.
-constexpr int kMatchingRounds = 6;
+constexpr int kMatchingRounds = 4;
 
 /// The other row of each row's pair (-1: none), by rounds of locally
 /// dominant matching: every free row points to the free neighbour of the
@@ -24,6 +24,8 @@ std::vector<std::int64_t> heavy_pairs(const CsrMatrix& a, const std::vector<doub
   const std::int64_t n = a.n;
   std::vector<std::int64_t> partner(static_cast<std::size_t>(n), -1),
       choice(static_cast<std::size_t>(n), -1);
+  std::vector<double> scale(static_cast<std::size_t>(n));
+  for (std::int64_t i = 0; i < n; ++i) scale[i] = 1.0 / std::sqrt(diag[i]);
   for (int round = 0; round < kMatchingRounds; ++round) {
     for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t i = begin; i < end; ++i) {
@@ -35,7 +37,7 @@ std::vector<std::int64_t> heavy_pairs(const CsrMatrix& a, const std::vector<doub
           const double w = -a.val[k];
           if (j == i || left_out[j] || partner[j] >= 0 || !(w > 0.0)) continue;
           if (w < strength * strongest[i] && w < strength * strongest[j]) continue;
-          const double key = w / std::sqrt(diag[i] * diag[j]);
+          const double key = w * scale[i] * scale[j];
           if (choice[i] < 0 || key > best || (key == best && j < choice[i])) {
             choice[i] = j;
             best = key;
