@@ -317,7 +317,8 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
         balance = worst / abs(q_in) if q_in else 0.0
         if balance <= tol or (roundoff and balance <= _roundoff(g, pressure, tp, q_in)):
             break
-        dx, more = solve(b - matrix @ x, _CORRECTION_RTOL)
+        r = b - matrix @ x
+        dx, more = solve(r, _correction_rtol(r, tol, q_in))
         x, iterations = x + dx, iterations + more
     else:
         raise RuntimeError(
@@ -330,7 +331,20 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
 
 
 _REFINEMENTS = 4
-_CORRECTION_RTOL = 1e-6
+_CORRECTION_RTOL = 0.1
+
+
+def _correction_rtol(r, tol, q) -> float:
+    """Relative residual of a correction: as far as the balance needs and no further.
+
+    The residual r is the net inflow into each free pore, so ||r|| <= tol |Q| / 2
+    meets the balance with a margin; a correction solved only that far restarts
+    CG the fewest times (at most `_CORRECTION_RTOL`, at least 1e-12).
+    """
+    norm = float(np.linalg.norm(r))
+    if not (norm and q):
+        return _CORRECTION_RTOL
+    return min(_CORRECTION_RTOL, max(0.5 * tol * abs(q) / norm, 1e-12))
 
 
 def _roundoff(g, pressure, tp, q) -> float:
