@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -11,8 +13,8 @@ from tetrapore._validation import check_threads
 from tetrapore.flow._linear import (
     SOLVERS,
     SolverInfo,
+    _pressure_system,
     prepare_solver,
-    pressure_system,
     relative_residual,
 )
 from tetrapore.flow.conductance import Conductances, check_network, throat_conductances
@@ -181,10 +183,11 @@ def permeability(
         Throat length rule of the conductances (`throat_lengths`).
     walls : {"no-slip", "free-slip"}
         Whether the walls count as solid surface in the hydraulic radii.
-    solver : {"amg", "direct", "cg"}
-        Classical (Ruge-Stueben) algebraic multigrid as the preconditioner
-        of CG (pyamg; the default, fastest measured), SciPy's sparse LU
-        (SuperLU), or Jacobi-preconditioned CG.
+    solver : {"amg", "pyamg", "direct", "cg"}
+        Aggregation multigrid as the preconditioner of CG, compiled and run
+        on `threads` (the default, fastest measured; docs/model.md),
+        classical (Ruge-Stueben) multigrid and CG from pyamg, SciPy's sparse
+        LU (SuperLU), or Jacobi-preconditioned CG.
     tol : float
         Largest net flux into a pore of unknown pressure, relative to the
         total flow |Q| (mass balance), to reach.
@@ -192,7 +195,8 @@ def permeability(
         Throat conductances to reuse (from `throat_conductances` of this
         network); then `mu`, `length` and `walls` are theirs.
     threads : int
-        Worker threads of the geometry (0: all cores); the result does not depend on it.
+        Worker threads of the geometry and of solver "amg" (0: all cores); the
+        result does not depend on it.
 
     Returns
     -------
@@ -225,7 +229,8 @@ def permeability(
         )
     inlet, outlet = network.touches(f"{axis}min"), network.touches(f"{axis}max")
     pressure, flux, q_in, q_out, balance, info = wall_flow(
-        network.throat_pores, conductances.conductance, inlet, outlet, dp, solver, tol
+        network.throat_pores, conductances.conductance, inlet, outlet, dp, solver, tol,
+        threads=check_threads(threads),
     )
     box = np.asarray(network.box)
     span = box[1] - box[0]
@@ -252,7 +257,7 @@ def permeability(
     )
 
 
-def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
+def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, threads=0):
     """Steady flow through conductances g between pores at delta_p (inlet) and 0 (outlet).
 
     Parameters
@@ -270,16 +275,22 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False):
     roundoff : bool
         Accept a mass balance at the round-off limit of the fluxes when it is
         above tol (see `_solve`), rather than raising.
+    threads : int
+        Worker threads of the assembly and of solver "amg" (0: all cores).
 
     Returns
     -------
     pressure (M,) Pa, flux (T,) m^3/s, q_in, q_out (m^3/s), balance, SolverInfo
     """
+    start = time.perf_counter()
     fixed = np.full(len(inlet), np.nan)
     fixed[inlet], fixed[outlet] = delta_p, 0.0
-    matrix, b, free = pressure_system(len(inlet), tp, g, fixed)
-    solve = prepare_solver(matrix, solver)
-    return _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+    matrix, b, free, dirichlet = _pressure_system(len(inlet), tp, g, fixed, threads)
+    solve = prepare_solver(matrix, solver, dirichlet=dirichlet, threads=threads)
+    setup = time.perf_counter()
+    *out, info = _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+    seconds = {"setup_seconds": setup - start, "solve_seconds": time.perf_counter() - setup}
+    return (*out, dataclasses.replace(info, **seconds))
 
 
 def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff):
@@ -306,7 +317,8 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
         balance = worst / abs(q_in) if q_in else 0.0
         if balance <= tol or (roundoff and balance <= _roundoff(g, pressure, tp, q_in)):
             break
-        dx, more = solve(b - matrix @ x, _CORRECTION_RTOL)
+        r = b - matrix @ x
+        dx, more = solve(r, _correction_rtol(r, tol, q_in))
         x, iterations = x + dx, iterations + more
     else:
         raise RuntimeError(
@@ -319,7 +331,20 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
 
 
 _REFINEMENTS = 4
-_CORRECTION_RTOL = 1e-6
+_CORRECTION_RTOL = 0.1
+
+
+def _correction_rtol(r, tol, q) -> float:
+    """Relative residual of a correction: as far as the balance needs and no further.
+
+    The residual r is the net inflow into each free pore, so ||r|| <= tol |Q| / 2
+    meets the balance with a margin; a correction solved only that far restarts
+    CG the fewest times (at most `_CORRECTION_RTOL`, at least 1e-12).
+    """
+    norm = float(np.linalg.norm(r))
+    if not (norm and q):
+        return _CORRECTION_RTOL
+    return min(_CORRECTION_RTOL, max(0.5 * tol * abs(q) / norm, 1e-12))
 
 
 def _roundoff(g, pressure, tp, q) -> float:
