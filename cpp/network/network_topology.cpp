@@ -31,7 +31,7 @@ NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
 TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                        std::int64_t n) {
   static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  // Incidences (higher sphere, pore) bucketed by the lower sphere.
+  // Incidences (higher sphere, pore) bucketed by the lower sphere, in pore order.
   std::vector<std::int64_t> offset(static_cast<std::size_t>(n) + 1, 0);
   auto each = [&](auto&& f) {
     for (std::int64_t c = 0; c < m; ++c)
@@ -46,21 +46,37 @@ TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells,
   std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
   each([&](std::int64_t a, std::int64_t b, std::int64_t c) { inc[fill[a]++] = {b, c}; });
 
+  // Per bucket: its distinct higher spheres, sorted (a handful), then the
+  // pores placed by counting, so that each edge's pores stay in pore order.
   TriangulationEdges out;
-  out.pore.reserve(inc.size());
+  out.pore.resize(inc.size());
   out.start.push_back(0);
+  const std::size_t nn = static_cast<std::size_t>(n);
+  std::vector<std::int64_t> owner(nn, -1), slot(nn);
+  std::vector<std::int64_t> higher;
+  std::int64_t placed = 0;
   for (std::int64_t a = 0; a < n; ++a) {
-    const auto first = inc.begin() + offset[a], last = inc.begin() + offset[a + 1];
-    std::sort(first, last);
-    for (auto it = first; it != last; ++it) {
-      if (it == first || it->first != (it - 1)->first) {
-        if (it != first) out.start.push_back(static_cast<std::int64_t>(out.pore.size()));
-        out.pairs.push_back(a);
-        out.pairs.push_back(it->first);
+    higher.clear();
+    for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q) {
+      const std::int64_t b = inc[q].first;
+      if (owner[b] != a) {
+        owner[b] = a;
+        slot[b] = 0;
+        higher.push_back(b);
       }
-      out.pore.push_back(it->second);
+      ++slot[b];
     }
-    if (first != last) out.start.push_back(static_cast<std::int64_t>(out.pore.size()));
+    std::sort(higher.begin(), higher.end());
+    for (std::int64_t b : higher) {
+      const std::int64_t count = slot[b];
+      slot[b] = placed;
+      placed += count;
+      out.pairs.push_back(a);
+      out.pairs.push_back(b);
+      out.start.push_back(placed);
+    }
+    for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q)
+      out.pore[slot[inc[q].first]++] = inc[q].second;
   }
   return out;
 }

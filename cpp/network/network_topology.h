@@ -27,8 +27,9 @@ struct TriangulationEdges {
 
 /// Edges between two spheres of the cells (wall vertices have none), each
 /// with its pores in ascending order. Bucketed by the lower sphere (counting
-/// sort), then each bucket (its edges' incidences, a few dozen) sorted:
-/// O(M) time and memory for bounded vertex degrees.
+/// sort), then within each bucket the few distinct higher spheres sorted and
+/// the pores placed by counting: O(M) time and memory for bounded vertex
+/// degrees.
 /// @param n  number of spheres (ids below it)
 TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                        std::int64_t n);

@@ -2,25 +2,21 @@
 
 from __future__ import annotations
 
-import weakref
-
 import numpy as np
 
 from tetrapore import _core
-
-# Edge incidences of each network, found once: a path or an ensemble asks for
-# the rings of many states of one network.
-_EDGES = weakref.WeakKeyDictionary()
+from tetrapore.network._derived import derived
 
 
 def _edges(network):
     """(pairs (E, 2), pore (I,), start (E + 1,)): the triangulation's sphere-sphere edges,
-    ascending, and their pores grouped by edge (edge k's pores are pore[start[k]:start[k+1]])."""
-    cached = _EDGES.get(network)
-    if cached is None:
-        cached = _core.triangulation_edges(network.pore_vertices, network.packing.n)
-        _EDGES[network] = cached
-    return cached
+    ascending, and their pores grouped by edge (edge k's pores are pore[start[k]:start[k+1]]).
+    Kept per network: a path or an ensemble asks for the rings of many states of one."""
+    return derived(
+        network,
+        ("triangulation_edges",),
+        lambda: _core.triangulation_edges(network.pore_vertices, network.packing.n),
+    )
 
 
 def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
@@ -49,8 +45,8 @@ def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
     if not len(pairs):
         empty = np.zeros(0, dtype=np.int64)
         return np.zeros((0, 2), dtype=np.int64), np.zeros(0), empty, empty
-    wet = np.add.reduceat((~non_wetting[pore]).astype(np.int64), start[:-1])
-    keep = np.flatnonzero(wet == 0)
+    # Drained all round: the least of its pores' flags is 1.
+    keep = np.flatnonzero(np.minimum.reduceat(non_wetting[pore].view(np.uint8), start[:-1]))
     low = np.minimum.reduceat(pressure[pore], start[:-1])[keep]
     count = np.diff(start)[keep]
     edge_of = np.repeat(np.arange(len(keep), dtype=np.int64), count)

@@ -19,6 +19,7 @@ from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
 from tetrapore.displacement.result import _frozen
 from tetrapore.mechanics._rings import drained_edges, ring_loads
+from tetrapore.network._derived import derived
 
 #: Kinds of capillary load, in the order of every per-kind dict.
 KINDS = ("pressure", "menisci", "rings")
@@ -190,9 +191,14 @@ def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
 def _facet_void(network, out_void):
     """(T,) void area of each throat's section from the pore kernel (m^2), read from its
     first pore (the two sides agree to round-off)."""
+    a = network.throat_pores[:, 0]
+    return out_void[a, derived(network, ("throat_facet_slot",), lambda: _facet_slot(network))]
+
+
+def _facet_slot(network) -> np.ndarray:
+    """(T,) the facet of each throat's first pore that the throat is (kept per network)."""
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    k = np.argmax(network.pore_neighbours[a] == b[:, None], axis=1)
-    return out_void[a, k]
+    return np.argmax(network.pore_neighbours[a] == b[:, None], axis=1)
 
 
 def _check_state(network, state, pore_pressure):
