@@ -85,8 +85,9 @@ nb::dict pendular_rings(nb::handle ri, nb::handle rj, nb::handle distance, nb::h
 
 nb::dict meniscus_loads(nb::handle centres, nb::handle radii, nb::handle box, nb::handle facets,
                         nb::handle toward, nb::handle jump, nb::handle void_area, double sigma,
-                        double theta) {
+                        double theta, int threads) {
   const char* fn = "meniscus_loads";
+  require_threads(fn, threads);
   const Spheres s(fn, centres, radii, 1);
   const tetrapore::Box b = require_box(fn, box);
   s.require_inside(b);
@@ -113,7 +114,8 @@ nb::dict meniscus_loads(nb::handle centres, nb::handle radii, nb::handle box, nb
     nb::gil_scoped_release release;
     out = tetrapore::meniscus_loads(s.centres.data(), s.radii.data(), s.n, b,
                                     reinterpret_cast<const std::array<std::int64_t, 3>*>(v.data()),
-                                    dir.data(), dp.data(), area.data(), f, sigma, theta);
+                                    dir.data(), dp.data(), area.data(), f, sigma, theta,
+                                    threads);
   }
   const std::size_t n = static_cast<std::size_t>(s.n);
   nb::dict d;
@@ -133,7 +135,7 @@ void export_mechanics(nb::module_& m) {
         "sphere_volume (N,) m^3, wall_force (6, 3) N, facet_void_area (M, 4) m^2.");
   m.def("meniscus_loads", &meniscus_loads, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("facets"), nb::arg("toward"), nb::arg("jump"), nb::arg("void_area"),
-        nb::arg("sigma"), nb::arg("theta"),
+        nb::arg("sigma"), nb::arg("theta"), nb::arg("threads") = 0,
         "Tension of throat menisci: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
         "wall_force (6, 3) N, cos_rim (F,).");
   m.def("pendular_rings", &pendular_rings, nb::arg("ri"), nb::arg("rj"), nb::arg("distance"),

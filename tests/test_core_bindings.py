@@ -131,7 +131,7 @@ def _menisci(n, **change):
     """Arguments of meniscus_loads (the first two facets), one of them changed."""
     args = {"c": n["c"], "r": n["r"], "box": n["box"], "facets": n["facets"][:2],
             "toward": np.ones((2, 3)), "jump": np.full(2, 100.0), "area": np.full(2, 1e-8),
-            "sigma": 0.07, "theta": 0.0}
+            "sigma": 0.07, "theta": 0.0, "threads": 1}
     args.update(change)
     return tuple(args.values())
 
@@ -636,6 +636,7 @@ CASES = {
         ("threads", lambda n: _loads(n, threads=-1), "threads = -1"),
     ],
     "meniscus_loads": [
+        ("threads", lambda n: _menisci(n, threads=-1), "threads = -1"),
         ("radii-too-few", lambda n: _menisci(n, r=n["r"][:-1]), "one radius"),
         ("facets-4-columns", lambda n: _menisci(n, facets=n["cells"][:2]), r"shape \(F, 3\)"),
         ("facets-walls-only", lambda n: _menisci(n, facets=np.array([[-1, -3, -5]] * 2)),

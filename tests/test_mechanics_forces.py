@@ -168,3 +168,12 @@ def test_outputs_vtk_csv_and_summary(drained, path, tmp_path):
     path.to_csv(tmp_path / "chi.csv")
     lines = (tmp_path / "chi.csv").read_text().splitlines()
     assert lines[0].startswith("pc_pa,sw,chi,") and len(lines) == len(path.pc) + 1
+
+
+def test_the_thread_count_changes_nothing(drained):
+    net, result = drained
+    pc = float(np.quantile(result.pc, 0.6))
+    one, two = (tp.capillary_forces(net, result, pc, threads=t) for t in (1, 2))
+    for name in ("sphere_force", "wall_force", "sphere_moment", "stress"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(two, name))
+    assert one.chi == two.chi and one.a_nw == two.a_nw

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/parallel_for.h"
 #include "common/vec3.h"
 
 namespace tetrapore {
@@ -59,7 +60,7 @@ double covered(double radius, double depth) {
 MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::int64_t n,
                              const Box& box, const std::array<std::int64_t, 3>* facets,
                              const double* toward, const double* jump, const double* void_area,
-                             std::int64_t f, double sigma, double theta) {
+                             std::int64_t f, double sigma, double theta, int threads) {
   MeniscusLoads out;
   out.sphere_force.assign(static_cast<std::size_t>(3 * n), 0.0);
   out.sphere_moment.assign(static_cast<std::size_t>(9 * n), 0.0);
@@ -69,7 +70,16 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
   auto point = [&](std::int64_t i) {
     return Vec3{centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]};
   };
-  for (std::int64_t t = 0; t < f; ++t) {
+  // Each meniscus's loads on its three solids, computed in parallel by
+  // waves, then added in meniscus order (deterministic whatever the threads).
+  struct Piece {
+    std::int64_t id[3] = {0, 0, 0};
+    double force[3][3] = {};
+    double moment[3][9] = {};
+    bool loaded = false;
+  };
+  auto one = [&](std::int64_t t, Piece& out_t) {
+    out_t.loaded = false;
     std::int64_t v[3];
     int n_spheres = 0;
     for (int k = 0; k < 3; ++k)
@@ -106,7 +116,7 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
     const Vec3 hint = {toward[3 * t], toward[3 * t + 1], toward[3 * t + 2]};
     if (dot(normal, hint) < 0.0) normal = {-normal[0], -normal[1], -normal[2]};
     const double total = s[0].length + s[1].length + s[2].length;
-    if (!(total > 0.0)) continue;
+    if (!(total > 0.0)) return;
     const double held = jump[t] * void_area[t];
     const double pull = held / total;  // N/m along the normal
     const double sin_rim = std::clamp(pull / sigma, -1.0, 1.0);
@@ -116,15 +126,12 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
       force[k] = axpy(pull * s[k].length, normal, axpy(lateral, s[k].inward, {0, 0, 0}));
       residual = axpy(1.0, force[k], residual);
     }
+    out_t.loaded = true;
     for (int k = 0; k < 3; ++k) {
       force[k] = axpy(-s[k].length / total, residual, force[k]);
-      if (s[k].id < 0) {
-        const std::int64_t w = -s[k].id - 1;
-        for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += force[k][a];
-        continue;
-      }
-      const std::int64_t i = s[k].id;
-      for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += force[k][a];
+      out_t.id[k] = s[k].id;
+      for (int a = 0; a < 3; ++a) out_t.force[k][a] = force[k][a];
+      if (s[k].id < 0) continue;
       // Over the arc, x - c = R m(psi): R^2 times the integrals of m (x) m and
       // of m, closed forms in the arc's angle.
       const Vec3& b = s[k].bisector;
@@ -134,9 +141,30 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
       const double chord = 2.0 * std::sin(0.5 * g);
       for (int a = 0; a < 3; ++a)
         for (int c = 0; c < 3; ++c)
-          out.sphere_moment[9 * i + 3 * a + c] +=
-              r2 * (lateral * (wide * b[a] * b[c] + narrow * q[a] * q[c]) +
-                    pull * chord * b[a] * normal[c]);
+          out_t.moment[k][3 * a + c] = r2 * (lateral * (wide * b[a] * b[c] + narrow * q[a] * q[c]) +
+                                             pull * chord * b[a] * normal[c]);
+    }
+  };
+  const std::int64_t wave = 16384;
+  std::vector<Piece> slot(static_cast<std::size_t>(std::min<std::int64_t>(wave, f)));
+  for (std::int64_t start = 0; start < f; start += wave) {
+    const std::int64_t count = std::min(wave, f - start);
+    parallel_for(count, threads, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t k = begin; k < end; ++k) one(start + k, slot[static_cast<std::size_t>(k)]);
+    });
+    for (std::int64_t k = 0; k < count; ++k) {
+      const Piece& pc = slot[static_cast<std::size_t>(k)];
+      if (!pc.loaded) continue;
+      for (int j = 0; j < 3; ++j) {
+        if (pc.id[j] < 0) {
+          const std::int64_t w = -pc.id[j] - 1;
+          for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += pc.force[j][a];
+          continue;
+        }
+        const std::int64_t i = pc.id[j];
+        for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += pc.force[j][a];
+        for (int a = 0; a < 9; ++a) out.sphere_moment[9 * i + a] += pc.moment[j][a];
+      }
     }
   }
   return out;

@@ -34,10 +34,11 @@ struct MeniscusLoads {
 /// Loads of F menisci: facet vertices (sphere ids >= 0, wall codes < 0),
 /// `toward` (F, 3) any vector from the high-pressure side to the low one
 /// (the section's normal is oriented along it), the pressure jump (Pa) and
-/// the section's void area (m^2) of each. O(F), summed in meniscus order.
+/// the section's void area (m^2) of each. O(F), parallel over menisci and
+/// summed in meniscus order (the same numbers for any thread count).
 MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::int64_t n,
                              const Box& box, const std::array<std::int64_t, 3>* facets,
                              const double* toward, const double* jump, const double* void_area,
-                             std::int64_t f, double sigma, double theta);
+                             std::int64_t f, double sigma, double theta, int threads);
 
 }  // namespace tetrapore

@@ -299,9 +299,8 @@ def capillary_loads(
     moments = {"pressure": kernel["sphere_moment"]}
     non_wetting = np.isin(state, NON_WETTING_PHASES)
 
-    men = _menisci(
-        network, non_wetting, p, _facet_void(network, kernel["facet_void_area"]), sigma, theta
-    )
+    void = _facet_void(network, kernel["facet_void_area"])
+    men = _menisci(network, non_wetting, p, void, sigma, theta, threads)
     forces["menisci"] = men["sphere_force"]
     walls["menisci"] = men["wall_force"]
     moments["menisci"] = men["sphere_moment"]
@@ -376,7 +375,7 @@ def _interface_areas(men, rings, counted) -> dict:
     return area
 
 
-def _menisci(network, non_wetting, p, void, sigma, theta) -> dict:
+def _menisci(network, non_wetting, p, void, sigma, theta, threads) -> dict:
     """Interfaces in the throats whose two pores differ in phase or pressure."""
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
     differ = non_wetting[a] != non_wetting[b]
@@ -399,6 +398,7 @@ def _menisci(network, non_wetting, p, void, sigma, theta) -> dict:
         np.ascontiguousarray(void[t]),
         sigma,
         theta,
+        threads,
     )
     return {
         "throat": t,
@@ -418,30 +418,36 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     c, r, n = packing.centres, packing.radii, packing.n
     pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p)
     g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
-    k = len(pairs)
+    # Most drained edges hold no ring at this pressure: the sums run over those that do.
+    exists = np.flatnonzero(g["force"] > 0)
+    k = len(exists)
     # A ring's area counts by the share of its edge's pores that are counted.
-    share = np.bincount(edge_of, weights=counted[pore_of], minlength=k) / np.maximum(
-        np.bincount(edge_of, minlength=k), 1
+    row = np.full(len(pairs), -1, dtype=np.int64)
+    row[exists] = np.arange(k)
+    mine = row[edge_of] >= 0
+    share = np.bincount(row[edge_of[mine]], weights=counted[pore_of[mine]], minlength=k) / (
+        np.maximum(np.bincount(row[edge_of[mine]], minlength=k), 1)
     )
-    f = g["force"][:, None] * g["axis"]
+    pairs = pairs[exists]
+    axis, force_k, d = g["axis"][exists], g["force"][exists], g["distance"][exists]
+    f = force_k[:, None] * axis
     force = scatter(n, pairs[:, 0], f) - scatter(n, pairs[:, 1], f)
     # Love-Weber: the pair's two forces act at the radical plane, x0 from the
     # first centre; their moments add up to D F u (x) u.
-    d, ri, rj = g["distance"], r[pairs[:, 0]], r[pairs[:, 1]]
+    ri, rj = r[pairs[:, 0]], r[pairs[:, 1]]
     x0 = (d**2 + ri**2 - rj**2) / (2.0 * d) if k else np.zeros(0)
-    uu = outer(g["axis"], g["axis"]) * g["force"][:, None, None]
+    uu = outer(axis, axis) * force_k[:, None, None]
     moment = scatter(n, pairs[:, 0], x0[:, None, None] * uu) + scatter(
         n, pairs[:, 1], (d - x0)[:, None, None] * uu
     )
-    exists = g["force"] > 0
     return {
-        "pairs": pairs[exists],
-        "ring_force": g["force"][exists],
+        "pairs": pairs,
+        "ring_force": force_k,
         "area": g["area"][exists],
         "neck": g["neck"][exists],
         # Touching within 1e-9 counts as contact (round-off in lattices), as for packings.
-        "contact": (d <= (ri + rj) * (1 + 1e-9))[exists],
-        "counted_share": share[exists],
+        "contact": d <= (ri + rj) * (1 + 1e-9),
+        "counted_share": share,
         "force": force,
         "moment": moment,
     }
