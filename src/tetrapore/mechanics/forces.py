@@ -269,8 +269,10 @@ def capillary_loads(
 
     Notes
     -----
-    Cost O(M) for the pressure loads (C++), O(M log M) for the sort of the
-    triangulation's edges that finds the rings; memory O(N + M).
+    Cost O(M): the pressure loads and the menisci in C++, in parallel; the
+    triangulation's edges that find the rings (bucketed in C++) and the
+    throats' facet slots are kept per network after the first call. Memory
+    O(N + M).
     """
     from tetrapore.network import PoreNetwork
 
