@@ -12,6 +12,7 @@ import time
 import numpy as np
 import pytest
 
+from tetrapore._model import MODEL_REVISION
 from tetrapore.case import Case
 from tetrapore.ensembles.runner import ensemble, run_dir, run_one
 
@@ -90,6 +91,22 @@ def test_other_case_in_the_same_folder_is_refused(tmp_path):
     with pytest.raises(ValueError, match="holds a run of another case"):
         ensemble(other, runs=1, workers=1, out=tmp_path, progress=False)
     assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
+
+
+def test_runs_of_another_model_revision_are_refused(tmp_path):
+    # A run written by code whose numbers differ (an older revision, or one from
+    # before runs recorded it) is not mixed with new ones, and nothing is written.
+    ensemble(SMALL, runs=1, workers=1, out=tmp_path, progress=False)
+    path = run_dir(tmp_path, 0) / "summary.json"
+    summary = json.loads(path.read_text())
+    assert summary["model_revision"] == MODEL_REVISION
+    for old in ({**summary, "model_revision": MODEL_REVISION - 1},
+                {k: v for k, v in summary.items() if k != "model_revision"}):
+        path.write_text(json.dumps(old))
+        before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+        with pytest.raises(ValueError, match=f"revision {MODEL_REVISION - 1} of tetrapore's model"):
+            ensemble(SMALL, runs=1, workers=1, out=tmp_path, progress=False)
+        assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
 
 
 def test_damaged_runs_are_recomputed_and_only_they(tmp_path, reference):

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore._files import atomic_path, sha256
+from tetrapore._model import MODEL_REVISION
 from tetrapore.budget import check_ensemble
 from tetrapore.case import RUNS_WITH_FILE, Case, CaseError
 from tetrapore.displacement.curves import write_curve_csv
@@ -148,6 +149,7 @@ def run_one(case_dict: dict, index: int) -> dict:
             "index": index,
             "seed": case.seed + index,
             "case_key": case_key(case),
+            "model_revision": MODEL_REVISION,
             "failed": str(exc),
         }
         return {"summary": summary, "curve": None, "packing": None}
@@ -159,6 +161,7 @@ def run_one(case_dict: dict, index: int) -> dict:
         "index": index,
         "seed": case.seed + index,
         "case_key": case_key(case),
+        "model_revision": MODEL_REVISION,
         "n_spheres": packing.n,
         "porosity_box": packing.porosity,
         "n_pores": network.n_pores,
@@ -379,7 +382,8 @@ def _load_run(folder: Path, key: str, n_branches: int = 0, extras=()) -> RunReco
     steps); `extras`, the names of the case's extra curves (`EXTRAS`).
     Raises `DamagedRun` (to be recomputed) for a summary that is not valid
     JSON or files that are missing or differ from the checksums and row
-    counts of the summary, and `ValueError` for a run of another case.
+    counts of the summary, and `ValueError` for a run of another case or of
+    another revision of the model (`tetrapore._model`).
     """
     path = folder / "summary.json"
     if not path.is_file():
@@ -393,6 +397,13 @@ def _load_run(folder: Path, key: str, n_branches: int = 0, extras=()) -> RunReco
     if s.get("case_key") != key:
         raise ValueError(
             f"{folder} holds a run of another case; give another output folder or delete it"
+        )
+    revision = s.get("model_revision", 1)  # runs from before the field: revision 1
+    if revision != MODEL_REVISION:
+        raise ValueError(
+            f"{folder} holds a run of this case made by revision {revision} of tetrapore's model "
+            f"(now {MODEL_REVISION}), whose numbers differ; give another output folder or "
+            "delete it to compute it again"
         )
     if "failed" in s:
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
