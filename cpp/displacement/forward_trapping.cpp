@@ -169,20 +169,23 @@ namespace {
 /// path between an untrapped pore and the reservoir, so the answer is the one
 /// of the invasion with trapping.
 ///
-/// Certificates: a snapshot takes the hop distance of every defending pore
-/// not invaded yet to the reservoir (breadth-first), and orders the pores by
+/// Certificates: a snapshot at the start takes the hop distance of every
+/// defending pore to the reservoir (breadth-first), and orders the pores by
 /// it, then by id. A pore is vouched for while a neighbour before it is (a
 /// reservoir pore always is): every chain of vouchers ends on the reservoir,
 /// through pores still there. An invaded pore stops vouching, and a pore
-/// whose last voucher stops does too, in turn: O(M + T) a snapshot in all.
+/// whose last voucher stops does too, in turn (each loss O(1) a throat).
 /// A question searches from its pore, nearest to the reservoir first, for a
 /// vouched pore: found, linked, and the pores the search went through are
-/// vouched for from it on (they come after it); run out, the pore is
-/// trapped, and so is every pore met, for good (later searches stop on
-/// them: the searches that run out cost O(M) together). When the searches
-/// have cost as much as the snapshot, it is taken again, so that they cost
-/// at most about as much as the snapshots (O(M + T) each); how many are
-/// needed is measured (benchmarks/results/cycle.md), not bounded.
+/// vouched for from it on, one hop after the pore they were reached from;
+/// run out, the pore is trapped, and so is every pore met, for good (later
+/// searches stop on them: the searches that run out cost O(M) together).
+/// The searches that find a pore cost their way around the pores invaded
+/// near the asking one: measured, not bounded (benchmarks/results/cycle.md).
+/// Taking the snapshot again (in full, or from the pores that lost their
+/// vouchers) cost more than it saved, measured on the secondary drainage of
+/// 6e6 pores: 28 s with 13 full snapshots, 29 to 31 s with repairs, 21 to
+/// 23 s with none.
 template <class I>
 class LinkQuery {
  public:
@@ -210,17 +213,18 @@ class LinkQuery {
   }
 
  private:
+  // The snapshot: hops to the reservoir breadth-first, and every pore's
+  // vouchers (all its neighbours before it).
   void snapshot() {
     std::vector<I> order;
-    for (std::size_t p = 0; p < st_.size(); ++p) {
-      st_[p].hops = st_[p].reservoir ? 0 : kFar;
-      st_[p].vouchers = 0;
-      if (st_[p].reservoir) order.push_back(static_cast<I>(p));
-    }
+    for (std::size_t p = 0; p < st_.size(); ++p)
+      if (st_[p].reservoir) {
+        st_[p].hops = 0;
+        order.push_back(static_cast<I>(p));
+      }
     for (std::size_t k = 0; k < order.size(); ++k)
       g_.for_each_throat(order[k], [&](I r, I q) {
-        const Pore& sq = st_[q];
-        if (sq.hops != kFar || !sq.defending || sq.taken_in >= 0 || g_.is_cut(r)) return;
+        if (st_[q].hops != kFar || !st_[q].defending || g_.is_cut(r)) return;
         st_[q].hops = st_[order[k]].hops + 1;
         order.push_back(q);
       });
@@ -228,8 +232,6 @@ class LinkQuery {
       g_.for_each_throat(q, [&](I r, I n) {
         if (st_[n].hops != kFar && before(q, n) && !g_.is_cut(r)) ++st_[n].vouchers;
       });
-    snapshot_cost_ = static_cast<std::int64_t>(order.size());
-    steps_ = 0;
   }
 
   bool vouched(I q) const { return st_[q].reservoir || st_[q].vouchers > 0; }
@@ -254,9 +256,23 @@ class LinkQuery {
     }
   }
 
+  // Pore n, not vouched for, at `hops`: vouched for by its vouched neighbours
+  // before it, and vouching for its vouched neighbours after it.
+  void rehang(I n, I hops) {
+    st_[n].hops = hops;
+    std::uint8_t count = 0;
+    g_.for_each_throat(n, [&](I r, I m) {
+      if (g_.is_cut(r) || st_[m].hops == kFar || st_[m].taken_in >= 0 || !vouched(m)) return;
+      if (before(m, n))
+        ++count;
+      else if (!st_[m].reservoir)
+        ++st_[m].vouchers;
+    });
+    st_[n].vouchers = count;
+  }
+
   std::int8_t search(I p) {
     if (st_[p].trapped) return 0;
-    if (steps_ > snapshot_cost_) snapshot();
     const I e = st_[p].taken_in;
     // Present before event e: defending, not invaded by an earlier event.
     auto present = [&](I q) {
@@ -270,7 +286,6 @@ class LinkQuery {
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
       const I q = heap_.back().second;
       heap_.pop_back();
-      ++steps_;
       st_[q].popped = p;
       if (st_[q].taken_in < 0 && vouched(q)) {
         vouch_from(q, p);
@@ -301,16 +316,7 @@ class LinkQuery {
       g_.for_each_throat(u, [&](I r, I n) {
         if (g_.is_cut(r) || st_[n].popped != p || n == p || st_[n].taken_in >= 0 || vouched(n))
           return;
-        st_[n].hops = st_[u].hops + 1;
-        std::uint8_t count = 0;
-        g_.for_each_throat(n, [&](I r2, I m) {
-          if (g_.is_cut(r2) || st_[m].hops == kFar || !vouched(m)) return;
-          if (before(m, n))
-            ++count;
-          else if (!st_[m].reservoir)
-            ++st_[m].vouchers;
-        });
-        st_[n].vouchers = count;
+        rehang(n, st_[u].hops + 1);
         queue_.push_back(n);
       });
     }
@@ -330,7 +336,6 @@ class LinkQuery {
     std::int8_t answer = -1;   // if asked: 1 linked, 0 trapped
   };
   std::vector<Pore> st_;
-  std::int64_t snapshot_cost_ = 0, steps_ = 0;
   std::vector<I> met_, stack_, queue_;
   std::vector<std::pair<I, I>> heap_;  // (hops, pore), the nearest first
 };
