@@ -17,7 +17,6 @@ import json
 import os
 import platform
 import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -25,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from bench_network import dense_packing
+from bench_network import dense_packing, rows_in_subprocesses
 
 
 def one(n: int, threads: int) -> dict:
@@ -83,16 +82,7 @@ def main() -> None:
     if args.one:
         print(json.dumps(one(args.one, args.threads)))
         return
-    rows = []
-    for n in args.sizes:
-        res = subprocess.run(
-            [sys.executable, __file__, "--one", str(n), "--threads", str(args.threads)],
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-        rows.append(json.loads(res.stdout.strip().splitlines()[-1]))
-        print(rows[-1], flush=True)
+    rows = rows_in_subprocesses(__file__, args.sizes, args.threads)
     cpu = platform.processor() or platform.machine()
     sizes = " ".join(map(str, args.sizes))
     lines = [

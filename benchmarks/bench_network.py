@@ -66,6 +66,22 @@ def one(n: int, threads: int) -> dict:
     }
 
 
+def rows_in_subprocesses(script: str, sizes, threads: int) -> list[dict]:
+    """`script --one N --threads T` for each size, each in a fresh process (so that
+    its peak memory is its own); the JSON row each prints last, printed as it comes."""
+    rows = []
+    for n in sizes:
+        res = subprocess.run(
+            [sys.executable, script, "--one", str(n), "--threads", str(threads)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        rows.append(json.loads(res.stdout.strip().splitlines()[-1]))
+        print(rows[-1], flush=True)
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
@@ -76,17 +92,7 @@ def main() -> None:
     if args.one:
         print(json.dumps(one(args.one, args.threads)))
         return
-    rows = []
-    for n in args.sizes:
-        res = subprocess.run(
-            [sys.executable, __file__, "--one", str(n), "--threads", str(args.threads)],
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-        row = json.loads(res.stdout.strip().splitlines()[-1])
-        rows.append(row)
-        print(row, flush=True)
+    rows = rows_in_subprocesses(__file__, args.sizes, args.threads)
     cpu = platform.processor() or platform.machine()
     sizes = " ".join(map(str, args.sizes))
     cores = len(os.sched_getaffinity(0))

@@ -583,3 +583,31 @@ def test_a_stepped_cycle_samples_the_continuous_one(dem_network):
     for bad in (0, -3, 2.5, True):
         with pytest.raises(ValueError, match="steps must be a positive integer"):
             tp.cycle(net, [pmax, 0.0], steps=bad)
+
+
+def test_drainage_after_a_forced_imbibition(dem_network):
+    # Reversals below Pc = 0 are valid (forced imbibition). Nothing drains below
+    # 0, so a drainage branch from there starts in the state of the reversal,
+    # and one that stays below 0 leaves it unchanged; continuous and stepped.
+    # (Which phase each pore holds: the drainage calls the wetting phase the
+    # films left cut off trapped.)
+    from tetrapore.displacement.phases import WETTING_PHASES
+
+    def wet(state):
+        return np.isin(state, WETTING_PHASES)
+
+    net = dem_network
+    pmax = float(tp.drainage(net).pc[-1])
+    for steps in (None, 4):
+        up = tp.cycle(net, [pmax, -100.0, pmax], steps=steps)
+        imb, d2 = up.branches[1:]
+        assert d2.pc[0] == -100.0 and d2.sw[0] == pytest.approx(imb.sw[-1], abs=1e-12)
+        for p in (-100.0, -50.0, 0.0):
+            np.testing.assert_array_equal(wet(d2.state_at(p)), wet(imb.state_at(-100.0)))
+        assert d2.sw[-1] < d2.sw[0] and np.all(np.diff(d2.sw) <= 1e-15)
+        flat = tp.cycle(net, [pmax, -100.0, -50.0, -80.0], steps=steps).branches
+        assert flat[2].sw[0] == flat[2].sw[-1] == pytest.approx(imb.sw[-1], abs=1e-12)
+        np.testing.assert_array_equal(wet(flat[2].state_at(-50.0)), wet(imb.state_at(-100.0)))
+        np.testing.assert_array_equal(wet(flat[3].state_at(-80.0)), wet(imb.state_at(-100.0)))
+    kr = tp.relative_permeability(net, up)  # its points on the drainage from below 0 too
+    assert np.all(np.isfinite(kr.sw))

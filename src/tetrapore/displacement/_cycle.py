@@ -47,17 +47,25 @@ class Branch:
     sw: np.ndarray
     result: object
 
+    def result_pc(self, pc: float) -> float:
+        """Where to read `result` for the branch's state at `pc` (Pa): clamped to the
+        branch's ends, and for a drainage to >= 0 (its result starts at Pc = 0: below
+        it nothing drains, the state is the branch's start)."""
+        lo, hi = sorted((self.pc_start, self.pc_end))
+        pc = min(max(float(pc), lo), hi)
+        return max(pc, 0.0) if self.direction == "drainage" else pc
+
     def state_at(self, pc: float) -> np.ndarray:
         """(M,) `Phase` codes at `pc` (Pa) on this branch (clamped to its ends)."""
-        lo, hi = sorted((self.pc_start, self.pc_end))
-        return self.result.state_at(min(max(float(pc), lo), hi))
+        return self.result.state_at(self.result_pc(pc))
 
     def to_vtk(self, path, network=None, *, binary: bool = True) -> dict:
         """Write the state at the branch's reversal as ParaView files (`tetrapore.results.vtk`)."""
         from tetrapore.results.vtk import write_vtk
 
         network = self.result.network if network is None else network
-        return write_vtk(path, network, self.result.pore_arrays(self.pc_end), binary=binary)
+        arrays = self.result.pore_arrays(self.result_pc(self.pc_end))
+        return write_vtk(path, network, arrays, binary=binary)
 
 
 @dataclass(frozen=True, eq=False)
@@ -194,14 +202,17 @@ def cycle(
     start, pc0 = None, 0.0
     for k, pc1 in enumerate(rev):
         if k % 2 == 0:
-            # Below Pc = 0 nothing drains (theta < 90 degrees): the steps start
-            # at 0, and a branch that stays below 0 is its start and its end.
+            # Below Pc = 0 nothing drains (theta < 90 degrees): a drainage from
+            # a forced imbibition starts at 0 (its steps too), and one that
+            # stays below 0 is its start and its end.
+            from_pc = max(pc0, 0.0)
             pressures = None
             if steps is not None and pc1 > 0:
-                pressures = np.linspace(max(pc0, 0.0), pc1, steps + 1)
+                pressures = np.linspace(from_pc, pc1, steps + 1)
             res = drainage(
-                network, sigma, theta, initial=start, pc_start=pc0, pressures=pressures, **common
-            )
+                network, sigma, theta, initial=start, pc_start=from_pc, pressures=pressures,
+                **common,
+            )  # fmt: skip
             direction = "drainage"
         else:
             pressures = None if steps is None else np.linspace(pc0, pc1, steps + 1)
@@ -210,12 +221,13 @@ def cycle(
                 films=films, snap_off=snap_off, pressures=pressures, **common,
             )  # fmt: skip
             direction = "imbibition"
-        branches.append(_branch(direction, res, pc0, pc1))
+        branch = _branch(direction, res, pc0, pc1)
+        branches.append(branch)
         start = _Snapshot(
-            res.state_at(pc1),
+            branch.state_at(pc1),
             getattr(res, "trapped", None),
             getattr(res, "trapped_nw", None),
-            res.cut_at(pc1),
+            res.cut_at(branch.result_pc(pc1)),
         )
         pc0 = pc1
     imb = [b for b in branches if b.direction == "imbibition"]
@@ -233,8 +245,11 @@ def _branch(direction, res, pc0, pc1) -> Branch:
     keep = pc <= pc1 if direction == "drainage" else pc >= pc1
     # Nothing happens between the last point kept and the reversal: the state
     # there is the one at pc1 (the continuous curve starts at the branch's start;
-    # a stepped one ends at pc1 already).
+    # a stepped one ends at pc1 already). A drainage from below 0 starts its
+    # curve at 0: the branch starts at its reversal all the same, unchanged.
     pc_b, sw_b = pc[keep], sw[keep]
+    if not len(pc_b) or pc_b[0] != pc0:
+        pc_b, sw_b = np.insert(pc_b, 0, pc0), np.insert(sw_b, 0, sw[0])
     if pc_b[-1] != pc1:
         pc_b, sw_b = np.append(pc_b, pc1), np.append(sw_b, sw_b[-1])
     scale = res.mean_diameter / res.sigma

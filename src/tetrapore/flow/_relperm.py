@@ -281,9 +281,12 @@ def relative_permeability(
         for pc in br.pcs:
             s0 = time.perf_counter()
             state = br.result.state_at(pc)
+            # Below Pc = 0 (forced imbibition) the films fill the corners as at 0,
+            # as far as the sections let them.
             g = phase_conductances(
-                geometry, state, pc, cut=br.result.cut_at(pc), pc_max=br.pc_max, fixed=fixed
-            )
+                geometry, state, max(pc, 0.0), cut=br.result.cut_at(pc), pc_max=br.pc_max,
+                fixed=fixed,
+            )  # fmt: skip
             s1 = time.perf_counter()
             q_w, it_w = flow(g.wetting)
             q_nw, it_nw = flow(g.non_wetting)
@@ -411,7 +414,8 @@ def _branches(result, pressures, max_points: int) -> list:
         out, pc_max = [], 0.0
         for br in result.branches:
             pc_max = max(pc_max, br.pc_start)
-            out.append(_Branch(br.direction, br.result, _thin(br.pc, br.sw, max_points), pc_max))
+            pcs = np.array([br.result_pc(pc) for pc in _thin(br.pc, br.sw, max_points)])
+            out.append(_Branch(br.direction, br.result, pcs, pc_max))
             pc_max = max(pc_max, br.pc_end)
         return out
     if not isinstance(result, (DrainageResult, ImbibitionResult)):
