@@ -192,10 +192,9 @@ class LinkQuery {
   LinkQuery(const ThresholdGraph<I>& g, const std::uint8_t* defending,
             const std::uint8_t* reservoir)
       : g_(g), st_(g.offset.size() - 1) {
-    for (std::size_t p = 0; p < st_.size(); ++p) {
-      st_[p].defending = defending[p];
-      st_[p].reservoir = reservoir[p];
-    }
+    for (std::size_t p = 0; p < st_.size(); ++p)
+      st_[p].flags = static_cast<std::uint8_t>((defending[p] ? kDefending : 0) |
+                                               (reservoir[p] ? kReservoir : 0));
     snapshot();
   }
 
@@ -207,9 +206,12 @@ class LinkQuery {
 
   /// True unless pore p of the event being built was trapped before it.
   bool linked(I p) {
-    if (!st_[p].defending) return true;  // of the invading phase from the start
-    if (st_[p].answer < 0) st_[p].answer = search(p);
-    return st_[p].answer == 1;
+    if (!has(p, kDefending)) return true;  // of the invading phase from the start
+    if (!has(p, kAsked)) {
+      const bool found = search(p);
+      st_[p].flags |= kAsked | (found ? kLinked : 0);
+    }
+    return has(p, kLinked);
   }
 
  private:
@@ -218,13 +220,13 @@ class LinkQuery {
   void snapshot() {
     std::vector<I> order;
     for (std::size_t p = 0; p < st_.size(); ++p)
-      if (st_[p].reservoir) {
+      if (has(static_cast<I>(p), kReservoir)) {
         st_[p].hops = 0;
         order.push_back(static_cast<I>(p));
       }
     for (std::size_t k = 0; k < order.size(); ++k)
       g_.for_each_throat(order[k], [&](I r, I q) {
-        if (st_[q].hops != kFar || !st_[q].defending || g_.is_cut(r)) return;
+        if (st_[q].hops != kFar || !has(q, kDefending) || g_.is_cut(r)) return;
         st_[q].hops = st_[order[k]].hops + 1;
         order.push_back(q);
       });
@@ -234,7 +236,8 @@ class LinkQuery {
       });
   }
 
-  bool vouched(I q) const { return st_[q].reservoir || st_[q].vouchers > 0; }
+  bool has(I q, std::uint8_t flag) const { return st_[q].flags & flag; }
+  bool vouched(I q) const { return has(q, kReservoir) || st_[q].vouchers > 0; }
   // The order pores vouch in: by hops, then by id (a strict order, so that
   // every chain of vouchers ends on the reservoir).
   bool before(I a, I b) const {
@@ -249,8 +252,7 @@ class LinkQuery {
       const I u = stack_.back();
       stack_.pop_back();
       g_.for_each_throat(u, [&](I r, I n) {
-        if (st_[n].hops != kFar && before(u, n) && !g_.is_cut(r) && st_[n].vouchers > 0 &&
-            --st_[n].vouchers == 0)
+        if (st_[n].vouchers > 0 && before(u, n) && !g_.is_cut(r) && --st_[n].vouchers == 0)
           stack_.push_back(n);
       });
     }
@@ -265,43 +267,47 @@ class LinkQuery {
       if (g_.is_cut(r) || st_[m].hops == kFar || st_[m].taken_in >= 0 || !vouched(m)) return;
       if (before(m, n))
         ++count;
-      else if (!st_[m].reservoir)
+      else if (!has(m, kReservoir))
         ++st_[m].vouchers;
     });
     st_[n].vouchers = count;
   }
 
-  std::int8_t search(I p) {
-    if (st_[p].trapped) return 0;
+  bool search(I p) {
+    if (has(p, kTrapped)) return false;
     const I e = st_[p].taken_in;
     // Present before event e: defending, not invaded by an earlier event.
     auto present = [&](I q) {
-      return st_[q].defending && (st_[q].taken_in < 0 || st_[q].taken_in >= e);
+      return has(q, kDefending) && (st_[q].taken_in < 0 || st_[q].taken_in >= e);
     };
     met_.assign(1, p);
-    st_[p].seen = p;
+    st_[p].flags |= kSeen;
     heap_.assign(1, {st_[p].hops, p});
-    bool trapped_met = false;
+    bool trapped_met = false, found = false;
     while (!heap_.empty() && !trapped_met) {
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
       const I q = heap_.back().second;
       heap_.pop_back();
-      st_[q].popped = p;
+      st_[q].flags |= kPopped;
       if (st_[q].taken_in < 0 && vouched(q)) {
         vouch_from(q, p);
-        return 1;
+        found = true;
+        break;
       }
       g_.for_each_throat(q, [&](I r, I n) {
-        if (st_[n].seen == p || g_.is_cut(r) || !present(n)) return;
-        trapped_met = trapped_met || st_[n].trapped;  // in a piece found trapped
-        st_[n].seen = p;
+        if (has(n, kSeen) || g_.is_cut(r) || !present(n)) return;
+        trapped_met = trapped_met || has(n, kTrapped);  // in a piece found trapped
+        st_[n].flags |= kSeen;
         met_.push_back(n);
         heap_.push_back({st_[n].hops, n});
         std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
       });
     }
-    for (I q : met_) st_[q].trapped = 1;
-    return 0;
+    // A search that ran out leaves its piece trapped for good.
+    const std::uint8_t keep = static_cast<std::uint8_t>(~(kSeen | kPopped));
+    const std::uint8_t mark = found ? 0 : kTrapped;
+    for (I q : met_) st_[q].flags = static_cast<std::uint8_t>((st_[q].flags & keep) | mark);
+    return found;
   }
 
   // The search from p found the vouched pore v: the pores it went through
@@ -314,7 +320,7 @@ class LinkQuery {
     for (std::size_t k = 0; k < queue_.size(); ++k) {
       const I u = queue_[k];
       g_.for_each_throat(u, [&](I r, I n) {
-        if (g_.is_cut(r) || st_[n].popped != p || n == p || st_[n].taken_in >= 0 || vouched(n))
+        if (g_.is_cut(r) || !has(n, kPopped) || n == p || st_[n].taken_in >= 0 || vouched(n))
           return;
         rehang(n, st_[u].hops + 1);
         queue_.push_back(n);
@@ -323,17 +329,19 @@ class LinkQuery {
   }
 
   static constexpr I kFar = std::numeric_limits<I>::max();
+  // Flags of a pore: of the defending phase, a reservoir pore, found in a
+  // trapped piece (for good), asked (and the answer), and met / gone
+  // through by the search under way (cleared when it ends).
+  static constexpr std::uint8_t kDefending = 1, kReservoir = 2, kTrapped = 4, kAsked = 8,
+                                kLinked = 16, kSeen = 32, kPopped = 64;
   const ThresholdGraph<I>& g_;
-  // What the searches read of a pore, together (one cache line for most).
+  // What the searches and the vouchers read of a pore, packed (12 bytes
+  // with 32-bit ids: the cascades and searches are bound by these reads).
   struct Pore {
-    I hops = kFar;             // hops to the reservoir at the snapshot, kFar: none
-    I taken_in = -1;           // event that invaded the pore, -1: none yet
-    I seen = -1;               // the search (by its pore) that met the pore
-    I popped = -1;             // the search (by its pore) that went through it
-    std::uint8_t vouchers = 0; // neighbours before it that vouch for it
-    std::uint8_t trapped = 0;  // found in a trapped piece (for good)
-    std::uint8_t defending = 0, reservoir = 0;
-    std::int8_t answer = -1;   // if asked: 1 linked, 0 trapped
+    I hops = kFar;              // hops to the reservoir at the snapshot, kFar: none
+    I taken_in = -1;            // event that invaded the pore, -1: none yet
+    std::uint8_t vouchers = 0;  // neighbours before it that vouch for it
+    std::uint8_t flags = 0;
   };
   std::vector<Pore> st_;
   std::vector<I> met_, stack_, queue_;
