@@ -31,6 +31,7 @@ add_library(tetrapore_core STATIC
   cpp/network/pore_geometry.cpp
   cpp/network/throat_geometry.cpp
   cpp/network/network_topology.cpp
+  cpp/network/periodic_cells.cpp
   cpp/network/entry_radius.cpp
   cpp/network/pore_filling.cpp
   cpp/displacement/threshold_graph.cpp

@@ -1,16 +1,19 @@
 // Bindings of the network kernels: regular triangulation, pore geometry, throats.
 #include <nanobind/nanobind.h>
+#include <nanobind/stl/array.h>
 #include <nanobind/ndarray.h>
 
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 
 #include "arrays.h"
 #include "cgal/regular_triangulation.h"
 #include "checks.h"
 #include "network/network_topology.h"
+#include "network/periodic_cells.h"
 #include "network/pore_geometry.h"
 #include "network/throat_geometry.h"
 
@@ -91,8 +94,12 @@ nb::tuple throat_geometry(nb::handle centres, nb::handle radii, nb::handle box,
 // The neighbour relation must be that of a triangulation: symmetric, and two
 // neighbours share the facet opposite the vertex that names the neighbour,
 // so that each throat's vertices are the facet of both its pores.
-void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs) {
+// `sphere` (or nullptr): the sphere of each vertex id, for a periodic network,
+// whose neighbours hold copies of the facet's spheres.
+void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs,
+                        const std::int64_t* sphere) {
   const std::int64_t m = cells.rows();
+  auto of = [&](std::int64_t v) { return sphere && v >= 0 ? sphere[v] : v; };
   for (std::int64_t c = 0; c < m; ++c)
     for (int k = 0; k < 4; ++k) {
       const std::int64_t d = nbrs[4 * c + k];
@@ -111,7 +118,8 @@ void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs) {
       for (int j = 0; j < 4; ++j) {
         if (j == k) continue;
         bool shared = false;
-        for (int i = 0; i < 4; ++i) shared = shared || cells[4 * d + i] == cells[4 * c + j];
+        for (int i = 0; i < 4; ++i)
+          shared = shared || of(cells[4 * d + i]) == of(cells[4 * c + j]);
         if (!shared)
           fail(fn, where() + " but cell " + std::to_string(d) + " does not hold vertex " +
                        std::to_string(cells[4 * c + j]) +
@@ -121,7 +129,7 @@ void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs) {
     }
 }
 
-nb::tuple network_topology(nb::handle cells, nb::handle neighbours) {
+nb::tuple network_topology(nb::handle cells, nb::handle neighbours, nb::handle vertex_sphere) {
   const char* fn = "network_topology";
   const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
   const Ints nb_(fn, "neighbours", neighbours, {-1, 4}, "(M, 4)");
@@ -133,7 +141,13 @@ nb::tuple network_topology(nb::handle cells, nb::handle neighbours) {
   require_distinct_rows(c, "cell");
   require_ids(nb_, -1, m - 1,
               "a cell index (0 to M-1 = " + std::to_string(m - 1) + ") or -1 for none");
-  require_neighbours(fn, c, nb_);
+  std::unique_ptr<Ints> sphere;
+  if (!vertex_sphere.is_none()) {
+    sphere.reset(new Ints(fn, "vertex_sphere", vertex_sphere, {-1}, "(V,)"));
+    require_ids(c, -6, sphere->rows() - 1, "a vertex id (0 to V-1) or a wall code (-6 to -1)");
+    require_ids(*sphere, 0, INT64_MAX, "a sphere id >= 0");
+  }
+  require_neighbours(fn, c, nb_, sphere ? sphere->data() : nullptr);
   tetrapore::NetworkTopology t;
   {
     nb::gil_scoped_release release;
@@ -160,9 +174,41 @@ nb::tuple triangulation_edges(nb::handle cells, std::int64_t n) {
                         to_numpy(std::move(e.start), {ne + 1}));
 }
 
+nb::tuple periodic_cells(nb::handle cells, nb::handle neighbours, nb::handle sphere,
+                         nb::handle image, std::array<bool, 3> periodic) {
+  const char* fn = "periodic_cells";
+  const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
+  const Ints nb_(fn, "neighbours", neighbours, {-1, 4}, "(M, 4)");
+  const Ints s(fn, "sphere", sphere, {-1}, "(V,)");
+  const Ints im(fn, "image", image, {-1, 3}, "(V, 3)");
+  const std::int64_t m = c.rows();
+  if (nb_.rows() != m || im.rows() != s.rows())
+    fail(fn, "cells and neighbours need one row per cell, sphere and image one per vertex");
+  require_vertices(c, s.rows(), "cell");
+  require_ids(nb_, -1, m - 1, "a cell index (0 to M-1) or -1 for none");
+  require_ids(s, 0, INT64_MAX / 125, "a sphere id >= 0");
+  require_ids(im, -1, 1, "an image of -1, 0 or 1 box sides");
+  tetrapore::PeriodicCells p;
+  {
+    nb::gil_scoped_release release;
+    p = tetrapore::periodic_cells(as_cells(c), as_cells(nb_), m, s.data(), im.data(),
+                                  periodic.data());
+  }
+  const std::size_t n = p.keep.size();
+  std::vector<std::int64_t> nbrs(4 * n);
+  std::memcpy(nbrs.data(), p.neighbours.data(), sizeof(std::int64_t) * 4 * n);
+  return nb::make_tuple(to_numpy(std::move(p.keep), {n}), to_numpy(std::move(nbrs), {n, 4}),
+                        to_numpy(std::move(p.shift), {n, 4, 3}), p.unmatched);
+}
+
 }  // namespace
 
 void export_network(nb::module_& m) {
+  m.def("periodic_cells", &periodic_cells, nb::arg("cells").none(), nb::arg("neighbours").none(),
+        nb::arg("sphere").none(), nb::arg("image").none(), nb::arg("periodic"),
+        "Canonical cells of a triangulation of spheres and their ghosts: keep (C,) int64 "
+        "triangulation indices, neighbours (C,4) int64 canonical indices (-1: unmatched), "
+        "shift (C,4,3) int8 image of each neighbour's copy, unmatched facet count.");
   m.def("regular_triangulation", &triangulate, nb::arg("centres").none(),
         nb::arg("radii").none(), nb::arg("box").none(),
         "Regular triangulation with six wall vertices. centres (N,3) float64 in the box, "
@@ -173,9 +219,10 @@ void export_network(nb::module_& m) {
         "Per cell (M,4) int64 of sphere ids and wall codes: region volume (M,), void volume "
         "(M,), region centroid (M,3), is_pore (M,) uint8. threads 0: all cores.");
   m.def("network_topology", &network_topology, nb::arg("cells").none(),
-        nb::arg("neighbours").none(),
+        nb::arg("neighbours").none(), nb::arg("vertex_sphere") = nb::none(),
         "Throats (T,2) and their facet vertices (T,3), and pore wall bits (M,) uint8, of "
-        "cells (M,4) and neighbours (M,4) int64 of one triangulation.");
+        "cells (M,4) and neighbours (M,4) int64 of one triangulation; vertex_sphere (V,) "
+        "int64: the sphere of each vertex of a periodic network (neighbours hold copies).");
   m.def("triangulation_edges", &triangulation_edges, nb::arg("cells").none(), nb::arg("n"),
         "Sphere-sphere edges of cells (M,4) int64 (sphere ids < n, wall codes): pairs (E,2) "
         "ascending, first < second; pore (I,) and start (E+1,): edge k's pores, ascending, "

@@ -20,3 +20,21 @@ def random_packing(n, rng, *, side=1.0, overlap=1.0, spread=0.3):
     r = np.minimum(r, np.minimum(c, side - c).min(axis=1))
     keep = r > 1e-3 * side
     return tp.Packing(c[keep], r[keep], [[0, 0, 0], [side, side, side]])
+
+
+def periodic_packing(n, rng, periodic, *, side=1.0, spread=0.3):
+    """Random spheres in a cube of `side` (m) periodic along `periodic` (e.g. "xy"):
+    radii as in `random_packing` from nearest-image distances, kept 1 % off the walls
+    of the other axes (no exact wall contacts)."""
+    flags = tp.packing.periodic.periodic_axes(periodic)
+    c = rng.uniform(0.0, side, (n, 3))
+    size = np.where(flags, side, 4.0 * side)  # a walled axis never wraps at 4 sides
+    d = cKDTree(c, boxsize=size).query(c, 2)[0][:, 1]
+    r = 0.5 * d * rng.uniform(1.0 - spread, 1.0, n)
+    touching = rng.random(n) < 0.5
+    r[touching] = 0.5 * d[touching]
+    walled = ~np.array(flags)
+    if walled.any():
+        r = np.minimum(r, 0.99 * np.minimum(c, side - c)[:, walled].min(axis=1))
+    keep = r > 1e-3 * side
+    return tp.Packing(c[keep], r[keep], [[0, 0, 0], [side] * 3], periodic=periodic)

@@ -28,6 +28,18 @@ def net():
             "pores": pores, "walls": walls, "centroid": centroid}
 
 
+def _periodic(n, *, cells=None, nbrs=None, sphere=None, image=None):
+    """Arguments of periodic_cells on the fixture's (walled) triangulation."""
+    v = len(n["r"])
+    return (
+        n["cells"] if cells is None else cells,
+        n["nbrs"] if nbrs is None else nbrs,
+        np.arange(v) if sphere is None else sphere,
+        np.zeros((v, 3), np.int64) if image is None else image,
+        (True, True, False),
+    )
+
+
 def _with(a, index, value, dtype=None):
     out = np.array(a, dtype=dtype)
     out[index] = value
@@ -253,7 +265,18 @@ CASES = {
         ),
         ("threads", lambda n: (n["c"], n["r"], n["box"], n["cells"], -1), "threads = -1"),
     ],
+    "periodic_cells": [
+        ("cells-3-columns", lambda n: _periodic(n, cells=n["cells"][:, :3]), r"shape \(M, 4\)"),
+        ("neighbours-short", lambda n: _periodic(n, nbrs=n["nbrs"][:-1]), "one row per cell"),
+        ("sphere-negative", lambda n: _periodic(n, sphere=-np.ones(len(n["r"]), np.int64)),
+         "a sphere id >= 0"),
+        ("image-two", lambda n: _periodic(n, image=np.full((len(n["r"]), 3), 2)),
+         "an image of -1, 0 or 1"),
+        ("sphere-too-few", lambda n: _periodic(n, sphere=np.zeros(2, np.int64)), "one per vertex"),
+    ],
     "network_topology": [
+        ("vertex-sphere-short", lambda n: (n["cells"], n["nbrs"], np.zeros(2, np.int64)),
+         "out of range"),
         ("neighbours-short", lambda n: (n["cells"], n["nbrs"][:-1]), "one row of neighbours"),
         ("neighbours-int32", lambda n: (n["cells"], n["nbrs"].astype(np.int32)), "int64"),
         (

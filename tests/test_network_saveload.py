@@ -77,8 +77,12 @@ def test_file_holds_a_format_version_and_exactly_the_known_arrays(saved):
     arrays = saved[2]
     assert int(arrays["format_version"]) == FORMAT_VERSION
     assert str(arrays["format"]) == "tetrapore.PoreNetwork"
-    assert set(arrays) == network_module._KEYS
-    assert set(network_module._SPEC) == set(network_module._ARRAYS) | {"centres", "radii", "box"}
+    assert set(arrays) == network_module._KEYS - network_module._PERIODIC_KEYS
+    assert set(network_module._SPEC) == (
+        set(network_module._ARRAYS)
+        | set(network_module._PERIODIC_ARRAYS)
+        | {"centres", "radii", "box", "periodic"}
+    )
     assert json.loads(str(arrays["packing_metadata"])) == {"kind": "random"}
 
 
@@ -142,7 +146,8 @@ def load_or_clear_error(path):
 def _mutations(arrays, rng):
     """(case, arrays) with one array spoilt; each must be refused."""
     for name, value in arrays.items():
-        yield f"{name}-missing", {k: v for k, v in arrays.items() if k != name}
+        if name not in network_module._OPTIONAL_KEYS:
+            yield f"{name}-missing", {k: v for k, v in arrays.items() if k != name}
         if value.ndim == 0:
             continue
         yield f"{name}-short", dict(arrays, **{name: value[:-1]})

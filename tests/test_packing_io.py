@@ -97,7 +97,6 @@ def test_yade_text_export_header(tmp_path):
     [
         ("1 1 1 0.5 0.5\n", r":1: the fifth column \(YADE clump id\) must be an integer"),
         ("1 1 1 0.5 -2\n", r":1: the fifth column"),
-        ("##PERIODIC:: 4 4 4\n1 1 1 0.5 -1\n", r":1: a periodic YADE packing"),
         ("1 1 1 0.5 1 2\n", r":1: sphere line .* needs 4 numbers, found 6"),
     ],
 )

@@ -109,11 +109,17 @@ class BoundaryConditions:
             pore touching both is an inlet pore and the reservoirs meet.
         sides : {"open", "closed"}
             Open: pores touching the four side walls are ordinary pores.
-            Closed: those that are not reservoir pores are excluded.
+            Closed: those that are not reservoir pores are excluded. Periodic
+            axes have no side walls: their faces are neither.
         """
         axis = check_axis(axis)
         inlet = check_choice(inlet, "inlet", ("high", "low"))
         sides = check_choice(sides, "sides", ("open", "closed"))
+        if getattr(network, "periodic", (False,) * 3)[axis]:
+            raise ValueError(
+                f"the network is periodic along {'xyz'[axis]}, so it has no inlet and outlet "
+                "walls there; choose a walled axis for the displacement"
+            )
         walls = np.asarray(network.pore_walls).astype(np.uint8)
         hi_bit, lo_bit = 1 << (2 * axis + 1), 1 << (2 * axis)
         in_bit, out_bit = (hi_bit, lo_bit) if inlet == "high" else (lo_bit, hi_bit)

@@ -59,12 +59,13 @@ class Conductances:
 
 
 def check_network(network) -> PoreNetwork:
-    """The network itself; TypeError for anything else."""
+    """The network itself; TypeError for anything else, ValueError for a periodic network."""
     if not isinstance(network, PoreNetwork):
         raise TypeError(
             f"needs a tetrapore.PoreNetwork, got {type(network).__name__}: build one with "
             "PoreNetwork.from_packing(packing)"
         )
+    network.require_walls("flow")
     return network
 
 

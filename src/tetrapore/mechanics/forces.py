@@ -278,6 +278,7 @@ def capillary_loads(
 
     if not isinstance(network, PoreNetwork):
         raise TypeError(f"network must be a tetrapore.PoreNetwork, got {type(network).__name__}")
+    network.require_walls("capillary mechanics")
     state, p = _check_state(network, state, pore_pressure)
     sigma = positive_number(sigma, "sigma (N/m)")
     theta = network.theta if theta is None else contact_angle(theta)

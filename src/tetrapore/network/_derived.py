@@ -42,16 +42,15 @@ def derived(network, key: tuple, compute):
 
 def packing_kernel(network, kernel: str, vertices, *args, threads: int):
     """`_core.<kernel>(centres, radii, box, vertices, *args, threads)` on the network's
-    packing, kept by `derived` under (kernel, *args): the thread count does not
-    change the result."""
-    p = network.packing
+    vertices (`PoreNetwork.vertex_centres`), kept by `derived` under (kernel, *args):
+    the thread count does not change the result."""
     return derived(
         network,
         (kernel, *args),
         lambda: getattr(_core, kernel)(
-            p.centres,
-            p.radii,
-            np.ascontiguousarray(p.box),
+            network.vertex_centres,
+            np.ascontiguousarray(network.vertex_radii),
+            np.ascontiguousarray(network.vertex_box),
             np.ascontiguousarray(vertices),
             *args,
             threads,

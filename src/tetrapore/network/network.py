@@ -19,7 +19,9 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import _list, check_threads, contact_angle, positive_number
+from tetrapore.network import _periodic
 from tetrapore.packing import Packing
+from tetrapore.packing.periodic import axis_names
 
 #: Wall codes used in `pore_vertices` and `throat_vertices` (negative ids).
 WALLS = {"xmin": -1, "xmax": -2, "ymin": -3, "ymax": -4, "zmin": -5, "zmax": -6}
@@ -73,18 +75,39 @@ class PoreNetwork:
         Contact angle (radians) of `throat_entry_radius`.
     hidden : (N,) bool
         Spheres that are not vertices of the regular triangulation (still solid).
+    vertex_sphere, vertex_image : (V,) int64, (V, 3) int64
+        Periodic packings only: the vertex ids of `pore_vertices` and
+        `throat_vertices` are rows of these, the sphere each vertex is a copy
+        of and its shift in periods along x, y, z (see `vertex_centres`).
+    throat_shift : (T, 3) int8
+        Periodic packings only: the copy of the throat's second pore that
+        meets the first lies shifted by this many periods (0 inside the box).
     timings : dict
         Seconds spent in triangulation, pore geometry and throats.
     """
 
-    def __init__(self, packing: Packing, arrays: dict, theta: float, timings: dict | None = None):
+    def __init__(
+        self,
+        packing: Packing,
+        arrays: dict,
+        theta: float,
+        timings: dict | None = None,
+        ghost_margin: float | None = None,
+    ):
         self.packing = packing
         self.theta = float(theta)
         self.timings = dict(timings or {})
-        for name in _ARRAYS:
+        periodic = any(packing.periodic)
+        for name in _ARRAYS + (_PERIODIC_ARRAYS if periodic else ()):
             value = np.asarray(arrays[name])
             value.setflags(write=False)
             setattr(self, name, value)
+        self._ghosts = (
+            _periodic.Ghosts(self.vertex_sphere, self.vertex_image, float(ghost_margin))
+            if periodic
+            else None
+        )
+        self._vertex_centres = None
 
     # -- construction -------------------------------------------------------
     @classmethod
@@ -131,7 +154,18 @@ class PoreNetwork:
         bar = _Stages(packing.n > 100_000 if progress is None else bool(progress))
         t0 = time.perf_counter()
         bar.say(f"triangulating {packing.n} spheres")
-        cells, neighbours, hidden = _core.regular_triangulation(c, r, box)
+        extra, margin = {}, None
+        if any(packing.periodic):
+            cells, neighbours, shift, hidden, ghosts = _periodic.triangulate(packing)
+            c, r, box = ghosts.centres(packing), packing.radii[ghosts.sphere], ghosts.box(packing)
+            extra = {
+                "vertex_sphere": ghosts.sphere,
+                "vertex_image": ghosts.image,
+                "throat_shift": _periodic.throat_shift(neighbours, shift),
+            }
+            margin = ghosts.margin
+        else:
+            cells, neighbours, hidden = _core.regular_triangulation(c, r, box)
         t1 = time.perf_counter()
         parts = bar.chunks(
             len(cells), "pores", lambda a, b: _core.pore_geometry(c, r, box, cells[a:b], threads)
@@ -141,12 +175,16 @@ class PoreNetwork:
 
         # Cells that bound nothing in the box (only walls) are not pores.
         keep = is_pore.astype(bool)
+        if not keep.all() and extra:
+            raise RuntimeError("a canonical cell of a periodic packing bounds no space (a bug)")
         if not keep.all():
             new_id = np.full(len(cells) + 1, -1, dtype=np.int64)  # last slot maps -1 -> -1
             new_id[np.nonzero(keep)[0]] = np.arange(int(keep.sum()))
             cells, neighbours = cells[keep], new_id[neighbours[keep]]
             region, void, centroid = region[keep], void[keep], centroid[keep]
-        throat_pores, throat_vertices, walls = _core.network_topology(cells, neighbours)
+        throat_pores, throat_vertices, walls = _core.network_topology(
+            cells, neighbours, extra.get("vertex_sphere")
+        )
         parts = bar.chunks(
             len(throat_vertices),
             "throats",
@@ -168,9 +206,10 @@ class PoreNetwork:
             "throat_inscribed_radius": r_in,
             "throat_entry_radius": r_entry,
             "hidden": hidden.astype(bool),
+            **extra,
         }
         timings = {"triangulation_s": t1 - t0, "pores_s": t2 - t1, "throats_s": t3 - t2}
-        return cls(packing, arrays, theta, timings)
+        return cls(packing, arrays, theta, timings, ghost_margin=margin)
 
     # -- sizes and derived quantities -----------------------------------------
     @property
@@ -194,6 +233,47 @@ class PoreNetwork:
         return self.packing.box
 
     @property
+    def periodic(self) -> tuple[bool, bool, bool]:
+        """Whether the network wraps along x, y and z (its packing's periodic axes)."""
+        return self.packing.periodic
+
+    @property
+    def vertex_centres(self) -> np.ndarray:
+        """(V, 3) centres (m) of the vertices that `pore_vertices` and `throat_vertices` index.
+
+        The packing's centres, and for a periodic packing their shifted copies after them.
+        """
+        if self._ghosts is None:
+            return self.packing.centres
+        if self._vertex_centres is None:
+            self._vertex_centres = self._ghosts.centres(self.packing)
+            self._vertex_centres.setflags(write=False)
+        return self._vertex_centres
+
+    @property
+    def vertex_radii(self) -> np.ndarray:
+        """(V,) radii (m) of the vertices (see `vertex_centres`)."""
+        if self._ghosts is None:
+            return self.packing.radii
+        return self.packing.radii[self.vertex_sphere]
+
+    @property
+    def vertex_box(self) -> np.ndarray:
+        """(2, 3) box (m) whose walls the geometry of the vertices sees: the packing's,
+        grown beyond the periodic faces for a periodic packing (no walls there)."""
+        if self._ghosts is None:
+            return self.packing.box
+        return self._ghosts.box(self.packing)
+
+    def require_walls(self, what: str) -> None:
+        """Raise ValueError when the network is periodic: `what` needs a box with walls."""
+        if any(self.periodic):
+            raise ValueError(
+                f"{what} is not available for periodic networks yet; build the network of a "
+                "packing with walls on every axis"
+            )
+
+    @property
     def mean_diameter(self) -> float:
         """Mass-weighted mean grain diameter sum(d^4) / sum(d^3) (m): Dbar of P*."""
         d = 2.0 * self.packing.radii
@@ -214,9 +294,9 @@ class PoreNetwork:
         if theta == self.theta:
             return self.throat_entry_radius
         return _core.throat_geometry(
-            self.packing.centres,
-            self.packing.radii,
-            np.ascontiguousarray(self.packing.box),
+            self.vertex_centres,
+            np.ascontiguousarray(self.vertex_radii),
+            np.ascontiguousarray(self.vertex_box),
             np.ascontiguousarray(self.throat_vertices),
             theta,
             check_threads(threads),
@@ -267,6 +347,10 @@ class PoreNetwork:
             "    Pa  " + "  ".join(f"{v:10.5g}" for v in q),
             "    P*  " + "  ".join(f"{v:10.5g}" for v in star),
         ]
+        if self._ghosts is not None:
+            lines.insert(2, f"  periodic along {axis_names(self.periodic)}: "
+                         f"{len(self.vertex_sphere) - self.packing.n} ghost copies "
+                         f"within {self._ghosts.margin:.4g} m of the faces")
         return "\n".join(lines)
 
     def __repr__(self) -> str:
@@ -296,11 +380,15 @@ class PoreNetwork:
             "radii": self.packing.radii,
             "box": self.packing.box,
             "wall_tolerance": np.array(self.packing.wall_tolerance, dtype=np.float64),
+            "periodic": np.array(self.packing.periodic, dtype=np.bool_),
             "packing_metadata": np.array(_to_json(self.packing.metadata, "packing metadata")),
             "theta": np.array(self.theta, dtype=np.float64),
             "timings": np.array(_to_json(self.timings, "timings")),
             **{name: getattr(self, name) for name in _ARRAYS},
         }
+        if self._ghosts is not None:
+            fields["ghost_margin"] = np.array(self._ghosts.margin, dtype=np.float64)
+            fields.update({name: getattr(self, name) for name in _PERIODIC_ARRAYS})
         partial = path.with_name(path.name + ".partial")
         try:
             with open(partial, "wb") as f:  # a file object: numpy adds no ".npz"
@@ -340,8 +428,9 @@ class PoreNetwork:
         except ValueError as exc:
             raise NetworkFileError(f"{path}: array 'theta': {exc}") from None
         timings = _from_json(path, data, "timings")
-        arrays = _checked_arrays(path, data, packing.n, packing.box)
-        return cls(packing, arrays, theta, timings)
+        arrays = _checked_arrays(path, data, packing)
+        margin = _scalar(path, data, "ghost_margin") if any(packing.periodic) else None
+        return cls(packing, arrays, theta, timings, ghost_margin=margin)
 
 
 class NetworkFileError(ValueError):
@@ -369,9 +458,13 @@ _SPEC = {
     "throat_area": (np.float64, ("T",)),
     "throat_inscribed_radius": (np.float64, ("T",)),
     "throat_entry_radius": (np.float64, ("T",)),
+    "periodic": (np.bool_, (3,)),
+    "vertex_sphere": (np.int64, ("V",)),
+    "vertex_image": (np.int64, ("V", 3)),
+    "throat_shift": (np.int8, ("T", 3)),
 }
 # The array whose length defines each size.
-_SIZE_FROM = {"N": "radii", "M": "pore_vertices", "T": "throat_pores"}
+_SIZE_FROM = {"N": "radii", "M": "pore_vertices", "T": "throat_pores", "V": "vertex_sphere"}
 # Quantities that are finite and >= 0 (m, m^2, m^3).
 _NON_NEGATIVE = (
     "pore_region_volume",
@@ -389,6 +482,7 @@ _KEYS = {
     "packing_metadata",
     "theta",
     "timings",
+    "ghost_margin",
 }
 _REBUILD = "the file is damaged or not from PoreNetwork.save; rebuild it from its packing"
 
@@ -481,8 +575,9 @@ def _packing_from(path: Path, data: dict) -> Packing:
     arrays = {name: _typed(path, data, name) for name in ("centres", "radii", "box")}
     tolerance = _scalar(path, data, "wall_tolerance")
     metadata = _from_json(path, data, "packing_metadata")
+    periodic = tuple(_typed(path, data, "periodic")) if "periodic" in data else False
     try:
-        return Packing(**arrays, metadata=metadata, wall_tolerance=tolerance)
+        return Packing(**arrays, metadata=metadata, wall_tolerance=tolerance, periodic=periodic)
     except (TypeError, ValueError) as exc:
         raise NetworkFileError(
             f"{path}: the packing (arrays centres, radii, box, wall_tolerance) is invalid: {exc}"
@@ -514,9 +609,10 @@ def _typed(path: Path, data: dict, name: str, sizes: dict | None = None) -> np.n
     return np.ascontiguousarray(value)
 
 
-def _check_geometry(path: Path, arrays: dict, box: np.ndarray) -> None:
-    """Invariants of the pore regions: they tile the box, their centroids lie in it and
-    each holds at most its own volume of void (to round-off, 1e-9 of the box)."""
+def _check_geometry(path: Path, arrays: dict, box: np.ndarray, reach: np.ndarray) -> None:
+    """Invariants of the pore regions: they tile the box, their centroids lie in it
+    (or within `reach` (m) beyond the periodic faces) and each holds at most its own
+    volume of void (to round-off, 1e-9 of the box)."""
     region, void = arrays["pore_region_volume"], arrays["pore_void_volume"]
     box_volume = float(np.prod(box[1] - box[0]))
     if abs(region.sum() - box_volume) > 1e-9 * box_volume:
@@ -528,27 +624,44 @@ def _check_geometry(path: Path, arrays: dict, box: np.ndarray) -> None:
         raise NetworkFileError(
             f"{path}: array 'pore_void_volume' exceeds 'pore_region_volume'; {_REBUILD}"
         )
-    margin = 1e-9 * (box[1] - box[0])
+    margin = 1e-9 * (box[1] - box[0]) + reach
     centroid = arrays["pore_centroid"]
     if ((centroid < box[0] - margin) | (centroid > box[1] + margin)).any():
         raise NetworkFileError(f"{path}: array 'pore_centroid' lies outside the box; {_REBUILD}")
 
 
-def _checked_arrays(path: Path, data: dict, n: int, box: np.ndarray) -> dict:
+def _checked_arrays(path: Path, data: dict, packing: Packing) -> dict:
     """The network's arrays, each checked, and checked against each other."""
+    n, box = packing.n, packing.box
+    periodic = any(packing.periodic)
+    names = _ARRAYS + (_PERIODIC_ARRAYS if periodic else ())
     sizes = {"N": n}
     sizes["M"] = len(_array(path, data, "pore_vertices"))
     sizes["T"] = len(_array(path, data, "throat_pores"))
-    arrays = {name: _typed(path, data, name, sizes) for name in _ARRAYS}
+    sizes["V"] = len(_array(path, data, "vertex_sphere")) if periodic else n
+    arrays = {name: _typed(path, data, name, sizes) for name in names}
     for name in _NON_NEGATIVE:
         if (arrays[name] < 0).any():
             raise NetworkFileError(f"{path}: array {name!r} has negative values; {_REBUILD}")
-    _check_geometry(path, arrays, box)
+    sphere = np.arange(n)
+    reach = np.zeros(3)
+    if periodic:
+        sphere, image = arrays["vertex_sphere"], arrays["vertex_image"]
+        _in_range(path, "vertex_sphere", sphere, 0, n - 1)
+        _in_range(path, "vertex_image", image, -1, 1)
+        _in_range(path, "throat_shift", arrays["throat_shift"], -1, 1)
+        if not (np.array_equal(sphere[:n], np.arange(n)) and not image[:n].any()):
+            raise NetworkFileError(
+                f"{path}: arrays 'vertex_sphere' and 'vertex_image' do not start with the "
+                f"spheres themselves; {_REBUILD}"
+            )
+        reach = np.where(packing.periodic, 0.5 * (box[1] - box[0]), 0.0)
+    _check_geometry(path, arrays, box, reach)
     cells, neighbours = arrays["pore_vertices"], arrays["pore_neighbours"]
-    _in_range(path, "pore_vertices", cells, -6, n - 1)
+    _in_range(path, "pore_vertices", cells, -6, len(sphere) - 1)
     try:
         # Checks the ids and the neighbour relation, and rebuilds the throats.
-        derived = _core.network_topology(cells, neighbours)
+        derived = _core.network_topology(cells, neighbours, sphere if periodic else None)
     except ValueError as exc:
         raise NetworkFileError(
             f"{path}: arrays 'pore_vertices' and 'pore_neighbours' do not form a "
@@ -561,7 +674,7 @@ def _checked_arrays(path: Path, data: dict, n: int, box: np.ndarray) -> dict:
                 f"{_REBUILD}"
             )
     vertex = np.zeros(n, dtype=bool)
-    vertex[cells[cells >= 0]] = True
+    vertex[sphere[cells[cells >= 0]]] = True
     if (arrays["hidden"] & vertex).any():
         raise NetworkFileError(
             f"{path}: array 'hidden' marks spheres that are pore vertices; {_REBUILD}"
@@ -627,3 +740,8 @@ _ARRAYS = (
     "throat_entry_radius",
     "hidden",
 )
+# The arrays of a periodic network only, and the keys of its files only.
+_PERIODIC_ARRAYS = ("vertex_sphere", "vertex_image", "throat_shift")
+_PERIODIC_KEYS = {*_PERIODIC_ARRAYS, "ghost_margin"}
+# Keys a file may lack: files written before periodic boxes hold no "periodic" (walls).
+_OPTIONAL_KEYS = {"periodic"}

@@ -17,7 +17,8 @@ def read_packing(path, **kwargs) -> Packing:
 
     The format (SPEC 2): comment lines begin with ``#``; one line
     ``# box xmin ymin zmin xmax ymax zmax`` gives the box (and ``# wall_tolerance
-    t`` the packing's wall tolerance, unless the caller gives one); every other line
+    t`` the packing's wall tolerance, ``# periodic xy`` the periodic axes, unless
+    the caller gives them); every other line
     is one sphere, ``x y z r`` (whitespace or commas). A file without a box
     line (as YADE exports) is read with the box taken as the spheres'
     bounding box, with a `PackingWarning`.
@@ -28,8 +29,9 @@ def read_packing(path, **kwargs) -> Packing:
     the columns: those after r are dropped.
     A clump's spheres are still spheres for the pore space, so the id is
     checked and then dropped; ``metadata["yade_clumps"]`` counts the clumps.
-    A periodic ``SpherePack`` (``##PERIODIC::`` line) is refused: tetrapore's
-    box has walls.
+    A periodic ``SpherePack`` (``##PERIODIC:: Lx Ly Lz`` line) is read as a
+    packing periodic on every axis in the box ``[0, L]``, its centres wrapped
+    into it.
 
     The file is UTF-8, with or without a byte-order mark; bytes that are
     not UTF-8 are accepted in comments (a Latin-1 author name, say) and are
@@ -53,6 +55,7 @@ def read_packing(path, **kwargs) -> Packing:
     kwargs = dict(kwargs)
     text = _read_text(path)
     box, box_line, metadata, rows, lines, clumps = None, None, {}, [], [], set()
+    periodic_cell = None  # the period of a YADE periodic cell, whose centres wrap
     extra = None  # names of the columns after r, when a '#format' line gives them
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -69,6 +72,8 @@ def read_packing(path, **kwargs) -> Packing:
                     )
                 box = _numbers(words[1] if len(words) > 1 else "", 6, path, number, "box line")
                 box, box_line = box.reshape(2, 3), number
+            elif key == "periodic":
+                kwargs.setdefault("periodic", words[1].strip() if len(words) > 1 else "")
             elif key == "wall_tolerance":
                 text_tol = words[1] if len(words) > 1 else ""
                 tol = _numbers(text_tol, 1, path, number, "wall_tolerance")
@@ -85,10 +90,12 @@ def read_packing(path, **kwargs) -> Packing:
                 # columns after r are named, so the fifth is no clump id.
                 extra = words[1].split()[0].split("_")[4:]
             elif key.startswith("#PERIODIC"):
-                raise PackingError(
-                    f"{path}:{number}: a periodic YADE packing; tetrapore needs a box with "
-                    "walls: save the packing without periodicity, with a '# box' line"
-                )
+                # yade.export.text of a periodic cell: '##PERIODIC:: Lx Ly Lz', the
+                # cell [0, L] on every axis, centres unwrapped.
+                cell = _numbers(stripped.split("::", 1)[-1], 3, path, number, "periodic cell")
+                box, box_line = np.array([np.zeros(3), cell]), number
+                periodic_cell = cell
+                kwargs.setdefault("periodic", True)
             continue
         fields = stripped.replace(",", " ").split()
         if extra is not None:
@@ -112,6 +119,8 @@ def read_packing(path, **kwargs) -> Packing:
             f"{path}: NaN or infinite numbers on {_where(bad, lines)}; correct those lines"
         )
     centres, radii = data[:, :3], data[:, 3]
+    if periodic_cell is not None:
+        centres = np.mod(centres, periodic_cell)
     bad = np.flatnonzero(radii <= 0)
     if len(bad):
         # Checked here, before a box is taken from the radii.

@@ -4,6 +4,9 @@ A packing is valid (SPEC 2) when every number is finite, every radius > 0,
 every centre lies inside the box, no sphere crosses a wall by more than
 `wall_tolerance` of its radius, and no centre lies inside another sphere
 (|ci - cj| > max(ri, rj)); contacts and moderate overlaps are allowed.
+Along a periodic axis the box has no walls: spheres cross its faces freely,
+pairs meet across them (nearest image), and the side must be at least four
+largest diameters.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import numpy as np
 
 from tetrapore import _core
 from tetrapore._validation import _list, as_float_array, positive_number
+from tetrapore.packing.periodic import axis_names, ghost_copies, periodic_axes
 
 #: Default largest crossing of a wall, as a fraction of the sphere's radius.
 WALL_TOLERANCE = 0.05
@@ -56,6 +60,10 @@ class Packing:
     wall_tolerance : float, optional
         Largest allowed crossing of a wall, as a fraction of the radius, in
         [0, 1] (a centre must stay in the box); kept as an attribute.
+    periodic : bool, str or three bools, optional
+        Axes along which the box is periodic (no walls; the side is the
+        period): True for all, axis names such as ``"xy"``, or one flag per
+        axis. Default: none (six walls).
 
     Raises
     ------
@@ -70,7 +78,9 @@ class Packing:
     1
     """
 
-    def __init__(self, centres, radii, box, *, metadata=None, wall_tolerance=WALL_TOLERANCE):
+    def __init__(
+        self, centres, radii, box, *, metadata=None, wall_tolerance=WALL_TOLERANCE, periodic=False
+    ):
         if np.size(radii) == 0 and np.size(centres) == 0:
             raise PackingError("a packing needs at least one sphere; the input has none")
         try:
@@ -80,14 +90,19 @@ class Packing:
         except (TypeError, ValueError) as exc:
             raise PackingError(str(exc)) from None
         wall_tolerance = _wall_tolerance(wall_tolerance)
-        _check(centres, radii, box, wall_tolerance)
+        try:
+            periodic = periodic_axes(periodic)
+        except ValueError as exc:
+            raise PackingError(str(exc)) from None
+        self._periodic = periodic
+        self._pairs = None
+        _check(centres, radii, box, wall_tolerance, periodic)
         centres.setflags(write=False)
         radii.setflags(write=False)
         box.setflags(write=False)
         self._centres, self._radii, self._box = centres, radii, box
         self.metadata = dict(metadata or {})
         self._wall_tolerance = wall_tolerance
-        self._pairs = None
 
     # -- data ---------------------------------------------------------------
     @property
@@ -111,6 +126,11 @@ class Packing:
         return self._wall_tolerance
 
     @property
+    def periodic(self) -> tuple[bool, bool, bool]:
+        """Whether the box is periodic along x, y and z (no walls there)."""
+        return self._periodic
+
+    @property
     def n(self) -> int:
         """Number of spheres."""
         return len(self._radii)
@@ -125,11 +145,16 @@ class Packing:
         """(P, 2) int64: pairs i < j of spheres that overlap (|ci - cj| < ri + rj).
 
         Pairs that touch to within 1e-9 of the smallest radius (round-off in
-        lattices) count as contacts, not overlaps.
+        lattices) count as contacts, not overlaps. Along periodic axes the
+        nearest images are paired.
         """
+        return self._overlaps()[0]
+
+    def _overlaps(self):
+        """The overlapping pairs and their centre distances (m), computed once."""
         if self._pairs is None:
             slack = -1e-9 * float(self._radii.min())
-            self._pairs = _core.overlapping_pairs(self._centres, self._radii, slack)
+            self._pairs = _pairs(self._centres, self._radii, self._box, self._periodic, slack)
         return self._pairs
 
     @property
@@ -144,12 +169,12 @@ class Packing:
         r = self._radii
         total = (4.0 / 3.0) * np.pi * np.sum(r**3)
         lo, hi = self._box
+        walled = ~np.array(self._periodic)
         for depth in (self._centres - lo, hi - self._centres):
-            cut = np.clip(r[:, None] - depth, 0.0, None)  # cap heights beyond each wall
+            cut = np.clip(r[:, None] - depth[:, walled], 0.0, None)  # caps beyond each wall
             total -= np.sum(np.pi * cut**2 * (3.0 * r[:, None] - cut) / 3.0)
-        p = self.overlapping_pairs
+        p, d = self._overlaps()
         if len(p):
-            d = np.linalg.norm(self._centres[p[:, 0]] - self._centres[p[:, 1]], axis=1)
             total -= np.sum(lens_volume(r[p[:, 0]], r[p[:, 1]], d))
         return float(total)
 
@@ -173,6 +198,8 @@ class Packing:
         lines.append("# box " + " ".join(f"{v:.17g}" for v in (*lo, *hi)))
         if self._wall_tolerance != WALL_TOLERANCE:
             lines.append(f"# wall_tolerance {self._wall_tolerance:.17g}")
+        if any(self._periodic):
+            lines.append(f"# periodic {axis_names(self._periodic)}")
         if self.metadata:
             lines.append("# meta " + json.dumps(self.metadata, sort_keys=True))
         lines.append("# x y z r")
@@ -189,8 +216,9 @@ class Packing:
         """A few lines: sphere count, size range, box, porosity."""
         ext = self._box[1] - self._box[0]
         d = 2 * self._radii
+        wrap = f", periodic along {axis_names(self._periodic)}" if any(self._periodic) else ""
         return (
-            f"Packing: {self.n} spheres, diameters {d.min():.4g} to {d.max():.4g} m\n"
+            f"Packing: {self.n} spheres, diameters {d.min():.4g} to {d.max():.4g} m{wrap}\n"
             f"  box {ext[0]:.4g} x {ext[1]:.4g} x {ext[2]:.4g} m, porosity {self.porosity:.4f}, "
             f"{len(self.overlapping_pairs)} overlapping pairs"
         )
@@ -227,7 +255,7 @@ def _wall_tolerance(value) -> float:
     return value
 
 
-def _check(centres, radii, box, wall_tolerance) -> None:
+def _check(centres, radii, box, wall_tolerance, periodic) -> None:
     n = len(radii)
     if n == 0:
         raise PackingError("a packing needs at least one sphere; the input has none")
@@ -253,7 +281,15 @@ def _check(centres, radii, box, wall_tolerance) -> None:
             "enlarge the box or remove them",
             spheres=outside,
         )
-    depth = np.minimum(centres - lo, hi - centres).min(axis=1)
+    walled = ~np.array(periodic)
+    short = np.flatnonzero(~walled & (hi - lo < 8.0 * radii.max()))
+    if len(short):
+        names = ", ".join("xyz"[a] for a in short)
+        raise PackingError(
+            f"the periodic box side along {names} is shorter than four largest diameters "
+            f"({8.0 * radii.max():.4g} m): enlarge the box or give that axis walls"
+        )
+    depth = np.minimum(centres - lo, hi - centres)[:, walled].min(axis=1, initial=np.inf)
     crossing = np.nonzero(radii - depth > wall_tolerance * radii)[0]
     if len(crossing):
         worst = crossing[np.argmax((radii - depth)[crossing] / radii[crossing])]
@@ -263,9 +299,8 @@ def _check(centres, radii, box, wall_tolerance) -> None:
             f"{radii[worst]:.3g} m); move them inside or enlarge the box",
             spheres=crossing,
         )
-    pairs = _core.overlapping_pairs(centres, radii, 0.0)
+    pairs, d = _pairs(centres, radii, box, periodic, 0.0)
     if len(pairs):
-        d = np.linalg.norm(centres[pairs[:, 0]] - centres[pairs[:, 1]], axis=1)
         inside = d <= np.maximum(radii[pairs[:, 0]], radii[pairs[:, 1]])
         if inside.any():
             bad = pairs[inside]
@@ -276,6 +311,22 @@ def _check(centres, radii, box, wall_tolerance) -> None:
                 "the regular triangulation needs |ci - cj| > max(ri, rj): separate or merge them",
                 spheres=np.unique(bad),
             )
+
+
+def _pairs(centres, radii, box, periodic, slack):
+    """Pairs i < j closer than ri + rj + slack (m), nearest images along periodic
+    axes, and their centre distances (m). O(N log N)."""
+    if not any(periodic):
+        p = _core.overlapping_pairs(centres, radii, slack)
+        return p, np.linalg.norm(centres[p[:, 0]] - centres[p[:, 1]], axis=1)
+    n = len(radii)
+    c, r, sphere, _ = ghost_copies(centres, radii, box, periodic, 2.0 * float(radii.max()))
+    p = _core.overlapping_pairs(c, r, slack)
+    p = p[p.min(axis=1) < n]  # pairs of two copies repeat pairs with a sphere
+    d = np.linalg.norm(c[p[:, 0]] - c[p[:, 1]], axis=1)
+    ij = np.sort(sphere[p], axis=1)
+    ij, first = np.unique(ij, axis=0, return_index=True)
+    return ij.astype(np.int64), d[first]
 
 
 def _list_values(values, limit: int = 4) -> str:

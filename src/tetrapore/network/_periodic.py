@@ -1,0 +1,109 @@
+"""The regular triangulation of a periodic packing, by ghost copies.
+
+The spheres and their copies shifted by one period within a margin of the
+faces of the periodic axes are triangulated together (walls only on the
+other axes). Every cell then stands for a class of translates; the
+canonical cell of a class is the translate whose anchor (its sphere vertex
+of lowest sphere id) is the sphere itself, and each facet leads to the
+canonical cell of the neighbour's class (`_core.periodic_cells`). With a
+margin wide enough, the canonical cells are exactly the cells of the
+periodic triangulation: they tile the box, and every one has all its
+neighbours. The margin starts at three largest diameters and doubles
+while some facet finds no canonical neighbour.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tetrapore import _core
+from tetrapore.packing.periodic import ghost_copies, grown_box
+
+
+@dataclass(frozen=True)
+class Ghosts:
+    """The vertices of a periodic network: spheres and their shifted copies.
+
+    Attributes
+    ----------
+    sphere : (V,) int64
+        The sphere each vertex is a copy of (rows 0..N-1: the spheres themselves).
+    image : (V, 3) int64
+        The copy's shift in periods along x, y, z (-1, 0 or 1).
+    margin : float
+        How far beyond the periodic faces the copies reach (m).
+    """
+
+    sphere: np.ndarray
+    image: np.ndarray
+    margin: float
+
+    def centres(self, packing) -> np.ndarray:
+        """(V, 3) vertex centres (m)."""
+        length = packing.box[1] - packing.box[0]
+        return np.ascontiguousarray(packing.centres[self.sphere] + self.image * length)
+
+    def box(self, packing) -> np.ndarray:
+        """(2, 3) the box the vertices lie in: grown by the margin along the periodic axes (m)."""
+        return np.ascontiguousarray(grown_box(packing.box, packing.periodic, self.margin))
+
+
+def triangulate(packing):
+    """Canonical cells of the periodic triangulation of `packing`.
+
+    Returns
+    -------
+    cells : (M, 4) int64
+        Vertex ids (rows of the ghosts) and wall codes of each pore.
+    neighbours : (M, 4) int64
+        The pore across each facet.
+    shift : (M, 4, 3) int8
+        The period shift of the neighbour's copy across each facet.
+    hidden : (N,) bool
+        Spheres that are no pore's vertex.
+    ghosts : Ghosts
+
+    Raises
+    ------
+    ValueError
+        When no margin up to the shortest period makes the copies agree: a
+        degenerate packing (spheres on a common orthosphere, as in a
+        lattice) whose shifted copies round differently.
+    """
+    periodic = packing.periodic
+    period = float(np.min((packing.box[1] - packing.box[0])[np.array(periodic)]))
+    margin = min(6.0 * float(packing.radii.max()), period)
+    while True:
+        c, r, sphere, image = ghost_copies(
+            packing.centres, packing.radii, packing.box, periodic, margin
+        )
+        box = grown_box(packing.box, periodic, margin)
+        cells, neighbours, _ = _core.regular_triangulation(c, r, box)
+        keep, neighbours, shift, unmatched = _core.periodic_cells(
+            cells, neighbours, sphere, image, periodic
+        )
+        if unmatched == 0:
+            break
+        if margin >= period:
+            raise ValueError(
+                f"the periodic triangulation does not close: {unmatched} facets find no "
+                "matching pore across the box faces. The packing is degenerate (groups of "
+                "spheres on one orthosphere, as in a lattice) and its copies shifted by one "
+                "period round differently; give the centres in coordinates that a shift by "
+                "the period keeps exact (multiples of a power of two), or perturb them by "
+                "1e-9 of a radius"
+            )
+        margin = min(2.0 * margin, period)
+    cells = cells[keep]
+    used = np.zeros(packing.n, dtype=bool)
+    used[sphere[cells[cells >= 0]]] = True
+    return cells, neighbours, shift, ~used, Ghosts(sphere, image, margin)
+
+
+def throat_shift(neighbours: np.ndarray, shift: np.ndarray) -> np.ndarray:
+    """(T, 3) int8: the shift of each throat's second pore's copy, in the throat order
+    of `_core.network_topology` (by lower pore, then facet)."""
+    lower = neighbours > np.arange(len(neighbours))[:, None]
+    return np.ascontiguousarray(shift[lower])

@@ -1,0 +1,170 @@
+"""Periodic packings and their networks: ghost copies, canonical pores, invariance."""
+
+import numpy as np
+import pytest
+
+import tetrapore as tp
+from packings import periodic_packing
+from tetrapore.packing import PackingError
+
+
+@pytest.fixture(scope="module", params=["xyz", "xy", "x"])
+def periodic_net(request):
+    p = periodic_packing(400, np.random.default_rng(7), request.param)
+    return tp.PoreNetwork.from_packing(p)
+
+
+def test_regions_tile_the_periodic_box(periodic_net):
+    p = periodic_net.packing
+    volume = p.box_volume
+    assert abs(periodic_net.pore_region_volume.sum() - volume) <= 1e-9 * volume
+    # No overlaps (contacts at most): the solid volume is exact.
+    assert len(p.overlapping_pairs) == 0
+    void = volume - p.solid_volume
+    assert abs(periodic_net.pore_void_volume.sum() - void) <= 1e-9 * volume
+
+
+def test_fully_periodic_pores_have_four_neighbours():
+    net = tp.PoreNetwork.from_packing(periodic_packing(300, np.random.default_rng(3), True))
+    assert (net.pore_neighbours >= 0).all()
+    assert not net.pore_walls.any()
+    assert (np.bincount(net.throat_pores.ravel(), minlength=net.n_pores) == 4).all()
+    # Each throat's facet is held by both its pores: the second pore's copy,
+    # shifted by throat_shift, has the facet's three spheres at the same places.
+    sphere, centre = net.vertex_sphere, net.vertex_centres
+    length = net.box[1] - net.box[0]
+    for t in range(0, net.n_throats, 97):
+        a, b = net.throat_pores[t]
+        facet = centre[net.throat_vertices[t]]
+        copy = centre[net.pore_vertices[b]] + net.throat_shift[t] * length
+        matched = [np.isclose(copy, x, rtol=0, atol=1e-12).all(axis=1).any() for x in facet]
+        assert all(matched)
+        assert set(sphere[net.throat_vertices[t]]) <= set(sphere[net.pore_vertices[a]])
+
+
+def _wrapped(packing, shift):
+    length = packing.box[1] - packing.box[0]
+    moved = packing.centres + np.where(packing.periodic, shift, 0.0)
+    moved = packing.box[0] + np.mod(moved - packing.box[0], length)
+    return tp.Packing(moved, packing.radii, packing.box, periodic=packing.periodic)
+
+
+@pytest.mark.parametrize("periodic", ["xy", "xyz"])
+def test_translation_across_the_periodic_faces(periodic):
+    p = periodic_packing(500, np.random.default_rng(11), periodic)
+    q = _wrapped(p, np.array([0.377, 0.613, 0.291]))
+    a, b = tp.PoreNetwork.from_packing(p), tp.PoreNetwork.from_packing(q)
+    assert a.n_pores == b.n_pores and a.n_throats == b.n_throats
+    for name in ("pore_region_volume", "pore_void_volume", "throat_area", "throat_entry_radius"):
+        x, y = np.sort(getattr(a, name)), np.sort(getattr(b, name))
+        np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-12 * x.max(), err_msg=name)
+    if periodic == "xy":
+        da, db = tp.drainage(a), tp.drainage(b)
+        np.testing.assert_allclose(da.pc, db.pc, rtol=1e-9)
+        np.testing.assert_allclose(da.sw, db.sw, rtol=1e-9, atol=1e-12)
+        assert da.residual_sw == pytest.approx(db.residual_sw, rel=1e-9)
+
+
+def test_sphere_order_does_not_matter():
+    p = periodic_packing(400, np.random.default_rng(5), "xy")
+    perm = np.random.default_rng(0).permutation(p.n)
+    q = tp.Packing(p.centres[perm], p.radii[perm], p.box, periodic="xy")
+    a, b = tp.PoreNetwork.from_packing(p), tp.PoreNetwork.from_packing(q)
+    np.testing.assert_allclose(
+        np.sort(a.throat_entry_radius), np.sort(b.throat_entry_radius), rtol=1e-12
+    )
+    assert tp.drainage(a).residual_sw == pytest.approx(tp.drainage(b).residual_sw, rel=1e-12)
+
+
+def _p_star(net, r):
+    """Pe R / sigma of the throats between spheres only (no wall vertex)."""
+    walled = (net.throat_vertices < 0).any(axis=1)
+    return net.entry_pressure(1.0)[~walled] * r
+
+
+@pytest.mark.parametrize("lattice", ["simple cubic", "fcc"])
+def test_periodic_lattice_throats_are_the_bulk_ones(lattice):
+    # Coordinates that a shift by the period keeps exact (multiples of 1/2),
+    # so that the degenerate cells of the lattice split alike in every copy.
+    if lattice == "simple cubic":
+        r, n = 0.5, 4
+        walled = tp.simple_cubic_packing(5, r)
+        i = np.stack(np.meshgrid(*[np.arange(n)] * 3, indexing="ij"), -1).reshape(-1, 3)
+        centres, side = i + 0.5, float(n)
+    else:
+        half = 0.5
+        r, n = half / np.sqrt(2.0), 3
+        walled = tp.fcc_packing(3, r)
+        i = np.stack(np.meshgrid(*[np.arange(2 * n)] * 3, indexing="ij"), -1).reshape(-1, 3)
+        i = i[i.sum(axis=1) % 2 == 0]
+        centres, side = half * i + 0.25, 2 * n * half
+    p = tp.Packing(centres, np.full(len(centres), r), [[0, 0, 0], [side] * 3], periodic=True)
+    net = tp.PoreNetwork.from_packing(p)
+    assert abs(net.pore_region_volume.sum() - p.box_volume) <= 1e-9 * p.box_volume
+    porosity = 1 - np.pi / 6 if lattice == "simple cubic" else 1 - np.pi / np.sqrt(18)
+    assert net.porosity == pytest.approx(porosity, rel=1e-9)
+    # Every throat is one of the lattice's bulk throats, and every bulk kind is
+    # there (SPEC 4.3: 11.3198 for the triangle of three touching spheres).
+    bulk = np.unique(np.round(_p_star(tp.PoreNetwork.from_packing(walled), r), 6))
+    values = _p_star(net, r)
+    gap = np.abs(values[:, None] - bulk[None, :]).min(axis=1)
+    assert (gap <= 1e-6 * values).all()
+    assert len(np.unique(np.round(values, 6))) == len(bulk)
+    if lattice == "fcc":
+        assert bulk.max() == pytest.approx(11.3198, abs=1e-4)
+
+
+def test_save_and_load_keep_the_periodic_network(tmp_path):
+    net = tp.PoreNetwork.from_packing(periodic_packing(200, np.random.default_rng(2), "xy"))
+    back = tp.PoreNetwork.load(net.save(tmp_path / "p.npz"))
+    assert back.periodic == (True, True, False)
+    for name in ("pore_vertices", "vertex_sphere", "vertex_image", "throat_shift"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(net, name))
+    np.testing.assert_array_equal(back.vertex_centres, net.vertex_centres)
+    np.testing.assert_array_equal(tp.drainage(back).sw, tp.drainage(net).sw)
+
+
+def test_periodic_packing_checks():
+    box = [[0, 0, 0], [1, 1, 1]]
+    # Crossing a periodic face is allowed; the walled axes are still checked.
+    tp.Packing([[0.02, 0.5, 0.5]], [0.1], box, periodic="x")
+    with pytest.raises(PackingError, match="cross a wall"):
+        tp.Packing([[0.5, 0.5, 0.02]], [0.1], box, periodic="x")
+    with pytest.raises(PackingError, match="shorter than four largest diameters"):
+        tp.Packing([[0.5, 0.5, 0.5]], [0.2], box, periodic="xy")
+    # Two spheres whose centres are close only across the periodic face.
+    with pytest.raises(PackingError, match=r"\(0, 1\)"):
+        tp.Packing([[0.01, 0.5, 0.5], [0.97, 0.5, 0.5]], [0.1, 0.1], box, periodic="x")
+    with pytest.raises(PackingError, match="periodic must be"):
+        tp.Packing([[0.5, 0.5, 0.5]], [0.1], box, periodic="xw")
+
+
+def test_periodic_overlaps_and_solid_volume():
+    box = [[0, 0, 0], [1, 1, 1]]
+    p = tp.Packing([[0.05, 0.5, 0.5], [0.9, 0.5, 0.5]], [0.1, 0.1], box, periodic=True)
+    np.testing.assert_array_equal(p.overlapping_pairs, [[0, 1]])
+    d = 0.15  # across the face
+    lens = np.pi * (0.2 - d) ** 2 * (d**2 + 4 * d * 0.1) / (12 * d)
+    assert p.solid_volume == pytest.approx(2 * 4 / 3 * np.pi * 0.1**3 - lens, rel=1e-12)
+
+
+def test_periodic_files(tmp_path):
+    p = periodic_packing(300, np.random.default_rng(1), "xy")
+    back = tp.read_packing(p.save(tmp_path / "p.txt"))
+    assert back.periodic == (True, True, False)
+    np.testing.assert_array_equal(back.centres, p.centres)
+    # A periodic YADE SpherePack: the cell [0, L], centres unwrapped.
+    (tmp_path / "y.txt").write_text("##PERIODIC:: 4 4 4\n-0.5 1 1 0.4 -1\n2 2 5 0.4 -1\n")
+    y = tp.read_packing(tmp_path / "y.txt")
+    assert y.periodic == (True, True, True)
+    np.testing.assert_allclose(y.centres, [[3.5, 1, 1], [2, 2, 1]])
+
+
+def test_what_needs_walls_says_so():
+    net = tp.PoreNetwork.from_packing(periodic_packing(200, np.random.default_rng(4), "xy"))
+    with pytest.raises(ValueError, match="periodic along x"):
+        tp.drainage(net, axis="x")
+    with pytest.raises(ValueError, match="flow is not available for periodic"):
+        tp.permeability(net)
+    with pytest.raises(ValueError, match="capillary mechanics is not available"):
+        tp.capillary_forces(net, tp.drainage(net))
