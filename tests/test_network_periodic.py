@@ -164,7 +164,51 @@ def test_what_needs_walls_says_so():
     net = tp.PoreNetwork.from_packing(periodic_packing(200, np.random.default_rng(4), "xy"))
     with pytest.raises(ValueError, match="periodic along x"):
         tp.drainage(net, axis="x")
-    with pytest.raises(ValueError, match="flow is not available for periodic"):
-        tp.permeability(net)
+    with pytest.raises(ValueError, match="periodic along y"):
+        tp.permeability(net, axis="y")
     with pytest.raises(ValueError, match="capillary mechanics is not available"):
         tp.capillary_forces(net, tp.drainage(net))
+
+
+@pytest.fixture(scope="module")
+def dense_xy():
+    """A dense jittered-lattice packing periodic along x and y (walls on z)."""
+    rng = np.random.default_rng(8)
+    cells, a = 6, 1.0e-3
+    base = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
+    g = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
+    c = ((g + base).reshape(-1, 3) + 0.25) * a + rng.uniform(-0.07, 0.07, (4 * cells**3, 3)) * a
+    side = cells * a
+    c[:, :2] = np.mod(c[:, :2], side)
+    r = rng.uniform(0.3, 0.35, len(c)) * a
+    r = np.minimum(r, 0.99 * np.minimum(c[:, 2], side - c[:, 2]))
+    return tp.Packing(c, r, [[0, 0, 0], [side] * 3], periodic="xy")
+
+
+def test_periodic_permeability_is_invariant_and_conserves_mass(dense_xy):
+    net = tp.PoreNetwork.from_packing(dense_xy)
+    res = tp.permeability(net, axis="z")
+    # Every throat joins its pores' nearest copies: no length near a period.
+    lengths = res.conductances.length
+    assert lengths.max() < 4 * dense_xy.radii.max()
+    # Mass balance in every free pore, to 1e-10 of the total flux.
+    net_in = np.zeros(net.n_pores)
+    np.add.at(net_in, net.throat_pores[:, 0], -res.throat_flux)
+    np.add.at(net_in, net.throat_pores[:, 1], res.throat_flux)
+    free = ~(res.inlet | res.outlet)
+    assert np.abs(net_in[free]).max() <= 1e-10 * res.flow_rate
+    # Translated across the periodic faces, and x and y swapped: the same k.
+    length = dense_xy.box[1] - dense_xy.box[0]
+    moved = dense_xy.centres + [0.37e-3, 2.21e-3, 0.0]
+    moved[:, :2] = np.mod(moved[:, :2], length[:2])
+    for centres in (moved, dense_xy.centres[:, [1, 0, 2]]):
+        other = tp.Packing(centres, dense_xy.radii, dense_xy.box, periodic="xy")
+        k = tp.permeability(tp.PoreNetwork.from_packing(other), axis="z").k
+        assert k == pytest.approx(res.k, rel=1e-9)
+
+
+def test_periodic_relative_permeability(dense_xy):
+    net = tp.PoreNetwork.from_packing(dense_xy)
+    kr = tp.relative_permeability(net, tp.drainage(net), max_points=4)
+    assert kr.kr_w[0] == pytest.approx(1.0, rel=1e-9)
+    assert (kr.kr_w + kr.kr_nw <= 1 + 1e-9).all()

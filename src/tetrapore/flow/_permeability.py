@@ -132,10 +132,18 @@ class PermeabilityResult:
         )
 
 
-def _axis(axis) -> int:
+def _axis(axis, network=None) -> int:
+    """Index of the flow axis; ValueError when unknown, or periodic in `network`
+    (flow runs between the two walls of its axis)."""
     if axis not in _AXES:
         raise ValueError(f"axis={axis!r} is not known: use 'x', 'y' or 'z'")
-    return _AXES.index(axis)
+    a = _AXES.index(axis)
+    if network is not None and network.periodic[a]:
+        raise ValueError(
+            f"the network is periodic along {axis}, so it has no inlet and outlet walls "
+            "there; choose a walled axis for the flow"
+        )
+    return a
 
 
 def _delta_p(value) -> float:
@@ -213,7 +221,7 @@ def permeability(
         When the solver does not reach tol.
     """
     check_network(network)
-    a = _axis(axis)
+    a = _axis(axis, network)
     dp = _delta_p(delta_p)
     tol = _tol(tol)
     if solver not in SOLVERS:

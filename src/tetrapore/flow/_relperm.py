@@ -246,7 +246,7 @@ def relative_permeability(
         )
     if axis is None:
         axis = _AXES[first.axis] if first.axis is not None else "z"
-    a = _axis(axis)
+    a = _axis(axis, network)
     mu_w = positive_number(mu_w, "mu_w (Pa s)")
     mu_nw = positive_number(mu_nw, "mu_nw (Pa s)")
     delta_p = positive_number(delta_p, "delta_p (Pa)")

@@ -59,14 +59,23 @@ class Conductances:
 
 
 def check_network(network) -> PoreNetwork:
-    """The network itself; TypeError for anything else, ValueError for a periodic network."""
+    """The network itself; TypeError for anything else."""
     if not isinstance(network, PoreNetwork):
         raise TypeError(
             f"needs a tetrapore.PoreNetwork, got {type(network).__name__}: build one with "
             "PoreNetwork.from_packing(packing)"
         )
-    network.require_walls("flow")
     return network
+
+
+def _pair_positions(network, position: np.ndarray):
+    """Per-pore points (M, 3) (m) at each throat's two ends: the first pore's, and the
+    second's as its copy that meets the first (shifted across the periodic faces)."""
+    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
+    far = position[b]
+    if any(network.periodic):
+        far = far + network.throat_shift * (network.box[1] - network.box[0])
+    return position[a], far
 
 
 def _choice(value, name: str, allowed: tuple) -> str:
@@ -101,16 +110,16 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
     if rule == "centroid":
         centres = network.pore_centroid
     else:
-        p = network.packing
         centres = _core.dual_centres(
-            p.centres,
-            p.radii,
-            np.ascontiguousarray(p.box),
+            network.vertex_centres,
+            np.ascontiguousarray(network.vertex_radii),
+            np.ascontiguousarray(network.vertex_box),
             network.pore_vertices,
             check_threads(threads),
         )
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    length = np.linalg.norm(centres[a] - centres[b], axis=1)
+    near, far = _pair_positions(network, centres)
+    length = np.linalg.norm(near - far, axis=1)
     # A length this small against the grains is a coincidence of dual centres, not a throat.
     tiny = 1e-9 * 2.0 * float(np.min(network.packing.radii))
     bad = np.nonzero(~(length > tiny))[0]
@@ -162,14 +171,21 @@ def throat_conductances(
     mu = positive_number(mu, "mu (Pa s)")
     walls = _choice(walls, "walls", WALL_CONDITIONS)
     threads = check_threads(threads)
-    p = network.packing
+    centroid, walls_of, pores = network.pore_centroid, network.pore_walls, network.throat_pores
+    if any(network.periodic):
+        # The kernel reads each throat's second pore at its centroid: give it the
+        # copy that meets the first pore, as one more row.
+        _, far = _pair_positions(network, centroid)
+        centroid = np.concatenate([centroid, far])
+        walls_of = np.concatenate([walls_of, walls_of[pores[:, 1]]])
+        pores = np.column_stack([pores[:, 0], network.n_pores + np.arange(network.n_throats)])
     void, sphere_surface, wall_surface = _core.throat_shares(
-        p.centres,
-        p.radii,
-        np.ascontiguousarray(p.box),
-        network.pore_centroid,
-        network.pore_walls,
-        network.throat_pores,
+        network.vertex_centres,
+        np.ascontiguousarray(network.vertex_radii),
+        np.ascontiguousarray(network.vertex_box),
+        np.ascontiguousarray(centroid),
+        np.ascontiguousarray(walls_of),
+        np.ascontiguousarray(pores),
         network.throat_vertices,
         threads,
     )

@@ -121,11 +121,11 @@ class FilmGeometry:
         r = self.r_cap[throats]
         if pc > 0:
             r = np.minimum(r, self.sigma / pc)
-        p = self.network.packing
+        net = self.network
         area, factor = _core.corner_films(
-            p.centres,
-            p.radii,
-            np.ascontiguousarray(p.box),
+            net.vertex_centres,
+            np.ascontiguousarray(net.vertex_radii),
+            np.ascontiguousarray(net.vertex_box),
             np.ascontiguousarray(self.network.throat_vertices[throats]),
             self.theta,
             np.ascontiguousarray(r),
