@@ -199,7 +199,7 @@ def test_periodic_permeability_is_invariant_and_conserves_mass(dense_xy):
     assert np.abs(net_in[free]).max() <= 1e-10 * res.flow_rate
     # Translated across the periodic faces, and x and y swapped: the same k.
     length = dense_xy.box[1] - dense_xy.box[0]
-    moved = dense_xy.centres + [0.37e-3, 2.21e-3, 0.0]
+    moved = dense_xy.centres + np.array([0.37e-3, 2.21e-3, 0.0])
     moved[:, :2] = np.mod(moved[:, :2], length[:2])
     for centres in (moved, dense_xy.centres[:, [1, 0, 2]]):
         other = tp.Packing(centres, dense_xy.radii, dense_xy.box, periodic="xy")
