@@ -85,14 +85,15 @@ tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
     std::int64_t* dst;
     std::int64_t lo;
   };
-  std::int64_t threads = p.threads;
+  std::int64_t threads = p.threads, periodic = p.periodic;
   const Count counts[] = {{"max_steps", &p.max_steps, 0},
                           {"settle_steps", &p.settle_steps, 1},
                           {"parallel_min", &p.parallel_min, 0},
                           {"threads", &threads, 0},
                           {"relax_jam_iterations", &p.relax_jam_iterations, 1},
                           {"relax_max_iterations", &p.relax_max_iterations, 0},
-                          {"fast_steps", &p.fast_steps, 1}};
+                          {"fast_steps", &p.fast_steps, 1},
+                          {"periodic", &periodic, 0}};
   std::string known;
   for (const Real& r : reals) known += std::string(known.empty() ? "" : ", ") + r.key;
   for (const Count& c : counts) known += std::string(", ") + c.key;
@@ -117,7 +118,8 @@ tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
       if (name != c.key) continue;
       found = true;
       std::int64_t v;
-      if (!nb::try_cast(value, v) || v < c.lo || (c.dst == &threads && v > INT32_MAX))
+      if (!nb::try_cast(value, v) || v < c.lo || (c.dst == &threads && v > INT32_MAX) ||
+          (c.dst == &periodic && v > 7))
         fail(fn, "options['" + name + "'] must be an integer >= " + std::to_string(c.lo) +
                      ", got " + nb::str(value).c_str());
       *c.dst = v;
@@ -131,6 +133,7 @@ tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
     if (!found) fail(fn, "unknown option '" + name + "'; known options: " + known);
   }
   p.threads = static_cast<int>(threads);
+  p.periodic = static_cast<int>(periodic);
   return p;
 }
 

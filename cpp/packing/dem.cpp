@@ -28,7 +28,8 @@ class Dem {
  public:
   Dem(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
       const DemParams& p, const std::vector<double>* start = nullptr, double start_s = 0)
-      : n_(n), p_(p), R_(radii, radii + n), dense_start_(start != nullptr) {
+      : n_(n), p_(p), R_(radii, radii + n), dense_start_(start != nullptr),
+        box_(p.periodic, lo, hi) {
     for (int a = 0; a < 3; ++a) lo_[a] = lo[a], hi_[a] = hi[a];
     double vs = 0;
     rmin_ = R_[0];
@@ -54,7 +55,7 @@ class Dem {
     dt_ = p.dt_factor * rmax_ * std::sqrt(p.density * 4.0 / 3.0 * kPi / (2.0 * p.young));
     r_.resize(n);
     for (std::int64_t i = 0; i < n; ++i) r_[i] = s_ * R_[i];
-    x_ = start ? *start : place_loose(r_, lo_, hi_, p.seed);
+    x_ = start ? *start : place_loose(r_, lo_, hi_, p.seed, box_);
     v_.assign(3 * n, 0.0);
     w_.assign(3 * n, 0.0);
     f_.assign(3 * n, 0.0);
@@ -81,6 +82,7 @@ class Dem {
   std::vector<double> R_, r_, m_, inertia_, x_, v_, w_, f_, t_, xbuild_;
   double lo_[3], hi_[3];
   bool dense_start_;  // from a dense geometric packing near the target (dem_fast)
+  PeriodicBox box_;   // the axes without walls
   double s_, dt_, skin_, mu_, rmin_, rmax_;
   double growth_since_build_ = 0;
   double grow_rate_ = 0;
@@ -106,7 +108,8 @@ void Dem::build_neighbours() {
   old_i.swap(pairs_.i);
   old_j.swap(pairs_.j);
   pairs_.i.reserve(old_i.size() + 16);
-  pairs_.build(x_, r_, lo_, hi_, s_ * rmax_, skin_);
+  box_.wrap_into(x_, lo_);  // the shifts of the new pairs hold from these positions
+  pairs_.build(x_, r_, lo_, hi_, s_ * rmax_, skin_, box_);
   const std::vector<std::int64_t>&ni = pairs_.i, &nj = pairs_.j;
   // Carry the tangential springs of pairs that stay candidates (both lists sorted).
   const std::size_t np = ni.size();
@@ -152,10 +155,8 @@ void Dem::step(bool grow, bool integrate) {
     for (std::int64_t k = b; k < e; ++k) {
       const std::int64_t i = pairs_.i[k], j = pairs_.j[k];
       double d[3], dist2 = 0;
-      for (int a = 0; a < 3; ++a) {
-        d[a] = x_[3 * j + a] - x_[3 * i + a];
-        dist2 += d[a] * d[a];
-      }
+      pairs_.delta(x_, static_cast<std::size_t>(k), d);
+      for (int a = 0; a < 3; ++a) dist2 += d[a] * d[a];
       const double dist = std::sqrt(dist2);
       const double delta = r_[i] + r_[j] - dist;
       double* us = &us_[3 * k];
@@ -228,6 +229,7 @@ void Dem::step(bool grow, bool integrate) {
       }
       const double kw = 2.0 * E * r_[i];
       for (int a = 0; a < 3; ++a) {
+        if (box_.wrap[a]) continue;
         const double dl = r_[i] - (x_[3 * i + a] - lo_[a]);
         if (dl > 0) f[a] += kw * dl;
         const double dh = r_[i] - (hi_[a] - x_[3 * i + a]);
@@ -263,6 +265,7 @@ double Dem::wall_contacts(double force[6], double stiffness[6]) const {
   for (std::int64_t i = 0; i < n_; ++i) {
     const double kw = 2.0 * p_.young * r_[i];
     for (int a = 0; a < 3; ++a) {
+      if (box_.wrap[a]) continue;
       const double d[2] = {r_[i] - (x_[3 * i + a] - lo_[a]), r_[i] - (hi_[a] - x_[3 * i + a])};
       for (int side = 0; side < 2; ++side)
         if (d[side] > 0) {
@@ -289,6 +292,7 @@ void Dem::servo_walls() {
   double box_lo[3], box_hi[3];  // the areas before any wall moves
   for (int a = 0; a < 3; ++a) box_lo[a] = lo_[a], box_hi[a] = hi_[a];
   for (int a = 0; a < 3; ++a) {
+    if (box_.wrap[a]) continue;  // no wall to move
     const int w = 2 * a + 1, b = (a + 1) % 3, c = (a + 2) % 3;
     const double area = (box_hi[b] - box_lo[b]) * (box_hi[c] - box_lo[c]);
     const double net = force[w] + wall_ext_[w] - stress_ * area;  // outward
@@ -316,6 +320,7 @@ void Dem::measure() {
     const double* f = &f_[3 * i];
     sum_res += std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
     for (int a = 0; a < 3; ++a) {
+      if (box_.wrap[a]) continue;
       const double dl = r_[i] - (x_[3 * i + a] - lo_[a]);
       const double dh = r_[i] - (hi_[a] - x_[3 * i + a]);
       for (double dd : {dl, dh})
@@ -334,6 +339,7 @@ void Dem::measure() {
   wall_imbalance_ = 0;
   if (servo_)
     for (int a = 0; a < 3; ++a) {
+      if (box_.wrap[a]) continue;
       const int w = 2 * a + 1, b = (a + 1) % 3, c = (a + 2) % 3;
       const double confining = stress_ * (hi_[b] - lo_[b]) * (hi_[c] - lo_[c]);
       wall_imbalance_ = std::max(
@@ -349,7 +355,7 @@ void Dem::measure() {
     solid += 4.0 / 3.0 * kPi * r_[i] * r_[i] * r_[i];
     for (int a = 0; a < 3; ++a)
       for (double h : {r_[i] - (x_[3 * i + a] - lo_[a]), r_[i] - (hi_[a] - x_[3 * i + a])})
-        if (h > 0) solid -= kPi * h * h * (3.0 * r_[i] - h) / 3.0;
+        if (h > 0 && !box_.wrap[a]) solid -= kPi * h * h * (3.0 * r_[i] - h) / 3.0;
   }
   for (std::size_t k = 0; k < pairs_.i.size(); ++k) {
     const double h = pdelta_[k];
@@ -461,6 +467,7 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
     }
   }
   measure();
+  box_.wrap_into(x_, lo_);
   res.centres = x_;
   res.radii = r_;
   res.growth = s_;
@@ -529,6 +536,7 @@ RelaxResult Dem::relax(const double* sphere_load, const double* wall_load,
     }
   }
   if (res.status == kDemStepLimit && steps_ > 0) measure();
+  box_.wrap_into(x_, lo_);
   res.centres = x_;
   for (int a = 0; a < 3; ++a) res.lo[a] = lo_[a], res.hi[a] = hi_[a];
   for (int w = 0; w < 6; ++w) res.wall_force[w] = wall_force_[w];

@@ -51,6 +51,9 @@ struct DemParams {
   std::int64_t fast_steps = 5000;
   std::uint64_t seed = 0;
   int threads = 0;
+  /// Axes along which the box wraps (bit 0 x, 1 y, 2 z): no walls there,
+  /// pairs at their nearest images, centres returned inside the box.
+  int periodic = 0;
   std::int64_t parallel_min = 20000;  ///< fewer candidate pairs than this: one thread
   // dem_relax (a given packing under external loads).
   double relax_friction = 0.5;    ///< interparticle friction of dem_relax

@@ -27,7 +27,8 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
   std::vector<double> r(n);
   for (std::int64_t i = 0; i < n; ++i) r[i] = s * R[i];
   ForceBiasedResult res;
-  std::vector<double> x = place_loose(r, lo, hi, p.seed);
+  const PeriodicBox box(p.periodic, lo, hi);
+  std::vector<double> x = place_loose(r, lo, hi, p.seed, box);
   std::vector<double> v(3 * n, 0.0), push(3 * n, 0.0), wall_overlap(n, 0.0), xbuild;
   std::vector<double> pair_push(0), delta(0);
   PairList pairs;
@@ -52,7 +53,8 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
         maxdisp2 = std::max(maxdisp2, d2);
       }
     if (2.0 * std::sqrt(maxdisp2) + 2.0 * grown_since_build >= skin) {
-      pairs.build(x, r, lo, hi, s * rmax, skin);
+      box.wrap_into(x, lo);  // the shifts of the new pairs hold from these positions
+      pairs.build(x, r, lo, hi, s * rmax, skin, box);
       pair_push.assign(3 * pairs.i.size(), 0.0);
       delta.assign(pairs.i.size(), 0.0);
       xbuild = x;
@@ -64,10 +66,8 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
       for (std::int64_t k = b; k < e; ++k) {
         const std::int64_t i = pairs.i[k], j = pairs.j[k];
         double d[3], dist2 = 0;
-        for (int a = 0; a < 3; ++a) {
-          d[a] = x[3 * j + a] - x[3 * i + a];
-          dist2 += d[a] * d[a];
-        }
+        pairs.delta(x, static_cast<std::size_t>(k), d);
+        for (int a = 0; a < 3; ++a) dist2 += d[a] * d[a];
         const double dist = std::sqrt(dist2);
         const double ov = r[i] + r[j] - dist;
         if (ov <= 0 || dist <= 0) {
@@ -88,6 +88,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
           for (int a = 0; a < 3; ++a) f[a] += sign * pair_push[3 * k + a];
         }
         for (int a = 0; a < 3; ++a) {
+          if (box.wrap[a]) continue;
           const double dl = r[i] - (x[3 * i + a] - lo[a]);
           if (dl > 0) f[a] += 2.0 * p.relax_step * dl, wov = std::max(wov, dl);
           const double dh = r[i] - (hi[a] - x[3 * i + a]);
@@ -161,6 +162,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
       s_window = s;
     }
   }
+  box.wrap_into(x, lo);
   res.centres = std::move(x);
   res.growth = s;
   res.iterations = it;

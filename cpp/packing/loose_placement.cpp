@@ -7,7 +7,7 @@
 namespace tetrapore {
 
 std::vector<double> place_loose(const std::vector<double>& r, const double lo[3],
-                                const double hi[3], std::uint64_t seed) {
+                                const double hi[3], std::uint64_t seed, const PeriodicBox& box) {
   const std::int64_t n = static_cast<std::int64_t>(r.size());
   std::vector<std::int64_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -29,19 +29,26 @@ std::vector<double> place_loose(const std::vector<double>& r, const double lo[3]
     bool placed = false;
     for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
       double p[3];
-      for (int a = 0; a < 3; ++a) p[a] = lo[a] + r[i] + rng.uniform() * (hi[a] - lo[a] - 2 * r[i]);
+      for (int a = 0; a < 3; ++a) {
+        const double margin = box.wrap[a] ? 0.0 : r[i];  // no wall to keep off
+        p[a] = lo[a] + margin + rng.uniform() * (hi[a] - lo[a] - 2 * margin);
+      }
       // Neighbours up to rmax + r[i] <= 2 rmax away lie in the 27 cells around.
       bool free = true;
-      const std::int64_t c0 = g.coord(p[0], 0), c1 = g.coord(p[1], 1), c2 = g.coord(p[2], 2);
-      for (std::int64_t z = std::max<std::int64_t>(0, c2 - 1);
-           free && z <= std::min(g.dims[2] - 1, c2 + 1); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, c1 - 1);
-             free && y <= std::min(g.dims[1] - 1, c1 + 1); ++y)
-          for (std::int64_t xx = std::max<std::int64_t>(0, c0 - 1);
-               free && xx <= std::min(g.dims[0] - 1, c0 + 1); ++xx)
-            for (std::int64_t j : cells[(z * g.dims[1] + y) * g.dims[0] + xx]) {
-              double d2 = 0;
-              for (int a = 0; a < 3; ++a) d2 += (p[a] - x[3 * j + a]) * (p[a] - x[3 * j + a]);
+      std::int64_t around_c[3][3];
+      int count[3];
+      for (int a = 0; a < 3; ++a) count[a] = around(g.coord(p[a], a), g.dims[a], box.wrap[a], around_c[a]);
+      for (int iz = 0; free && iz < count[2]; ++iz)
+        for (int iy = 0; free && iy < count[1]; ++iy)
+          for (int ix = 0; free && ix < count[0]; ++ix)
+            for (std::int64_t j : cells[(around_c[2][iz] * g.dims[1] + around_c[1][iy]) * g.dims[0] +
+                                        around_c[0][ix]]) {
+              double s[3], d2 = 0;
+              box.nearest(p, &x[3 * j], s);
+              for (int a = 0; a < 3; ++a) {
+                const double d = x[3 * j + a] + s[a] - p[a];
+                d2 += d * d;
+              }
               if (d2 < (r[i] + r[j]) * (r[i] + r[j])) {
                 free = false;
                 break;
@@ -49,7 +56,8 @@ std::vector<double> place_loose(const std::vector<double>& r, const double lo[3]
             }
       if (free) {
         for (int a = 0; a < 3; ++a) x[3 * i + a] = p[a];
-        cells[(c2 * g.dims[1] + c1) * g.dims[0] + c0].push_back(i);
+        cells[(g.coord(p[2], 2) * g.dims[1] + g.coord(p[1], 1)) * g.dims[0] + g.coord(p[0], 0)]
+            .push_back(i);
         placed = true;
       }
     }
@@ -62,7 +70,8 @@ std::vector<double> place_loose(const std::vector<double>& r, const double lo[3]
 }
 
 void PairList::build(const std::vector<double>& x, const std::vector<double>& r,
-                     const double lo[3], const double hi[3], double rmax, double skin) {
+                     const double lo[3], const double hi[3], double rmax, double skin,
+                     const PeriodicBox& box) {
   const std::int64_t n = static_cast<std::int64_t>(r.size());
   Grid g;
   g.init(lo, hi, 2.0 * rmax + skin, n);
@@ -80,22 +89,31 @@ void PairList::build(const std::vector<double>& x, const std::vector<double>& r,
   const std::size_t reserve = i.size() + 16;
   i.clear();
   j.clear();
+  shift.clear();
   i.reserve(reserve);
   j.reserve(reserve);
+  const bool wraps = box.any();
+  if (wraps) shift.reserve(3 * reserve);
   std::vector<std::int64_t> mine;
   for (std::int64_t s = 0; s < n; ++s) {
     const double* xs = &x[3 * s];
-    const std::int64_t c0 = g.coord(xs[0], 0), c1 = g.coord(xs[1], 1), c2 = g.coord(xs[2], 2);
+    std::int64_t cells[3][3];
+    int count[3];
+    for (int a = 0; a < 3; ++a) count[a] = around(g.coord(xs[a], a), g.dims[a], box.wrap[a], cells[a]);
     mine.clear();
-    for (std::int64_t z = std::max<std::int64_t>(0, c2 - 1); z <= std::min(g.dims[2] - 1, c2 + 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(0, c1 - 1); y <= std::min(g.dims[1] - 1, c1 + 1); ++y)
-        for (std::int64_t xx = std::max<std::int64_t>(0, c0 - 1); xx <= std::min(g.dims[0] - 1, c0 + 1); ++xx) {
-          const std::int64_t c = (z * g.dims[1] + y) * g.dims[0] + xx;
+    for (int iz = 0; iz < count[2]; ++iz)
+      for (int iy = 0; iy < count[1]; ++iy)
+        for (int ix = 0; ix < count[0]; ++ix) {
+          const std::int64_t c = (cells[2][iz] * g.dims[1] + cells[1][iy]) * g.dims[0] + cells[0][ix];
           for (std::int64_t k = start[c]; k < start[c + 1]; ++k) {
             const std::int64_t t = order[k];
             if (t <= s) continue;
-            double d2 = 0;
-            for (int a = 0; a < 3; ++a) d2 += (xs[a] - x[3 * t + a]) * (xs[a] - x[3 * t + a]);
+            double sh[3], d2 = 0;
+            box.nearest(xs, &x[3 * t], sh);
+            for (int a = 0; a < 3; ++a) {
+              const double d = x[3 * t + a] + sh[a] - xs[a];
+              d2 += d * d;
+            }
             const double rr = r[s] + r[t] + skin;
             if (d2 < rr * rr) mine.push_back(t);
           }
@@ -104,6 +122,10 @@ void PairList::build(const std::vector<double>& x, const std::vector<double>& r,
     for (std::int64_t t : mine) {
       i.push_back(s);
       j.push_back(t);
+      if (!wraps) continue;
+      double sh[3];
+      box.nearest(xs, &x[3 * t], sh);
+      shift.insert(shift.end(), sh, sh + 3);
     }
   }
   const std::size_t np = i.size();

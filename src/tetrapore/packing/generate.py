@@ -86,6 +86,7 @@ from tetrapore import _core
 from tetrapore._validation import check_threads, positive_number
 from tetrapore.packing.grain_size import NAMED, GrainSizeDistribution
 from tetrapore.packing.packing import Packing, lens_volume
+from tetrapore.packing.periodic import ghost_copies, periodic_axes
 
 #: No static packing of spheres confined by walls is looser than this (the
 #: random loose packing of frictional spheres is about 0.45 in bulk, Onoda and
@@ -130,17 +131,21 @@ def random_close_porosity(radii) -> float:
     return float(1.0 - (0.634 + 0.0658 * delta + 0.0857 * skew * delta**2))
 
 
-def window_porosity(centres, radii, lo, hi) -> float:
+def window_porosity(centres, radii, lo, hi, *, box=None, periodic=False) -> float:
     """Porosity of the window [lo, hi] (m): exact sphere parts, by quadrature.
 
     Spheres wholly inside count fully; spheres cut by the window faces by a
     64 x 64 midpoint rule over (z, x) with the chord along y exact (relative
     error about 1e-4 a cut sphere). Lenses of overlapping pairs whose contact
-    point lies in the window are subtracted.
+    point lies in the window are subtracted. In a `box` (m) `periodic` along
+    some axes, the spheres' copies across its faces count too.
     """
     c = np.asarray(centres, float)
     r = np.asarray(radii, float)
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    periodic = periodic_axes(periodic)
+    if any(periodic):
+        c, r, _, _ = ghost_copies(c, r, np.asarray(box, float), periodic, float(r.max()))
     vol_window = float(np.prod(hi - lo))
     full = np.all((c - r[:, None] >= lo) & (c + r[:, None] <= hi), axis=1)
     touching = np.all((c + r[:, None] > lo) & (c - r[:, None] < hi), axis=1)
@@ -259,6 +264,7 @@ def generate_packing(
     window_margin: float | None = None,
     max_steps: int = 5_000_000,
     method: str = "fast",
+    periodic=False,
 ) -> Packing:
     """A dense random packing of the distribution at a target box porosity (DEM end state).
 
@@ -296,6 +302,11 @@ def generate_packing(
         module notes); when the start friction cannot hold the spheres at the
         target from there (targets near the loosest static packings), the run
         is redone by REFD (``metadata["dem"]["method"]`` says which made it).
+    periodic : bool, str or three bools
+        Axes along which the box is periodic (no walls; see `Packing`): the
+        placement, the geometric stage and the DEM pair spheres at their
+        nearest images there, and the inner window keeps the whole period.
+        Each periodic side must be at least four largest diameters.
 
     Returns
     -------
@@ -325,6 +336,7 @@ def generate_packing(
     from tetrapore import __version__
 
     psd = _as_psd(psd)
+    periodic = periodic_axes(periodic)
     phi = positive_number(porosity, "porosity")
     if phi >= 1:
         raise ValueError(f"porosity must be < 1, got {porosity!r}")
@@ -374,6 +386,13 @@ def generate_packing(
         )
     if np.any(box[1] - box[0] <= d.max()):
         raise ValueError("the box is narrower than the largest grain; enlarge it")
+    short = np.array(periodic) & (box[1] - box[0] < 4.0 * d.max())
+    if short.any():
+        raise ValueError(
+            f"the periodic box side along {''.join('xyz'[a] for a in np.flatnonzero(short))} "
+            f"is shorter than four largest diameters ({4.0 * d.max():.4g} m): use more "
+            "spheres or a larger box"
+        )
 
     options = {
         "seed": int(rng.integers(0, 2**63 - 1)),
@@ -383,6 +402,7 @@ def generate_packing(
         "initial_fraction": min(0.25, 0.8 * (1.0 - phi)),
         "target_porosity": phi,
         "max_steps": int(max_steps),
+        "periodic": sum(1 << a for a in range(3) if periodic[a]),
     }
     out, used = _run_kernel(method, radii, box, options, progress)
     status = _STATUS[int(out["status"])]
@@ -391,7 +411,9 @@ def generate_packing(
         if window_margin is None
         else positive_number(window_margin, "window_margin")
     )
-    win = np.array([box[0] + margin, box[1] - margin])
+    # The window keeps the whole period along periodic axes: no wall layers there.
+    inset = np.where(periodic, 0.0, margin)
+    win = np.array([box[0] + inset, box[1] - inset])
     centres, r_out = out["centres"], out["radii"]
     report = {
         "status": status,
@@ -415,14 +437,16 @@ def generate_packing(
         centres = box[0] + (centres - box[0]) / s_final
         box = np.array([box[0], box[0] + (box[1] - box[0]) / s_final])
         r_out = radii.copy()
-        win = np.array([box[0] + margin, box[1] - margin])
+        win = np.array([box[0] + inset, box[1] - inset])
         report["window"] = win.tolist() if np.all(win[1] > win[0]) else None
         report["max_overlap"] /= s_final
         report["max_overlap_over_dmin"] /= s_final
-    packing = Packing(centres, r_out, box)
+    packing = Packing(centres, r_out, box, periodic=periodic)
     report["porosity_box"] = packing.porosity
     report["porosity_window"] = (
-        window_porosity(centres, r_out, win[0], win[1]) if report["window"] else None
+        window_porosity(centres, r_out, win[0], win[1], box=box, periodic=periodic)
+        if report["window"]
+        else None
     )
     window_text = f" (inner window {report['porosity_window']:.4f})" if report["window"] else ""
     if status == "too dense":
