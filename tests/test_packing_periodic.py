@@ -64,3 +64,29 @@ def test_refd_periodic():
 def test_a_periodic_box_too_small_is_refused():
     with pytest.raises(ValueError, match="four largest diameters"):
         tp.generate_packing("culligan2004", 0.40, n=20, periodic=True, progress=False)
+
+
+def test_periodic_packings_from_the_command_line(tmp_path, capsys):
+    from tetrapore.cli import main
+
+    pack = tmp_path / "pack.txt"
+    args = ["pack", "--porosity", "0.40", "--n", "600", "--seed", "5", "--periodic", "xy"]
+    assert main([*args, "--quiet", "-o", str(pack)]) == 0
+    p = tp.read_packing(pack)
+    assert p.periodic == (True, True, False)
+    api = tp.generate_packing("culligan2004", 0.40, n=600, seed=5, periodic="xy", progress=False)
+    np.testing.assert_array_equal(p.centres, api.centres)
+    assert main(["network", str(pack)]) == 0
+    assert "periodic along xy" in capsys.readouterr().out
+    assert main(["drain", str(pack), "--continuous", "-o", str(tmp_path / "drain")]) == 0
+
+
+def test_case_files_take_periodic_sides():
+    from tetrapore.case import Case, CaseError
+
+    base = {"packing": {"n": 600, "porosity": 0.40}, "drainage": {"sides": "open"}}
+    case = Case.from_dict({**base, "packing": {**base["packing"], "periodic": "xy"}})
+    assert case.packing.periodic == "xy"
+    assert Case.from_dict(case.to_dict()).packing.periodic == "xy"
+    with pytest.raises(CaseError, match="packing.periodic"):
+        Case.from_dict({**base, "packing": {**base["packing"], "periodic": "xz"}})

@@ -85,7 +85,7 @@ def test_bad_studies_are_refused(tmp_path):
     with pytest.raises(ValueError, match="distinct"):
         tp.size_study(base_case(), [5, 5], out=tmp_path)
     with pytest.raises(ValueError, match="sides"):
-        tp.size_study(base_case(), [5], sides=["periodic"], out=tmp_path)
+        tp.size_study(base_case(), [5], sides=["sideways"], out=tmp_path)
     with pytest.raises(ValueError, match="positive"):
         tp.size_study(base_case(), [5, -1], out=tmp_path)
     case = base_case()
@@ -120,3 +120,21 @@ def test_the_command_line(study, tmp_path, capsys):
     assert summary["reused_runs"] == 2
     assert main(["rev", str(toml), "--sizes", "5", "--margin", "3", "-o", str(tmp_path)]) == 1
     assert "margin" in capsys.readouterr().err
+
+
+def test_a_study_without_side_walls(tmp_path):
+    case = {**base_case(), "runs": 1, "packing": {"psd": "culligan2004", "porosity": 0.40,
+                                                   "n": 100}}
+    res = tp.size_study(case, [7], sides="periodic", out=tmp_path, progress=False, workers=1)
+    (row,) = res.rows
+    assert row["sides"] == "periodic" and 0 <= row["residual_sw_mean"] <= 1
+    ens = res.ensembles[(7.0, "periodic")]
+    assert ens.case.packing.periodic == "xy" and ens.case.drainage.sides == "open"
+    packing = tp.read_packing(tmp_path / "L7_periodic" / "runs" / "run_0000" / "packing.txt")
+    assert packing.periodic == (True, True, False)
+    assert packing.box[1, 0] - packing.box[0, 0] == pytest.approx(7 * DBAR, rel=1e-12)
+
+
+def test_periodic_sides_need_boxes_of_four_largest_diameters(tmp_path):
+    with pytest.raises(ValueError, match="four largest diameters"):
+        tp.size_study(base_case(), [3], sides="periodic", out=tmp_path)

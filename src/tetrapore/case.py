@@ -92,6 +92,7 @@ class PackingSpec:
     friction: float | None = None
     start_friction: float | None = None
     file: str | None = None
+    periodic: str = ""  # axes without walls ("x", "y" or "xy"); the drainage runs along z
 
     def distribution(self):
         """The `GrainSizeDistribution` of `psd` (a built-in name or classes in m)."""
@@ -340,7 +341,7 @@ RUNS_WITH_FILE = (
 )
 
 _TOP = {"name", "runs", "seed", "packing", "drainage", "output", "steps", "flow", "mechanics"}
-_PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file"}
+_PACKING = {"psd", "porosity", "n", "box", "friction", "start_friction", "file", "periodic"}
 _DRAINAGE = {
     "sides", "window", "window_side", "sigma", "theta_deg", "mode", "steps", "pressures",
     "pc_end", "p_star_end",
@@ -445,6 +446,14 @@ def _parse(data: dict, source: str) -> Case:
     start_friction = p.get("start_friction")
     if start_friction is not None:
         start_friction = number("packing.start_friction", start_friction, low=0)
+    periodic = p.get("periodic", "")
+    if not (isinstance(periodic, str) and periodic in ("", "x", "y", "xy")):
+        raise err(
+            "packing.periodic",
+            f"must be 'x', 'y' or 'xy' (the drainage runs along z, between walls), got {periodic!r}",
+        )
+    if periodic and file is not None:
+        raise err("packing.periodic", "a packing file says itself which axes are periodic")
 
     d = table(data.get("drainage", {}), "drainage", _DRAINAGE)
     sides = d.get("sides", "open")
@@ -529,6 +538,7 @@ def _parse(data: dict, source: str) -> Case:
             friction=friction,
             start_friction=start_friction,
             file=file,
+            periodic=periodic,
         ),
         drainage=DrainageSpec(
             sides=sides,

@@ -31,6 +31,10 @@ def add_parser(subparsers) -> None:
     p.add_argument("--seed", type=integer, default=0, help="random seed (default 0)")
     p.add_argument("--friction", type=number, default=None, help="friction restored at the end")
     p.add_argument("--threads", type=integer, default=0, help="worker threads (0: all cores)")
+    p.add_argument(
+        "--periodic", default="", metavar="AXES",
+        help="axes along which the box is periodic, e.g. xy or xyz (default: walls everywhere)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("-o", "--output", required=True, help="output file (text, SPEC 2 format)")
     p.set_defaults(run=run)
@@ -62,6 +66,7 @@ def run(args) -> int:
         friction=args.friction,
         threads=args.threads,
         progress=not args.quiet,
+        periodic=args.periodic or False,
     )
     path = packing.save(out)
     rep = packing.metadata["dem"]

@@ -28,9 +28,10 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--sides",
         nargs="+",
-        choices=("open", "closed"),
+        choices=("open", "closed", "periodic"),
         default=["open", "closed"],
-        help="side walls to study (default both)",
+        help="side walls to study: open, closed, or none (periodic along x and y); "
+        "default open and closed",
     )
     p.add_argument(
         "--margin",

@@ -67,6 +67,7 @@ def make_packing(case: Case, index: int):
         friction=p.friction,
         threads=1,
         progress=False,
+        periodic=p.periodic or False,
         **options,
     )
     return packing, psd.mean_diameter
@@ -176,7 +177,9 @@ def run_one(case_dict: dict, index: int) -> dict:
     record = {
         "summary": summary,
         "curve": np.column_stack([result.pc, result.pc * to_star, result.sw]),
-        "packing": (packing.centres, packing.radii, packing.box, packing.metadata),
+        "packing": (
+            packing.centres, packing.radii, packing.box, packing.metadata, packing.periodic
+        ),
     }
     if case.flow.permeability:
         summary.update(permeability_summary(case, network))
@@ -299,8 +302,8 @@ def _save_run(out: Path, record: dict) -> RunRecord:
     if record["curve"] is None:
         _write_json(folder / "summary.json", s)
         return RunRecord(s, np.empty(0), np.empty(0), np.empty(0))
-    centres, radii, box, meta = record["packing"]
-    Packing(centres, radii, box, metadata=meta).save(folder / "packing.txt")
+    centres, radii, box, meta, periodic = record["packing"]
+    Packing(centres, radii, box, metadata=meta, periodic=periodic).save(folder / "packing.txt")
     curve = record["curve"]
     with atomic_path(folder / "curve.csv") as tmp:
         np.savetxt(tmp, curve, delimiter=",", header=CURVE_HEADER, comments="", fmt="%.17g")

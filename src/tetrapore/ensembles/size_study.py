@@ -2,8 +2,9 @@
 
 The seed paper leaves the representative elementary volume to "further
 publication". `size_study` runs the ensemble of one case at several box
-sizes (cubes of L mean diameters), with open and with closed side walls,
-each size an ordinary resumable ensemble in its own folder, and gathers the
+sizes (cubes of L mean diameters), with open or closed side walls or none
+(periodic along x and y), each size an ordinary resumable ensemble in its own
+folder, and gathers the
 breakthrough P*, the residual Sw and the mean Pc-Sw curve with their spread
 against L. Sw is counted in the central cube that leaves `margin` mean
 diameters along every wall, so that the loose grain layers at the walls stay
@@ -22,6 +23,9 @@ import numpy as np
 
 from tetrapore._files import atomic_path
 from tetrapore.case import Case, CaseError
+
+#: The side conditions a size study compares.
+SIDES = ("open", "closed", "periodic")
 
 #: Columns of `SizeStudyResult.to_csv`.
 COLUMNS = (
@@ -88,7 +92,7 @@ class SizeStudyResult:
         curves.set_title(f"mean curves ({first} sides)")
         curves.legend(frameon=False, fontsize="small")
         residual_ax = means.twinx()
-        style = {"open": "o-", "closed": "s--"}
+        style = {"open": "o-", "closed": "s--", "periodic": "^:"}
         quantities = (
             ("breakthrough_p_star", "breakthrough P*", "C3", means),
             ("residual_sw", "residual Sw", "C0", residual_ax),
@@ -166,8 +170,10 @@ def size_study(
         window are replaced for every size.
     sizes : sequence of float
         Box sides in mean diameters of the case's distribution (cubes).
-    sides : sequence of {"open", "closed"}
-        Side walls to study at every size.
+    sides : sequence of {"open", "closed", "periodic"}
+        Side walls to study at every size: open or closed walls, or none
+        (the box periodic along x and y; the drainage runs along z between
+        the walls there).
     runs : int, optional
         Packings per size (default: the case's).
     margin : float
@@ -196,29 +202,37 @@ def size_study(
     sides = [sides] if isinstance(sides, str) else list(sides)
     if (
         not sides
-        or any(s not in ("open", "closed") for s in sides)
+        or any(s not in SIDES for s in sides)
         or len(set(sides)) != len(sides)
     ):
-        raise ValueError(f"sides must be 'open', 'closed' or both, got {sides!r}")
+        raise ValueError(f"sides must be some of {', '.join(map(repr, SIDES))}, got {sides!r}")
     margin = float(margin)
     if not (math.isfinite(margin) and 0 <= margin < min(sizes) / 2):
         raise ValueError(
             f"margin must be >= 0 and below half the smallest size ({min(sizes) / 2:g} mean "
             f"diameters), got {margin!r}"
         )
-    dbar = base.packing.distribution().mean_diameter
+    psd = base.packing.distribution()
+    dbar = psd.mean_diameter
+    if "periodic" in sides and min(sizes) * dbar < 4.0 * psd.dmax:
+        raise ValueError(
+            f"periodic sides need boxes of at least four largest diameters ({4.0 * psd.dmax / dbar:.3g} "
+            f"mean diameters for this distribution); the smallest size is {min(sizes):g}"
+        )
     out = Path(out)
     rows, ensembles = [], {}
     for size in sorted(sizes):
         for s in sides:
             d = base.to_dict()
             d["name"] = f"{base.name}-L{size:g}-{s}"
-            d["packing"] = {k: v for k, v in d["packing"].items() if k != "n"}
+            d["packing"] = {k: v for k, v in d["packing"].items() if k not in ("n", "periodic")}
             d["packing"]["box"] = size * dbar
+            if s == "periodic":
+                d["packing"]["periodic"] = "xy"
             drainage = {
                 k: v for k, v in d["drainage"].items() if k not in ("window", "window_side")
             }
-            drainage["sides"] = s
+            drainage["sides"] = "open" if s == "periodic" else s
             if margin > 0:
                 drainage["window_side"] = (size - 2 * margin) * dbar
             d["drainage"] = drainage
