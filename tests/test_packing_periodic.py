@@ -88,5 +88,15 @@ def test_case_files_take_periodic_sides():
     case = Case.from_dict({**base, "packing": {**base["packing"], "periodic": "xy"}})
     assert case.packing.periodic == "xy"
     assert Case.from_dict(case.to_dict()).packing.periodic == "xy"
-    with pytest.raises(CaseError, match="packing.periodic"):
+    with pytest.raises(CaseError, match=r"packing\.periodic"):
         Case.from_dict({**base, "packing": {**base["packing"], "periodic": "xz"}})
+
+
+def test_flow_along_all_walled_axes(tmp_path, capsys):
+    from tetrapore.cli import main
+
+    p = tp.generate_packing("culligan2004", 0.40, n=600, seed=6, periodic="xy", progress=False)
+    pack = p.save(tmp_path / "p.txt")
+    assert main(["flow", str(pack), "--axis", "all"]) == 0
+    out = capsys.readouterr().out
+    assert "flow along z" in out and "flow along x" not in out

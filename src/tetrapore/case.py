@@ -450,7 +450,8 @@ def _parse(data: dict, source: str) -> Case:
     if not (isinstance(periodic, str) and periodic in ("", "x", "y", "xy")):
         raise err(
             "packing.periodic",
-            f"must be 'x', 'y' or 'xy' (the drainage runs along z, between walls), got {periodic!r}",
+            "must be 'x', 'y' or 'xy' (the drainage runs along z, between walls), "
+            f"got {periodic!r}",
         )
     if periodic and file is not None:
         raise err("packing.periodic", "a packing file says itself which axes are periodic")

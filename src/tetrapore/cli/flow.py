@@ -21,7 +21,7 @@ def add_parser(sub) -> None:
         "--axis",
         choices=["x", "y", "z", "all"],
         default="z",
-        help="flow axis, inlet its low wall (default z; 'all' for the three)",
+        help="flow axis, inlet its low wall (default z; 'all' for every walled axis)",
     )
     p.add_argument("--mu", type=number, default=1e-3, help="dynamic viscosity, Pa s (1e-3)")
     p.add_argument("--delta-p", type=number, default=1.0, help="pressure drop, Pa (default 1)")
@@ -65,7 +65,9 @@ def run(args) -> int:
     cond = tp.throat_conductances(
         net, args.mu, length=args.length, walls=args.walls, threads=args.threads
     )
-    axes = ("x", "y", "z") if args.axis == "all" else (args.axis,)
+    # "all": the axes with walls (a periodic axis has no inlet and outlet).
+    walled = [a for a, wraps in zip("xyz", packing.periodic, strict=True) if not wraps]
+    axes = walled if args.axis == "all" else (args.axis,)
     for axis in axes:
         res = tp.permeability(
             net, axis, delta_p=args.delta_p, solver=args.solver, conductances=cond

@@ -216,8 +216,9 @@ def size_study(
     dbar = psd.mean_diameter
     if "periodic" in sides and min(sizes) * dbar < 4.0 * psd.dmax:
         raise ValueError(
-            f"periodic sides need boxes of at least four largest diameters ({4.0 * psd.dmax / dbar:.3g} "
-            f"mean diameters for this distribution); the smallest size is {min(sizes):g}"
+            "periodic sides need boxes of at least four largest diameters "
+            f"({4.0 * psd.dmax / dbar:.3g} mean diameters for this distribution); the smallest "
+            f"size is {min(sizes):g}"
         )
     out = Path(out)
     rows, ensembles = [], {}
