@@ -548,3 +548,31 @@ def test_kernel_reproduces_stored_reference_results():
         want, got = ref[name], out[name]
         same = np.abs(got - want) <= rtol * np.abs(want)
         assert np.all(same | (np.isnan(got) & np.isnan(want))), name
+
+
+def test_a_grain_tangent_to_a_wall_gives_one_answer_for_any_vertex_order():
+    """Two grains exactly touching the bottom wall (as a packing clipped to its walls
+    has them): the facet's MS-P radius must not depend on the order of its vertices.
+    Shifting and scaling the section used to round the tangency to a crossing of one
+    ulp for one order, whose sliver counted as a void part of its own (status 5, the
+    inscribed radius), up to 74 % off the other order's radius."""
+    from tetrapore import _core
+
+    rng = np.random.default_rng(0)
+    box = np.array([[-5.0, -5.0, 0.0], [8.0, 8.0, 10.0]])
+    for _ in range(300):
+        ra, rb = rng.uniform(0.4, 0.6, 2)
+        gap = rng.uniform(ra + rb + 0.01, ra + rb + 0.5)
+        angle = rng.uniform(0, 2 * np.pi)
+        c = np.array([[1.0, 2.0, ra], [1.0 + gap * np.cos(angle), 2.0 + gap * np.sin(angle), rb]])
+        r = np.array([ra, rb])
+        one, other = (
+            _core.throat_geometry(c, r, box, np.array([facet]), 0.0, 1)
+            for facet in ([0, -5, 1], [1, -5, 0])
+        )
+        (area_a, r_in_a, r_a), (area_b, r_in_b, r_b) = one, other
+        assert r_a[0] == pytest.approx(r_b[0], rel=1e-12)
+        assert r_in_a[0] == pytest.approx(r_in_b[0], rel=1e-12)
+        # At a tangency the arcs' ends are known to the square root of the
+        # round-off only (about 1e-8 of the radius): so is the void area.
+        assert area_a[0] == pytest.approx(area_b[0], rel=1e-7)

@@ -778,6 +778,13 @@ double void_area(const Section& s, int* parts) {
   double fast;
   *parts = 1;
   if (void_area_three_circles(s, &fast)) return fast;
+  // A disc that meets a polygon edge over a chord shorter than 2e-6 of its
+  // radius (less than 5e-13 of it deep) only touches the edge: a grain
+  // tangent to a wall rounds to a crossing or not as the section is shifted
+  // and scaled, and a crossing of round-off size split the edge at a sliver
+  // that counted as a void part of its own (status 5), so that the facet's
+  // answer depended on the order of its vertices.
+  constexpr double kTangentChord2 = 4e-12;  // (chord / radius)^2
   double a2 = 0;
   V from[64], to[64];  // boundary pieces: at most 4 edges x 7, 3 circles x 12
   int np = 0;
@@ -799,7 +806,8 @@ double void_area(const Section& s, int* parts) {
       const V f = a - s.c[i];
       const double qa = dot(ab, ab), qb = dot(f, ab), qc = dot(f, f) - s.R[i] * s.R[i];
       const double disc = qb * qb - qa * qc;
-      if (disc <= 0) continue;
+      // The chord is 2 sqrt(disc / qa).
+      if (disc <= 0.25 * kTangentChord2 * qa * s.R[i] * s.R[i]) continue;
       const double sq = std::sqrt(disc);
       for (double tt : {(-qb - sq) / qa, (-qb + sq) / qa})
         if (tt > 0 && tt < 1) t[nt++] = tt;
