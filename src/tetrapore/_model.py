@@ -8,7 +8,10 @@ change that moves the numbers of a run.
 
 History: 1, every run before the field existed; 2, pendular rings at
 sphere-wall contacts in the imbibition's ring criterion (residual
-non-wetting saturation of the paper's case 0.4425 -> 0.4187).
+non-wetting saturation of the paper's case 0.4425 -> 0.4187); 3, the MS-P
+section of a grain exactly tangent to a wall no longer depends on the
+facet's vertex order (entry pressures of such throats; grains that press
+into the walls, as in DEM packings, are unchanged).
 """
 
-MODEL_REVISION = 2
+MODEL_REVISION = 3
