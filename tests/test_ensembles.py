@@ -100,11 +100,12 @@ def test_runs_of_another_model_revision_are_refused(tmp_path):
     path = run_dir(tmp_path, 0) / "summary.json"
     summary = json.loads(path.read_text())
     assert summary["model_revision"] == MODEL_REVISION
-    for old in ({**summary, "model_revision": MODEL_REVISION - 1},
-                {k: v for k, v in summary.items() if k != "model_revision"}):
+    # Runs from before the field are revision 1.
+    for old, revision in (({**summary, "model_revision": MODEL_REVISION - 1}, MODEL_REVISION - 1),
+                          ({k: v for k, v in summary.items() if k != "model_revision"}, 1)):
         path.write_text(json.dumps(old))
         before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
-        with pytest.raises(ValueError, match=f"revision {MODEL_REVISION - 1} of tetrapore's model"):
+        with pytest.raises(ValueError, match=f"revision {revision} of tetrapore's model"):
             ensemble(SMALL, runs=1, workers=1, out=tmp_path, progress=False)
         assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
 
