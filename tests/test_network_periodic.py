@@ -49,10 +49,19 @@ def _wrapped(packing, shift):
     return tp.Packing(moved, packing.radii, packing.box, periodic=packing.periodic)
 
 
+def _mirrored(packing):
+    """x -> -x about the box's middle (a mirror image of the same medium)."""
+    c = packing.centres.copy()
+    c[:, 0] = packing.box[0, 0] + packing.box[1, 0] - c[:, 0]
+    c[:, 0] = np.where(c[:, 0] >= packing.box[1, 0], packing.box[0, 0], c[:, 0])
+    return tp.Packing(c, packing.radii, packing.box, periodic=packing.periodic)
+
+
 @pytest.mark.parametrize("periodic", ["xy", "xyz"])
-def test_translation_across_the_periodic_faces(periodic):
+@pytest.mark.parametrize("change", ["translated", "mirrored"])
+def test_the_same_medium_moved_across_the_periodic_faces(periodic, change):
     p = periodic_packing(500, np.random.default_rng(11), periodic)
-    q = _wrapped(p, np.array([0.377, 0.613, 0.291]))
+    q = _wrapped(p, np.array([0.377, 0.613, 0.291])) if change == "translated" else _mirrored(p)
     a, b = tp.PoreNetwork.from_packing(p), tp.PoreNetwork.from_packing(q)
     assert a.n_pores == b.n_pores and a.n_throats == b.n_throats
     for name in ("pore_region_volume", "pore_void_volume", "throat_area", "throat_entry_radius"):
