@@ -2,11 +2,11 @@
 
 Usage:
 
-- ``python benchmarks/bench_packing.py [--method fast|refd] [--target P] [N ...]``
+- ``python benchmarks/bench_packing.py [--method fast|refd] [--target P] [--periodic AXES] [N ...]``
   (default: 800, fast): culligan2004; N <= 1000 aim at box porosity 0.34
   (the paper's value, which the walls of so small a box make unreachable:
   the run then reports the porosity it could reach) and 0.41, larger runs at
-  0.40, or all at P.
+  0.40, or all at P; ``--periodic xyz`` (or xy...) makes the box periodic there.
 - ``python benchmarks/bench_packing.py --compare SEEDS``: the paper's case
   (culligan2004, 7 mm box, box porosity 0.41, start friction 0.5, one thread)
   by both methods for seeds 0 .. SEEDS-1: time, porosities of box and inner
@@ -28,11 +28,12 @@ import numpy as np
 import tetrapore as tp
 
 
-def bench(n: int, porosity: float, method: str, threads: int = 0) -> dict:
+def bench(n: int, porosity: float, method: str, threads: int = 0, periodic: str = "") -> dict:
     t0 = time.perf_counter()
     try:
         p = tp.generate_packing(
-            tp.culligan2004, porosity, n=n, seed=0, threads=threads, progress=False, method=method
+            tp.culligan2004, porosity, n=n, seed=0, threads=threads, progress=False,
+            method=method, periodic=periodic or False,
         )
         rep = p.metadata["dem"]
         outcome = f"reached {rep['porosity_box']:.4f} ({rep['method']})"
@@ -49,18 +50,21 @@ def bench(n: int, porosity: float, method: str, threads: int = 0) -> dict:
         "steps": rep.get("steps"),
         "relax": rep.get("relax_iterations"),
         "window": rep.get("porosity_window"),
+        "coordination": rep.get("coordination"),
         "peak_MiB": peak,
     }
 
 
-def sizes(argv, method: str, target_given: float | None) -> None:
+def sizes(argv, method: str, target_given: float | None, periodic: str = "") -> None:
     for n in [int(a) for a in argv] or [800]:
         targets = (0.34, 0.41) if n <= 1000 else (0.40,)
         for target in targets if target_given is None else (target_given,):
-            r = bench(n, target, method)
+            r = bench(n, target, method, periodic=periodic)
             win = f"{r['window']:.4f}" if r["window"] is not None else "-"
+            z = f"{r['coordination']:.3f}" if r["coordination"] is not None else "-"
             print(
-                f"| {r['n']} | {method} | {r['target']} | {r['outcome']} | window {win} | "
+                f"| {r['n']} | {method} | {periodic or '-'} | {r['target']} | {r['outcome']} | "
+                f"window {win} | coordination {z} | "
                 f"{r['wall_s']:.2f} s | {r['relax']} iterations + {r['steps']} steps | "
                 f"{r['peak_MiB']:.0f} MiB |",
                 flush=True,
@@ -127,7 +131,10 @@ def main(argv) -> None:
         method, argv = argv[1], argv[2:]
     if argv[:1] == ["--target"]:
         target, argv = float(argv[1]), argv[2:]
-    sizes(argv, method, target)
+    periodic = ""
+    if argv[:1] == ["--periodic"]:
+        periodic, argv = argv[1], argv[2:]
+    sizes(argv, method, target, periodic)
 
 
 if __name__ == "__main__":
