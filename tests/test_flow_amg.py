@@ -127,6 +127,49 @@ def test_threads_give_the_same_bits(rng):
     assert runs[0][1] > 1
 
 
+def _flat_cells(rng, side):
+    """A lattice with a random set of disjoint pairs (one edge in ten tried) joined by
+    edges 1e2 to 1e6 times stronger than the rest: the pairs that flat cells join
+    with dual lengths."""
+    edges, g, fixed = _grid(rng, side, 2)
+    used = np.zeros(len(fixed), bool)
+    strong = np.zeros(len(g), bool)
+    for e in rng.permutation(len(g))[: len(g) // 10]:
+        i, j = edges[e]
+        if not (used[i] or used[j]):
+            used[i] = used[j] = strong[e] = True
+    g[strong] *= 10.0 ** rng.uniform(2.0, 6.0, strong.sum())
+    return edges, g, fixed
+
+
+def test_flat_cell_pairs_match_a_direct_solve(rng):
+    """Dominant pairs are smoothed as 2 x 2 blocks: with the diagonal alone their
+    difference modes sat at the top of the spectrum (500 iterations did not reach
+    1e-10 on these lattices; 12 reach 1e-12 with the blocks). The pressures are O(1)."""
+    edges, g, fixed = _flat_cells(rng, 24)
+    a, b, _ = pressure_system(len(fixed), edges, g, fixed)
+    x, iterations, residual = _solver(a, np.maximum(a.sum(axis=1).A1, 0)).solve(b, 1e-12, 500)
+    exact = scipy.sparse.linalg.spsolve(a.tocsc(), b)
+    assert residual <= 1e-12
+    np.testing.assert_allclose(x, exact, rtol=0, atol=1e-7)
+    assert iterations <= 30
+
+
+@pytest.mark.parametrize("power", [-200, -60, 60, 200])
+def test_power_of_two_units_give_the_same_bits(rng, power):
+    """Conductances and flows times 2^power leave the pressures unchanged, bit for bit:
+    the single-precision cycle works on the system scaled by a power of two into
+    its range, which 2^-200 and 2^200 times these values are far outside."""
+    edges, g, fixed = _flat_cells(rng, 12)
+    a, b, _ = pressure_system(len(fixed), edges, g, fixed)
+    dirichlet = np.maximum(a.sum(axis=1).A1, 0)
+    x, iterations, _ = _solver(a, dirichlet).solve(b, 1e-10, 500)
+    s = 2.0**power
+    y, again, _ = _solver(a * s, dirichlet * s).solve(b * s, 1e-10, 500)
+    np.testing.assert_array_equal(x, y)
+    assert again == iterations > 1
+
+
 def test_permeability_is_the_same_for_any_thread_count():
     net = tp.PoreNetwork.from_packing(tp.fcc_packing(6, radius=0.5e-3))
     one = tp.permeability(net, "z", length="centroid", threads=1)

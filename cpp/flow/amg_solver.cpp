@@ -13,88 +13,116 @@ namespace {
 /// Stop coarsening when a level keeps more than this fraction of the unknowns.
 constexpr double kStalled = 0.85;
 /// Degree of the Chebyshev smoother before and after the coarse correction:
-/// measured best of 2 to 6 in CPU time on the 5.7e5-unknown systems of both
-/// throat lengths (benchmarks/results/flow.md).
-constexpr int kDegree = 4;
+/// 3 took 15 % less CPU time than 4 on the 6e6-unknown dual-length system with
+/// the pair blocks, one iteration more (benchmarks/results/flow.md).
+constexpr int kDegree = 3;
 /// A K-cycle takes its second step unless the first reduced the residual to this.
 constexpr double kSecondStep = 0.25;
+/// Pairs of rows whose coupling -a_ij / sqrt(a_ii a_jj) reaches this are
+/// smoothed as 2 x 2 blocks (benchmarks/results/flow.md: 0.3 to 0.9 measured).
+constexpr double kPairKey = 0.7;
+
+/// The power of two nearest 1 / (the largest |value| of v), 1 for v = 0.
+double unit_scale(const double* v, std::int64_t n) {
+  double largest = 0.0;
+  for (std::int64_t i = 0; i < n; ++i) largest = std::max(largest, std::abs(v[i]));
+  if (!(largest > 0.0)) return 1.0;
+  int e = 0;
+  std::frexp(largest, &e);
+  return std::ldexp(1.0, -e);
+}
 
 }  // namespace
 
 AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads)
-    : threads_(threads) {
-  check_laplacian(a, dirichlet);
-  levels_.emplace_back();
-  levels_.back().a = std::move(a);
-  while (levels_.back().a.n > kCoarsest) {
-    Level& fine = levels_.back();
-    const Aggregates first = pair_aggregates(fine.a, strength, true, threads);
-    const CsrMatrix middle = galerkin(fine.a, first, threads);
+    : a_(std::move(a)), threads_(threads) {
+  check_laplacian(a_, dirichlet);
+  scale_ = unit_scale(a_.val.data(), a_.nnz());
+  // The double-precision matrices of the hierarchy, freed level by level.
+  std::vector<CsrMatrix> matrices;
+  std::vector<Aggregates> maps;
+  const CsrMatrix* fine = &a_;
+  while (fine->n > kCoarsest) {
+    const Aggregates first = pair_aggregates(*fine, strength, true, threads);
+    const CsrMatrix middle = galerkin(*fine, first, threads);
     const Aggregates second = pair_aggregates(middle, strength, false, threads);
     Aggregates agg = compose(first, second);
-    if (agg.count == 0 || agg.count > kStalled * fine.a.n) break;
-    CsrMatrix coarse = galerkin(middle, second, threads);
-    fine.to_coarse = std::move(agg);
-    levels_.emplace_back();
-    levels_.back().a = std::move(coarse);
+    if (agg.count == 0 || agg.count > kStalled * fine->n) break;
+    matrices.push_back(galerkin(middle, second, threads));
+    maps.push_back(std::move(agg));
+    fine = &matrices.back();
   }
+  levels_.resize(matrices.size() + 1);
   for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const CsrMatrix& m = l == 0 ? a_ : matrices[l - 1];
     Level& lv = levels_[l];
-    const std::size_t n = static_cast<std::size_t>(lv.a.n);
-    for (auto* vec : {&lv.rhs, &lv.sol, &lv.r, &lv.scratch}) vec->assign(n, 0.0);
-    lv.smoother = ChebyshevSmoother(lv.a, kDegree, threads);
+    lv.a = to_float(m, scale_, threads);
+    lv.smoother = ChebyshevSmoother(m, kDegree, kPairKey, scale_, threads);
+    if (l < maps.size()) lv.to_coarse = std::move(maps[l]);
+    const std::size_t n = static_cast<std::size_t>(m.n);
+    for (auto* vec : {&lv.rhs, &lv.sol, &lv.r, &lv.q, &lv.scratch}) vec->assign(n, 0.0f);
     if (l > 0 && l + 1 < levels_.size())
-      for (auto* vec : {&lv.c, &lv.v, &lv.t, &lv.d, &lv.w}) vec->assign(n, 0.0);
+      for (auto* vec : {&lv.c, &lv.v, &lv.t, &lv.d, &lv.w}) vec->assign(n, 0.0f);
+    if (l + 1 == levels_.size() && m.n <= 4 * kCoarsest) {
+      CsrMatrix scaled = m;
+      for (double& v : scaled.val) v *= scale_;
+      coarsest_ = DenseCholesky(scaled);
+      coarse_b_.assign(n, 0.0);
+      coarse_x_.assign(n, 0.0);
+    }
+    if (l > 0) matrices[l - 1] = CsrMatrix();
   }
-  const Level& last = levels_.back();
-  if (last.a.n <= 4 * kCoarsest) coarsest_ = DenseCholesky(last.a);
-  const std::size_t n = static_cast<std::size_t>(levels_[0].a.n);
+  const std::size_t n = static_cast<std::size_t>(a_.n);
   for (auto* vec : {&r_, &z_, &p_, &q_}) vec->assign(n, 0.0);
 }
 
-void AmgSolver::cycle(std::size_t l, const double* b, double* x) {
+void AmgSolver::cycle(std::size_t l, const float* b, float* x) {
   Level& lv = levels_[l];
-  if (l + 1 == levels_.size() && coarsest_.size() == lv.a.n) {
-    coarsest_.solve(b, x);
+  const std::int64_t n = lv.a.n;
+  if (l + 1 == levels_.size() && coarsest_.size() == n) {
+    std::copy(b, b + n, coarse_b_.begin());
+    coarsest_.solve(coarse_b_.data(), coarse_x_.data());
+    std::copy(coarse_x_.begin(), coarse_x_.end(), x);
     return;
   }
-  lv.smoother.smooth(lv.a, b, x, true, lv.r.data(), lv.scratch.data(), threads_);
+  float *r = lv.r.data(), *q = lv.q.data(), *s = lv.scratch.data();
+  lv.smoother.smooth(lv.a, b, x, true, r, s, q, threads_);
   if (l + 1 == levels_.size()) return;  // coarsening stalled above a dense factor's size
-  residual(lv.a, x, b, lv.r.data(), threads_);
+  residual(lv.a, x, b, r, threads_);
   Level& next = levels_[l + 1];
-  std::fill(next.rhs.begin(), next.rhs.end(), 0.0);
+  std::fill(next.rhs.begin(), next.rhs.end(), 0.0f);
   const std::vector<std::int32_t>& agg = lv.to_coarse.of;
-  for (std::int64_t i = 0; i < lv.a.n; ++i)
-    if (agg[i] >= 0) next.rhs[agg[i]] += lv.r[i];
+  for (std::int64_t i = 0; i < n; ++i)
+    if (agg[i] >= 0) next.rhs[agg[i]] += r[i];
   if (l + 2 == levels_.size())
     cycle(l + 1, next.rhs.data(), next.sol.data());
   else
     k_cycle(l + 1, next.rhs.data(), next.sol.data());
-  const double* xc = next.sol.data();
-  for_rows(lv.a.n, lv.a.n, threads_, [&](std::int64_t begin, std::int64_t end) {
+  const float* xc = next.sol.data();
+  for_rows(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
     for (std::int64_t i = begin; i < end; ++i)
       if (agg[i] >= 0) x[i] += xc[agg[i]];
   });
-  lv.smoother.smooth(lv.a, b, x, false, lv.r.data(), lv.scratch.data(), threads_);
+  lv.smoother.smooth(lv.a, b, x, false, r, s, q, threads_);
 }
 
-void AmgSolver::k_cycle(std::size_t l, const double* b, double* x) {
+void AmgSolver::k_cycle(std::size_t l, const float* b, float* x) {
   Level& lv = levels_[l];
   const std::int64_t n = lv.a.n;
-  double *c = lv.c.data(), *v = lv.v.data(), *t = lv.t.data(), *d = lv.d.data(),
-         *w = lv.w.data();
+  float *c = lv.c.data(), *v = lv.v.data(), *t = lv.t.data(), *d = lv.d.data(),
+        *w = lv.w.data();
   cycle(l, b, c);
   spmv(lv.a, c, v, threads_);
   const double rho1 = dot(c, v, n, threads_), alpha1 = dot(c, b, n, threads_);
   if (!(rho1 > 0.0)) {
-    std::fill(x, x + n, 0.0);
+    std::fill(x, x + n, 0.0f);
     return;
   }
   const double a1 = alpha1 / rho1;
   std::copy(b, b + n, t);
   axpby(-a1, v, 1.0, t, n, threads_);
   if (dot(t, t, n, threads_) <= kSecondStep * kSecondStep * dot(b, b, n, threads_)) {
-    for (std::int64_t i = 0; i < n; ++i) x[i] = a1 * c[i];
+    for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(a1 * c[i]);
     return;
   }
   cycle(l, t, d);
@@ -103,16 +131,31 @@ void AmgSolver::k_cycle(std::size_t l, const double* b, double* x) {
                alpha2 = dot(d, t, n, threads_);
   const double rho2 = beta - gamma * gamma / rho1;
   if (!(rho2 > 0.0)) {
-    for (std::int64_t i = 0; i < n; ++i) x[i] = a1 * c[i];
+    for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(a1 * c[i]);
     return;
   }
   const double ac = a1 - gamma * alpha2 / (rho1 * rho2), ad = alpha2 / rho2;
-  for (std::int64_t i = 0; i < n; ++i) x[i] = ac * c[i] + ad * d[i];
+  for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(ac * c[i] + ad * d[i]);
+}
+
+void AmgSolver::precondition(const double* r, double* z) {
+  Level& top = levels_[0];
+  const std::int64_t n = a_.n;
+  // A power of two: z scales back exactly, and r fits single precision's range.
+  const double to = unit_scale(r, n), back = scale_ / to;
+  for_rows(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) top.rhs[i] = static_cast<float>(to * r[i]);
+  });
+  cycle(0, top.rhs.data(), top.sol.data());
+  const float* x = top.sol.data();
+  for_rows(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) z[i] = back * x[i];
+  });
 }
 
 AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_iterations) {
   std::lock_guard<std::mutex> guard(busy_);
-  const CsrMatrix& a = levels_[0].a;
+  const CsrMatrix& a = a_;
   const std::int64_t n = a.n;
   AmgSolveInfo info;
   std::fill(x, x + n, 0.0);
@@ -123,7 +166,7 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
   double pq = 0.0;
   info.residual = 1.0;
   while (info.iterations < max_iterations && info.residual > rtol) {
-    cycle(0, r, z);
+    precondition(r, z);
     // Flexible CG: the new direction A-orthogonal to the last one.
     const double beta = info.iterations ? dot(z, q, n, threads_) / pq : 0.0;
     axpby(1.0, z, -beta, p, n, threads_);

@@ -5,14 +5,16 @@
 // `pair_aggregates`, aggregates of up to four unknowns) with plain 0/1
 // prolongation and Galerkin coarse matrices, down to at most kCoarsest
 // unknowns, factored densely. The cycle: Chebyshev smoothing (degree 4 with
-// the diagonal), the coarse correction, the same smoothing again (a symmetric
-// operator); on every coarse level
-// the correction is a K-cycle (Notay and Vassilevski 2008, Numer. Linear
-// Algebra Appl. 15:123): up to two steps of flexible CG preconditioned by the
-// next cycle, which plain aggregation needs to converge independently of the
-// number of levels. Outside, flexible CG (the cycle is not a fixed linear
-// operator). Every kernel splits its work in fixed blocks and adds in a
-// fixed order: the same numbers for any thread count.
+// the block diagonal of the dominant pairs, see `ChebyshevSmoother`), the
+// coarse correction, the same smoothing again (a symmetric operator); on
+// every coarse level the correction is a K-cycle (Notay and Vassilevski
+// 2008, Numer. Linear Algebra Appl. 15:123): up to two steps of flexible CG
+// preconditioned by the next cycle, which plain aggregation needs to
+// converge independently of the number of levels. The cycle runs in single
+// precision (half the memory traffic; the matrices scaled by a power of two
+// into its range), outside it flexible CG in double precision (the cycle is
+// not a fixed linear operator). Every kernel splits its work in fixed blocks
+// and adds in a fixed order: the same numbers for any thread count.
 #pragma once
 #include <cstdint>
 #include <mutex>
@@ -52,19 +54,24 @@ class AmgSolver {
 
  private:
   struct Level {
-    CsrMatrix a;
+    FloatLaplacian a;  ///< the level's matrix times scale_ in single precision
     ChebyshevSmoother smoother;
     Aggregates to_coarse;  ///< empty on the coarsest level
     // Work vectors: rhs and sol exchange with the finer level, c v t d w are
-    // the K-cycle's, r and scratch the cycle's.
-    std::vector<double> rhs, sol, c, v, t, d, w, r, scratch;
+    // the K-cycle's, r q scratch the cycle's.
+    std::vector<float> rhs, sol, c, v, t, d, w, r, q, scratch;
   };
 
-  void cycle(std::size_t l, const double* b, double* x);
-  void k_cycle(std::size_t l, const double* b, double* x);
+  void cycle(std::size_t l, const float* b, float* x);
+  void k_cycle(std::size_t l, const float* b, float* x);
+  /// z = M^-1 r, the cycle on r brought into single precision's range.
+  void precondition(const double* r, double* z);
 
+  CsrMatrix a_;  ///< the finest matrix, in double for the outer CG
+  double scale_ = 1.0;
   std::vector<Level> levels_;
   DenseCholesky coarsest_;
+  std::vector<double> coarse_b_, coarse_x_;
   std::vector<double> r_, z_, p_, q_;
   int threads_;
   std::mutex busy_;

@@ -6,25 +6,73 @@
 namespace tetrapore {
 namespace {
 
-/// The polynomial damps eigenvalues of D^-1 A from lambda_max / kLowerFraction up.
+/// The polynomial damps eigenvalues of B^-1 A from lambda_max / kLowerFraction up.
 constexpr double kLowerFraction = 30.0;
 constexpr int kPowerSteps = 12;
 
+/// Each row's heaviest coupling on the key -a_ij / sqrt(a_ii a_jj) if the key
+/// is at least `pair_key` (ties to the lower column), else -1.
+std::vector<std::int64_t> heaviest(const CsrMatrix& a, const std::vector<double>& diag,
+                                   double pair_key, int threads) {
+  std::vector<std::int64_t> out(static_cast<std::size_t>(a.n), -1);
+  for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      double best = pair_key;
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+        const std::int64_t j = a.col[k];
+        if (j == i) continue;
+        const double key = -a.val[k] / std::sqrt(diag[i] * diag[j]);
+        if (key > best || (key == best && (out[i] < 0 || j < out[i]))) {
+          best = key;
+          out[i] = j;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+double entry(const CsrMatrix& a, std::int64_t i, std::int64_t j) {
+  for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
+    if (a.col[k] == j) return a.val[k];
+  return 0.0;
+}
+
 }  // namespace
 
-ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, int degree, int threads)
-    : inv_diag_(static_cast<std::size_t>(a.n), 0.0), degree_(degree) {
+ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, int degree, double pair_key,
+                                     double scale, int threads)
+    : inv_diag_(static_cast<std::size_t>(a.n), 0.0f), degree_(degree) {
   const std::int64_t n = a.n;
-  for (std::int64_t i = 0; i < n; ++i)
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
-      if (a.col[k] == i) inv_diag_[i] = 1.0 / a.val[k];
-  // Power iteration on D^-1 A from a fixed, rough start (no random numbers).
-  std::vector<double> v(static_cast<std::size_t>(n)), w(v.size());
+  std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
+  for (std::int64_t i = 0; i < n; ++i) diag[i] = entry(a, i, i);
+  const std::vector<std::int64_t> best = heaviest(a, diag, pair_key, threads);
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::int64_t j = best[i];
+    if (j < 0 || best[j] != i) {
+      inv_diag_[i] = static_cast<float>(1.0 / (scale * diag[i]));
+      continue;
+    }
+    if (partner_.empty()) {
+      partner_.assign(static_cast<std::size_t>(n), -1);
+      inv_off_.assign(static_cast<std::size_t>(n), 0.0f);
+    }
+    // The inverse of [[a_ii, a_ij], [a_ij, a_jj]], in double: its determinant
+    // cancels where the coupling dominates.
+    const double aij = entry(a, i, j), det = scale * (diag[i] * diag[j] - aij * aij);
+    partner_[i] = static_cast<std::int32_t>(j);
+    inv_diag_[i] = static_cast<float>(diag[j] / det);
+    inv_off_[i] = static_cast<float>(-aij / det);
+    ++paired_;
+  }
+  // Power iteration on B^-1 A from a fixed, rough start (no random numbers).
+  std::vector<double> v(static_cast<std::size_t>(n)), w(v.size()), q(v.size());
   for (std::int64_t i = 0; i < n; ++i) v[i] = 1.0 + 0.25 * static_cast<double>((i * 7919) % 13);
   double lambda = 1.0;
   for (int step = 0; step < kPowerSteps && n > 0; ++step) {
-    spmv(a, v.data(), w.data(), threads);
-    for (std::int64_t i = 0; i < n; ++i) w[i] *= inv_diag_[i];
+    spmv(a, v.data(), q.data(), threads);
+    for (double& e : q) e *= scale;
+    apply_inverse(q.data(), w.data(), n, threads);
     const double vv = dot(v.data(), v.data(), n, threads);
     const double ww = dot(w.data(), w.data(), n, threads);
     if (!(ww > 0.0)) break;
@@ -32,46 +80,64 @@ ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, int degree, int threads
     const double scale = 1.0 / std::sqrt(ww);
     for (std::int64_t i = 0; i < n; ++i) v[i] = w[i] * scale;
   }
-  // Gershgorin bounds D^-1 A of a diagonally dominant matrix by 2.
+  // 2 bounds B^-1 A of a diagonally dominant M-matrix: each coupling w (x_i - x_j)^2
+  // between two blocks is at most 2 w (x_i^2 + x_j^2), which the blocks' diagonals hold.
   high_ = 1.1 * std::min(lambda, 2.0);
   low_ = high_ / kLowerFraction;
 }
 
-void ChebyshevSmoother::smooth(const CsrMatrix& a, const double* b, double* x, bool from_zero,
-                               double* r, double* d, int threads) const {
+template <class V>
+void ChebyshevSmoother::apply_inverse(const V* q, V* z, std::int64_t n, int threads) const {
+  const float* inv = inv_diag_.data();
+  const bool pairs = !partner_.empty();
+  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      const std::int32_t j = pairs ? partner_[i] : -1;
+      z[i] = static_cast<V>(inv[i] * q[i] + (j >= 0 ? inv_off_[i] * q[j] : V(0)));
+    }
+  });
+}
+
+void ChebyshevSmoother::smooth(const FloatLaplacian& a, const float* b, float* x, bool from_zero,
+                               float* r, float* d, float* q, int threads) const {
   const std::int64_t n = a.n;
   const double theta = 0.5 * (high_ + low_), delta = 0.5 * (high_ - low_);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
-  const double* inv = inv_diag_.data();
-  // r = D^-1 (b - A x), d = r / theta.
-  for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) {
-      double s = b[i];
-      if (!from_zero)
-        for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) s -= a.val[k] * x[a.col[k]];
-      r[i] = inv[i] * s;
-      d[i] = r[i] / theta;
-    }
-  });
-  if (from_zero) std::fill(x, x + n, 0.0);
+  // r = B^-1 (b - A x), d = r / theta.
+  if (from_zero) {
+    apply_inverse(b, r, n, threads);
+    std::fill(x, x + n, 0.0f);
+  } else {
+    residual(a, x, b, q, threads);
+    apply_inverse(q, r, n, threads);
+  }
+  axpby(1.0 / theta, r, 0.0, d, n, threads);
   for (int step = 1;; ++step) {
-    const bool last = step == degree_;
-    // x += d and r -= D^-1 A d in one pass (d is read, not written, here).
+    if (step == degree_) {
+      axpby(1.0, d, 1.0, x, n, threads);
+      return;
+    }
+    // x += d and q = A d in one pass (d is read, not written, here).
     for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t i = begin; i < end; ++i) {
         x[i] += d[i];
-        if (last) continue;
-        double s = 0.0;
-        for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) s += a.val[k] * d[a.col[k]];
-        r[i] -= inv[i] * s;
+        q[i] = static_cast<float>(a.row_product(i, d));
       }
     });
-    if (last) return;
+    // r -= B^-1 q, then the next step d.
     const double next = 1.0 / (2.0 * sigma - rho);
     const double keep = next * rho, add = 2.0 * next / delta;
     rho = next;
-    axpby(add, r, keep, d, n, threads);
+    const float* inv = inv_diag_.data();
+    const bool pairs = !partner_.empty();
+    for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        const std::int32_t j = pairs ? partner_[i] : -1;
+        r[i] -= inv[i] * q[i] + (j >= 0 ? inv_off_[i] * q[j] : 0.0f);
+        d[i] = static_cast<float>(add * r[i] + keep * d[i]);
+      }
+    });
   }
 }
 

@@ -1,6 +1,37 @@
 #include "flow/csr_matrix.h"
 
+#include <algorithm>
+
 namespace tetrapore {
+
+FloatLaplacian to_float(const CsrMatrix& a, double scale, int threads) {
+  const std::int64_t n = a.n;
+  FloatLaplacian out;
+  out.n = n;
+  out.ptr.assign(static_cast<std::size_t>(n) + 1, 0);
+  out.excess.assign(static_cast<std::size_t>(n), 0.0f);
+  for (std::int64_t i = 0; i < n; ++i) {
+    std::int64_t off = 0;
+    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) off += a.col[k] != i;
+    out.ptr[i + 1] = out.ptr[i] + off;
+  }
+  out.col.resize(static_cast<std::size_t>(out.ptr[n]));
+  out.w.resize(out.col.size());
+  for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      std::int64_t m = out.ptr[i];
+      double sum = 0.0;  // the row sum in double: the excess, >= 0 but for round-off
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+        sum += a.val[k];
+        if (a.col[k] == i) continue;
+        out.col[m] = a.col[k];
+        out.w[m++] = static_cast<float>(-scale * a.val[k]);
+      }
+      out.excess[i] = static_cast<float>(scale * std::max(sum, 0.0));
+    }
+  });
+  return out;
+}
 
 void spmv(const CsrMatrix& a, const double* x, double* y, int threads) {
   for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
@@ -12,32 +43,16 @@ void spmv(const CsrMatrix& a, const double* x, double* y, int threads) {
   });
 }
 
-void residual(const CsrMatrix& a, const double* x, const double* b, double* r, int threads) {
+void spmv(const FloatLaplacian& a, const float* x, float* y, int threads) {
   for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) {
-      double s = b[i];
-      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) s -= a.val[k] * x[a.col[k]];
-      r[i] = s;
-    }
+    for (std::int64_t i = begin; i < end; ++i) y[i] = static_cast<float>(a.row_product(i, x));
   });
 }
 
-double dot(const double* u, const double* v, std::int64_t n, int threads) {
-  std::vector<double> part(static_cast<std::size_t>(block_count(n)), 0.0);
-  for_blocks(block_count(n), n, threads, [&](std::int64_t b) {
-    const std::int64_t end = std::min(n, (b + 1) * kBlockRows);
-    double s = 0.0;
-    for (std::int64_t i = b * kBlockRows; i < end; ++i) s += u[i] * v[i];
-    part[b] = s;
-  });
-  double s = 0.0;
-  for (double p : part) s += p;
-  return s;
-}
-
-void axpby(double alpha, const double* x, double beta, double* y, std::int64_t n, int threads) {
-  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) y[i] = alpha * x[i] + beta * y[i];
+void residual(const FloatLaplacian& a, const float* x, const float* b, float* r, int threads) {
+  for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i)
+      r[i] = static_cast<float>(b[i] - a.row_product(i, x));
   });
 }
 

@@ -26,6 +26,29 @@ struct CsrMatrix {
   std::int64_t nnz() const { return ptr.back(); }
 };
 
+/// A matrix of conductances (off-diagonal entries <= 0, diagonal dominant) in
+/// single precision, kept as its couplings w_ij = -a_ij and each row's excess
+/// e_i = a_ii - sum_j w_ij, its product taken as e_i x_i + sum_j w_ij (x_i -
+/// x_j). Rounding the entries of A instead loses the row sums of rows with a
+/// huge coupling (flat cells: a_ii and a_ij 1e9 times the others agree to
+/// their rounding only), and the smoothing with them.
+struct FloatLaplacian {
+  std::int64_t n = 0;
+  std::vector<std::int64_t> ptr{0};  ///< n + 1 offsets into col and w
+  std::vector<std::int32_t> col;     ///< off-diagonal columns
+  std::vector<float> w, excess;
+  /// Row i of A x, summed in double.
+  double row_product(std::int64_t i, const float* x) const {
+    const float xi = x[i];
+    double s = static_cast<double>(excess[i]) * xi;
+    for (std::int64_t k = ptr[i]; k < ptr[i + 1]; ++k)
+      s += static_cast<double>(w[k]) * (static_cast<double>(xi) - x[col[k]]);
+    return s;
+  }
+  /// Entries of the matrix, the diagonal included.
+  std::int64_t nnz() const { return ptr.back() + n; }
+};
+
 /// Rows per block of the parallel kernels.
 constexpr std::int64_t kBlockRows = 8192;
 
@@ -73,13 +96,38 @@ void for_rows(std::int64_t n, std::int64_t work, int threads, Body&& body) {
   });
 }
 
+/// `scale` A (`scale` a power of two: exact) in single precision.
+FloatLaplacian to_float(const CsrMatrix& a, double scale, int threads);
+
 /// y = A x.
 void spmv(const CsrMatrix& a, const double* x, double* y, int threads);
+void spmv(const FloatLaplacian& a, const float* x, float* y, int threads);
 /// r = b - A x.
-void residual(const CsrMatrix& a, const double* x, const double* b, double* r, int threads);
-/// sum_i u_i v_i, the block sums added in block order.
-double dot(const double* u, const double* v, std::int64_t n, int threads);
+void residual(const FloatLaplacian& a, const float* x, const float* b, float* r, int threads);
+
+/// sum_i u_i v_i in double, the block sums added in block order.
+template <class V>
+double dot(const V* u, const V* v, std::int64_t n, int threads) {
+  std::vector<double> part(static_cast<std::size_t>(block_count(n)), 0.0);
+  for_blocks(block_count(n), n, threads, [&](std::int64_t b) {
+    const std::int64_t end = std::min(n, (b + 1) * kBlockRows);
+    double s = 0.0;
+    for (std::int64_t i = b * kBlockRows; i < end; ++i)
+      s += static_cast<double>(u[i]) * static_cast<double>(v[i]);
+    part[b] = s;
+  });
+  double s = 0.0;
+  for (double p : part) s += p;
+  return s;
+}
+
 /// y = alpha x + beta y.
-void axpby(double alpha, const double* x, double beta, double* y, std::int64_t n, int threads);
+template <class V>
+void axpby(double alpha, const V* x, double beta, V* y, std::int64_t n, int threads) {
+  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i)
+      y[i] = static_cast<V>(alpha * x[i] + beta * y[i]);
+  });
+}
 
 }  // namespace tetrapore
