@@ -66,18 +66,20 @@ Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_domina
   const std::int64_t n = a.n;
   std::vector<double> diag(static_cast<std::size_t>(n), 0.0), strongest(diag);
   std::vector<char> left_out(static_cast<std::size_t>(n), 0);
-  for (std::int64_t i = 0; i < n; ++i) {
-    double off = 0.0;
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
-      if (a.col[k] == i) {
-        diag[i] += a.val[k];
-      } else {
-        off -= a.val[k];
-        strongest[i] = std::max(strongest[i], -a.val[k]);
+  for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      double off = 0.0;
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+        if (a.col[k] == i) {
+          diag[i] += a.val[k];
+        } else {
+          off -= a.val[k];
+          strongest[i] = std::max(strongest[i], -a.val[k]);
+        }
       }
+      if (drop_dominant && diag[i] >= 5.0 * off) left_out[i] = 1;
     }
-    if (drop_dominant && diag[i] >= 5.0 * off) left_out[i] = 1;
-  }
+  });
   const std::vector<std::int64_t> partner =
       heavy_pairs(a, diag, strongest, left_out, strength, threads);
   // Number the pairs by their first row (which keeps the rows' locality), and

@@ -57,7 +57,7 @@ AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int 
     const CsrMatrix& m = l == 0 ? a_ : matrices[l - 1];
     Level& lv = levels_[l];
     lv.a = to_float(m, scale_, threads);
-    lv.smoother = ChebyshevSmoother(m, kDegree, kPairKey, scale_, threads);
+    lv.smoother = ChebyshevSmoother(m, lv.a, kDegree, kPairKey, scale_, threads);
     if (l < maps.size()) lv.to_coarse = std::move(maps[l]);
     const std::size_t n = static_cast<std::size_t>(m.n);
     for (auto* vec : {&lv.rhs, &lv.sol, &lv.r, &lv.q, &lv.scratch}) vec->assign(n, 0.0f);

@@ -40,8 +40,8 @@ double entry(const CsrMatrix& a, std::int64_t i, std::int64_t j) {
 
 }  // namespace
 
-ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, int degree, double pair_key,
-                                     double scale, int threads)
+ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, const FloatLaplacian& af, int degree,
+                                     double pair_key, double scale, int threads)
     : inv_diag_(static_cast<std::size_t>(a.n), 0.0f), degree_(degree) {
   const std::int64_t n = a.n;
   std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
@@ -53,32 +53,26 @@ ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, int degree, double pair
       inv_diag_[i] = static_cast<float>(1.0 / (scale * diag[i]));
       continue;
     }
-    if (partner_.empty()) {
-      partner_.assign(static_cast<std::size_t>(n), -1);
-      inv_off_.assign(static_cast<std::size_t>(n), 0.0f);
-    }
     // The inverse of [[a_ii, a_ij], [a_ij, a_jj]], in double: its determinant
     // cancels where the coupling dominates.
     const double aij = entry(a, i, j), det = scale * (diag[i] * diag[j] - aij * aij);
-    partner_[i] = static_cast<std::int32_t>(j);
     inv_diag_[i] = static_cast<float>(diag[j] / det);
-    inv_off_[i] = static_cast<float>(-aij / det);
-    ++paired_;
+    if (i < j)
+      pairs_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
+                        static_cast<float>(-aij / det)});
   }
   // Power iteration on B^-1 A from a fixed, rough start (no random numbers).
-  std::vector<double> v(static_cast<std::size_t>(n)), w(v.size()), q(v.size());
-  for (std::int64_t i = 0; i < n; ++i) v[i] = 1.0 + 0.25 * static_cast<double>((i * 7919) % 13);
+  std::vector<float> v(static_cast<std::size_t>(n)), w(v.size()), q(v.size());
+  for (std::int64_t i = 0; i < n; ++i) v[i] = 1.0f + 0.25f * static_cast<float>((i * 7919) % 13);
   double lambda = 1.0;
   for (int step = 0; step < kPowerSteps && n > 0; ++step) {
-    spmv(a, v.data(), q.data(), threads);
-    for (double& e : q) e *= scale;
-    apply_inverse(q.data(), w.data(), n, threads);
+    spmv(af, v.data(), q.data(), threads);
+    apply_inverse(q.data(), w.data(), threads);
     const double vv = dot(v.data(), v.data(), n, threads);
     const double ww = dot(w.data(), w.data(), n, threads);
     if (!(ww > 0.0)) break;
     lambda = std::sqrt(ww / vv);
-    const double scale = 1.0 / std::sqrt(ww);
-    for (std::int64_t i = 0; i < n; ++i) v[i] = w[i] * scale;
+    axpby(1.0 / std::sqrt(ww), w.data(), 0.0, v.data(), n, threads);
   }
   // 2 bounds B^-1 A of a diagonally dominant M-matrix: each coupling w (x_i - x_j)^2
   // between two blocks is at most 2 w (x_i^2 + x_j^2), which the blocks' diagonals hold.
@@ -86,16 +80,25 @@ ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, int degree, double pair
   low_ = high_ / kLowerFraction;
 }
 
-template <class V>
-void ChebyshevSmoother::apply_inverse(const V* q, V* z, std::int64_t n, int threads) const {
-  const float* inv = inv_diag_.data();
-  const bool pairs = !partner_.empty();
-  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) {
-      const std::int32_t j = pairs ? partner_[i] : -1;
-      z[i] = static_cast<V>(inv[i] * q[i] + (j >= 0 ? inv_off_[i] * q[j] : V(0)));
+void ChebyshevSmoother::add_pair_terms(const float* q, float* z, float sign,
+                                       int threads) const {
+  const std::int64_t m = static_cast<std::int64_t>(pairs_.size());
+  for_rows(m, m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t k = begin; k < end; ++k) {
+      const Pair& p = pairs_[k];
+      z[p.i] += sign * p.off * q[p.j];
+      z[p.j] += sign * p.off * q[p.i];
     }
   });
+}
+
+void ChebyshevSmoother::apply_inverse(const float* q, float* z, int threads) const {
+  const std::int64_t n = static_cast<std::int64_t>(inv_diag_.size());
+  const float* inv = inv_diag_.data();
+  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) z[i] = inv[i] * q[i];
+  });
+  add_pair_terms(q, z, 1.0f, threads);
 }
 
 void ChebyshevSmoother::smooth(const FloatLaplacian& a, const float* b, float* x, bool from_zero,
@@ -106,38 +109,32 @@ void ChebyshevSmoother::smooth(const FloatLaplacian& a, const float* b, float* x
   double rho = 1.0 / sigma;
   // r = B^-1 (b - A x), d = r / theta.
   if (from_zero) {
-    apply_inverse(b, r, n, threads);
+    apply_inverse(b, r, threads);
     std::fill(x, x + n, 0.0f);
   } else {
     residual(a, x, b, q, threads);
-    apply_inverse(q, r, n, threads);
+    apply_inverse(q, r, threads);
   }
   axpby(1.0 / theta, r, 0.0, d, n, threads);
+  const float* inv = inv_diag_.data();
   for (int step = 1;; ++step) {
     if (step == degree_) {
       axpby(1.0, d, 1.0, x, n, threads);
       return;
     }
-    // x += d and q = A d in one pass (d is read, not written, here).
+    // x += d, q = A d and r -= diag(B^-1) q in one pass (d is read, not written, here).
     for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t i = begin; i < end; ++i) {
         x[i] += d[i];
         q[i] = static_cast<float>(a.row_product(i, d));
+        r[i] -= inv[i] * q[i];
       }
     });
-    // r -= B^-1 q, then the next step d.
+    add_pair_terms(q, r, -1.0f, threads);
     const double next = 1.0 / (2.0 * sigma - rho);
     const double keep = next * rho, add = 2.0 * next / delta;
     rho = next;
-    const float* inv = inv_diag_.data();
-    const bool pairs = !partner_.empty();
-    for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t i = begin; i < end; ++i) {
-        const std::int32_t j = pairs ? partner_[i] : -1;
-        r[i] -= inv[i] * q[i] + (j >= 0 ? inv_off_[i] * q[j] : 0.0f);
-        d[i] = static_cast<float>(add * r[i] + keep * d[i]);
-      }
-    });
+    axpby(add, r, keep, d, n, threads);
   }
 }
 

@@ -12,30 +12,34 @@ namespace tetrapore {
 class ChebyshevSmoother {
  public:
   ChebyshevSmoother() = default;
-  /// For `a` with positive diagonal. B is the block diagonal of `a` whose
-  /// blocks are the pairs of rows that are each other's heaviest coupling
-  /// with -a_ij / sqrt(a_ii a_jj) >= `pair_key` (flat cells), and single
-  /// rows else. The largest eigenvalue of B^-1 A is estimated by power
-  /// iteration from a fixed start, and the polynomial of `degree` damps
-  /// [lambda_max / kLowerFraction, 1.1 lambda_max]. The smoothing is of
-  /// `scale` A (`scale` a power of two).
-  ChebyshevSmoother(const CsrMatrix& a, int degree, double pair_key, double scale, int threads);
-  /// `degree` steps on a x = b from x (x = 0 with `from_zero`), with `a` =
-  /// `to_float(A, scale)`; r, d, q are n values of work space.
-  void smooth(const FloatLaplacian& a, const float* b, float* x, bool from_zero, float* r, float* d,
-              float* q, int threads) const;
-  /// Rows in a 2 x 2 block.
-  std::int64_t paired_rows() const { return paired_; }
+  /// For `a` with positive diagonal and `af` = `to_float(a, scale)` (`scale` a
+  /// power of two). B is the block diagonal of `a` whose blocks are the pairs
+  /// of rows that are each other's heaviest coupling with -a_ij / sqrt(a_ii
+  /// a_jj) >= `pair_key` (flat cells), and single rows else. The largest
+  /// eigenvalue of B^-1 A is estimated by power iteration from a fixed start,
+  /// and the polynomial of `degree` damps [lambda_max / kLowerFraction, 1.1
+  /// lambda_max]. The smoothing is of `scale` A.
+  ChebyshevSmoother(const CsrMatrix& a, const FloatLaplacian& af, int degree, double pair_key,
+                    double scale, int threads);
+  /// `degree` steps on af x = b from x (x = 0 with `from_zero`); r, d, q are
+  /// n values of work space.
+  void smooth(const FloatLaplacian& af, const float* b, float* x, bool from_zero, float* r,
+              float* d, float* q, int threads) const;
+  /// Pairs in a 2 x 2 block.
+  std::int64_t pairs() const { return static_cast<std::int64_t>(pairs_.size()); }
 
  private:
+  struct Pair {
+    std::int32_t i, j;
+    float off;  ///< (B^-1)_ij = (B^-1)_ji
+  };
   /// z = B^-1 q.
-  template <class V>
-  void apply_inverse(const V* q, V* z, std::int64_t n, int threads) const;
+  void apply_inverse(const float* q, float* z, int threads) const;
+  /// z_i += sign (B^-1)_ij q_j over the pairs, both ways.
+  void add_pair_terms(const float* q, float* z, float sign, int threads) const;
 
-  std::vector<float> inv_diag_;   ///< (B^-1)_ii
-  std::vector<float> inv_off_;    ///< (B^-1)_ij with j the row's partner (empty: no pairs)
-  std::vector<std::int32_t> partner_;  ///< the other row of a row's block, or -1
-  std::int64_t paired_ = 0;
+  std::vector<float> inv_diag_;  ///< (B^-1)_ii
+  std::vector<Pair> pairs_;      ///< increasing in i < j
   double low_ = 0.0, high_ = 0.0;
   int degree_ = 0;
 };
