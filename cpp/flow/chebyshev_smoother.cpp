@@ -10,11 +10,18 @@ namespace {
 constexpr double kLowerFraction = 30.0;
 constexpr int kPowerSteps = 12;
 
-/// Each row's heaviest coupling on the key -a_ij / sqrt(a_ii a_jj) if the key
-/// is at least `pair_key` (ties to the lower column), else -1.
-std::vector<std::int64_t> heaviest(const CsrMatrix& a, const std::vector<double>& diag,
-                                   double pair_key, int threads) {
-  std::vector<std::int64_t> out(static_cast<std::size_t>(a.n), -1);
+/// Each row's heaviest coupling on the key -a_ij / sqrt(a_ii a_jj), if the
+/// key is at least `pair_key` (ties to the lower column): its column (else
+/// -1) and a_ij.
+struct Heaviest {
+  std::vector<std::int64_t> col;
+  std::vector<double> val;
+};
+
+Heaviest heaviest(const CsrMatrix& a, const std::vector<double>& diag, double pair_key,
+                  int threads) {
+  Heaviest out{std::vector<std::int64_t>(static_cast<std::size_t>(a.n), -1),
+               std::vector<double>(static_cast<std::size_t>(a.n), 0.0)};
   for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
     for (std::int64_t i = begin; i < end; ++i) {
       double best = pair_key;
@@ -22,20 +29,15 @@ std::vector<std::int64_t> heaviest(const CsrMatrix& a, const std::vector<double>
         const std::int64_t j = a.col[k];
         if (j == i) continue;
         const double key = -a.val[k] / std::sqrt(diag[i] * diag[j]);
-        if (key > best || (key == best && (out[i] < 0 || j < out[i]))) {
+        if (key > best || (key == best && (out.col[i] < 0 || j < out.col[i]))) {
           best = key;
-          out[i] = j;
+          out.col[i] = j;
+          out.val[i] = a.val[k];
         }
       }
     }
   });
   return out;
-}
-
-double entry(const CsrMatrix& a, std::int64_t i, std::int64_t j) {
-  for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
-    if (a.col[k] == j) return a.val[k];
-  return 0.0;
 }
 
 }  // namespace
@@ -45,22 +47,30 @@ ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, const FloatLaplacian& a
     : inv_diag_(static_cast<std::size_t>(a.n), 0.0f), degree_(degree) {
   const std::int64_t n = a.n;
   std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
-  for (std::int64_t i = 0; i < n; ++i) diag[i] = entry(a, i, i);
-  const std::vector<std::int64_t> best = heaviest(a, diag, pair_key, threads);
-  for (std::int64_t i = 0; i < n; ++i) {
-    const std::int64_t j = best[i];
-    if (j < 0 || best[j] != i) {
-      inv_diag_[i] = static_cast<float>(1.0 / (scale * diag[i]));
-      continue;
-    }
-    // The inverse of [[a_ii, a_ij], [a_ij, a_jj]], in double: its determinant
-    // cancels where the coupling dominates.
-    const double aij = entry(a, i, j), det = scale * (diag[i] * diag[j] - aij * aij);
-    inv_diag_[i] = static_cast<float>(diag[j] / det);
-    if (i < j)
-      pairs_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
-                        static_cast<float>(-aij / det)});
-  }
+  for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i)
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
+        if (a.col[k] == i) diag[i] = a.val[k];
+  });
+  const Heaviest best = heaviest(a, diag, pair_key, threads);
+  const auto paired = [&](std::int64_t i) {
+    return best.col[i] >= 0 && best.col[best.col[i]] == i;
+  };
+  // The inverse of the block [[a_ii, a_ij], [a_ij, a_jj]] of a pair, in double: its
+  // determinant cancels where the coupling dominates.
+  const auto determinant = [&](std::int64_t i) {
+    const std::int64_t j = best.col[i];
+    return scale * (diag[i] * diag[j] - best.val[i] * best.val[i]);
+  };
+  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i)
+      inv_diag_[i] = static_cast<float>(paired(i) ? diag[best.col[i]] / determinant(i)
+                                                  : 1.0 / (scale * diag[i]));
+  });
+  for (std::int64_t i = 0; i < n; ++i)
+    if (paired(i) && i < best.col[i])
+      pairs_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(best.col[i]),
+                        static_cast<float>(-best.val[i] / determinant(i))});
   // Power iteration on B^-1 A from a fixed, rough start (no random numbers).
   std::vector<float> v(static_cast<std::size_t>(n)), w(v.size()), q(v.size());
   for (std::int64_t i = 0; i < n; ++i) v[i] = 1.0f + 0.25f * static_cast<float>((i * 7919) % 13);
