@@ -4,7 +4,7 @@
 // The hierarchy: double pairwise aggregation (two passes of
 // `pair_aggregates`, aggregates of up to four unknowns) with plain 0/1
 // prolongation and Galerkin coarse matrices, down to at most kCoarsest
-// unknowns, factored densely. The cycle: Chebyshev smoothing (degree 4 with
+// unknowns, factored densely. The cycle: Chebyshev smoothing (degree 3 with
 // the block diagonal of the dominant pairs, see `ChebyshevSmoother`), the
 // coarse correction, the same smoothing again (a symmetric operator); on
 // every coarse level the correction is a K-cycle (Notay and Vassilevski
