@@ -22,10 +22,8 @@ constexpr double kSecondStep = 0.25;
 /// smoothed as 2 x 2 blocks (benchmarks/results/flow.md: 0.3 to 0.9 measured).
 constexpr double kPairKey = 0.7;
 
-/// The power of two nearest 1 / (the largest |value| of v), 1 for v = 0.
-double unit_scale(const double* v, std::int64_t n) {
-  double largest = 0.0;
-  for (std::int64_t i = 0; i < n; ++i) largest = std::max(largest, std::abs(v[i]));
+/// The power of two nearest 1 / `largest` (> 0), else 1.
+double power_of_two_below(double largest) {
   if (!(largest > 0.0)) return 1.0;
   int e = 0;
   std::frexp(largest, &e);
@@ -37,7 +35,9 @@ double unit_scale(const double* v, std::int64_t n) {
 AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads)
     : a_(std::move(a)), threads_(threads) {
   check_laplacian(a_, dirichlet);
-  scale_ = unit_scale(a_.val.data(), a_.nnz());
+  double largest = 0.0;
+  for (double v : a_.val) largest = std::max(largest, std::abs(v));
+  scale_ = power_of_two_below(largest);
   // The double-precision matrices of the hierarchy, freed level by level.
   std::vector<CsrMatrix> matrices;
   std::vector<Aggregates> maps;
@@ -138,18 +138,23 @@ void AmgSolver::k_cycle(std::size_t l, const float* b, float* x) {
   for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(ac * c[i] + ad * d[i]);
 }
 
-void AmgSolver::precondition(const double* r, double* z) {
+double AmgSolver::precondition(const double* r, double largest, double* z, const double* q) {
   Level& top = levels_[0];
   const std::int64_t n = a_.n;
   // A power of two: z scales back exactly, and r fits single precision's range.
-  const double to = unit_scale(r, n), back = scale_ / to;
+  const double to = power_of_two_below(largest), back = scale_ / to;
   for_rows(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
     for (std::int64_t i = begin; i < end; ++i) top.rhs[i] = static_cast<float>(to * r[i]);
   });
   cycle(0, top.rhs.data(), top.sol.data());
   const float* x = top.sol.data();
-  for_rows(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i) z[i] = back * x[i];
+  return block_sum(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+    double zq = 0.0;
+    for (std::int64_t i = begin; i < end; ++i) {
+      z[i] = back * x[i];
+      zq += z[i] * q[i];
+    }
+    return zq;
   });
 }
 
@@ -163,21 +168,49 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
   if (norm_b == 0.0) return info;
   double *r = r_.data(), *z = z_.data(), *p = p_.data(), *q = q_.data();
   std::copy(b, b + n, r);
+  std::fill(q, q + n, 0.0);
+  double largest = 0.0;
+  for (std::int64_t i = 0; i < n; ++i) largest = std::max(largest, std::abs(b[i]));
+  std::vector<double> pr(static_cast<std::size_t>(block_count(n)));
+  std::vector<double> top(pr.size());
   double pq = 0.0;
   info.residual = 1.0;
+  // Each pass does its vector operations and dot products at once (memory-bound).
   while (info.iterations < max_iterations && info.residual > rtol) {
-    precondition(r, z);
+    const double zq = precondition(r, largest, z, q);
     // Flexible CG: the new direction A-orthogonal to the last one.
-    const double beta = info.iterations ? dot(z, q, n, threads_) / pq : 0.0;
+    const double beta = info.iterations ? zq / pq : 0.0;
     axpby(1.0, z, -beta, p, n, threads_);
-    spmv(a, p, q, threads_);
-    pq = dot(p, q, n, threads_);
+    pq = block_sum(n, a.nnz(), threads_, [&](std::int64_t begin, std::int64_t end) {
+      double pq_part = 0.0, pr_part = 0.0;
+      for (std::int64_t i = begin; i < end; ++i) {
+        double s = 0.0;
+        for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) s += a.val[k] * p[a.col[k]];
+        q[i] = s;
+        pq_part += p[i] * s;
+        pr_part += p[i] * r[i];
+      }
+      pr[begin / kBlockRows] = pr_part;
+      return pq_part;
+    });
     if (!(pq > 0.0)) break;
-    const double alpha = dot(p, r, n, threads_) / pq;
-    axpby(alpha, p, 1.0, x, n, threads_);
-    axpby(-alpha, q, 1.0, r, n, threads_);
+    double p_r = 0.0;
+    for (double v : pr) p_r += v;
+    const double alpha = p_r / pq;
+    const double rr = block_sum(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+      double sum = 0.0, most = 0.0;
+      for (std::int64_t i = begin; i < end; ++i) {
+        x[i] += alpha * p[i];
+        r[i] -= alpha * q[i];
+        sum += r[i] * r[i];
+        most = std::max(most, std::abs(r[i]));
+      }
+      top[begin / kBlockRows] = most;
+      return sum;
+    });
+    largest = *std::max_element(top.begin(), top.end());
     ++info.iterations;
-    info.residual = std::sqrt(dot(r, r, n, threads_)) / norm_b;
+    info.residual = std::sqrt(rr) / norm_b;
   }
   return info;
 }

@@ -64,8 +64,9 @@ class AmgSolver {
 
   void cycle(std::size_t l, const float* b, float* x);
   void k_cycle(std::size_t l, const float* b, float* x);
-  /// z = M^-1 r, the cycle on r brought into single precision's range.
-  void precondition(const double* r, double* z);
+  /// z = M^-1 r, the cycle on r (`largest` its largest |value|) brought into
+  /// single precision's range; returns z . q.
+  double precondition(const double* r, double largest, double* z, const double* q);
 
   CsrMatrix a_;  ///< the finest matrix, in double for the outer CG
   double scale_ = 1.0;

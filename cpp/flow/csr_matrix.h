@@ -105,20 +105,27 @@ void spmv(const FloatLaplacian& a, const float* x, float* y, int threads);
 /// r = b - A x.
 void residual(const FloatLaplacian& a, const float* x, const float* b, float* r, int threads);
 
-/// sum_i u_i v_i in double, the block sums added in block order.
-template <class V>
-double dot(const V* u, const V* v, std::int64_t n, int threads) {
+/// The sum of body(begin, end) over the row blocks of [0, n) (see for_rows),
+/// added in block order.
+template <class Body>
+double block_sum(std::int64_t n, std::int64_t work, int threads, Body&& body) {
   std::vector<double> part(static_cast<std::size_t>(block_count(n)), 0.0);
-  for_blocks(block_count(n), n, threads, [&](std::int64_t b) {
-    const std::int64_t end = std::min(n, (b + 1) * kBlockRows);
-    double s = 0.0;
-    for (std::int64_t i = b * kBlockRows; i < end; ++i)
-      s += static_cast<double>(u[i]) * static_cast<double>(v[i]);
-    part[b] = s;
-  });
+  for_rows(n, work, threads,
+           [&](std::int64_t begin, std::int64_t end) { part[begin / kBlockRows] = body(begin, end); });
   double s = 0.0;
   for (double p : part) s += p;
   return s;
+}
+
+/// sum_i u_i v_i in double, the block sums added in block order.
+template <class V>
+double dot(const V* u, const V* v, std::int64_t n, int threads) {
+  return block_sum(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+    double s = 0.0;
+    for (std::int64_t i = begin; i < end; ++i)
+      s += static_cast<double>(u[i]) * static_cast<double>(v[i]);
+    return s;
+  });
 }
 
 /// y = alpha x + beta y.
