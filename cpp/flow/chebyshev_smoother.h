@@ -25,8 +25,6 @@ class ChebyshevSmoother {
   /// n values of work space.
   void smooth(const FloatLaplacian& af, const float* b, float* x, bool from_zero, float* r,
               float* d, float* q, int threads) const;
-  /// Pairs in a 2 x 2 block.
-  std::int64_t pairs() const { return static_cast<std::int64_t>(pairs_.size()); }
 
  private:
   struct Pair {

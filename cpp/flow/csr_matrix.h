@@ -30,8 +30,8 @@ struct CsrMatrix {
 /// single precision, kept as its couplings w_ij = -a_ij and each row's excess
 /// e_i = a_ii - sum_j w_ij, its product taken as e_i x_i + sum_j w_ij (x_i -
 /// x_j). Rounding the entries of A instead loses the row sums of rows with a
-/// huge coupling (flat cells: a_ii and a_ij 1e9 times the others agree to
-/// their rounding only), and the smoothing with them.
+/// huge coupling (flat cells: a_ii and a_ij 1e7 times the others agree only
+/// to their rounding, 6e-8 of themselves), and the smoothing with them.
 struct FloatLaplacian {
   std::int64_t n = 0;
   std::vector<std::int64_t> ptr{0};  ///< n + 1 offsets into col and w
@@ -110,8 +110,9 @@ void residual(const FloatLaplacian& a, const float* x, const float* b, float* r,
 template <class Body>
 double block_sum(std::int64_t n, std::int64_t work, int threads, Body&& body) {
   std::vector<double> part(static_cast<std::size_t>(block_count(n)), 0.0);
-  for_rows(n, work, threads,
-           [&](std::int64_t begin, std::int64_t end) { part[begin / kBlockRows] = body(begin, end); });
+  for_rows(n, work, threads, [&](std::int64_t begin, std::int64_t end) {
+    part[begin / kBlockRows] = body(begin, end);
+  });
   double s = 0.0;
   for (double p : part) s += p;
   return s;
@@ -128,12 +129,15 @@ double dot(const V* u, const V* v, std::int64_t n, int threads) {
   });
 }
 
-/// y = alpha x + beta y.
+/// y = alpha x + beta y (y = alpha x for beta = 0, whatever y held).
 template <class V>
 void axpby(double alpha, const V* x, double beta, V* y, std::int64_t n, int threads) {
   for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t i = begin; i < end; ++i)
-      y[i] = static_cast<V>(alpha * x[i] + beta * y[i]);
+    if (beta == 0.0)
+      for (std::int64_t i = begin; i < end; ++i) y[i] = static_cast<V>(alpha * x[i]);
+    else
+      for (std::int64_t i = begin; i < end; ++i)
+        y[i] = static_cast<V>(alpha * x[i] + beta * y[i]);
   });
 }
 
