@@ -110,11 +110,14 @@ void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs,
                std::to_string(d);
       };
       if (d == c) fail(fn, where() + ": a cell is not its own neighbour");
-      int back = 0;
-      for (int j = 0; j < 4; ++j) back += nbrs[4 * d + j] == c;
-      if (back != 1)
+      // A periodic cell may meet two copies of another across two facets:
+      // then each lists the other as often.
+      int back = 0, forth = 0;
+      for (int j = 0; j < 4; ++j) back += nbrs[4 * d + j] == c, forth += nbrs[4 * c + j] == d;
+      if (sphere ? back != forth : back != 1)
         fail(fn, where() + " but neighbours[" + std::to_string(d) + "] does not list cell " +
-                     std::to_string(c) + " exactly once: neighbours must be symmetric");
+                     std::to_string(c) + (sphere ? " as often" : " exactly once") +
+                     ": neighbours must be symmetric");
       for (int j = 0; j < 4; ++j) {
         if (j == k) continue;
         bool shared = false;
@@ -186,8 +189,10 @@ nb::tuple periodic_cells(nb::handle cells, nb::handle neighbours, nb::handle sph
     fail(fn, "cells and neighbours need one row per cell, sphere and image one per vertex");
   require_vertices(c, s.rows(), "cell");
   require_ids(nb_, -1, m - 1, "a cell index (0 to M-1) or -1 for none");
-  require_ids(s, 0, INT64_MAX / 125, "a sphere id >= 0");
-  require_ids(im, -1, 1, "an image of -1, 0 or 1 box sides");
+  constexpr std::int64_t k = tetrapore::kMaxImage, span = 4 * k + 1;
+  require_ids(s, 0, INT64_MAX / (span * span * span), "a sphere id >= 0");
+  require_ids(im, -k, k, "an image of -" + std::to_string(k) + " to " + std::to_string(k) +
+                             " box sides");
   tetrapore::PeriodicCells p;
   {
     nb::gil_scoped_release release;

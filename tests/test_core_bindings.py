@@ -270,8 +270,8 @@ CASES = {
         ("neighbours-short", lambda n: _periodic(n, nbrs=n["nbrs"][:-1]), "one row per cell"),
         ("sphere-negative", lambda n: _periodic(n, sphere=-np.ones(len(n["r"]), np.int64)),
          "a sphere id >= 0"),
-        ("image-two", lambda n: _periodic(n, image=np.full((len(n["r"]), 3), 2)),
-         "an image of -1, 0 or 1"),
+        ("image-four", lambda n: _periodic(n, image=np.full((len(n["r"]), 3), 4)),
+         "an image of -3 to 3"),
         ("sphere-too-few", lambda n: _periodic(n, sphere=np.zeros(2, np.int64)), "one per vertex"),
     ],
     "network_topology": [

@@ -64,9 +64,13 @@ def test_the_same_medium_moved_across_the_periodic_faces(periodic, change):
     q = _wrapped(p, np.array([0.377, 0.613, 0.291])) if change == "translated" else _mirrored(p)
     a, b = tp.PoreNetwork.from_packing(p), tp.PoreNetwork.from_packing(q)
     assert a.n_pores == b.n_pores and a.n_throats == b.n_throats
+    # The packing has touching pairs: a section's area at a tangency is known to
+    # the square root of the round-off only (about 1e-8), which moving changes.
+    tolerance = {"throat_area": 1e-7}
     for name in ("pore_region_volume", "pore_void_volume", "throat_area", "throat_entry_radius"):
         x, y = np.sort(getattr(a, name)), np.sort(getattr(b, name))
-        np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-12 * x.max(), err_msg=name)
+        rtol = tolerance.get(name, 1e-9)
+        np.testing.assert_allclose(x, y, rtol=rtol, atol=1e-12 * x.max(), err_msg=name)
     if periodic == "xy":
         da, db = tp.drainage(a), tp.drainage(b)
         np.testing.assert_allclose(da.pc, db.pc, rtol=1e-9)
@@ -91,22 +95,21 @@ def _p_star(net, r):
     return net.entry_pressure(1.0)[~walled] * r
 
 
+@pytest.mark.parametrize("r", [1e-3, 0.37])
 @pytest.mark.parametrize("lattice", ["simple cubic", "fcc"])
-def test_periodic_lattice_throats_are_the_bulk_ones(lattice):
-    # Coordinates that a shift by the period keeps exact (multiples of 1/2),
-    # so that the degenerate cells of the lattice split alike in every copy.
+def test_periodic_lattice_throats_are_the_bulk_ones(lattice, r):
+    # Degenerate cells everywhere: every copy must split them as its original.
     if lattice == "simple cubic":
-        r, n = 0.5, 4
+        n = 4
         walled = tp.simple_cubic_packing(5, r)
         i = np.stack(np.meshgrid(*[np.arange(n)] * 3, indexing="ij"), -1).reshape(-1, 3)
-        centres, side = i + 0.5, float(n)
+        centres, side = 2 * r * i + r, 2 * r * n
     else:
-        half = 0.5
-        r, n = half / np.sqrt(2.0), 3
+        half, n = np.sqrt(2.0) * r, 3
         walled = tp.fcc_packing(3, r)
         i = np.stack(np.meshgrid(*[np.arange(2 * n)] * 3, indexing="ij"), -1).reshape(-1, 3)
         i = i[i.sum(axis=1) % 2 == 0]
-        centres, side = half * i + 0.25, 2 * n * half
+        centres, side = half * i + 0.5 * half, 2 * n * half
     p = tp.Packing(centres, np.full(len(centres), r), [[0, 0, 0], [side] * 3], periodic=True)
     net = tp.PoreNetwork.from_packing(p)
     assert abs(net.pore_region_volume.sum() - p.box_volume) <= 1e-9 * p.box_volume
@@ -121,6 +124,17 @@ def test_periodic_lattice_throats_are_the_bulk_ones(lattice):
     assert len(np.unique(np.round(values, 6))) == len(bulk)
     if lattice == "fcc":
         assert bulk.max() == pytest.approx(11.3198, abs=1e-4)
+
+
+@pytest.mark.parametrize("periodic", ["xyz", "xy"])
+def test_a_box_of_one_sphere(periodic):
+    # A simple cubic lattice of period 1: its cells span whole periods, and a
+    # cell meets two copies of another across two facets.
+    p = tp.Packing([[0.5, 0.5, 0.5]], [0.1], [[0, 0, 0], [1, 1, 1]], periodic=periodic)
+    net = tp.PoreNetwork.from_packing(p)
+    assert abs(net.pore_region_volume.sum() - 1.0) <= 1e-12
+    assert net.porosity == pytest.approx(1 - 4 / 3 * np.pi * 0.1**3, rel=1e-12)
+    assert (np.bincount(net.throat_pores.ravel(), minlength=net.n_pores) == 4).all()
 
 
 def test_save_and_load_keep_the_periodic_network(tmp_path):

@@ -12,11 +12,12 @@ namespace {
 
 using Key = std::array<std::int64_t, 4>;
 
-// Relative images lie in [-2, 2] on each axis (ghosts reach at most one box
-// side out), so a sphere vertex codes as 125 id + the image offset, >= 0;
-// wall vertices keep their negative codes (the walls of fixed axes are the
-// same planes in every translate).
-constexpr std::int64_t kImages = 125;
+// Copies reach at most kMaxImage periods out, so relative images lie in
+// [-2 kMaxImage, 2 kMaxImage] on each axis and a sphere vertex codes as
+// kImages id + the image offset, >= 0; wall vertices keep their negative
+// codes (the walls of fixed axes are the same planes in every translate).
+constexpr std::int64_t kSpan = 4 * kMaxImage + 1;
+constexpr std::int64_t kImages = kSpan * kSpan * kSpan;
 
 struct Anchored {
   Key key;
@@ -59,7 +60,7 @@ Anchored anchored(const std::array<std::int64_t, 4>& cell, const std::int64_t* s
       continue;
     }
     std::int64_t code = 0;
-    for (int d = 0; d < 3; ++d) code = 5 * code + (image[3 * v + d] - ia[d] + 2);
+    for (int d = 0; d < 3; ++d) code = kSpan * code + (image[3 * v + d] - ia[d] + 2 * kMaxImage);
     out.key[k] = kImages * sphere[v] + code;
   }
   std::sort(out.key.begin(), out.key.end());

@@ -7,6 +7,9 @@
 
 namespace tetrapore {
 
+/// Largest shift of a copy, in periods along one axis.
+constexpr std::int64_t kMaxImage = 3;
+
 struct PeriodicCells {
   /// Triangulation index of each canonical cell (ascending).
   std::vector<std::int64_t> keep;
@@ -23,7 +26,8 @@ struct PeriodicCells {
 };
 
 /// Canonical cells of the triangulation of spheres and ghosts (vertex v >= 0
-/// is a copy of sphere sphere[v] shifted by image[3 v .. 3 v + 3) box sides;
+/// is a copy of sphere sphere[v] shifted by image[3 v .. 3 v + 3) box sides,
+/// each in [-kMaxImage, kMaxImage];
 /// v < 0 a wall code). Each cell stands for the class of its translates; the
 /// canonical one is the translate whose anchor (the sphere vertex of lowest
 /// sphere id, then lowest image) is the sphere itself (image 0). A cell with

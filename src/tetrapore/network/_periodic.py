@@ -10,6 +10,14 @@ margin wide enough, the canonical cells are exactly the cells of the
 periodic triangulation: they tile the box, and every one has all its
 neighbours. The margin starts at three largest diameters and doubles
 while some facet finds no canonical neighbour.
+
+Degenerate packings (groups of spheres on one orthosphere, as in lattices)
+are triangulated by CGAL's symbolic perturbation, whose choices follow the
+order of the coordinates: a copy splits such a group as the original does
+only if it is an exact translate. The triangulation therefore sees the
+centres rounded to multiples of a power of two q (1e-13 of the box or finer)
+and the periods rounded to multiples of q too, so that every shift by a
+period is exact; the geometry then uses the true centres and periods.
 """
 
 from __future__ import annotations
@@ -19,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tetrapore import _core
-from tetrapore.packing.periodic import ghost_copies, grown_box
+from tetrapore.packing.periodic import MAX_IMAGE, ghost_copies, grown_box
 
 
 @dataclass(frozen=True)
@@ -31,7 +39,7 @@ class Ghosts:
     sphere : (V,) int64
         The sphere each vertex is a copy of (rows 0..N-1: the spheres themselves).
     image : (V, 3) int64
-        The copy's shift in periods along x, y, z (-1, 0 or 1).
+        The copy's shift in periods along x, y, z (at most MAX_IMAGE).
     margin : float
         How far beyond the periodic faces the copies reach (m).
     """
@@ -75,18 +83,18 @@ def triangulate(packing):
     periodic = packing.periodic
     period = float(np.min((packing.box[1] - packing.box[0])[np.array(periodic)]))
     margin = min(6.0 * float(packing.radii.max()), period)
+    widest = MAX_IMAGE * period  # copies reach MAX_IMAGE periods out at most
+    centres, box_q = _exact_frame(packing)
     while True:
-        c, r, sphere, image = ghost_copies(
-            packing.centres, packing.radii, packing.box, periodic, margin
-        )
-        box = grown_box(packing.box, periodic, margin)
+        c, r, sphere, image = ghost_copies(centres, packing.radii, box_q, periodic, margin)
+        box = grown_box(packing.box, periodic, 1.5 * margin)  # walls beyond every copy
         cells, neighbours, _ = _core.regular_triangulation(c, r, box)
         keep, neighbours, shift, unmatched = _core.periodic_cells(
             cells, neighbours, sphere, image, periodic
         )
         if unmatched == 0:
             break
-        if margin >= period:
+        if margin >= widest:
             raise ValueError(
                 f"the periodic triangulation does not close: {unmatched} facets find no "
                 "matching pore across the box faces. The packing is degenerate (groups of "
@@ -95,11 +103,22 @@ def triangulate(packing):
                 "the period keeps exact (multiples of a power of two), or perturb them by "
                 "1e-9 of a radius"
             )
-        margin = min(2.0 * margin, period)
+        margin = min(2.0 * margin, widest)
     cells = cells[keep]
     used = np.zeros(packing.n, dtype=bool)
     used[sphere[cells[cells >= 0]]] = True
     return cells, neighbours, shift, ~used, Ghosts(sphere, image, margin)
+
+
+def _exact_frame(packing):
+    """The centres and box on a grid of a power of two q, fine enough (at most 2^-44 of
+    the largest coordinate, below 1e-13) that they move by round-off only, and coarse
+    enough that a shift by a period (a multiple of q) is exact."""
+    extent = float(np.max(np.abs(packing.box)))
+    q = 2.0 ** (np.ceil(np.log2(extent)) - 44)
+    centres = np.round(packing.centres / q) * q
+    box = np.round(packing.box / q) * q
+    return centres, box
 
 
 def throat_shift(neighbours: np.ndarray, shift: np.ndarray) -> np.ndarray:

@@ -21,7 +21,7 @@ from tetrapore import _core
 from tetrapore._validation import _list, check_threads, contact_angle, positive_number
 from tetrapore.network import _periodic
 from tetrapore.packing import Packing
-from tetrapore.packing.periodic import axis_names
+from tetrapore.packing.periodic import MAX_IMAGE, axis_names
 
 #: Wall codes used in `pore_vertices` and `throat_vertices` (negative ids).
 WALLS = {"xmin": -1, "xmax": -2, "ymin": -3, "ymax": -4, "zmin": -5, "zmax": -6}
@@ -648,8 +648,8 @@ def _checked_arrays(path: Path, data: dict, packing: Packing) -> dict:
     if periodic:
         sphere, image = arrays["vertex_sphere"], arrays["vertex_image"]
         _in_range(path, "vertex_sphere", sphere, 0, n - 1)
-        _in_range(path, "vertex_image", image, -1, 1)
-        _in_range(path, "throat_shift", arrays["throat_shift"], -1, 1)
+        _in_range(path, "vertex_image", image, -MAX_IMAGE, MAX_IMAGE)
+        _in_range(path, "throat_shift", arrays["throat_shift"], -MAX_IMAGE, MAX_IMAGE)
         if not (np.array_equal(sphere[:n], np.arange(n)) and not image[:n].any()):
             raise NetworkFileError(
                 f"{path}: arrays 'vertex_sphere' and 'vertex_image' do not start with the "

@@ -14,6 +14,9 @@ import numpy as np
 
 _NAMES = "xyz"
 
+#: Most periods a ghost copy is shifted by (cpp/network/periodic_cells.h, kMaxImage).
+MAX_IMAGE = 3
+
 
 def periodic_axes(value) -> tuple[bool, bool, bool]:
     """The three flags of ``value``: a bool (all axes), axis names ("xy"), or three bools.
@@ -61,7 +64,7 @@ def ghost_copies(centres, radii, box, periodic, margin: float):
         The axes that wrap.
     margin : float
         How far beyond the faces of the periodic axes copies are kept (m),
-        measured to their centres; at most one period.
+        measured to their centres (copies up to `MAX_IMAGE` periods out).
 
     Returns
     -------
@@ -71,19 +74,21 @@ def ghost_copies(centres, radii, box, periodic, margin: float):
     sphere : (V,) int64
         The sphere each row is a copy of.
     image : (V, 3) int64
-        The shift of each row in periods along each axis (-1, 0 or 1).
+        The shift of each row in periods along each axis.
 
     Notes
     -----
-    O(N 3^k) for k periodic axes. The copies are listed by image, then by
-    sphere, so the output depends on nothing but the input order.
+    O(N (2 m + 1)^k) for k periodic axes and copies m periods out (m = 1
+    whenever the margin is below a period). The copies are listed by image,
+    then by sphere, so the output depends on nothing but the input order.
     """
     centres = np.asarray(centres, dtype=np.float64)
     radii = np.asarray(radii, dtype=np.float64)
     lo, hi = np.asarray(box[0], float), np.asarray(box[1], float)
     length = hi - lo
     n = len(radii)
-    choices = [(-1, 0, 1) if p else (0,) for p in periodic]
+    reach = [min(MAX_IMAGE, int(np.ceil(margin / length[a]))) for a in range(3)]
+    choices = [range(-reach[a], reach[a] + 1) if periodic[a] else (0,) for a in range(3)]
     out_c, out_r, out_s, out_i = [centres], [radii], [np.arange(n)], [np.zeros((n, 3), np.int64)]
     for shift in itertools.product(*choices):
         if not any(shift):
