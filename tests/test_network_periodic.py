@@ -235,3 +235,25 @@ def test_periodic_relative_permeability(dense_xy):
     kr = tp.relative_permeability(net, tp.drainage(net), max_points=4)
     assert kr.kr_w[0] == pytest.approx(1.0, rel=1e-9)
     assert (kr.kr_w + kr.kr_nw <= 1 + 1e-9).all()
+
+
+def test_pictures_of_a_periodic_network(tmp_path):
+    import meshio
+
+    net = tp.PoreNetwork.from_packing(periodic_packing(300, np.random.default_rng(6), "xy"))
+    result = tp.drainage(net)
+    files = result.to_vtk(tmp_path / "p")
+    mesh = meshio.read(files["pores"])
+    # The regions drawn tile the box: their volumes are the pores'.
+    total = 0.0
+    for block in mesh.cells:
+        if block.type == "tetra":
+            v = mesh.points[block.data]
+            total += np.abs(np.einsum("ij,ij->i", np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]),
+                                      v[:, 3] - v[:, 0])).sum() / 6
+    tetra = (net.pore_vertices >= 0).all(axis=1)
+    assert total == pytest.approx(net.pore_region_volume[tetra].sum(), rel=1e-9)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    result.plot_phase_slices([float(result.pc[-1])])

@@ -84,7 +84,7 @@ def region_vertices(network) -> tuple[np.ndarray, np.ndarray]:
         Number of wall vertices of each pore (0..3): index into `REGION_KINDS`.
     """
     cells = np.asarray(network.pore_vertices, dtype=np.int64)
-    centres = np.asarray(network.packing.centres, dtype=np.float64)
+    centres = np.asarray(network.vertex_centres, dtype=np.float64)  # with periodic copies
     box = np.asarray(network.box, dtype=np.float64)
     m = cells.shape[0]
     is_wall = cells < 0
