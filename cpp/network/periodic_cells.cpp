@@ -75,10 +75,12 @@ PeriodicCells periodic_cells(const std::array<std::int64_t, 4>* cells,
                              const bool* periodic) {
   PeriodicCells out;
   std::vector<std::pair<Key, std::int64_t>> table;  // (key, canonical index)
+  std::vector<std::int64_t> canonical(static_cast<std::size_t>(m), -1);  // index, or -1
   for (std::int64_t c = 0; c < m; ++c) {
     const Anchored a = anchored(cells[c], sphere, image, periodic);
     if (!a.valid || a.anchor_image != std::array<std::int64_t, 3>{0, 0, 0}) continue;
-    table.push_back({a.key, static_cast<std::int64_t>(out.keep.size())});
+    canonical[c] = static_cast<std::int64_t>(out.keep.size());
+    table.push_back({a.key, canonical[c]});
     out.keep.push_back(c);
   }
   std::sort(table.begin(), table.end());
@@ -92,6 +94,10 @@ PeriodicCells periodic_cells(const std::array<std::int64_t, 4>* cells,
       out.neighbours[i][k] = -1;
       if (nb < 0) {
         ++out.unmatched;
+        continue;
+      }
+      if (canonical[nb] >= 0) {  // most neighbours: canonical themselves, no shift
+        out.neighbours[i][k] = canonical[nb];
         continue;
       }
       const Anchored a = anchored(cells[nb], sphere, image, periodic);
