@@ -191,6 +191,8 @@ def test_what_needs_walls_says_so():
         tp.permeability(net, axis="y")
     with pytest.raises(ValueError, match="capillary mechanics is not available"):
         tp.capillary_forces(net, tp.drainage(net))
+    with pytest.raises(ValueError, match="not available for periodic packings"):
+        tp.coupled_drainage(net.packing, pc_steps=2)
 
 
 @pytest.fixture(scope="module")
