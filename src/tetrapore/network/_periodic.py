@@ -54,8 +54,9 @@ class Ghosts:
         return np.ascontiguousarray(packing.centres[self.sphere] + self.image * length)
 
     def box(self, packing) -> np.ndarray:
-        """(2, 3) the box the vertices lie in: grown by the margin along the periodic axes (m)."""
-        return np.ascontiguousarray(grown_box(packing.box, packing.periodic, self.margin))
+        """(2, 3) the box (m) of the triangulation of the vertices: grown along the
+        periodic axes so that its walls there lie beyond every copy (and are in no pore)."""
+        return _wall_box(packing.box, packing.periodic, self.margin)
 
 
 def triangulate(packing):
@@ -75,10 +76,9 @@ def triangulate(packing):
 
     Raises
     ------
-    ValueError
-        When no margin up to the shortest period makes the copies agree: a
-        degenerate packing (spheres on a common orthosphere, as in a
-        lattice) whose shifted copies round differently.
+    RuntimeError
+        When no margin up to `MAX_IMAGE` periods closes the triangulation
+        (not met: it would be a bug).
     """
     periodic = packing.periodic
     period = float(np.min((packing.box[1] - packing.box[0])[np.array(periodic)]))
@@ -87,27 +87,30 @@ def triangulate(packing):
     centres, box_q = _exact_frame(packing)
     while True:
         c, r, sphere, image = ghost_copies(centres, packing.radii, box_q, periodic, margin)
-        box = grown_box(packing.box, periodic, 1.5 * margin)  # walls beyond every copy
-        cells, neighbours, _ = _core.regular_triangulation(c, r, box)
+        cells, neighbours, _ = _core.regular_triangulation(c, r, _wall_box(box_q, periodic, margin))
         keep, neighbours, shift, unmatched = _core.periodic_cells(
             cells, neighbours, sphere, image, periodic
         )
         if unmatched == 0:
             break
         if margin >= widest:
-            raise ValueError(
+            raise RuntimeError(
                 f"the periodic triangulation does not close: {unmatched} facets find no "
-                "matching pore across the box faces. The packing is degenerate (groups of "
-                "spheres on one orthosphere, as in a lattice) and its copies shifted by one "
-                "period round differently; give the centres in coordinates that a shift by "
-                "the period keeps exact (multiples of a power of two), or perturb them by "
-                "1e-9 of a radius"
+                f"matching pore across the box faces with copies {MAX_IMAGE} periods out; "
+                "this is a bug of tetrapore: please report it with the packing file"
             )
         margin = min(2.0 * margin, widest)
     cells = cells[keep]
     used = np.zeros(packing.n, dtype=bool)
     used[sphere[cells[cells >= 0]]] = True
     return cells, neighbours, shift, ~used, Ghosts(sphere, image, margin)
+
+
+def _wall_box(box, periodic, margin: float) -> np.ndarray:
+    """`box` grown by 1.5 `margin` (m) along the periodic axes: the copies reach
+    `margin` beyond the faces with their centres, and no sphere is larger than a
+    sixth of the margin (it starts at three largest diameters)."""
+    return np.ascontiguousarray(grown_box(box, periodic, 1.5 * margin))
 
 
 def _exact_frame(packing):
