@@ -48,12 +48,13 @@ class SphereGrid {
       a[k] = coord(lo[k], k);
       b[k] = coord(hi[k], k);
     }
+    // The cells of a row in x are consecutive, and so are their spheres.
     for (std::int64_t z = a[2]; z <= b[2]; ++z)
-      for (std::int64_t y = a[1]; y <= b[1]; ++y)
-        for (std::int64_t x = a[0]; x <= b[0]; ++x) {
-          const std::int64_t c = index(x, y, z);
-          for (std::int64_t s = start_[c]; s < start_[c + 1]; ++s) f(order_[s]);
-        }
+      for (std::int64_t y = a[1]; y <= b[1]; ++y) {
+        const std::int64_t row = index(0, y, z);
+        const std::int64_t end = start_[row + b[0] + 1];
+        for (std::int64_t s = start_[row + a[0]]; s < end; ++s) f(order_[s]);
+      }
   }
 
  private:

@@ -56,13 +56,15 @@ int clip_polygon(const Vec3* in, int k, const Halfspace& h, Vec3* out) {
   return n;
 }
 
-/// Adds the circular sector of radius rho from direction a to direction b
-/// (signed angle about the normal) to the area and first moment.
-void add_sector(double rho, const Vec3& normal, const Vec3& a, const Vec3& b, double& area,
-                Vec3& moment) {
-  const double la = norm(a), lb = norm(b);
-  const Vec3 ua = {a[0] / la, a[1] / la, a[2] / la};
-  const Vec3 ub = {b[0] / lb, b[1] / lb, b[2] / lb};
+inline Vec3 unit(const Vec3& a) {
+  const double l = norm(a);
+  return {a[0] / l, a[1] / l, a[2] / l};
+}
+
+/// Adds the circular sector of radius rho from unit direction ua to unit
+/// direction ub (signed angle about the normal) to the area and first moment.
+void add_unit_sector(double rho, const Vec3& normal, const Vec3& ua, const Vec3& ub,
+                     double& area, Vec3& moment) {
   const double sine = dot(normal, cross(ua, ub)), cosine = dot(ua, ub);
   // Directions all but equal (a sector along an edge through the disc's
   // centre): the angle is its sine to 1e-42, no atan2.
@@ -70,6 +72,12 @@ void add_sector(double rho, const Vec3& normal, const Vec3& a, const Vec3& b, do
   area += 0.5 * rho * rho * phi;
   // Integral of rho^3 / 3 (cos, sin) over the angle: rho^3 / 3 n x (ua - ub).
   moment = axpy(rho * rho * rho / 3.0, cross(normal, sub(ua, ub)), moment);
+}
+
+/// add_unit_sector from direction a to direction b (any lengths).
+void add_sector(double rho, const Vec3& normal, const Vec3& a, const Vec3& b, double& area,
+                Vec3& moment) {
+  add_unit_sector(rho, normal, unit(a), unit(b), area, moment);
 }
 
 /// False when no edge comes within the disc, which is then wholly inside the
@@ -165,6 +173,149 @@ inline Vec3 centre_of(const double* centres, std::int64_t i) {
   return {centres[3 * i], centres[3 * i + 1], centres[3 * i + 2]};
 }
 
+/// The faces of a pore region with their planes and kinds.
+struct Faces {
+  const Polyhedron& region;
+  const Vec3* normal;
+  const double* offset;
+  const FaceKind* kind;
+  int size() const { return region.n_faces; }
+  double height(int f, const Vec3& x) const { return dot(normal[f], x) - offset[f]; }
+};
+
+/// Adds face f's piece of a grain's cut disc (area `area`, first moment `first`
+/// about the disc's centre `foot`) at pressure p to the grain's load.
+void add_face_piece(const Faces& faces, int f, const Vec3& foot, const Vec3& ci, double area,
+                    const Vec3& first, double p, double* solid, Load& load) {
+  solid[f] += area;
+  const Vec3& normal = faces.normal[f];
+  const Vec3 arm = axpy(area, sub(foot, ci), first);  // integral of (x - c) over the piece
+  for (int a = 0; a < 3; ++a) {
+    load.force[a] += p * area * normal[a];
+    for (int b = 0; b < 3; ++b) load.moment[3 * a + b] += p * arm[a] * normal[b];
+  }
+}
+
+/// Radical planes of sphere i's overlaps (with the other candidates) whose
+/// lens reaches the region; returns their number.
+int radical_cuts(const double* centres, const double* radii, const std::int64_t* cand, int n_cand,
+                 std::int64_t i, const Vec3* normal, const double* offset, int nf,
+                 Halfspace* cut) {
+  const Vec3 ci = centre_of(centres, i);
+  const double ri = radii[i];
+  int n_cut = 0;
+  for (int s = 0; s < n_cand; ++s) {
+    const std::int64_t j = cand[s];
+    if (j == i) continue;
+    const Vec3 cj = centre_of(centres, j);
+    const double rj = radii[j];
+    const Vec3 dij = sub(cj, ci);
+    const double d = norm(dij);
+    if (!(d < ri + rj) || d == 0.0) continue;
+    const Vec3 u = {dij[0] / d, dij[1] / d, dij[2] / d};
+    const double x0 = (d * d + ri * ri - rj * rj) / (2.0 * d);
+    const Vec3 p0 = axpy(x0, u, ci);
+    const double a = std::sqrt(std::max(0.0, ri * ri - x0 * x0));
+    const double reach = std::max({a, ri - x0, rj - (d - x0)});
+    bool meets = true;
+    for (int f = 0; f < nf && meets; ++f) meets = dot(normal[f], p0) - offset[f] < reach;
+    if (meets && n_cut < kMaxHalfspaces) cut[n_cut++] = {u, dot(u, p0)};
+  }
+  return n_cut;
+}
+
+/// The load of the uncut grain at region vertex v (centre c, radius r) when
+/// v has three faces and the ball reaches no other: each of those faces then
+/// holds the circular sector of its angle at v, and the ball's part of the
+/// region is the cone of v's solid angle. These are the closed forms that
+/// disc_polygon and ball_region_volume reach for this case, without their
+/// searches; it is the case of most grains of most pores. False, with
+/// nothing added, when it does not hold.
+bool add_vertex_load(const Faces& faces, int v, const Vec3& c, double r, double p, double* solid,
+                     Load& load) {
+  const Polyhedron& region = faces.region;
+  // The faces at v, each with the slots (in nb) of its next and previous
+  // vertices; nb in the order in which ball_region_volume meets them.
+  int at_v[3], next[3], prev[3], nb[3], n_at = 0, n_nb = 0;
+  for (int f = 0; f < faces.size(); ++f) {
+    const int m = region.face_size[f];
+    int k = 0;
+    while (k < m && region.face[f][k] != v) ++k;
+    if (k == m) {
+      if (-faces.height(f, c) < r) return false;
+      continue;
+    }
+    if (n_at == 3 || faces.kind[f].wall >= 0) return false;
+    const int ends[2] = {region.face[f][(k + 1) % m], region.face[f][(k + m - 1) % m]};
+    int slot[2];
+    for (int e = 0; e < 2; ++e) {
+      int s = 0;
+      while (s < n_nb && nb[s] != ends[e]) ++s;
+      if (s == n_nb) {
+        if (n_nb == 3) return false;
+        nb[n_nb++] = ends[e];
+      }
+      slot[e] = s;
+    }
+    at_v[n_at] = f;
+    next[n_at] = slot[0];
+    prev[n_at++] = slot[1];
+  }
+  if (n_at != 3 || n_nb != 3) return false;
+  Vec3 edge[3], dir[3];
+  for (int s = 0; s < 3; ++s) {
+    edge[s] = sub(region.vertex[nb[s]], c);
+    dir[s] = unit(edge[s]);
+  }
+  for (int q = 0; q < 3; ++q) {
+    double area = 0.0;
+    Vec3 first = {0.0, 0.0, 0.0};
+    add_unit_sector(r, faces.normal[at_v[q]], dir[next[q]], dir[prev[q]], area, first);
+    add_face_piece(faces, at_v[q], c, c, area, first, p, solid, load);
+  }
+  load.volume = solid_angle(edge[0], edge[1], edge[2]) * r * r * r / 3.0;
+  return true;
+}
+
+/// The load of grain i (centre ci, radius ri; region vertex `at` or -1) cut
+/// by the region's faces and the radical planes `cut`: each face's polygon
+/// clipped by the planes, cut by the grain's disc in it. False when the grain
+/// has no part in the region.
+bool add_cut_load(const Faces& faces, const Halfspace* cut, int n_cut, int at, const Vec3& ci,
+                  double ri, double p, double* solid, Load& load) {
+  const Polyhedron& region = faces.region;
+  bool met = at >= 0, inside = true;
+  for (int f = 0; f < faces.size(); ++f) {
+    const double h = faces.height(f, ci);
+    inside = inside && h <= 0.0;
+    if (faces.kind[f].wall >= 0 || !(std::fabs(h) < ri)) continue;
+    Vec3 poly[2][kMaxPolygon];
+    int k = region.face_size[f], cur = 0;
+    for (int v = 0; v < k; ++v) poly[0][v] = region.vertex[region.face[f][v]];
+    for (int s = 0; s < n_cut && k >= 3; ++s) {
+      k = clip_polygon(poly[cur], k, cut[s], poly[1 - cur]);
+      cur = 1 - cur;
+    }
+    if (k < 3) continue;
+    const Vec3 foot = axpy(-h, faces.normal[f], ci);
+    double area;
+    Vec3 first;
+    disc_polygon(foot, std::sqrt(ri * ri - h * h), faces.normal[f], poly[cur], k, area, first);
+    if (area == 0.0) continue;
+    met = true;
+    add_face_piece(faces, f, foot, ci, area, first, p, solid, load);
+  }
+  if (!met && !inside) return false;
+  if (n_cut == 0) {
+    load.volume = ball_region_volume(region, faces.normal, faces.offset, ci, ri, at);
+  } else {
+    Polyhedron cell_part = region;
+    for (int s = 0; s < n_cut; ++s) cell_part = clip(cell_part, cut[s].normal, cut[s].offset);
+    load.volume = ball_polyhedron_volume(ci, ri, cell_part);
+  }
+  return load.volume != 0.0 || met;
+}
+
 /// The loads of pore c at pressure p.
 void loads_of_pore(const double* centres, const double* radii, const Box& box,
                    const SphereGrid& grid, double rmax, const std::array<std::int64_t, 4>& cell,
@@ -199,6 +350,7 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
     solid[f] = 0.0;
   }
   const FaceKind* kind = kFaces[n_walls];
+  const Faces faces{region, normal, offset, kind};
 
   double lo[3], hi[3];
   region.bounds(lo, hi);
@@ -246,67 +398,16 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
     const std::int64_t i = cand[q];
     const Vec3 ci = centre_of(centres, i);
     const double ri = radii[i];
-    bool vertex = false;
-    for (int k = 0; k < n_real; ++k) vertex = vertex || real[k] == i;
-    // Radical planes of the overlaps whose lens reaches the region.
+    int at = -1;
+    for (int k = 0; k < n_real; ++k)
+      if (real[k] == i) at = k;
     Halfspace cut[kMaxHalfspaces];
-    int n_cut = 0;
-    for (int s = 0; s < n_cand; ++s) {
-      const std::int64_t j = cand[s];
-      if (j == i) continue;
-      const Vec3 cj = centre_of(centres, j);
-      const double rj = radii[j];
-      const Vec3 dij = sub(cj, ci);
-      const double d = norm(dij);
-      if (!(d < ri + rj) || d == 0.0) continue;
-      const Vec3 u = {dij[0] / d, dij[1] / d, dij[2] / d};
-      const double x0 = (d * d + ri * ri - rj * rj) / (2.0 * d);
-      const Vec3 p0 = axpy(x0, u, ci);
-      const double a = std::sqrt(std::max(0.0, ri * ri - x0 * x0));
-      const double reach = std::max({a, ri - x0, rj - (d - x0)});
-      bool meets = true;
-      for (int f = 0; f < nf && meets; ++f) meets = dot(normal[f], p0) - offset[f] < reach;
-      if (meets && n_cut < kMaxHalfspaces) cut[n_cut++] = {u, dot(u, p0)};
-    }
+    const int n_cut = radical_cuts(centres, radii, cand, n_cand, i, normal, offset, nf, cut);
     Load load{i, {0, 0, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}, 0.0};
-    bool met = vertex, inside = true;
-    for (int f = 0; f < nf; ++f) {
-      const double h = dot(normal[f], ci) - offset[f];
-      inside = inside && h <= 0.0;
-      if (kind[f].wall >= 0 || !(std::fabs(h) < ri)) continue;
-      Vec3 poly[2][kMaxPolygon];
-      int k = region.face_size[f], cur = 0;
-      for (int v = 0; v < k; ++v) poly[0][v] = region.vertex[region.face[f][v]];
-      for (int s = 0; s < n_cut && k >= 3; ++s) {
-        k = clip_polygon(poly[cur], k, cut[s], poly[1 - cur]);
-        cur = 1 - cur;
-      }
-      if (k < 3) continue;
-      const Vec3 foot = axpy(-h, normal[f], ci);
-      double area;
-      Vec3 first;
-      disc_polygon(foot, std::sqrt(ri * ri - h * h), normal[f], poly[cur], k, area, first);
-      if (area == 0.0) continue;
-      met = true;
-      solid[f] += area;
-      const Vec3 arm = axpy(area, sub(foot, ci), first);  // integral of (x - c) over the piece
-      for (int a = 0; a < 3; ++a) {
-        load.force[a] += p * area * normal[f][a];
-        for (int b = 0; b < 3; ++b) load.moment[3 * a + b] += p * arm[a] * normal[f][b];
-      }
-    }
-    if (!met && !inside) continue;
-    if (n_cut == 0) {
-      int at = -1;
-      for (int k = 0; k < n_real; ++k)
-        if (real[k] == i) at = k;
-      load.volume = ball_region_volume(region, normal, offset, ci, ri, at);
-    } else {
-      Polyhedron cell_part = region;
-      for (int s = 0; s < n_cut; ++s) cell_part = clip(cell_part, cut[s].normal, cut[s].offset);
-      load.volume = ball_polyhedron_volume(ci, ri, cell_part);
-    }
-    if (load.volume == 0.0 && !met) continue;
+    const bool kept =
+        (at >= 0 && n_cut == 0 && add_vertex_load(faces, at, ci, ri, p, solid, load)) ||
+        add_cut_load(faces, cut, n_cut, at, ci, ri, p, solid, load);
+    if (!kept) continue;
     // The closed boundary of the grain's cell: its first moment is V I.
     for (int a = 0; a < 3; ++a) load.moment[4 * a] -= p * load.volume;
     out.loads.push_back(load);
