@@ -3,6 +3,7 @@
 #include <nanobind/ndarray.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -145,15 +146,20 @@ nb::tuple network_topology(nb::handle cells, nb::handle neighbours) {
                         to_numpy(std::move(t.pore_walls), {static_cast<std::size_t>(m)}));
 }
 
-nb::tuple triangulation_edges(nb::handle cells, std::int64_t n) {
-  const char* fn = "triangulation_edges";
-  if (n < 0) fail(fn, "n = " + std::to_string(n) + ": give the number of spheres (>= 0)");
+nb::tuple drained_edges(nb::handle cells, nb::handle centres, nb::handle radii,
+                        nb::handle drained, double max_gap) {
+  const char* fn = "drained_edges";
+  const Spheres s(fn, centres, radii, 0);
   const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
-  require_vertices(c, n, "cell");
+  require_vertices(c, s.n, "cell");
+  const Bytes flags(fn, "drained", drained, {c.rows()}, "(M,) with M the rows of cells");
+  if (std::isnan(max_gap))
+    fail(fn, "max_gap is NaN: give the largest gap in m (inf for every edge)");
   tetrapore::TriangulationEdges e;
   {
     nb::gil_scoped_release release;
-    e = tetrapore::triangulation_edges(as_cells(c), c.rows(), n);
+    e = tetrapore::drained_edges(as_cells(c), c.rows(), s.n, s.centres.data(), s.radii.data(),
+                                 flags.data(), max_gap);
   }
   const std::size_t ne = e.pairs.size() / 2, ni = e.pore.size();
   return nb::make_tuple(to_numpy(std::move(e.pairs), {ne, 2}), to_numpy(std::move(e.pore), {ni}),
@@ -176,10 +182,12 @@ void export_network(nb::module_& m) {
         nb::arg("neighbours").none(),
         "Throats (T,2) and their facet vertices (T,3), and pore wall bits (M,) uint8, of "
         "cells (M,4) and neighbours (M,4) int64 of one triangulation.");
-  m.def("triangulation_edges", &triangulation_edges, nb::arg("cells").none(), nb::arg("n"),
-        "Sphere-sphere edges of cells (M,4) int64 (sphere ids < n, wall codes): pairs (E,2) "
-        "ascending, first < second; pore (I,) and start (E+1,): edge k's pores, ascending, "
-        "are pore[start[k]:start[k+1]].");
+  m.def("drained_edges", &drained_edges, nb::arg("cells").none(), nb::arg("centres").none(),
+        nb::arg("radii").none(), nb::arg("drained").none(), nb::arg("max_gap"),
+        "Sphere-sphere edges of cells (M,4) int64 all of whose pores are flagged in drained "
+        "(M,) uint8 and whose gap (m) is below max_gap (inf: all): pairs (E,2) ascending, "
+        "first < second; pore (I,) and start (E+1,): edge k's pores, ascending, are "
+        "pore[start[k]:start[k+1]].");
   m.def("throat_geometry", &throat_geometry, nb::arg("centres").none(), nb::arg("radii").none(),
         nb::arg("box").none(), nb::arg("facets").none(), nb::arg("theta"),
         nb::arg("threads") = 0,

@@ -55,6 +55,14 @@ def _asymmetric(nbrs):
     return out
 
 
+def _edges(n, **changed):
+    """Arguments of drained_edges, some of them changed."""
+    args = {"cells": n["cells"], "c": n["c"], "r": n["r"],
+            "drained": np.ones(len(n["cells"]), np.uint8), "max_gap": math.inf}
+    args.update(changed)
+    return args["cells"], args["c"], args["r"], args["drained"], args["max_gap"]
+
+
 def _sections(t=2):
     """Three touching unit circles (m), a valid section."""
     s = np.zeros((t, 3, 6))
@@ -281,14 +289,20 @@ CASES = {
         ),
         ("cells-list", lambda n: (n["cells"].tolist(), n["nbrs"]), "got list"),
     ],
-    "triangulation_edges": [
-        ("cells-3-columns", lambda n: (n["cells"][:, :3], len(n["r"])), r"shape \(M, 4\)"),
-        ("cells-int32", lambda n: (n["cells"].astype(np.int32), len(n["r"])), "int64"),
-        ("sphere-id-too-big", lambda n: (n["cells"], 2), "out of range"),
-        ("wall-code-bad", lambda n: (_with(n["cells"], (1, 2), -7), len(n["r"])), "out of range"),
-        ("n-negative", lambda n: (n["cells"], -1), "number of spheres"),
-        ("repeated-vertex", lambda n: (_with(n["cells"], (0, 1), n["cells"][0, 0]), len(n["r"])),
-         "repeats vertex"),
+    "drained_edges": [
+        ("cells-3-columns", lambda n: _edges(n, cells=n["cells"][:, :3]), r"shape \(M, 4\)"),
+        ("cells-int32", lambda n: _edges(n, cells=n["cells"].astype(np.int32)), "int64"),
+        ("sphere-id-too-big", lambda n: _edges(n, c=n["c"][:2], r=n["r"][:2]), "out of range"),
+        ("wall-code-bad", lambda n: _edges(n, cells=_with(n["cells"], (1, 2), -7)), "out of range"),
+        (
+            "repeated-vertex",
+            lambda n: _edges(n, cells=_with(n["cells"], (0, 1), n["cells"][0, 0])),
+            "repeats vertex",
+        ),
+        ("radius-zero", lambda n: _edges(n, r=_with(n["r"], 0, 0.0)), "radii"),
+        ("drained-short", lambda n: _edges(n, drained=np.ones(1, np.uint8)), "drained"),
+        ("drained-bool", lambda n: _edges(n, drained=np.ones(len(n["cells"]), bool)), "uint8"),
+        ("max-gap-nan", lambda n: _edges(n, max_gap=math.nan), "max_gap"),
     ],
     "throat_geometry": [
         (
@@ -703,6 +717,7 @@ def test_the_cases_are_valid_without_their_fault(net):
     _core.regular_triangulation(c, r, box)
     _core.pore_geometry(c, r, box, net["cells"], 1)
     _core.network_topology(net["cells"], net["nbrs"])
+    _core.drained_edges(*_edges(net))
     _core.throat_geometry(c, r, box, net["facets"], 0.3, 1)
     _core.dual_centres(c, r, box, net["cells"], 1)
     _core.throat_shares(*_shares(net))

@@ -107,26 +107,38 @@ def test_chunked_geometry_is_identical_and_shows_progress(monkeypatch, capsys):
     assert "triangulating 300 spheres" in err and "throats" in err
 
 
-def test_triangulation_edges_are_the_sphere_pairs_of_the_cells():
+def test_drained_edges_are_the_sphere_pairs_of_the_drained_cells():
     # Against a literal listing: every pair of sphere vertices of every cell,
-    # each pair once with the set of its cells.
+    # each pair once with the set of its cells; then only the pairs within a
+    # gap all of whose cells are flagged.
     from tetrapore import _core
 
     packing = tp.generate_packing("culligan2004", 0.45, n=200, seed=3, progress=False)
     net = tp.PoreNetwork.from_packing(packing)
-    cells = net.pore_vertices
-    pairs, pore, start = _core.triangulation_edges(cells, packing.n)
-    expect = {}
-    for c, row in enumerate(cells.tolist()):
+    cells, c, r = net.pore_vertices, packing.centres, packing.radii
+    every = {}
+    for k, row in enumerate(cells.tolist()):
         for i in range(4):
             for j in range(i + 1, 4):
                 a, b = row[i], row[j]
                 if a >= 0 and b >= 0:
-                    expect.setdefault((min(a, b), max(a, b)), []).append(c)
-    assert [tuple(p) for p in pairs.tolist()] == sorted(expect)
-    assert start[0] == 0 and start[-1] == len(pore) and np.all(np.diff(start) > 0)
-    for k, key in enumerate(map(tuple, pairs.tolist())):
-        assert pore[start[k] : start[k + 1]].tolist() == expect[key]
+                    every.setdefault((min(a, b), max(a, b)), []).append(k)
+    gap = {e: np.linalg.norm(c[e[1]] - c[e[0]]) - r[e[0]] - r[e[1]] for e in every}
+    flag = np.random.default_rng(2).random(len(cells)) < 0.8
+    max_gap = float(np.median(list(gap.values())))
+    for drained, within in ((np.ones(len(cells), bool), np.inf), (flag, max_gap)):
+        expect = {
+            e: pores
+            for e, pores in every.items()
+            if gap[e] < within and drained[pores].all()
+        }
+        assert 0 < len(expect) <= len(every)
+        pairs, pore, start = _core.drained_edges(cells, c, r, drained.astype(np.uint8), within)
+        assert [tuple(p) for p in pairs.tolist()] == sorted(expect)
+        assert start[0] == 0 and start[-1] == len(pore) and np.all(np.diff(start) > 0)
+        for k, key in enumerate(map(tuple, pairs.tolist())):
+            assert pore[start[k] : start[k + 1]].tolist() == expect[key]
     # Walls only, or no cells: no edges.
-    e = _core.triangulation_edges(np.array([[-1, -2, -3, 0]], dtype=np.int64), 1)
+    walls = np.array([[-1, -2, -3, 0]], dtype=np.int64)
+    e = _core.drained_edges(walls, np.zeros((1, 3)), np.ones(1), np.ones(1, np.uint8), np.inf)
     assert e[0].shape == (0, 2) and e[2].tolist() == [0]

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "common/box.h"
+#include "common/vec3.h"
 
 namespace tetrapore {
 
@@ -28,34 +29,45 @@ NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
   return out;
 }
 
-TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
-                                       std::int64_t n) {
+TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
+                                 std::int64_t n, const double* centres, const double* radii,
+                                 const std::uint8_t* drained, double max_gap) {
   static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  // Incidences (higher sphere, pore) bucketed by the lower sphere, in pore order.
-  std::vector<std::int64_t> offset(static_cast<std::size_t>(n) + 1, 0);
-  auto each = [&](auto&& f) {
-    for (std::int64_t c = 0; c < m; ++c)
-      for (const auto& pr : kPairs) {
-        const std::int64_t a = cells[c][pr[0]], b = cells[c][pr[1]];
-        if (a >= 0 && b >= 0) f(std::min(a, b), std::max(a, b), c);
-      }
+  auto near = [&](std::int64_t a, std::int64_t b) {
+    const Vec3 d = {centres[3 * b] - centres[3 * a], centres[3 * b + 1] - centres[3 * a + 1],
+                    centres[3 * b + 2] - centres[3 * a + 2]};
+    return norm(d) - radii[a] - radii[b] < max_gap;
   };
-  each([&](std::int64_t a, std::int64_t, std::int64_t) { ++offset[a + 1]; });
+  // f(lower, higher, pore) for the edges within the gap of the pores flagged `flag`.
+  auto each = [&](std::uint8_t flag, auto&& f) {
+    for (std::int64_t c = 0; c < m; ++c) {
+      if ((drained[c] != 0) != (flag != 0)) continue;
+      for (const auto& pr : kPairs) {
+        const std::int64_t a = std::min(cells[c][pr[0]], cells[c][pr[1]]),
+                           b = std::max(cells[c][pr[0]], cells[c][pr[1]]);
+        if (a >= 0 && near(a, b)) f(a, b, c);
+      }
+    }
+  };
+  // Incidences (higher sphere, pore) of the drained pores bucketed by the lower sphere.
+  std::vector<std::int64_t> offset(static_cast<std::size_t>(n) + 1, 0);
+  each(1, [&](std::int64_t a, std::int64_t, std::int64_t) { ++offset[a + 1]; });
   for (std::int64_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
   std::vector<std::pair<std::int64_t, std::int64_t>> inc(static_cast<std::size_t>(offset[n]));
   std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
-  each([&](std::int64_t a, std::int64_t b, std::int64_t c) { inc[fill[a]++] = {b, c}; });
+  each(1, [&](std::int64_t a, std::int64_t b, std::int64_t c) { inc[fill[a]++] = {b, c}; });
 
   // Per bucket: its distinct higher spheres, sorted (a handful), then the
   // pores placed by counting, so that each edge's pores stay in pore order.
-  TriangulationEdges out;
-  out.pore.resize(inc.size());
-  out.start.push_back(0);
+  TriangulationEdges all;
+  all.pore.resize(inc.size());
+  all.start.push_back(0);
   const std::size_t nn = static_cast<std::size_t>(n);
-  std::vector<std::int64_t> owner(nn, -1), slot(nn);
+  std::vector<std::int64_t> owner(nn, -1), slot(nn), first_edge(nn + 1, 0);
   std::vector<std::int64_t> higher;
   std::int64_t placed = 0;
   for (std::int64_t a = 0; a < n; ++a) {
+    first_edge[a] = static_cast<std::int64_t>(all.pairs.size() / 2);
     higher.clear();
     for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q) {
       const std::int64_t b = inc[q].first;
@@ -71,12 +83,30 @@ TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells,
       const std::int64_t count = slot[b];
       slot[b] = placed;
       placed += count;
-      out.pairs.push_back(a);
-      out.pairs.push_back(b);
-      out.start.push_back(placed);
+      all.pairs.push_back(a);
+      all.pairs.push_back(b);
+      all.start.push_back(placed);
     }
     for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q)
-      out.pore[slot[inc[q].first]++] = inc[q].second;
+      all.pore[slot[inc[q].first]++] = inc[q].second;
+  }
+  first_edge[nn] = static_cast<std::int64_t>(all.pairs.size() / 2);
+
+  // An edge that an unflagged pore also holds is not drained all round.
+  std::vector<std::uint8_t> struck(static_cast<std::size_t>(first_edge[nn]), 0);
+  each(0, [&](std::int64_t a, std::int64_t b, std::int64_t) {
+    for (std::int64_t e = first_edge[a]; e < first_edge[a + 1]; ++e)
+      if (all.pairs[2 * e + 1] == b) struck[e] = 1;
+  });
+  TriangulationEdges out;
+  out.start.push_back(0);
+  for (std::int64_t e = 0; e < first_edge[nn]; ++e) {
+    if (struck[e]) continue;
+    out.pairs.push_back(all.pairs[2 * e]);
+    out.pairs.push_back(all.pairs[2 * e + 1]);
+    out.pore.insert(out.pore.end(), all.pore.begin() + all.start[e],
+                    all.pore.begin() + all.start[e + 1]);
+    out.start.push_back(static_cast<std::int64_t>(out.pore.size()));
   }
   return out;
 }

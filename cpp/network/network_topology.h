@@ -18,20 +18,25 @@ struct NetworkTopology {
 NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
                                  const std::array<std::int64_t, 4>* neighbours, std::int64_t m);
 
-/// The sphere-sphere edges of the triangulation and the pores around each.
+/// Sphere-sphere edges of the triangulation and the pores around each.
 struct TriangulationEdges {
   std::vector<std::int64_t> pairs;  ///< (E, 2) row-major, first < second, ascending
   std::vector<std::int64_t> pore;   ///< the pores of edge k: pore[start[k] .. start[k + 1])
   std::vector<std::int64_t> start;  ///< (E + 1)
 };
 
-/// Edges between two spheres of the cells (wall vertices have none), each
-/// with its pores in ascending order. Bucketed by the lower sphere (counting
-/// sort), then within each bucket the few distinct higher spheres sorted and
-/// the pores placed by counting: O(M) time and memory for bounded vertex
-/// degrees.
+/// The edges between two spheres of the cells (wall vertices have none) all
+/// of whose pores are flagged in `drained` (M) and whose gap, the distance of
+/// the centres less both radii (m), is below `max_gap` (m; infinity for all),
+/// each with its pores in ascending order: the sphere pairs that can hold a
+/// pendular ring. Bucketed by the lower sphere (counting sort), then within
+/// each bucket the few distinct higher spheres sorted and the pores placed by
+/// counting; the edges of unflagged pores are then struck out. O(M) time and
+/// memory for bounded vertex degrees, the buckets holding only the flagged
+/// pores' edges within the gap.
 /// @param n  number of spheres (ids below it)
-TriangulationEdges triangulation_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
-                                       std::int64_t n);
+TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
+                                 std::int64_t n, const double* centres, const double* radii,
+                                 const std::uint8_t* drained, double max_gap);
 
 }  // namespace tetrapore

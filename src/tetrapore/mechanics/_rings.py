@@ -5,22 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from tetrapore import _core
-from tetrapore.network._derived import derived
 
 
-def _edges(network):
-    """(pairs (E, 2), pore (I,), start (E + 1,)): the triangulation's sphere-sphere edges,
-    ascending, and their pores grouped by edge (edge k's pores are pore[start[k]:start[k+1]]).
-    Kept per network: a path or an ensemble asks for the rings of many states of one."""
-    return derived(
-        network,
-        ("triangulation_edges",),
-        lambda: _core.triangulation_edges(network.pore_vertices, network.packing.n),
-    )
-
-
-def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
-    """Sphere pairs (edges of the triangulation) all of whose pores hold the non-wetting phase.
+def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray, pw: float, sigma: float):
+    """Sphere pairs (edges of the triangulation) all of whose pores hold the non-wetting phase,
+    near enough to hold a pendular ring at their capillary pressure.
 
     Parameters
     ----------
@@ -30,6 +19,10 @@ def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
         Pores that hold the non-wetting phase.
     pressure : (M,) float64
         Pressure of each pore's fluid (Pa).
+    pw : float
+        Pressure of the rings' liquid (Pa).
+    sigma : float
+        Interfacial tension (N/m).
 
     Returns
     -------
@@ -40,24 +33,34 @@ def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray):
     edge_of, pore_of : (E,) int64
         Every (edge, pore) incidence of those edges: the edge's row in
         `pairs` and the pore.
+
+    Notes
+    -----
+    A ring needs Pc = pn - pw > 0 and spans a gap below 2 sigma / Pc
+    (`ring_loads`): every edge with a ring has a gap below 2 sigma over the
+    least Pc of the drained pores, and only those edges are listed (with a
+    margin of 1e-6 of it for round-off), so that the pairs too far apart at
+    every pressure cost no grouping.
     """
-    pairs, pore, start = _edges(network)
-    if not len(pairs):
+    m = network.n_pores
+    pc = pressure[non_wetting] - pw
+    pc = pc[pc > 0]
+    if not len(pc):
         empty = np.zeros(0, dtype=np.int64)
         return np.zeros((0, 2), dtype=np.int64), np.zeros(0), empty, empty
-    # Drained all round: the least of its pores' flags is 1.
-    keep = np.flatnonzero(np.minimum.reduceat(non_wetting[pore].view(np.uint8), start[:-1]))
-    low = np.minimum.reduceat(pressure[pore], start[:-1])[keep]
-    count = np.diff(start)[keep]
-    edge_of = np.repeat(np.arange(len(keep), dtype=np.int64), count)
-    pore_of = pore[np.repeat(start[keep], count) + _ranks(count)]
-    return pairs[keep], low, edge_of, pore_of
-
-
-def _ranks(count: np.ndarray) -> np.ndarray:
-    """0, 1, ..., count[0] - 1, 0, 1, ..., count[1] - 1, ..."""
-    offsets = np.repeat(np.cumsum(count) - count, count)
-    return np.arange(int(count.sum()), dtype=np.int64) - offsets
+    packing = network.packing
+    pairs, pore, start = _core.drained_edges(
+        network.pore_vertices,
+        packing.centres,
+        packing.radii,
+        np.ascontiguousarray(non_wetting, dtype=np.uint8).reshape(m),
+        2.0 * sigma / float(pc.min()) * (1 + 1e-6),
+    )
+    if not len(pairs):
+        return pairs, np.zeros(0), pore, pore
+    low = np.minimum.reduceat(pressure[pore], start[:-1])
+    edge_of = np.repeat(np.arange(len(pairs), dtype=np.int64), np.diff(start))
+    return pairs, low, edge_of, pore
 
 
 def ring_loads(centres, radii, pairs, pc, theta, sigma, threads):

@@ -19,7 +19,6 @@ from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
 from tetrapore.displacement.result import _frozen
 from tetrapore.mechanics._rings import drained_edges, ring_loads
-from tetrapore.network._derived import derived
 
 #: Kinds of capillary load, in the order of every per-kind dict.
 KINDS = ("pressure", "menisci", "rings")
@@ -190,15 +189,11 @@ def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
 
 def _facet_void(network, out_void):
     """(T,) void area of each throat's section from the pore kernel (m^2), read from its
-    first pore (the two sides agree to round-off)."""
-    a = network.throat_pores[:, 0]
-    return out_void[a, derived(network, ("throat_facet_slot",), lambda: _facet_slot(network))]
-
-
-def _facet_slot(network) -> np.ndarray:
-    """(T,) the facet of each throat's first pore that the throat is (kept per network)."""
-    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    return np.argmax(network.pore_neighbours[a] == b[:, None], axis=1)
+    first pore (the two sides agree to round-off). The throats are listed by their first
+    pore in the order of its facets (`PoreNetwork.throat_pores`): the facets whose
+    neighbour is a higher pore, in row-major order."""
+    nb = network.pore_neighbours
+    return out_void[nb > np.arange(len(nb))[:, None]]
 
 
 def _check_state(network, state, pore_pressure):
@@ -270,9 +265,9 @@ def capillary_loads(
     Notes
     -----
     Cost O(M): the pressure loads and the menisci in C++, in parallel; the
-    triangulation's edges that find the rings (bucketed in C++) and the
-    throats' facet slots are kept per network after the first call. Memory
-    O(N + M).
+    triangulation's edges that can hold a ring (drained all round, near
+    enough at the least capillary pressure) bucketed in C++. Nothing is kept
+    between calls. Memory O(N + M).
     """
     from tetrapore.network import PoreNetwork
 
@@ -418,7 +413,7 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     """Pendular rings at the sphere pairs all of whose pores are drained."""
     packing = network.packing
     c, r, n = packing.centres, packing.radii, packing.n
-    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p)
+    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p, pw, sigma)
     g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
     # Most drained edges hold no ring at this pressure: the sums run over those that do.
     exists = np.flatnonzero(g["force"] > 0)

@@ -59,7 +59,8 @@ class PoreNetwork:
         Bit ``2 * axis + side`` set when the pore touches that wall (bit 4 the
         bottom z-min, bit 5 the top z-max); see `wall_bit`.
     throat_pores : (T, 2) int64
-        The two pores of each throat (first < second).
+        The two pores of each throat (first < second), listed by the first
+        pore in the order of its facets (the columns of `pore_neighbours`).
     throat_vertices : (T, 3) int64
         The facet's vertices (sphere indices or wall codes).
     throat_area : (T,) float64
