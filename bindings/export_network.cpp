@@ -147,8 +147,9 @@ nb::tuple network_topology(nb::handle cells, nb::handle neighbours) {
 }
 
 nb::tuple drained_edges(nb::handle cells, nb::handle centres, nb::handle radii,
-                        nb::handle drained, double max_gap) {
+                        nb::handle drained, double max_gap, int threads) {
   const char* fn = "drained_edges";
+  require_threads(fn, threads);
   const Spheres s(fn, centres, radii, 0);
   const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
   require_vertices(c, s.n, "cell");
@@ -159,7 +160,7 @@ nb::tuple drained_edges(nb::handle cells, nb::handle centres, nb::handle radii,
   {
     nb::gil_scoped_release release;
     e = tetrapore::drained_edges(as_cells(c), c.rows(), s.n, s.centres.data(), s.radii.data(),
-                                 flags.data(), max_gap);
+                                 flags.data(), max_gap, threads);
   }
   const std::size_t ne = e.pairs.size() / 2, ni = e.pore.size();
   return nb::make_tuple(to_numpy(std::move(e.pairs), {ne, 2}), to_numpy(std::move(e.pore), {ni}),
@@ -184,10 +185,11 @@ void export_network(nb::module_& m) {
         "cells (M,4) and neighbours (M,4) int64 of one triangulation.");
   m.def("drained_edges", &drained_edges, nb::arg("cells").none(), nb::arg("centres").none(),
         nb::arg("radii").none(), nb::arg("drained").none(), nb::arg("max_gap"),
+        nb::arg("threads") = 0,
         "Sphere-sphere edges of cells (M,4) int64 all of whose pores are flagged in drained "
         "(M,) uint8 and whose gap (m) is below max_gap (inf: all): pairs (E,2) ascending, "
         "first < second; pore (I,) and start (E+1,): edge k's pores, ascending, are "
-        "pore[start[k]:start[k+1]].");
+        "pore[start[k]:start[k+1]]. threads 0: all cores.");
   m.def("throat_geometry", &throat_geometry, nb::arg("centres").none(), nb::arg("radii").none(),
         nb::arg("box").none(), nb::arg("facets").none(), nb::arg("theta"),
         nb::arg("threads") = 0,

@@ -303,6 +303,7 @@ CASES = {
         ("drained-short", lambda n: _edges(n, drained=np.ones(1, np.uint8)), "drained"),
         ("drained-bool", lambda n: _edges(n, drained=np.ones(len(n["cells"]), bool)), "uint8"),
         ("max-gap-nan", lambda n: _edges(n, max_gap=math.nan), "max_gap"),
+        ("threads", lambda n: (*_edges(n), -1), "threads = -1"),
     ],
     "throat_geometry": [
         (

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "common/box.h"
+#include "common/parallel_for.h"
 #include "common/vec3.h"
 
 namespace tetrapore {
@@ -31,22 +32,30 @@ NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
 
 TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                  std::int64_t n, const double* centres, const double* radii,
-                                 const std::uint8_t* drained, double max_gap) {
+                                 const std::uint8_t* drained, double max_gap, int threads) {
   static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  auto near = [&](std::int64_t a, std::int64_t b) {
-    const Vec3 d = {centres[3 * b] - centres[3 * a], centres[3 * b + 1] - centres[3 * a + 1],
-                    centres[3 * b + 2] - centres[3 * a + 2]};
-    return norm(d) - radii[a] - radii[b] < max_gap;
-  };
+  // Bit q of near[c]: the spheres of pair q of cell c are within the gap
+  // (computed once: the passes below each visit the cells again).
+  std::vector<std::uint8_t> near(static_cast<std::size_t>(m), 0);
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t c = begin; c < end; ++c)
+      for (int q = 0; q < 6; ++q) {
+        const std::int64_t a = cells[c][kPairs[q][0]], b = cells[c][kPairs[q][1]];
+        if (a < 0 || b < 0) continue;
+        const Vec3 d = {centres[3 * b] - centres[3 * a], centres[3 * b + 1] - centres[3 * a + 1],
+                        centres[3 * b + 2] - centres[3 * a + 2]};
+        if (norm(d) - radii[a] - radii[b] < max_gap) near[c] |= static_cast<std::uint8_t>(1u << q);
+      }
+  });
   // f(lower, higher, pore) for the edges within the gap of the pores flagged `flag`.
   auto each = [&](std::uint8_t flag, auto&& f) {
     for (std::int64_t c = 0; c < m; ++c) {
-      if ((drained[c] != 0) != (flag != 0)) continue;
-      for (const auto& pr : kPairs) {
-        const std::int64_t a = std::min(cells[c][pr[0]], cells[c][pr[1]]),
-                           b = std::max(cells[c][pr[0]], cells[c][pr[1]]);
-        if (a >= 0 && near(a, b)) f(a, b, c);
-      }
+      if (near[c] == 0 || (drained[c] != 0) != (flag != 0)) continue;
+      for (int q = 0; q < 6; ++q)
+        if (near[c] >> q & 1u) {
+          const std::int64_t a = cells[c][kPairs[q][0]], b = cells[c][kPairs[q][1]];
+          f(std::min(a, b), std::max(a, b), c);
+        }
     }
   };
   // Incidences (higher sphere, pore) of the drained pores bucketed by the lower sphere.

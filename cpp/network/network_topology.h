@@ -33,10 +33,11 @@ struct TriangulationEdges {
 /// each bucket the few distinct higher spheres sorted and the pores placed by
 /// counting; the edges of unflagged pores are then struck out. O(M) time and
 /// memory for bounded vertex degrees, the buckets holding only the flagged
-/// pores' edges within the gap.
+/// pores' edges within the gap; the gaps in parallel (the result does not
+/// depend on the thread count).
 /// @param n  number of spheres (ids below it)
 TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                  std::int64_t n, const double* centres, const double* radii,
-                                 const std::uint8_t* drained, double max_gap);
+                                 const std::uint8_t* drained, double max_gap, int threads);
 
 }  // namespace tetrapore

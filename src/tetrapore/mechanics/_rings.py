@@ -7,7 +7,9 @@ import numpy as np
 from tetrapore import _core
 
 
-def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray, pw: float, sigma: float):
+def drained_edges(
+    network, non_wetting: np.ndarray, pressure: np.ndarray, pw: float, sigma: float, threads: int
+):
     """Sphere pairs (edges of the triangulation) all of whose pores hold the non-wetting phase,
     near enough to hold a pendular ring at their capillary pressure.
 
@@ -23,6 +25,8 @@ def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray, pw: fl
         Pressure of the rings' liquid (Pa).
     sigma : float
         Interfacial tension (N/m).
+    threads : int
+        Worker threads (0: all cores); the result does not depend on it.
 
     Returns
     -------
@@ -55,6 +59,7 @@ def drained_edges(network, non_wetting: np.ndarray, pressure: np.ndarray, pw: fl
         packing.radii,
         np.ascontiguousarray(non_wetting, dtype=np.uint8).reshape(m),
         2.0 * sigma / float(pc.min()) * (1 + 1e-6),
+        threads,
     )
     if not len(pairs):
         return pairs, np.zeros(0), pore, pore

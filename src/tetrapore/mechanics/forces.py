@@ -179,12 +179,18 @@ def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """(n, ...) sums of the rows of `values` by id (ids in 0..n-1), with bincount."""
-    flat = values.reshape(len(values), int(np.prod(values.shape[1:])))
-    out = np.stack(
-        [np.bincount(ids, weights=flat[:, c], minlength=n) for c in range(flat.shape[1])], axis=1
-    )
-    return out.reshape((n, *values.shape[1:]))
+    """(n, ...) sums of the rows of `values` by id (ids in 0..n-1), with bincount over the
+    distinct ids only: a few rows cost little whatever n."""
+    out = np.zeros((n, *values.shape[1:]))
+    if len(ids):
+        distinct, row = np.unique(ids, return_inverse=True)
+        flat = values.reshape(len(values), -1)
+        sums = [
+            np.bincount(row, weights=flat[:, c], minlength=len(distinct))
+            for c in range(flat.shape[1])
+        ]
+        out[distinct] = np.stack(sums, axis=1).reshape((len(distinct), *values.shape[1:]))
+    return out
 
 
 def _facet_void(network, out_void):
@@ -413,7 +419,7 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     """Pendular rings at the sphere pairs all of whose pores are drained."""
     packing = network.packing
     c, r, n = packing.centres, packing.radii, packing.n
-    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p, pw, sigma)
+    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p, pw, sigma, threads)
     g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
     # Most drained edges hold no ring at this pressure: the sums run over those that do.
     exists = np.flatnonzero(g["force"] > 0)
