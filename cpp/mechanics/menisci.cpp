@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/parallel_for.h"
+#include "common/parallel_waves.h"
 #include "common/vec3.h"
 
 namespace tetrapore {
@@ -145,28 +145,19 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
                                              pull * chord * b[a] * normal[c]);
     }
   };
-  const std::int64_t wave = 16384;
-  std::vector<Piece> slot(static_cast<std::size_t>(std::min<std::int64_t>(wave, f)));
-  for (std::int64_t start = 0; start < f; start += wave) {
-    const std::int64_t count = std::min(wave, f - start);
-    parallel_for(count, threads, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t k = begin; k < end; ++k) one(start + k, slot[static_cast<std::size_t>(k)]);
-    });
-    for (std::int64_t k = 0; k < count; ++k) {
-      const Piece& pc = slot[static_cast<std::size_t>(k)];
-      if (!pc.loaded) continue;
-      for (int j = 0; j < 3; ++j) {
-        if (pc.id[j] < 0) {
-          const std::int64_t w = -pc.id[j] - 1;
-          for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += pc.force[j][a];
-          continue;
-        }
-        const std::int64_t i = pc.id[j];
-        for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += pc.force[j][a];
-        for (int a = 0; a < 9; ++a) out.sphere_moment[9 * i + a] += pc.moment[j][a];
+  parallel_waves<Piece>(f, 16384, threads, one, [&](std::int64_t, const Piece& pc) {
+    if (!pc.loaded) return;
+    for (int j = 0; j < 3; ++j) {
+      if (pc.id[j] < 0) {
+        const std::int64_t w = -pc.id[j] - 1;
+        for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += pc.force[j][a];
+        continue;
       }
+      const std::int64_t i = pc.id[j];
+      for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += pc.force[j][a];
+      for (int a = 0; a < 9; ++a) out.sphere_moment[9 * i + a] += pc.moment[j][a];
     }
-  }
+  });
   return out;
 }
 

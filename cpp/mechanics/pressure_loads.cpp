@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/fast_atan2.h"
-#include "common/parallel_for.h"
+#include "common/parallel_waves.h"
 #include "common/sphere_grid.h"
 #include "network/ball_polyhedron.h"
 #include "network/pore_geometry.h"
@@ -441,33 +441,27 @@ PressureLoads pressure_loads(const double* centres, const double* radii, std::in
   // Cells of one largest radius: the query box (the region grown by it) then spans
   // fewer spheres than with cells of a diameter.
   const SphereGrid grid(centres, n, rmax);
-  // Pores in waves: each computed in parallel into its own slot, then the
-  // slots summed in pore order (deterministic, memory bounded by the wave).
-  const std::int64_t wave = 16384;
-  std::vector<PoreLoads> slot(static_cast<std::size_t>(std::min(wave, m)));
-  for (std::int64_t start = 0; start < m; start += wave) {
-    const std::int64_t count = std::min(wave, m - start);
-    parallel_for(count, threads, [&](std::int64_t begin, std::int64_t end) {
-      for (std::int64_t k = begin; k < end; ++k)
-        loads_of_pore(centres, radii, box, grid, rmax, cells[start + k],
-                      pore_pressure[start + k], slot[static_cast<std::size_t>(k)]);
-    });
-    for (std::int64_t k = 0; k < count; ++k) {
-      const PoreLoads& pl = slot[static_cast<std::size_t>(k)];
-      for (int v = 0; v < 4; ++v) out.facet_void_area[4 * (start + k) + v] = pl.facet_void[v];
-      for (const Load& load : pl.loads) {
-        if (load.id < 0) {
-          const std::int64_t w = -load.id - 1;
-          for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += load.force[a];
-          continue;
+  // Pores in waves, each computed in parallel into its own slot, the slots
+  // summed in pore order (deterministic, memory bounded by the wave).
+  parallel_waves<PoreLoads>(
+      m, 16384, threads,
+      [&](std::int64_t c, PoreLoads& pl) {
+        loads_of_pore(centres, radii, box, grid, rmax, cells[c], pore_pressure[c], pl);
+      },
+      [&](std::int64_t c, const PoreLoads& pl) {
+        for (int v = 0; v < 4; ++v) out.facet_void_area[4 * c + v] = pl.facet_void[v];
+        for (const Load& load : pl.loads) {
+          if (load.id < 0) {
+            const std::int64_t w = -load.id - 1;
+            for (int a = 0; a < 3; ++a) out.wall_force[3 * w + a] += load.force[a];
+            continue;
+          }
+          const std::int64_t i = load.id;
+          for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += load.force[a];
+          for (int a = 0; a < 9; ++a) out.sphere_moment[9 * i + a] += load.moment[a];
+          out.sphere_volume[i] += load.volume;
         }
-        const std::int64_t i = load.id;
-        for (int a = 0; a < 3; ++a) out.sphere_force[3 * i + a] += load.force[a];
-        for (int a = 0; a < 9; ++a) out.sphere_moment[9 * i + a] += load.moment[a];
-        out.sphere_volume[i] += load.volume;
-      }
-    }
-  }
+      });
   return out;
 }
 
