@@ -459,10 +459,10 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
 def _measured(network, counted, n) -> np.ndarray:
     """Spheres all of whose pores (as vertices) are counted."""
     cells = network.pore_vertices
-    bad = np.zeros(n, dtype=bool)
-    ids = cells[~counted].ravel()
-    bad[ids[ids >= 0]] = True
-    seen = np.zeros(n, dtype=bool)
-    ids = cells.ravel()
-    seen[ids[ids >= 0]] = True
-    return seen & ~bad
+    # Six slots past the spheres, where the wall codes -1 .. -6 index from the end:
+    # the cells index the flags as they are, with no copy of their sphere ids.
+    bad = np.zeros(n + 6, dtype=bool)
+    bad[cells[~counted]] = True
+    seen = np.zeros(n + 6, dtype=bool)
+    seen[cells] = True
+    return seen[:n] & ~bad[:n]
