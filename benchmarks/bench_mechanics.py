@@ -51,9 +51,10 @@ def one(n: int, threads: int) -> dict:
         threads,
     )
     kernel = time.perf_counter() - t
-    t = time.perf_counter()
+    load = os.getloadavg()[0]
+    t, cpu = time.perf_counter(), time.process_time()
     forces = tp.capillary_forces(net, result, pc, threads=threads)
-    total = time.perf_counter() - t
+    total, cpu = time.perf_counter() - t, time.process_time() - cpu
     return {
         "spheres": packing.n,
         "pores": net.n_pores,
@@ -65,6 +66,8 @@ def one(n: int, threads: int) -> dict:
         "geometry_s": geometry,
         "kernel_s": kernel,
         "forces_s": total,
+        "forces_cpu_s": cpu,
+        "load": load,
         "net_force_rel": float(
             np.linalg.norm(forces.net_force) / np.abs(forces.sphere_force).sum()
         ),
@@ -96,20 +99,23 @@ def main() -> None:
         "Packing: bench_network's `dense_packing`; state: a continuous primary drainage "
         "(sigma 0.0728 N/m, theta 0) at the median Pc of its curve. `pressure kernel` is "
         "`_core.pressure_loads` alone; `capillary_forces` the whole call (state, pressures, "
-        "kernel, menisci, rings, stress, chi, a_nw). `pore geometry` is the network's own "
+        "kernel, menisci, rings, stress, chi, a_nw), its `CPU s` the process's CPU time "
+        "over all threads. `pore geometry` is the network's own "
         "`_core.pore_geometry` on the same pores just before: a yardstick for the machine's load "
         "at that moment (it ran in 0.30 s at 1e5 and 3.46 s at 1e6 on the quiet machine, "
-        "network.md). Peak: the process's, with the network and the drainage.",
+        "network.md); `load` the 1-minute load average just before the call. Peak: the "
+        "process's, with the network and the drainage.",
         "",
         "| spheres | pores | Pc (Pa) | Sw | chi | menisci | rings | pore geometry s "
-        "| pressure kernel s | capillary_forces s | net force / sum abs | peak MiB |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| pressure kernel s | capillary_forces s | CPU s | load | net force / sum abs "
+        "| peak MiB |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['spheres']} | {r['pores']} | {r['pc']:.1f} | {r['sw']:.3f} | {r['chi']:.3f} "
             f"| {r['menisci']} | {r['rings']} | {r['geometry_s']:.2f} | {r['kernel_s']:.2f} "
-            f"| {r['forces_s']:.2f} "
+            f"| {r['forces_s']:.2f} | {r['forces_cpu_s']:.2f} | {r['load']:.1f} "
             f"| {r['net_force_rel']:.1e} | {r['peak_mib']:.0f} |"
         )
     Path(args.out).write_text("\n".join(lines) + "\n")

@@ -178,10 +178,9 @@ def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[:, :, None] * b[:, None, :]
 
 
-def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """(n, ...) sums of the rows of `values` by id (ids in 0..n-1), with bincount over the
-    distinct ids only: a few rows cost little whatever n."""
-    out = np.zeros((n, *values.shape[1:]))
+def scatter(out: np.ndarray, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Adds the sums of the rows of `values` by id (ids index the rows of `out`) to `out`
+    and returns it; bincount over the distinct ids only, so a few rows cost little."""
     if len(ids):
         distinct, row = np.unique(ids, return_inverse=True)
         flat = values.reshape(len(values), -1)
@@ -189,7 +188,7 @@ def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
             np.bincount(row, weights=flat[:, c], minlength=len(distinct))
             for c in range(flat.shape[1])
         ]
-        out[distinct] = np.stack(sums, axis=1).reshape((len(distinct), *values.shape[1:]))
+        out[distinct] += np.stack(sums, axis=1).reshape((len(distinct), *values.shape[1:]))
     return out
 
 
@@ -434,15 +433,14 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     pairs = pairs[exists]
     axis, force_k, d = g["axis"][exists], g["force"][exists], g["distance"][exists]
     f = force_k[:, None] * axis
-    force = scatter(n, pairs[:, 0], f) - scatter(n, pairs[:, 1], f)
+    force = scatter(scatter(np.zeros((n, 3)), pairs[:, 0], f), pairs[:, 1], -f)
     # Love-Weber: the pair's two forces act at the radical plane, x0 from the
     # first centre; their moments add up to D F u (x) u.
     ri, rj = r[pairs[:, 0]], r[pairs[:, 1]]
     x0 = (d**2 + ri**2 - rj**2) / (2.0 * d) if k else np.zeros(0)
     uu = outer(axis, axis) * force_k[:, None, None]
-    moment = scatter(n, pairs[:, 0], x0[:, None, None] * uu) + scatter(
-        n, pairs[:, 1], (d - x0)[:, None, None] * uu
-    )
+    moment = scatter(np.zeros((n, 3, 3)), pairs[:, 0], x0[:, None, None] * uu)
+    moment = scatter(moment, pairs[:, 1], (d - x0)[:, None, None] * uu)
     return {
         "pairs": pairs,
         "ring_force": force_k,
