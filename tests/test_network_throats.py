@@ -133,11 +133,14 @@ def test_drained_edges_are_the_sphere_pairs_of_the_drained_cells():
             if gap[e] < within and drained[pores].all()
         }
         assert 0 < len(expect) <= len(every)
-        pairs, pore, start = _core.drained_edges(cells, c, r, drained.astype(np.uint8), within)
-        assert [tuple(p) for p in pairs.tolist()] == sorted(expect)
-        assert start[0] == 0 and start[-1] == len(pore) and np.all(np.diff(start) > 0)
-        for k, key in enumerate(map(tuple, pairs.tolist())):
-            assert pore[start[k] : start[k + 1]].tolist() == expect[key]
+        # One range of lower spheres a thread: any count gives the same list.
+        for threads in (1, 2, 3):
+            flags = drained.astype(np.uint8)
+            pairs, pore, start = _core.drained_edges(cells, c, r, flags, within, threads)
+            assert [tuple(p) for p in pairs.tolist()] == sorted(expect)
+            assert start[0] == 0 and start[-1] == len(pore) and np.all(np.diff(start) > 0)
+            for k, key in enumerate(map(tuple, pairs.tolist())):
+                assert pore[start[k] : start[k + 1]].tolist() == expect[key]
     # Walls only, or no cells: no edges.
     walls = np.array([[-1, -2, -3, 0]], dtype=np.int64)
     e = _core.drained_edges(walls, np.zeros((1, 3)), np.ones(1), np.ones(1, np.uint8), np.inf)

@@ -1,6 +1,9 @@
 #include "network/network_topology.h"
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <utility>
 
 #include "common/box.h"
@@ -30,12 +33,107 @@ NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
   return out;
 }
 
+namespace {
+
+constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+/// The edges of drained_edges whose lower sphere is in [lo, hi); bit q of
+/// near[c] says that the spheres of pair q of cell c are within the gap.
+TriangulationEdges drained_edges_from(const std::array<std::int64_t, 4>* cells, std::int64_t m,
+                                      std::int64_t n, const std::uint8_t* drained,
+                                      const std::vector<std::uint8_t>& near, std::int64_t lo,
+                                      std::int64_t hi) {
+  // f(lower - lo, higher, pore) for the pores' edges within the gap and the range.
+  auto each = [&](auto&& f) {
+    for (std::int64_t c = 0; c < m; ++c) {
+      if (near[c] == 0) continue;
+      for (int q = 0; q < 6; ++q)
+        if (near[c] >> q & 1u) {
+          const std::int64_t i = cells[c][kPairs[q][0]], j = cells[c][kPairs[q][1]];
+          const std::int64_t a = std::min(i, j);
+          if (a >= lo && a < hi) f(a - lo, std::max(i, j), c);
+        }
+    }
+  };
+  const std::int64_t span = hi - lo;
+  // Incidences (higher sphere, pore) bucketed by the lower sphere; an
+  // undrained pore is kept as -1 - pore, to strike its edges out.
+  std::vector<std::int64_t> offset(static_cast<std::size_t>(span) + 1, 0);
+  each([&](std::int64_t a, std::int64_t, std::int64_t) { ++offset[a + 1]; });
+  for (std::int64_t i = 0; i < span; ++i) offset[i + 1] += offset[i];
+  std::vector<std::pair<std::int64_t, std::int64_t>> inc(static_cast<std::size_t>(offset[span]));
+  std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
+  each([&](std::int64_t a, std::int64_t b, std::int64_t c) {
+    inc[fill[a]++] = {b, drained[c] ? c : -1 - c};
+  });
+
+  // Per bucket: its distinct higher spheres, sorted (a handful), those with
+  // an undrained pore struck out, then the pores of the rest placed by
+  // counting, so that each edge's pores stay in pore order.
+  TriangulationEdges out;
+  out.pore.resize(inc.size());
+  out.start.push_back(0);
+  const std::size_t nn = static_cast<std::size_t>(n);
+  std::vector<std::int64_t> owner(nn, -1), slot(nn), higher;
+  std::vector<std::uint8_t> struck(nn);
+  std::int64_t placed = 0;
+  for (std::int64_t a = 0; a < span; ++a) {
+    higher.clear();
+    for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q) {
+      const std::int64_t b = inc[q].first;
+      if (owner[b] != a) {
+        owner[b] = a;
+        slot[b] = 0;
+        struck[b] = 0;
+        higher.push_back(b);
+      }
+      ++slot[b];
+      if (inc[q].second < 0) struck[b] = 1;
+    }
+    std::sort(higher.begin(), higher.end());
+    for (std::int64_t b : higher) {
+      if (struck[b]) continue;
+      const std::int64_t count = slot[b];
+      slot[b] = placed;
+      placed += count;
+      out.pairs.push_back(lo + a);
+      out.pairs.push_back(b);
+      out.start.push_back(placed);
+    }
+    for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q)
+      if (!struck[inc[q].first]) out.pore[slot[inc[q].first]++] = inc[q].second;
+  }
+  out.pore.resize(static_cast<std::size_t>(placed));
+  return out;
+}
+
+/// body(k) for k in [0, parts), each on a thread of its own; the first
+/// exception is rethrown once all have ended.
+template <class Body>
+void each_part(std::int64_t parts, Body&& body) {
+  std::exception_ptr error;
+  std::mutex lock;
+  auto run = [&](std::int64_t k) {
+    try {
+      body(k);
+    } catch (...) {
+      const std::lock_guard<std::mutex> guard(lock);
+      if (!error) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::int64_t k = 1; k < parts; ++k) pool.emplace_back(run, k);
+  run(0);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
 TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                  std::int64_t n, const double* centres, const double* radii,
                                  const std::uint8_t* drained, double max_gap, int threads) {
-  static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  // Bit q of near[c]: the spheres of pair q of cell c are within the gap
-  // (computed once: the passes below each visit the cells again).
+  // The gaps once a cell: each range of spheres below visits the cells again.
   std::vector<std::uint8_t> near(static_cast<std::size_t>(m), 0);
   parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
     for (std::int64_t c = begin; c < end; ++c)
@@ -47,75 +145,22 @@ TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::
         if (norm(d) - radii[a] - radii[b] < max_gap) near[c] |= static_cast<std::uint8_t>(1u << q);
       }
   });
-  // f(lower, higher, pore) for the edges within the gap of the pores flagged `flag`.
-  auto each = [&](std::uint8_t flag, auto&& f) {
-    for (std::int64_t c = 0; c < m; ++c) {
-      if (near[c] == 0 || (drained[c] != 0) != (flag != 0)) continue;
-      for (int q = 0; q < 6; ++q)
-        if (near[c] >> q & 1u) {
-          const std::int64_t a = cells[c][kPairs[q][0]], b = cells[c][kPairs[q][1]];
-          f(std::min(a, b), std::max(a, b), c);
-        }
-    }
-  };
-  // Incidences (higher sphere, pore) of the drained pores bucketed by the lower sphere.
-  std::vector<std::int64_t> offset(static_cast<std::size_t>(n) + 1, 0);
-  each(1, [&](std::int64_t a, std::int64_t, std::int64_t) { ++offset[a + 1]; });
-  for (std::int64_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
-  std::vector<std::pair<std::int64_t, std::int64_t>> inc(static_cast<std::size_t>(offset[n]));
-  std::vector<std::int64_t> fill(offset.begin(), offset.end() - 1);
-  each(1, [&](std::int64_t a, std::int64_t b, std::int64_t c) { inc[fill[a]++] = {b, c}; });
-
-  // Per bucket: its distinct higher spheres, sorted (a handful), then the
-  // pores placed by counting, so that each edge's pores stay in pore order.
-  TriangulationEdges all;
-  all.pore.resize(inc.size());
-  all.start.push_back(0);
-  const std::size_t nn = static_cast<std::size_t>(n);
-  std::vector<std::int64_t> owner(nn, -1), slot(nn), first_edge(nn + 1, 0);
-  std::vector<std::int64_t> higher;
-  std::int64_t placed = 0;
-  for (std::int64_t a = 0; a < n; ++a) {
-    first_edge[a] = static_cast<std::int64_t>(all.pairs.size() / 2);
-    higher.clear();
-    for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q) {
-      const std::int64_t b = inc[q].first;
-      if (owner[b] != a) {
-        owner[b] = a;
-        slot[b] = 0;
-        higher.push_back(b);
-      }
-      ++slot[b];
-    }
-    std::sort(higher.begin(), higher.end());
-    for (std::int64_t b : higher) {
-      const std::int64_t count = slot[b];
-      slot[b] = placed;
-      placed += count;
-      all.pairs.push_back(a);
-      all.pairs.push_back(b);
-      all.start.push_back(placed);
-    }
-    for (std::int64_t q = offset[a]; q < offset[a + 1]; ++q)
-      all.pore[slot[inc[q].first]++] = inc[q].second;
-  }
-  first_edge[nn] = static_cast<std::int64_t>(all.pairs.size() / 2);
-
-  // An edge that an unflagged pore also holds is not drained all round.
-  std::vector<std::uint8_t> struck(static_cast<std::size_t>(first_edge[nn]), 0);
-  each(0, [&](std::int64_t a, std::int64_t b, std::int64_t) {
-    for (std::int64_t e = first_edge[a]; e < first_edge[a + 1]; ++e)
-      if (all.pairs[2 * e + 1] == b) struck[e] = 1;
+  // The edges by ranges of their lower sphere, one range a thread (each
+  // scans the cells, and buckets and groups only its own edges), joined in
+  // order: the same list whatever the thread count.
+  const std::int64_t parts =
+      std::max<std::int64_t>(1, std::min<std::int64_t>(resolve_threads(threads), n));
+  std::vector<TriangulationEdges> part(static_cast<std::size_t>(parts));
+  each_part(parts, [&](std::int64_t k) {
+    part[k] = drained_edges_from(cells, m, n, drained, near, n * k / parts, n * (k + 1) / parts);
   });
-  TriangulationEdges out;
-  out.start.push_back(0);
-  for (std::int64_t e = 0; e < first_edge[nn]; ++e) {
-    if (struck[e]) continue;
-    out.pairs.push_back(all.pairs[2 * e]);
-    out.pairs.push_back(all.pairs[2 * e + 1]);
-    out.pore.insert(out.pore.end(), all.pore.begin() + all.start[e],
-                    all.pore.begin() + all.start[e + 1]);
-    out.start.push_back(static_cast<std::int64_t>(out.pore.size()));
+  TriangulationEdges out = std::move(part[0]);
+  for (std::int64_t k = 1; k < parts; ++k) {
+    const std::int64_t shift = static_cast<std::int64_t>(out.pore.size());
+    out.pairs.insert(out.pairs.end(), part[k].pairs.begin(), part[k].pairs.end());
+    out.pore.insert(out.pore.end(), part[k].pore.begin(), part[k].pore.end());
+    for (std::size_t e = 1; e < part[k].start.size(); ++e)
+      out.start.push_back(shift + part[k].start[e]);
   }
   return out;
 }

@@ -30,11 +30,11 @@ struct TriangulationEdges {
 /// the centres less both radii (m), is below `max_gap` (m; infinity for all),
 /// each with its pores in ascending order: the sphere pairs that can hold a
 /// pendular ring. Bucketed by the lower sphere (counting sort), then within
-/// each bucket the few distinct higher spheres sorted and the pores placed by
-/// counting; the edges of unflagged pores are then struck out. O(M) time and
-/// memory for bounded vertex degrees, the buckets holding only the flagged
-/// pores' edges within the gap; the gaps in parallel (the result does not
-/// depend on the thread count).
+/// each bucket the few distinct higher spheres sorted, those of an unflagged
+/// pore struck out, and the pores of the rest placed by counting. O(M) time
+/// and memory for bounded vertex degrees, the buckets holding only the edges
+/// within the gap; the gaps in parallel, the edges by ranges of their lower
+/// sphere in parallel (the result does not depend on the thread count).
 /// @param n  number of spheres (ids below it)
 TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                  std::int64_t n, const double* centres, const double* radii,
