@@ -390,12 +390,13 @@ def _menisci(network, non_wetting, p, void, sigma, theta, threads) -> dict:
     jump = p[high] - p[low]
     packing = network.packing
     centroid = network.pore_centroid
+    # np.take: rows gathered about twice as fast as by fancy indexing.
     kernel = _core.meniscus_loads(
         packing.centres,
         packing.radii,
         np.ascontiguousarray(packing.box),
-        np.ascontiguousarray(network.throat_vertices[t]),
-        np.ascontiguousarray(centroid[low] - centroid[high]),
+        np.take(network.throat_vertices, t, axis=0),
+        np.take(centroid, low, axis=0) - np.take(centroid, high, axis=0),
         np.ascontiguousarray(jump),
         np.ascontiguousarray(void[t]),
         sigma,
