@@ -84,45 +84,55 @@ nb::dict pendular_rings(nb::handle ri, nb::handle rj, nb::handle distance, nb::h
 }
 
 nb::dict meniscus_loads(nb::handle centres, nb::handle radii, nb::handle box, nb::handle facets,
-                        nb::handle toward, nb::handle jump, nb::handle void_area, double sigma,
-                        double theta, int threads) {
+                        nb::handle throat_pores, nb::handle void_area, nb::handle centroid,
+                        nb::handle non_wetting, nb::handle pressure, double sigma, double theta,
+                        int threads) {
   const char* fn = "meniscus_loads";
   require_threads(fn, threads);
   const Spheres s(fn, centres, radii, 1);
   const tetrapore::Box b = require_box(fn, box);
   s.require_inside(b);
-  const Ints v(fn, "facets", facets, {-1, 3}, "(F, 3)");
+  const Ints v(fn, "facets", facets, {-1, 3}, "(T, 3)");
   require_vertices(v, s.n, "facet");
-  const std::int64_t f = v.rows();
-  for (std::int64_t t = 0; t < f; ++t)
-    if (v[3 * t] < 0 && v[3 * t + 1] < 0 && v[3 * t + 2] < 0)
-      fail(fn, "facets row " + std::to_string(t) + " has no sphere: a section needs one");
-  const Doubles dir(fn, "toward", toward, {f, 3}, "(F, 3) with F the rows of facets");
-  require_finite(dir);
-  const Doubles dp(fn, "jump", jump, {f}, "(F,) with F the rows of facets (Pa)");
-  require_finite(dp);
-  const Doubles area(fn, "void_area", void_area, {f}, "(F,) with F the rows of facets (m^2)");
+  const std::int64_t t = v.rows();
+  for (std::int64_t k = 0; k < t; ++k)
+    if (v[3 * k] < 0 && v[3 * k + 1] < 0 && v[3 * k + 2] < 0)
+      fail(fn, "facets row " + std::to_string(k) + " has no sphere: a section needs one");
+  const Doubles area(fn, "void_area", void_area, {t}, "(T,) with T the rows of facets (m^2)");
   require_finite(area);
-  for (std::int64_t t = 0; t < f; ++t)
-    if (area[t] < 0)
-      fail(fn, area.at(t) + " = " + num(area[t]) + ": a void area is >= 0 (m^2)");
+  for (std::int64_t k = 0; k < t; ++k)
+    if (area[k] < 0)
+      fail(fn, area.at(k) + " = " + num(area[k]) + ": a void area is >= 0 (m^2)");
+  const Doubles mid(fn, "centroid", centroid, {-1, 3}, "(M, 3) (m)");
+  require_finite(mid);
+  const std::int64_t m = mid.rows();
+  const Ints pores(fn, "throat_pores", throat_pores, {t, 2}, "(T, 2) with T the rows of facets");
+  require_ids(pores, 0, m - 1, "a pore id in 0 .. M - 1 (M the rows of centroid)");
+  const Bytes nw(fn, "non_wetting", non_wetting, {m}, "(M,) with M the rows of centroid");
+  const Doubles p(fn, "pressure", pressure, {m}, "(M,) with M the rows of centroid (Pa)");
+  require_finite(p);
   if (!(sigma > 0) || !std::isfinite(sigma))
     fail(fn, "sigma = " + num(sigma) + ": the interfacial tension must be finite and > 0 (N/m)");
   require_contact_angle(fn, "theta", theta);
   tetrapore::MeniscusLoads out;
   {
     nb::gil_scoped_release release;
-    out = tetrapore::meniscus_loads(s.centres.data(), s.radii.data(), s.n, b,
-                                    reinterpret_cast<const std::array<std::int64_t, 3>*>(v.data()),
-                                    dir.data(), dp.data(), area.data(), f, sigma, theta,
-                                    threads);
+    out = tetrapore::meniscus_loads(
+        s.centres.data(), s.radii.data(), s.n, b,
+        reinterpret_cast<const std::array<std::int64_t, 3>*>(v.data()),
+        reinterpret_cast<const std::array<std::int64_t, 2>*>(pores.data()), area.data(), t,
+        mid.data(), nw.data(), p.data(), sigma, theta, threads);
   }
-  const std::size_t n = static_cast<std::size_t>(s.n);
+  const std::size_t n = static_cast<std::size_t>(s.n), f = out.throat.size();
   nb::dict d;
+  d["throat"] = to_numpy(std::move(out.throat), {f});
+  d["high"] = to_numpy(std::move(out.high), {f});
+  d["low"] = to_numpy(std::move(out.low), {f});
+  d["jump"] = to_numpy(std::move(out.jump), {f});
   d["sphere_force"] = to_numpy(std::move(out.sphere_force), {n, 3});
   d["sphere_moment"] = to_numpy(std::move(out.sphere_moment), {n, 3, 3});
   d["wall_force"] = to_numpy(std::move(out.wall_force), {6, 3});
-  d["cos_rim"] = to_numpy(std::move(out.cos_rim), {static_cast<std::size_t>(f)});
+  d["cos_rim"] = to_numpy(std::move(out.cos_rim), {f});
   return d;
 }
 
@@ -134,10 +144,13 @@ void export_mechanics(nb::module_& m) {
         "Pressure loads of the pores: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
         "sphere_volume (N,) m^3, wall_force (6, 3) N, facet_void_area (M, 4) m^2.");
   m.def("meniscus_loads", &meniscus_loads, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
-        nb::arg("facets"), nb::arg("toward"), nb::arg("jump"), nb::arg("void_area"),
-        nb::arg("sigma"), nb::arg("theta"), nb::arg("threads") = 0,
-        "Tension of throat menisci: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
-        "wall_force (6, 3) N, cos_rim (F,).");
+        nb::arg("facets"), nb::arg("throat_pores"), nb::arg("void_area"), nb::arg("centroid"),
+        nb::arg("non_wetting"), nb::arg("pressure"), nb::arg("sigma"), nb::arg("theta"),
+        nb::arg("threads") = 0,
+        "Menisci of the throats (facets (T,3), throat_pores (T,2), void_area (T,) m^2) whose "
+        "pores (centroid (M,3) m, non_wetting (M,) uint8, pressure (M,) Pa) differ in phase or "
+        "pressure: throat, high, low (F,), jump (F,) Pa, sphere_force (N, 3) N, sphere_moment "
+        "(N, 3, 3) N m, wall_force (6, 3) N, cos_rim (F,).");
   m.def("pendular_rings", &pendular_rings, nb::arg("ri"), nb::arg("rj"), nb::arg("distance"),
         nb::arg("curvature"), nb::arg("theta"), nb::arg("sigma"), nb::arg("threads") = 0,
         "Toroidal pendular rings at curvature Pc / sigma (1/m): force (N), filling_i, "

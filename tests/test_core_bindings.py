@@ -135,10 +135,20 @@ def _rings(**change):
     return tuple(args.values())
 
 
+def _sections_of(n):
+    """The facets with a sphere (a section) and their pores."""
+    keep = (n["facets"] >= 0).any(axis=1)
+    return n["facets"][keep], n["pores"][keep]
+
+
 def _menisci(n, **change):
-    """Arguments of meniscus_loads (the first two facets), one of them changed."""
-    args = {"c": n["c"], "r": n["r"], "box": n["box"], "facets": n["facets"][:2],
-            "toward": np.ones((2, 3)), "jump": np.full(2, 100.0), "area": np.full(2, 1e-8),
+    """Arguments of meniscus_loads (the throats with a sphere, pore 0 drained), one of them
+    changed."""
+    facets, pores = _sections_of(n)
+    m = len(n["centroid"])
+    args = {"c": n["c"], "r": n["r"], "box": n["box"], "facets": facets,
+            "pores": pores, "area": np.full(len(facets), 1e-8), "centroid": n["centroid"],
+            "nw": _with(np.zeros(m, np.uint8), 0, 1), "p": _with(np.zeros(m), 0, 100.0),
             "sigma": 0.07, "theta": 0.0, "threads": 1}
     args.update(change)
     return tuple(args.values())
@@ -653,14 +663,24 @@ CASES = {
     "meniscus_loads": [
         ("threads", lambda n: _menisci(n, threads=-1), "threads = -1"),
         ("radii-too-few", lambda n: _menisci(n, r=n["r"][:-1]), "one radius"),
-        ("facets-4-columns", lambda n: _menisci(n, facets=n["cells"][:2]), r"shape \(F, 3\)"),
-        ("facets-walls-only", lambda n: _menisci(n, facets=np.array([[-1, -3, -5]] * 2)),
+        ("facets-4-columns", lambda n: _menisci(n, facets=n["cells"]), r"shape \(T, 3\)"),
+        ("facets-walls-only",
+         lambda n: _menisci(n, facets=_with(_sections_of(n)[0], 1, [-1, -3, -5])),
          "has no sphere"),
-        ("facets-out-of-range", lambda n: _menisci(n, facets=_with(n["facets"][:2], (0, 0), 99)),
+        ("facets-out-of-range",
+         lambda n: _menisci(n, facets=_with(_sections_of(n)[0], (0, 0), 99)), "out of range"),
+        ("pores-short", lambda n: _menisci(n, pores=n["pores"][:1]), r"throat_pores must have"),
+        ("pores-out-of-range",
+         lambda n: _menisci(n, pores=_with(_sections_of(n)[1], (0, 1), len(n["centroid"]))),
          "out of range"),
-        ("toward-short", lambda n: _menisci(n, toward=np.ones((1, 3))), r"toward must have"),
-        ("jump-nan", lambda n: _menisci(n, jump=np.array([1.0, np.nan])), r"jump\[1\] is nan"),
-        ("area-negative", lambda n: _menisci(n, area=np.array([1.0, -1.0])), "void area is >= 0"),
+        ("centroid-nan", lambda n: _menisci(n, centroid=_with(n["centroid"], (1, 2), np.nan)),
+         r"centroid\[1, 2\] is nan"),
+        ("non-wetting-short", lambda n: _menisci(n, nw=np.zeros(1, np.uint8)), "non_wetting"),
+        ("pressure-nan", lambda n: _menisci(n, p=_with(np.zeros(len(n["centroid"])), 1, np.nan)),
+         r"pressure\[1\] is nan"),
+        ("area-negative",
+         lambda n: _menisci(n, area=_with(np.full(len(_sections_of(n)[0]), 1e-8), 1, -1.0)),
+         "void area is >= 0"),
         ("sigma-inf", lambda n: _menisci(n, sigma=math.inf), "sigma = inf"),
         ("theta-negative", lambda n: _menisci(n, theta=-0.1), "contact angle"),
     ],
@@ -749,9 +769,18 @@ def test_the_cases_are_valid_without_their_fault(net):
     assert np.abs(loads["sphere_force"]).max() < 1e-12  # a uniform pressure of 1 Pa
     assert np.all(_core.pendular_rings(*_rings())["force"] > 0)
     _core.meniscus_loads(*_menisci(net))
-    one = _core.meniscus_loads(*_menisci(net, facets=net["facets"][:1], toward=np.ones((1, 3)),
-                                         jump=np.full(1, 100.0), area=np.full(1, 1e-8)))
-    # The meniscus balances its jump: 100 Pa on 1e-8 m^2 along the facet's normal.
+    # One throat, its first pore drained at 100 Pa: one meniscus, which balances its
+    # jump, 100 Pa on 1e-8 m^2 along the facet's normal.
+    facets, pores = _sections_of(net)
+    first = pores[:1]
+    one = _core.meniscus_loads(*_menisci(net, facets=facets[:1], pores=first,
+                                         area=np.full(1, 1e-8),
+                                         nw=_with(np.zeros(len(net["centroid"]), np.uint8),
+                                                  first[0, 0], 1),
+                                         p=_with(np.zeros(len(net["centroid"])), first[0, 0],
+                                                 100.0)))
+    assert one["throat"].tolist() == [0] and one["jump"].tolist() == [100.0]
+    assert (one["high"][0], one["low"][0]) == tuple(first[0])
     total = one["sphere_force"].sum(0) + one["wall_force"].sum(0)
     assert np.linalg.norm(total) == pytest.approx(1e-6, rel=1e-12)
 
@@ -809,8 +838,9 @@ def test_empty_inputs_are_valid(net):
     loads = _core.pressure_loads(c, r, box, np.zeros((0, 4), np.int64), np.zeros(0))
     assert loads["facet_void_area"].shape == (0, 4) and not loads["sphere_force"].any()
     assert _core.pendular_rings(*[np.zeros(0)] * 4, 0.0, 0.07)["force"].shape == (0,)
-    empty = _core.meniscus_loads(c, r, box, np.zeros((0, 3), np.int64), np.zeros((0, 3)),
-                                 np.zeros(0), np.zeros(0), 0.07, 0.0)
+    empty = _core.meniscus_loads(c, r, box, np.zeros((0, 3), np.int64),
+                                 np.zeros((0, 2), np.int64), np.zeros(0), np.zeros((0, 3)),
+                                 np.zeros(0, np.uint8), np.zeros(0), 0.07, 0.0)
     assert empty["cos_rim"].shape == (0,) and not empty["sphere_force"].any()
     system = _core.pressure_system(np.zeros((0, 2), np.int64), np.zeros(0), np.zeros(0))
     assert [a.shape for a in system] == [(1,), (0,), (0,), (0,), (0,), (0,)]

@@ -59,9 +59,24 @@ double covered(double radius, double depth) {
 
 MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::int64_t n,
                              const Box& box, const std::array<std::int64_t, 3>* facets,
-                             const double* toward, const double* jump, const double* void_area,
-                             std::int64_t f, double sigma, double theta, int threads) {
+                             const std::array<std::int64_t, 2>* throat_pores,
+                             const double* void_area, std::int64_t t_count, const double* centroid,
+                             const std::uint8_t* non_wetting, const double* pressure,
+                             double sigma, double theta, int threads) {
   MeniscusLoads out;
+  for (std::int64_t t = 0; t < t_count; ++t) {
+    const std::int64_t a = throat_pores[t][0], b = throat_pores[t][1];
+    const bool differ = (non_wetting[a] != 0) != (non_wetting[b] != 0);
+    const double jump_ab = pressure[a] - pressure[b];
+    if (!differ && jump_ab == 0) continue;
+    // The high side: the non-wetting pore, or for one phase the higher pressure.
+    const bool a_high = differ ? non_wetting[a] != 0 : jump_ab > 0;
+    out.throat.push_back(t);
+    out.high.push_back(a_high ? a : b);
+    out.low.push_back(a_high ? b : a);
+    out.jump.push_back(pressure[out.high.back()] - pressure[out.low.back()]);
+  }
+  const std::int64_t f = static_cast<std::int64_t>(out.throat.size());
   out.sphere_force.assign(static_cast<std::size_t>(3 * n), 0.0);
   out.sphere_moment.assign(static_cast<std::size_t>(9 * n), 0.0);
   out.wall_force.assign(18, 0.0);
@@ -78,8 +93,9 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
     double moment[3][9] = {};
     bool loaded = false;
   };
-  auto one = [&](std::int64_t t, Piece& out_t) {
+  auto one = [&](std::int64_t q, Piece& out_t) {
     out_t.loaded = false;
+    const std::int64_t t = out.throat[static_cast<std::size_t>(q)];
     std::int64_t v[3];
     int n_spheres = 0;
     for (int k = 0; k < 3; ++k)
@@ -113,14 +129,16 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
       s[2] = wall_line(v[2], d1 - covered(r, d2));
       normal = cross(n1, n2);
     }
-    const Vec3 hint = {toward[3 * t], toward[3 * t + 1], toward[3 * t + 2]};
+    const double* from = centroid + 3 * out.high[static_cast<std::size_t>(q)];
+    const double* to = centroid + 3 * out.low[static_cast<std::size_t>(q)];
+    const Vec3 hint = {to[0] - from[0], to[1] - from[1], to[2] - from[2]};
     if (dot(normal, hint) < 0.0) normal = {-normal[0], -normal[1], -normal[2]};
     const double total = s[0].length + s[1].length + s[2].length;
     if (!(total > 0.0)) return;
-    const double held = jump[t] * void_area[t];
+    const double held = out.jump[static_cast<std::size_t>(q)] * void_area[t];
     const double pull = held / total;  // N/m along the normal
     const double sin_rim = std::clamp(pull / sigma, -1.0, 1.0);
-    out.cos_rim[t] = std::sqrt(1.0 - sin_rim * sin_rim);
+    out.cos_rim[static_cast<std::size_t>(q)] = std::sqrt(1.0 - sin_rim * sin_rim);
     Vec3 force[3], residual = axpy(-held, normal, {0, 0, 0});
     for (int k = 0; k < 3; ++k) {
       force[k] = axpy(pull * s[k].length, normal, axpy(lateral, s[k].inward, {0, 0, 0}));

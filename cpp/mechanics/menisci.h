@@ -22,6 +22,10 @@
 namespace tetrapore {
 
 struct MeniscusLoads {
+  std::vector<std::int64_t> throat;   ///< (F) the throats that hold an interface, ascending
+  std::vector<std::int64_t> high;     ///< (F) each one's high pore (the non-wetting one)
+  std::vector<std::int64_t> low;      ///< (F) and its low pore
+  std::vector<double> jump;           ///< (F) Pa: pressure of the high pore less the low one's
   std::vector<double> sphere_force;   ///< (N, 3) N
   std::vector<double> sphere_moment;  ///< (N, 9) N m: sum of (x - c) (x) f over the lines
   std::vector<double> wall_force;     ///< (6, 3) N, walls xmin ... zmax
@@ -31,14 +35,19 @@ struct MeniscusLoads {
   std::vector<double> cos_rim;
 };
 
-/// Loads of F menisci: facet vertices (sphere ids >= 0, wall codes < 0),
-/// `toward` (F, 3) any vector from the high-pressure side to the low one
-/// (the section's normal is oriented along it), the pressure jump (Pa) and
-/// the section's void area (m^2) of each. O(F), parallel over menisci and
-/// summed in meniscus order (the same numbers for any thread count).
+/// Loads of the menisci of T throats (facet vertices: sphere ids >= 0, wall
+/// codes < 0; their two pores; the void area of each section, m^2): a
+/// meniscus in every throat whose pores hold different phases (`non_wetting`
+/// flags of the M pores) or one phase at different pressures (`pressure`,
+/// Pa), its high side the non-wetting pore, or for one phase the higher
+/// pressure; the section's normal is oriented from the high pore's centroid
+/// (`centroid`, (M, 3) m) towards the low one's. O(T), the menisci in
+/// parallel and summed in throat order (the same numbers for any thread count).
 MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::int64_t n,
                              const Box& box, const std::array<std::int64_t, 3>* facets,
-                             const double* toward, const double* jump, const double* void_area,
-                             std::int64_t f, double sigma, double theta, int threads);
+                             const std::array<std::int64_t, 2>* throat_pores,
+                             const double* void_area, std::int64_t t, const double* centroid,
+                             const std::uint8_t* non_wetting, const double* pressure,
+                             double sigma, double theta, int threads);
 
 }  // namespace tetrapore

@@ -378,40 +378,33 @@ def _interface_areas(men, rings, counted) -> dict:
 
 
 def _menisci(network, non_wetting, p, void, sigma, theta, threads) -> dict:
-    """Interfaces in the throats whose two pores differ in phase or pressure."""
-    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    differ = non_wetting[a] != non_wetting[b]
-    jump_ab = p[a] - p[b]
-    t = np.flatnonzero(differ | (jump_ab != 0))
-    a, b, jump_ab = a[t], b[t], jump_ab[t]
-    # The high side: the non-wetting pore, or for one phase the higher pressure.
-    a_high = np.where(non_wetting[a] != non_wetting[b], non_wetting[a], jump_ab > 0)
-    high, low = np.where(a_high, a, b), np.where(a_high, b, a)
-    jump = p[high] - p[low]
+    """Interfaces in the throats whose two pores differ in phase or pressure (the kernel
+    finds them), the high side the non-wetting pore, or for one phase the higher pressure."""
     packing = network.packing
-    centroid = network.pore_centroid
-    # np.take: rows gathered about twice as fast as by fancy indexing.
     kernel = _core.meniscus_loads(
         packing.centres,
         packing.radii,
         np.ascontiguousarray(packing.box),
-        np.take(network.throat_vertices, t, axis=0),
-        np.take(centroid, low, axis=0) - np.take(centroid, high, axis=0),
-        np.ascontiguousarray(jump),
-        np.ascontiguousarray(void[t]),
+        network.throat_vertices,
+        network.throat_pores,
+        void,
+        network.pore_centroid,
+        non_wetting.view(np.uint8),
+        p,
         sigma,
         theta,
         threads,
     )
+    t, high, low = kernel["throat"], kernel["high"], kernel["low"]
     return {
         "throat": t,
         "nw_pore": high,
         "w_pore": low,
-        "jump": jump,
+        "jump": kernel["jump"],
         "is_meniscus": non_wetting[high] & ~non_wetting[low],
         # A spherical cap on the section at the rim angle alpha: 2 A / (1 + cos alpha).
         "area": 2.0 * void[t] / (1.0 + kernel["cos_rim"]),
-        **kernel,
+        **{k: kernel[k] for k in ("sphere_force", "sphere_moment", "wall_force", "cos_rim")},
     }
 
 
