@@ -317,9 +317,9 @@ def capillary_loads(
     measured = _measured(network, counted, n)
     solid = kernel["sphere_volume"]
     v_measured = solid[measured].sum()
-    effective = (
-        -np.trace(moment[measured].sum(axis=0)) / (3.0 * v_measured) if v_measured > 0 else np.nan
-    )
+    # Summed in place (where=), not over a copy of the measured grains' moments.
+    measured_moment = moment.sum(axis=0, where=measured[:, None, None])
+    effective = -np.trace(measured_moment) / (3.0 * v_measured) if v_measured > 0 else np.nan
     chi = (pn - effective) / (pn - pw) if pn != pw else np.nan
 
     counted_volume = float(network.pore_region_volume[counted].sum())
