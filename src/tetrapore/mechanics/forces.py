@@ -19,7 +19,6 @@ from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement.phases import NON_WETTING_PHASES, WETTING_PHASES, Phase
 from tetrapore.displacement.result import _frozen
 from tetrapore.mechanics._rings import drained_edges, ring_loads
-from tetrapore.network._derived import derived
 
 #: Kinds of capillary load, in the order of every per-kind dict.
 KINDS = ("pressure", "menisci", "rings")
@@ -179,26 +178,27 @@ def outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[:, :, None] * b[:, None, :]
 
 
-def scatter(n: int, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """(n, ...) sums of the rows of `values` by id (ids in 0..n-1), with bincount."""
-    flat = values.reshape(len(values), int(np.prod(values.shape[1:])))
-    out = np.stack(
-        [np.bincount(ids, weights=flat[:, c], minlength=n) for c in range(flat.shape[1])], axis=1
-    )
-    return out.reshape((n, *values.shape[1:]))
+def scatter(out: np.ndarray, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Adds the sums of the rows of `values` by id (ids index the rows of `out`) to `out`
+    and returns it; bincount over the distinct ids only, so a few rows cost little."""
+    if len(ids):
+        distinct, row = np.unique(ids, return_inverse=True)
+        flat = values.reshape(len(values), -1)
+        sums = [
+            np.bincount(row, weights=flat[:, c], minlength=len(distinct))
+            for c in range(flat.shape[1])
+        ]
+        out[distinct] += np.stack(sums, axis=1).reshape((len(distinct), *values.shape[1:]))
+    return out
 
 
 def _facet_void(network, out_void):
     """(T,) void area of each throat's section from the pore kernel (m^2), read from its
-    first pore (the two sides agree to round-off)."""
-    a = network.throat_pores[:, 0]
-    return out_void[a, derived(network, ("throat_facet_slot",), lambda: _facet_slot(network))]
-
-
-def _facet_slot(network) -> np.ndarray:
-    """(T,) the facet of each throat's first pore that the throat is (kept per network)."""
-    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    return np.argmax(network.pore_neighbours[a] == b[:, None], axis=1)
+    first pore (the two sides agree to round-off). The throats are listed by their first
+    pore in the order of its facets (`PoreNetwork.throat_pores`): the facets whose
+    neighbour is a higher pore, in row-major order."""
+    nb = network.pore_neighbours
+    return out_void[nb > np.arange(len(nb))[:, None]]
 
 
 def _check_state(network, state, pore_pressure):
@@ -270,9 +270,9 @@ def capillary_loads(
     Notes
     -----
     Cost O(M): the pressure loads and the menisci in C++, in parallel; the
-    triangulation's edges that find the rings (bucketed in C++) and the
-    throats' facet slots are kept per network after the first call. Memory
-    O(N + M).
+    triangulation's edges that can hold a ring (drained all round, near
+    enough at the least capillary pressure) bucketed in C++. Nothing is kept
+    between calls. Memory O(N + M).
     """
     from tetrapore.network import PoreNetwork
 
@@ -318,9 +318,9 @@ def capillary_loads(
     measured = _measured(network, counted, n)
     solid = kernel["sphere_volume"]
     v_measured = solid[measured].sum()
-    effective = (
-        -np.trace(moment[measured].sum(axis=0)) / (3.0 * v_measured) if v_measured > 0 else np.nan
-    )
+    # Summed in place (where=), not over a copy of the measured grains' moments.
+    measured_moment = moment.sum(axis=0, where=measured[:, None, None])
+    effective = -np.trace(measured_moment) / (3.0 * v_measured) if v_measured > 0 else np.nan
     chi = (pn - effective) / (pn - pw) if pn != pw else np.nan
 
     counted_volume = float(network.pore_region_volume[counted].sum())
@@ -379,39 +379,33 @@ def _interface_areas(men, rings, counted) -> dict:
 
 
 def _menisci(network, non_wetting, p, void, sigma, theta, threads) -> dict:
-    """Interfaces in the throats whose two pores differ in phase or pressure."""
-    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    differ = non_wetting[a] != non_wetting[b]
-    jump_ab = p[a] - p[b]
-    t = np.flatnonzero(differ | (jump_ab != 0))
-    a, b, jump_ab = a[t], b[t], jump_ab[t]
-    # The high side: the non-wetting pore, or for one phase the higher pressure.
-    a_high = np.where(non_wetting[a] != non_wetting[b], non_wetting[a], jump_ab > 0)
-    high, low = np.where(a_high, a, b), np.where(a_high, b, a)
-    jump = p[high] - p[low]
+    """Interfaces in the throats whose two pores differ in phase or pressure (the kernel
+    finds them), the high side the non-wetting pore, or for one phase the higher pressure."""
     packing = network.packing
-    centroid = network.pore_centroid
     kernel = _core.meniscus_loads(
         packing.centres,
         packing.radii,
         np.ascontiguousarray(packing.box),
-        np.ascontiguousarray(network.throat_vertices[t]),
-        np.ascontiguousarray(centroid[low] - centroid[high]),
-        np.ascontiguousarray(jump),
-        np.ascontiguousarray(void[t]),
+        network.throat_vertices,
+        network.throat_pores,
+        void,
+        network.pore_centroid,
+        non_wetting.view(np.uint8),
+        p,
         sigma,
         theta,
         threads,
     )
+    t, high, low = kernel["throat"], kernel["high"], kernel["low"]
     return {
         "throat": t,
         "nw_pore": high,
         "w_pore": low,
-        "jump": jump,
+        "jump": kernel["jump"],
         "is_meniscus": non_wetting[high] & ~non_wetting[low],
         # A spherical cap on the section at the rim angle alpha: 2 A / (1 + cos alpha).
         "area": 2.0 * void[t] / (1.0 + kernel["cos_rim"]),
-        **kernel,
+        **{k: kernel[k] for k in ("sphere_force", "sphere_moment", "wall_force", "cos_rim")},
     }
 
 
@@ -419,7 +413,7 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     """Pendular rings at the sphere pairs all of whose pores are drained."""
     packing = network.packing
     c, r, n = packing.centres, packing.radii, packing.n
-    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p)
+    pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p, pw, sigma, threads)
     g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
     # Most drained edges hold no ring at this pressure: the sums run over those that do.
     exists = np.flatnonzero(g["force"] > 0)
@@ -434,15 +428,14 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     pairs = pairs[exists]
     axis, force_k, d = g["axis"][exists], g["force"][exists], g["distance"][exists]
     f = force_k[:, None] * axis
-    force = scatter(n, pairs[:, 0], f) - scatter(n, pairs[:, 1], f)
+    force = scatter(scatter(np.zeros((n, 3)), pairs[:, 0], f), pairs[:, 1], -f)
     # Love-Weber: the pair's two forces act at the radical plane, x0 from the
     # first centre; their moments add up to D F u (x) u.
     ri, rj = r[pairs[:, 0]], r[pairs[:, 1]]
     x0 = (d**2 + ri**2 - rj**2) / (2.0 * d) if k else np.zeros(0)
     uu = outer(axis, axis) * force_k[:, None, None]
-    moment = scatter(n, pairs[:, 0], x0[:, None, None] * uu) + scatter(
-        n, pairs[:, 1], (d - x0)[:, None, None] * uu
-    )
+    moment = scatter(np.zeros((n, 3, 3)), pairs[:, 0], x0[:, None, None] * uu)
+    moment = scatter(moment, pairs[:, 1], (d - x0)[:, None, None] * uu)
     return {
         "pairs": pairs,
         "ring_force": force_k,
@@ -459,10 +452,10 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
 def _measured(network, counted, n) -> np.ndarray:
     """Spheres all of whose pores (as vertices) are counted."""
     cells = network.pore_vertices
-    bad = np.zeros(n, dtype=bool)
-    ids = cells[~counted].ravel()
-    bad[ids[ids >= 0]] = True
-    seen = np.zeros(n, dtype=bool)
-    ids = cells.ravel()
-    seen[ids[ids >= 0]] = True
-    return seen & ~bad
+    # Six slots past the spheres, where the wall codes -1 .. -6 index from the end:
+    # the cells index the flags as they are, with no copy of their sphere ids.
+    bad = np.zeros(n + 6, dtype=bool)
+    bad[cells[~counted]] = True
+    seen = np.zeros(n + 6, dtype=bool)
+    seen[cells] = True
+    return seen[:n] & ~bad[:n]
