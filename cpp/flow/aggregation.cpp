@@ -25,7 +25,9 @@ std::vector<std::int64_t> heavy_pairs(const CsrMatrix& a, const std::vector<doub
   std::vector<std::int64_t> partner(static_cast<std::size_t>(n), -1),
       choice(static_cast<std::size_t>(n), -1);
   std::vector<double> scale(static_cast<std::size_t>(n));
-  for (std::int64_t i = 0; i < n; ++i) scale[i] = 1.0 / std::sqrt(diag[i]);
+  for_rows(n, n, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) scale[i] = 1.0 / std::sqrt(diag[i]);
+  });
   for (int round = 0; round < kMatchingRounds; ++round) {
     for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
       for (std::int64_t i = begin; i < end; ++i) {
@@ -59,6 +61,33 @@ std::vector<std::int64_t> heavy_pairs(const CsrMatrix& a, const std::vector<doub
   return partner;
 }
 
+/// For each row left alone by the matching (else -1): the row of the paired
+/// neighbour it is most strongly coupled to (ties to the lower row), if that
+/// coupling is strong; it joins that pair rather than stay a coarse unknown of
+/// its own, which stalls the coarsening. In parallel: the pairs are fixed here.
+std::vector<std::int64_t> pair_to_join(const CsrMatrix& a, const std::vector<std::int64_t>& partner,
+                                       const std::vector<double>& strongest,
+                                       const std::vector<char>& left_out, double strength,
+                                       int threads) {
+  std::vector<std::int64_t> joined(static_cast<std::size_t>(a.n), -1);
+  for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      if (left_out[i] || partner[i] >= 0) continue;
+      double joined_w = 0.0;
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
+        const std::int64_t j = a.col[k];
+        const double w = -a.val[k];
+        if (j == i || partner[j] < 0 || !(w > 0.0) || w < strength * strongest[i]) continue;
+        if (joined[i] < 0 || w > joined_w || (w == joined_w && j < joined[i])) {
+          joined[i] = j;
+          joined_w = w;
+        }
+      }
+    }
+  });
+  return joined;
+}
+
 }  // namespace
 
 Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_dominant,
@@ -82,6 +111,8 @@ Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_domina
   });
   const std::vector<std::int64_t> partner =
       heavy_pairs(a, diag, strongest, left_out, strength, threads);
+  const std::vector<std::int64_t> joined = pair_to_join(a, partner, strongest, left_out,
+                                                       strength, threads);
   // Number the pairs by their first row (which keeps the rows' locality), and
   // the rows left alone as they come.
   Aggregates out;
@@ -95,21 +126,9 @@ Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_domina
       size.push_back(2);
       continue;
     }
-    // Alone: join the most strongly coupled pair next to it (up to three rows)
-    // rather than stay a coarse unknown of its own, which stalls the coarsening.
-    std::int64_t joined = -1;
-    double joined_w = 0.0;
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) {
-      const std::int64_t j = a.col[k];
-      const double w = -a.val[k];
-      if (j == i || partner[j] < 0 || !(w > 0.0) || w < strength * strongest[i]) continue;
-      if (joined < 0 || w > joined_w || (w == joined_w && j < joined)) {
-        joined = j;
-        joined_w = w;
-      }
-    }
-    if (joined >= 0 && out.of[joined] >= 0 && size[out.of[joined]] < 3) {
-      out.of[i] = out.of[joined];
+    const std::int64_t j = joined[i];
+    if (j >= 0 && out.of[j] >= 0 && size[out.of[j]] < 3) {
+      out.of[i] = out.of[j];
       ++size[out.of[i]];
     } else {
       out.of[i] = next++;

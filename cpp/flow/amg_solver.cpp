@@ -30,14 +30,23 @@ double power_of_two_below(double largest) {
   return std::ldexp(1.0, -e);
 }
 
+/// max |a_ij|, by blocks of rows.
+double largest_entry(const CsrMatrix& a, int threads) {
+  std::vector<double> part(static_cast<std::size_t>(block_count(a.n)), 0.0);
+  for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    double most = 0.0;
+    for (std::int64_t k = a.ptr[begin]; k < a.ptr[end]; ++k) most = std::max(most, std::abs(a.val[k]));
+    part[begin / kBlockRows] = most;
+  });
+  return part.empty() ? 0.0 : *std::max_element(part.begin(), part.end());
+}
+
 }  // namespace
 
 AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads)
     : a_(std::move(a)), threads_(threads) {
-  check_laplacian(a_, dirichlet);
-  double largest = 0.0;
-  for (double v : a_.val) largest = std::max(largest, std::abs(v));
-  scale_ = power_of_two_below(largest);
+  check_laplacian(a_, dirichlet, threads);
+  scale_ = power_of_two_below(largest_entry(a_, threads));
   // The double-precision matrices of the hierarchy, freed level by level.
   std::vector<CsrMatrix> matrices;
   std::vector<Aggregates> maps;

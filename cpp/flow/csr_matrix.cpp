@@ -10,11 +10,15 @@ FloatLaplacian to_float(const CsrMatrix& a, double scale, int threads) {
   out.n = n;
   out.ptr.assign(static_cast<std::size_t>(n) + 1, 0);
   out.excess.assign(static_cast<std::size_t>(n), 0.0f);
-  for (std::int64_t i = 0; i < n; ++i) {
-    std::int64_t off = 0;
-    for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) off += a.col[k] != i;
-    out.ptr[i + 1] = out.ptr[i] + off;
-  }
+  // Each row's off-diagonal count in parallel, then their running sum.
+  for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      std::int64_t off = 0;
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) off += a.col[k] != i;
+      out.ptr[i + 1] = off;
+    }
+  });
+  for (std::int64_t i = 0; i < n; ++i) out.ptr[i + 1] += out.ptr[i];
   out.col.resize(static_cast<std::size_t>(out.ptr[n]));
   out.w.resize(out.col.size());
   for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {

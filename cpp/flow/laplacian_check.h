@@ -12,7 +12,8 @@ namespace tetrapore {
 /// conductances, those to other unknowns (-a_ij) and `dirichlet[i]` >= 0 to
 /// fixed pressures, to 1e-8 of itself; and a fixed pressure in every
 /// connected part (dirichlet > 0 in one of its rows), without which the
-/// system is singular. O(nnz) time and O(n) memory.
-void check_laplacian(const CsrMatrix& a, const double* dirichlet);
+/// system is singular. The first bad row in row order is named, on up to
+/// `threads` threads (0: all cores). O(nnz) time and O(n) memory.
+void check_laplacian(const CsrMatrix& a, const double* dirichlet, int threads);
 
 }  // namespace tetrapore
