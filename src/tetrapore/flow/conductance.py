@@ -78,6 +78,19 @@ def _pair_positions(network, position: np.ndarray):
     return position[a], far
 
 
+def _distances(near: np.ndarray, far: np.ndarray) -> np.ndarray:
+    """(M,) |near - far| of (M, 3) points (m), the sum of squares in axis order.
+
+    In place in `near` (a copy of the caller's: the arrays of 12e6 throats are
+    288 MB each, and each new one is paged in and zeroed).
+    """
+    near -= far
+    np.square(near, out=near)
+    length = near[:, 0] + near[:, 1]
+    length += near[:, 2]
+    return np.sqrt(length, out=length)
+
+
 def _choice(value, name: str, allowed: tuple) -> str:
     if value not in allowed:
         raise ValueError(f"{name}={value!r} is not known: use one of {', '.join(allowed)}")
@@ -118,8 +131,7 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
             check_threads(threads),
         )
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    near, far = _pair_positions(network, centres)
-    length = np.linalg.norm(near - far, axis=1)
+    length = _distances(*_pair_positions(network, centres))
     # A length this small against the grains is a coincidence of dual centres, not a throat.
     tiny = 1e-9 * 2.0 * float(np.min(network.packing.radii))
     bad = np.nonzero(~(length > tiny))[0]
@@ -189,11 +201,17 @@ def throat_conductances(
         network.throat_vertices,
         threads,
     )
-    surface = sphere_surface + wall_surface if walls == "no-slip" else sphere_surface
+    surface = sphere_surface
+    if walls == "no-slip":
+        surface += wall_surface
     r_h = np.divide(void, surface, out=np.zeros_like(void), where=surface > 0)
     lengths = throat_lengths(network, length, threads=threads)
     area = np.asarray(network.throat_area)
-    g = area * r_h**2 / (2.0 * mu * lengths)
+    # In place, in buffers already paged in (12e6 throats at 1e6 spheres): the
+    # operations of area * r_h**2 / (2 mu L), in that order.
+    g = np.square(r_h)
+    g *= area
+    g /= np.multiply(lengths, 2.0 * mu, out=wall_surface)
     return Conductances(
         conductance=g,
         fluid_area=area,
