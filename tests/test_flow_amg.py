@@ -127,6 +127,35 @@ def test_threads_give_the_same_bits(rng):
     assert runs[0][1] > 1
 
 
+def test_threads_build_the_same_hierarchy(rng):
+    """The setup's passes (check, matching, the lone rows' pairs to join, Galerkin
+    products, smoother) run in parallel on a system this size, and their results do
+    not depend on the threads: the same levels, and the same bits of the solution."""
+    edges, g, fixed = _flat_cells(rng, 40)
+    a, b, _ = pressure_system(len(fixed), edges, g, fixed)
+    dirichlet = np.maximum(a.sum(axis=1).A1, 0)
+    solvers = [_solver(a, dirichlet, threads) for threads in (1, 2)]
+    assert len(solvers[0].level_sizes) > 2
+    assert solvers[0].level_sizes == solvers[1].level_sizes
+    assert solvers[0].level_nonzeros == solvers[1].level_nonzeros
+    (x, iterations, _), (y, again, _) = (s.solve(b, 1e-10, 500) for s in solvers)
+    np.testing.assert_array_equal(x, y)
+    assert iterations == again
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_the_first_bad_row_is_named_on_any_thread_count(rng, threads):
+    """Rows are checked in parallel blocks of 8192: of two bad rows in different
+    blocks, the first in row order is the one named."""
+    edges, g, fixed = _grid(rng, 40, 2)
+    a, _, _ = pressure_system(len(fixed), edges, g, fixed)
+    dirichlet = np.maximum(a.sum(axis=1).A1, 0)
+    for row in (50_000, 20_000):
+        dirichlet[row] += a[row, row]  # a conductance to a fixed pressure the diagonal lacks
+    with pytest.raises(ValueError, match=r"row 20000 has the diagonal .* must be their sum"):
+        _solver(a, dirichlet, threads)
+
+
 def _flat_cells(rng, side):
     """A lattice with a random set of disjoint pairs (one edge in ten tried) joined by
     edges 1e2 to 1e6 times stronger than the rest: the pairs that flat cells join

@@ -77,3 +77,25 @@ def test_wall_surface_only_on_throats_with_a_wall(net):
     assert np.all(wall[~has_wall] == 0) and np.all(wall[has_wall] > 0)
     codes = net.throat_vertices[wall > 0]
     assert set(codes[codes < 0].tolist()) == set(WALLS.values())
+
+
+@pytest.mark.parametrize("length", ["dual", "centroid"])
+@pytest.mark.parametrize("walls", ["no-slip", "free-slip"])
+def test_conductances_are_their_formula_term_by_term(net, length, walls):
+    """g = A_f R_h^2 / (2 mu L) with L the distance between the two pores' centres and
+    R_h the share's void over its solid surface, each recomputed here from the kernels."""
+    p, (i, j) = net.packing, net.throat_pores.T
+    mu = 2.5e-3
+    c = tp.throat_conductances(net, mu, length=length, walls=walls, threads=2)
+    if length == "dual":
+        centres = _core.dual_centres(p.centres, p.radii, np.ascontiguousarray(p.box),
+                                     net.pore_vertices)
+    else:
+        centres = net.pore_centroid
+    np.testing.assert_array_equal(c.length, np.linalg.norm(centres[i] - centres[j], axis=1))
+    void, sphere, wall = _shares(net)
+    surface = sphere + wall if walls == "no-slip" else sphere
+    np.testing.assert_array_equal(c.solid_surface, surface)
+    r_h = np.where(surface > 0, void / np.where(surface > 0, surface, 1.0), 0.0)
+    np.testing.assert_array_equal(c.hydraulic_radius, r_h)
+    np.testing.assert_array_equal(c.conductance, net.throat_area * r_h**2 / (2 * mu * c.length))

@@ -108,7 +108,9 @@ def _pressure_system(n, edges, g, fixed, threads=0):
     edges = np.ascontiguousarray(edges, dtype=np.int64).reshape(-1, 2)
     g = np.ascontiguousarray(g, dtype=np.float64)
     indptr, indices, data, b, free, dirichlet = _core.pressure_system(edges, g, fixed, threads)
-    a = sp.sparse.csr_matrix((data, indices, indptr), shape=(len(free),) * 2)
+    # Through csr_array, which keeps the int64 indices that solver "amg" takes
+    # (csr_matrix narrows them to int32, two more copies of the nonzeros).
+    a = sp.sparse.csr_matrix(sp.sparse.csr_array((data, indices, indptr), shape=(len(free),) * 2))
     return a, b, free, dirichlet
 
 
