@@ -314,11 +314,12 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
     `solve`: the prepared solver of the matrix (`prepare_solver`).
     """
     x, iterations = solve(b, tol)
+    # The buffers of every pass, in place (12e6 throats at 1e6 spheres: a new
+    # array of them costs more than the arithmetic).
+    pressure, flux, far = fixed.copy(), np.empty(len(g)), np.empty(len(g))
     for _ in range(_REFINEMENTS + 1):
-        pressure = fixed.copy()
         pressure[free] = x
-        # Pores of undefined pressure carry nothing: flux 0 rather than NaN.
-        flux = np.nan_to_num(g * (pressure[tp[:, 0]] - pressure[tp[:, 1]]), nan=0.0)
+        _fluxes(pressure, tp, g, flux, far)
         into = _net_inflow(len(fixed), tp, flux)
         q_in, q_out = float(-into[inlet].sum()), float(into[outlet].sum())
         worst = float(np.abs(into[free]).max()) if len(free) else 0.0
@@ -336,6 +337,15 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
         )
     info = SolverInfo(solver, len(b), iterations, relative_residual(matrix, b, x))
     return pressure, flux, q_in, q_out, balance, info
+
+
+def _fluxes(pressure, tp, g, flux, far) -> None:
+    """flux = g (p_i - p_j) (m^3/s) for the throats (i, j) of tp, 0 where a pore's
+    pressure is NaN (undefined: it carries nothing); in the (T,) arrays flux and far."""
+    np.take(pressure, tp[:, 0], out=flux)
+    flux -= np.take(pressure, tp[:, 1], out=far)
+    flux *= g
+    np.nan_to_num(flux, copy=False, nan=0.0)
 
 
 _REFINEMENTS = 4

@@ -20,6 +20,8 @@ from tetrapore.network.network import PoreNetwork
 
 #: Throat lengths: between the pores' dual (power) centres, or their region centroids.
 LENGTHS = ("dual", "centroid")
+#: Throats per slice of the in-place arithmetic: its temporaries stay small and reused.
+_CHUNK = 1 << 16
 #: Walls in the solid surface of R_h: no-slip (counted) or free-slip (not counted).
 WALL_CONDITIONS = ("no-slip", "free-slip")
 
@@ -71,23 +73,38 @@ def check_network(network) -> PoreNetwork:
 def _pair_positions(network, position: np.ndarray):
     """Per-pore points (M, 3) (m) at each throat's two ends: the first pore's, and the
     second's as its copy that meets the first (shifted across the periodic faces)."""
-    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    far = position[b]
+    near = np.empty((network.n_throats, 3))
+    far = np.empty_like(near)
+    for axis in range(3):
+        _pair_coordinates(network, position, axis, near[:, axis], far[:, axis])
+    return near, far
+
+
+def _pair_coordinates(network, position: np.ndarray, axis: int, near, far) -> None:
+    """`_pair_positions` along one axis, written into the (T,) arrays near and far (m)."""
+    column = position[:, axis]
+    np.take(column, network.throat_pores[:, 0], out=near)
+    np.take(column, network.throat_pores[:, 1], out=far)
     if any(network.periodic):
-        far = far + network.throat_shift * (network.box[1] - network.box[0])
-    return position[a], far
+        far += network.throat_shift[:, axis] * (network.box[1, axis] - network.box[0, axis])
 
 
-def _distances(near: np.ndarray, far: np.ndarray) -> np.ndarray:
-    """(M,) |near - far| of (M, 3) points (m), the sum of squares in axis order.
+def _distances(network, position: np.ndarray) -> np.ndarray:
+    """(T,) distances (m) between each throat's two ends (`_pair_positions`), the
+    squares added in axis order as np.linalg.norm does.
 
-    In place in `near` (a copy of the caller's: the arrays of 12e6 throats are
-    288 MB each, and each new one is paged in and zeroed).
+    Axis by axis in three (T,) buffers: at 1e6 spheres (12e6 throats) each new
+    (T, 3) temporary is 288 MB, paged in and zeroed (4.4 s for the two ends and
+    1 s for the norm, against 1.4 s now on the loaded machine).
     """
-    near -= far
-    np.square(near, out=near)
-    length = near[:, 0] + near[:, 1]
-    length += near[:, 2]
+    near, far, length = (np.empty(network.n_throats) for _ in range(3))
+    for axis in range(3):
+        _pair_coordinates(network, position, axis, near, far)
+        near -= far
+        if axis == 0:
+            np.square(near, out=length)
+        else:
+            length += np.square(near, out=near)
     return np.sqrt(length, out=length)
 
 
@@ -131,7 +148,7 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
             check_threads(threads),
         )
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    length = _distances(*_pair_positions(network, centres))
+    length = _distances(network, centres)
     # A length this small against the grains is a coincidence of dual centres, not a throat.
     tiny = 1e-9 * 2.0 * float(np.min(network.packing.radii))
     bad = np.nonzero(~(length > tiny))[0]
@@ -201,17 +218,22 @@ def throat_conductances(
         network.throat_vertices,
         threads,
     )
+    # In place, in buffers already paged in (12e6 throats at 1e6 spheres, where
+    # each new array costs more than the arithmetic): the wall surface's holds
+    # R_h once added in, and g is area * R_h**2 / (2 mu L) in that order.
     surface = sphere_surface
     if walls == "no-slip":
         surface += wall_surface
-    r_h = np.divide(void, surface, out=np.zeros_like(void), where=surface > 0)
+    solid = surface > 0
+    r_h = np.divide(void, surface, out=wall_surface, where=solid)
+    r_h[~solid] = 0.0
     lengths = throat_lengths(network, length, threads=threads)
     area = np.asarray(network.throat_area)
-    # In place, in buffers already paged in (12e6 throats at 1e6 spheres): the
-    # operations of area * r_h**2 / (2 mu L), in that order.
     g = np.square(r_h)
     g *= area
-    g /= np.multiply(lengths, 2.0 * mu, out=wall_surface)
+    for begin in range(0, len(g), _CHUNK):
+        end = begin + _CHUNK
+        g[begin:end] /= 2.0 * mu * lengths[begin:end]
     return Conductances(
         conductance=g,
         fluid_area=area,
