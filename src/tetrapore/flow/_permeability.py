@@ -17,7 +17,7 @@ from tetrapore.flow._linear import (
     prepare_solver,
     relative_residual,
 )
-from tetrapore.flow.conductance import Conductances, check_network, throat_conductances
+from tetrapore.flow.conductance import _CHUNK, Conductances, check_network, throat_conductances
 
 #: One darcy in m^2 (9.869233e-13).
 DARCY = 9.869233e-13
@@ -316,10 +316,10 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
     x, iterations = solve(b, tol)
     # The buffers of every pass, in place (12e6 throats at 1e6 spheres: a new
     # array of them costs more than the arithmetic).
-    pressure, flux, far = fixed.copy(), np.empty(len(g)), np.empty(len(g))
+    pressure, flux = fixed.copy(), np.empty(len(g))
     for _ in range(_REFINEMENTS + 1):
         pressure[free] = x
-        _fluxes(pressure, tp, g, flux, far)
+        _fluxes(pressure, tp, g, flux)
         into = _net_inflow(len(fixed), tp, flux)
         q_in, q_out = float(-into[inlet].sum()), float(into[outlet].sum())
         worst = float(np.abs(into[free]).max()) if len(free) else 0.0
@@ -339,11 +339,14 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
     return pressure, flux, q_in, q_out, balance, info
 
 
-def _fluxes(pressure, tp, g, flux, far) -> None:
-    """flux = g (p_i - p_j) (m^3/s) for the throats (i, j) of tp, 0 where a pore's
-    pressure is NaN (undefined: it carries nothing); in the (T,) arrays flux and far."""
-    np.take(pressure, tp[:, 0], out=flux)
-    flux -= np.take(pressure, tp[:, 1], out=far)
+def _fluxes(pressure, tp, g, flux) -> None:
+    """flux = g (p_i - p_j) (m^3/s) for the throats (i, j) of tp, written into the (T,)
+    array flux; 0 where a pore's pressure is NaN (undefined: it carries nothing). In
+    slices, whose temporaries malloc reuses (see `conductance._distances`)."""
+    for begin in range(0, len(flux), _CHUNK):
+        part = slice(begin, begin + _CHUNK)
+        np.take(pressure, tp[part, 0], out=flux[part])
+        flux[part] -= pressure[tp[part, 1]]
     flux *= g
     np.nan_to_num(flux, copy=False, nan=0.0)
 

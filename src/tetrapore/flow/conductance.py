@@ -70,41 +70,34 @@ def check_network(network) -> PoreNetwork:
     return network
 
 
-def _pair_positions(network, position: np.ndarray):
-    """Per-pore points (M, 3) (m) at each throat's two ends: the first pore's, and the
-    second's as its copy that meets the first (shifted across the periodic faces)."""
-    near = np.empty((network.n_throats, 3))
-    far = np.empty_like(near)
-    for axis in range(3):
-        _pair_coordinates(network, position, axis, near[:, axis], far[:, axis])
-    return near, far
-
-
-def _pair_coordinates(network, position: np.ndarray, axis: int, near, far) -> None:
-    """`_pair_positions` along one axis, written into the (T,) arrays near and far (m)."""
-    column = position[:, axis]
-    np.take(column, network.throat_pores[:, 0], out=near)
-    np.take(column, network.throat_pores[:, 1], out=far)
+def _pair_positions(network, position: np.ndarray, throats=slice(None)):
+    """Per-pore points (M, 3) (m) at the two ends of `throats` (a slice, default all):
+    the first pore's, and the second's as its copy that meets the first (shifted
+    across the periodic faces)."""
+    a, b = network.throat_pores[throats, 0], network.throat_pores[throats, 1]
+    far = position[b]
     if any(network.periodic):
-        far += network.throat_shift[:, axis] * (network.box[1, axis] - network.box[0, axis])
+        far = far + network.throat_shift[throats] * (network.box[1] - network.box[0])
+    return position[a], far
 
 
 def _distances(network, position: np.ndarray) -> np.ndarray:
     """(T,) distances (m) between each throat's two ends (`_pair_positions`), the
     squares added in axis order as np.linalg.norm does.
 
-    Axis by axis in three (T,) buffers: at 1e6 spheres (12e6 throats) each new
-    (T, 3) temporary is 288 MB, paged in and zeroed (4.4 s for the two ends and
-    1 s for the norm, against 1.4 s now on the loaded machine).
+    In slices of `_CHUNK` throats, whose temporaries malloc reuses: at 1e6
+    spheres (12e6 throats) each (T, 3) temporary of the whole is 288 MB that the
+    kernel pages in and zeroes, which cost more than the arithmetic (4.4 s of
+    the conductances' 9 s on the loaded machine).
     """
-    near, far, length = (np.empty(network.n_throats) for _ in range(3))
-    for axis in range(3):
-        _pair_coordinates(network, position, axis, near, far)
+    length = np.empty(network.n_throats)
+    for begin in range(0, len(length), _CHUNK):
+        part = slice(begin, begin + _CHUNK)
+        near, far = _pair_positions(network, position, part)
         near -= far
-        if axis == 0:
-            np.square(near, out=length)
-        else:
-            length += np.square(near, out=near)
+        np.square(near, out=near)
+        np.add(near[:, 0], near[:, 1], out=length[part])
+        length[part] += near[:, 2]
     return np.sqrt(length, out=length)
 
 
