@@ -217,9 +217,11 @@ def throat_conductances(
     surface = sphere_surface
     if walls == "no-slip":
         surface += wall_surface
-    solid = surface > 0
-    r_h = np.divide(void, surface, out=wall_surface, where=solid)
-    r_h[~solid] = 0.0
+    # Divided everywhere, then 0 where there is no solid surface (a throat of no void
+    # area): half the time of a masked divide.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r_h = np.divide(void, surface, out=wall_surface)
+    r_h[~(surface > 0)] = 0.0
     lengths = throat_lengths(network, length, threads=threads)
     area = np.asarray(network.throat_area)
     g = np.square(r_h)
