@@ -174,9 +174,7 @@ CsrMatrix galerkin(const CsrMatrix& a, const Aggregates& agg, int threads) {
         for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k)
           if (agg.of[a.col[k]] >= 0) row.emplace_back(agg.of[a.col[k]], a.val[k]);
       }
-      // Stable: equal columns keep their order, so each sum has a fixed order.
-      std::stable_sort(row.begin(), row.end(),
-                       [](const auto& x, const auto& y) { return x.first < y.first; });
+      sort_by_column(row);
       for (std::size_t k = 0; k < row.size();) {
         double s = 0.0;
         const std::int32_t j = row[k].first;

@@ -96,6 +96,25 @@ void for_rows(std::int64_t n, std::int64_t work, int threads, Body&& body) {
   });
 }
 
+/// Sorts the (column, value) entries of one row by column, stably: equal columns
+/// keep their order, so the sums of duplicates have a fixed order. Rows are short:
+/// insertion sort, without the buffer that std::stable_sort allocates each call.
+template <class Entry>
+void sort_by_column(std::vector<Entry>& row) {
+  constexpr std::size_t kInsertionMax = 64;
+  if (row.size() > kInsertionMax) {
+    std::stable_sort(row.begin(), row.end(),
+                     [](const Entry& x, const Entry& y) { return x.first < y.first; });
+    return;
+  }
+  for (std::size_t k = 1; k < row.size(); ++k) {
+    const Entry e = row[k];
+    std::size_t m = k;
+    for (; m > 0 && e.first < row[m - 1].first; --m) row[m] = row[m - 1];
+    row[m] = e;
+  }
+}
+
 /// `scale` A (`scale` a power of two: exact) in single precision.
 FloatLaplacian to_float(const CsrMatrix& a, double scale, int threads);
 

@@ -90,8 +90,7 @@ PressureSystem pressure_system(std::int64_t n, const std::array<std::int64_t, 2>
         }
       }
       row.emplace_back(r, diag);
-      std::stable_sort(row.begin(), row.end(),
-                       [](const auto& x, const auto& y) { return x.first < y.first; });
+      sort_by_column(row);
       const std::size_t before = out.size();
       for (std::size_t k = 0; k < row.size();) {
         const std::int64_t j = row[k].first;
