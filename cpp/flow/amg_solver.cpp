@@ -35,7 +35,8 @@ double largest_entry(const CsrMatrix& a, int threads) {
   std::vector<double> part(static_cast<std::size_t>(block_count(a.n)), 0.0);
   for_rows(a.n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
     double most = 0.0;
-    for (std::int64_t k = a.ptr[begin]; k < a.ptr[end]; ++k) most = std::max(most, std::abs(a.val[k]));
+    for (std::int64_t k = a.ptr[begin]; k < a.ptr[end]; ++k)
+      most = std::max(most, std::abs(a.val[k]));
     part[begin / kBlockRows] = most;
   });
   return part.empty() ? 0.0 : *std::max_element(part.begin(), part.end());
