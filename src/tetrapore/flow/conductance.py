@@ -20,6 +20,8 @@ from tetrapore.network.network import PoreNetwork
 
 #: Throat lengths: between the pores' dual (power) centres, or their region centroids.
 LENGTHS = ("dual", "centroid")
+#: Throats per slice of the in-place arithmetic: its temporaries stay small and reused.
+_CHUNK = 1 << 16
 #: Walls in the solid surface of R_h: no-slip (counted) or free-slip (not counted).
 WALL_CONDITIONS = ("no-slip", "free-slip")
 
@@ -68,14 +70,35 @@ def check_network(network) -> PoreNetwork:
     return network
 
 
-def _pair_positions(network, position: np.ndarray):
-    """Per-pore points (M, 3) (m) at each throat's two ends: the first pore's, and the
-    second's as its copy that meets the first (shifted across the periodic faces)."""
-    a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
+def _pair_positions(network, position: np.ndarray, throats=slice(None)):
+    """Per-pore points (M, 3) (m) at the two ends of `throats` (a slice, default all):
+    the first pore's, and the second's as its copy that meets the first (shifted
+    across the periodic faces)."""
+    a, b = network.throat_pores[throats, 0], network.throat_pores[throats, 1]
     far = position[b]
     if any(network.periodic):
-        far = far + network.throat_shift * (network.box[1] - network.box[0])
+        far = far + network.throat_shift[throats] * (network.box[1] - network.box[0])
     return position[a], far
+
+
+def _distances(network, position: np.ndarray) -> np.ndarray:
+    """(T,) distances (m) between each throat's two ends (`_pair_positions`), the
+    squares added in axis order as np.linalg.norm does.
+
+    In slices of `_CHUNK` throats, whose temporaries malloc reuses: at 1e6
+    spheres (12e6 throats) each (T, 3) temporary of the whole is 288 MB that the
+    kernel pages in and zeroes, which cost more than the arithmetic (4.4 s of
+    the conductances' 9 s on the loaded machine).
+    """
+    length = np.empty(network.n_throats)
+    for begin in range(0, len(length), _CHUNK):
+        part = slice(begin, begin + _CHUNK)
+        near, far = _pair_positions(network, position, part)
+        near -= far
+        np.square(near, out=near)
+        np.add(near[:, 0], near[:, 1], out=length[part])
+        length[part] += near[:, 2]
+    return np.sqrt(length, out=length)
 
 
 def _choice(value, name: str, allowed: tuple) -> str:
@@ -118,8 +141,7 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
             check_threads(threads),
         )
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    near, far = _pair_positions(network, centres)
-    length = np.linalg.norm(near - far, axis=1)
+    length = _distances(network, centres)
     # A length this small against the grains is a coincidence of dual centres, not a throat.
     tiny = 1e-9 * 2.0 * float(np.min(network.packing.radii))
     bad = np.nonzero(~(length > tiny))[0]
@@ -189,11 +211,24 @@ def throat_conductances(
         network.throat_vertices,
         threads,
     )
-    surface = sphere_surface + wall_surface if walls == "no-slip" else sphere_surface
-    r_h = np.divide(void, surface, out=np.zeros_like(void), where=surface > 0)
+    # In place, in buffers already paged in (12e6 throats at 1e6 spheres, where
+    # each new array costs more than the arithmetic): the wall surface's holds
+    # R_h once added in, and g is area * R_h**2 / (2 mu L) in that order.
+    surface = sphere_surface
+    if walls == "no-slip":
+        surface += wall_surface
+    # Divided everywhere, then 0 where there is no solid surface (a throat of no void
+    # area): half the time of a masked divide.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r_h = np.divide(void, surface, out=wall_surface)
+    r_h[~(surface > 0)] = 0.0
     lengths = throat_lengths(network, length, threads=threads)
     area = np.asarray(network.throat_area)
-    g = area * r_h**2 / (2.0 * mu * lengths)
+    g = np.square(r_h)
+    g *= area
+    for begin in range(0, len(g), _CHUNK):
+        end = begin + _CHUNK
+        g[begin:end] /= 2.0 * mu * lengths[begin:end]
     return Conductances(
         conductance=g,
         fluid_area=area,
