@@ -189,8 +189,6 @@ def test_what_needs_walls_says_so():
         tp.drainage(net, axis="x")
     with pytest.raises(ValueError, match="periodic along y"):
         tp.permeability(net, axis="y")
-    with pytest.raises(ValueError, match="capillary mechanics is not available"):
-        tp.capillary_forces(net, tp.drainage(net))
     with pytest.raises(ValueError, match="not available for periodic packings"):
         tp.coupled_drainage(net.packing, pc_steps=2)
 

@@ -70,19 +70,8 @@ def check_network(network) -> PoreNetwork:
     return network
 
 
-def _pair_positions(network, position: np.ndarray, throats=slice(None)):
-    """Per-pore points (M, 3) (m) at the two ends of `throats` (a slice, default all):
-    the first pore's, and the second's as its copy that meets the first (shifted
-    across the periodic faces)."""
-    a, b = network.throat_pores[throats, 0], network.throat_pores[throats, 1]
-    far = position[b]
-    if any(network.periodic):
-        far = far + network.throat_shift[throats] * (network.box[1] - network.box[0])
-    return position[a], far
-
-
 def _distances(network, position: np.ndarray) -> np.ndarray:
-    """(T,) distances (m) between each throat's two ends (`_pair_positions`), the
+    """(T,) distances (m) between each throat's two ends (`PoreNetwork.throat_ends`), the
     squares added in axis order as np.linalg.norm does.
 
     In slices of `_CHUNK` throats, whose temporaries malloc reuses: at 1e6
@@ -93,7 +82,7 @@ def _distances(network, position: np.ndarray) -> np.ndarray:
     length = np.empty(network.n_throats)
     for begin in range(0, len(length), _CHUNK):
         part = slice(begin, begin + _CHUNK)
-        near, far = _pair_positions(network, position, part)
+        near, far = network.throat_ends(position, part)
         near -= far
         np.square(near, out=near)
         np.add(near[:, 0], near[:, 1], out=length[part])
@@ -193,14 +182,11 @@ def throat_conductances(
     mu = positive_number(mu, "mu (Pa s)")
     walls = _choice(walls, "walls", WALL_CONDITIONS)
     threads = check_threads(threads)
-    centroid, walls_of, pores = network.pore_centroid, network.pore_walls, network.throat_pores
-    if any(network.periodic):
-        # The kernel reads each throat's second pore at its centroid: give it the
-        # copy that meets the first pore, as one more row.
-        _, far = _pair_positions(network, centroid)
-        centroid = np.concatenate([centroid, far])
-        walls_of = np.concatenate([walls_of, walls_of[pores[:, 1]]])
-        pores = np.column_stack([pores[:, 0], network.n_pores + np.arange(network.n_throats)])
+    # The kernel reads each throat's second pore at its centroid: on a periodic
+    # network, at its copy's that meets the first pore.
+    pores, centroid, walls_of = network.second_pores_apart(
+        network.pore_centroid, network.pore_walls
+    )
     void, sphere_surface, wall_surface = _core.throat_shares(
         network.vertex_centres,
         np.ascontiguousarray(network.vertex_radii),

@@ -52,20 +52,57 @@ def drained_edges(
     if not len(pc):
         empty = np.zeros(0, dtype=np.int64)
         return np.zeros((0, 2), dtype=np.int64), np.zeros(0), empty, empty
-    packing = network.packing
+    periodic = any(network.periodic)
+    # On a periodic network one sphere pair can be the edge of pores that hold it
+    # at different copies: every near edge is listed, and the copies of a pair are
+    # joined before asking whether all its pores are drained.
+    drained = np.ones(m, np.uint8) if periodic else non_wetting.astype(np.uint8)
     pairs, pore, start = _core.drained_edges(
         network.pore_vertices,
-        packing.centres,
-        packing.radii,
-        np.ascontiguousarray(non_wetting, dtype=np.uint8).reshape(m),
+        network.vertex_centres,
+        np.ascontiguousarray(network.vertex_radii),
+        drained,
         2.0 * sigma / float(pc.min()) * (1 + 1e-6),
         threads,
     )
+    edge_of = np.repeat(np.arange(len(pairs), dtype=np.int64), np.diff(start))
+    if periodic and len(pairs):
+        pairs, edge_of, pore = _joined_copies(network, pairs, edge_of, pore)
+        wet = np.bincount(edge_of, weights=~non_wetting[pore], minlength=len(pairs)) > 0
+        keep = np.flatnonzero(~wet)
+        row = np.full(len(pairs), -1, dtype=np.int64)
+        row[keep] = np.arange(len(keep))
+        mine = row[edge_of] >= 0
+        pairs, edge_of, pore = pairs[keep], row[edge_of[mine]], pore[mine]
     if not len(pairs):
         return pairs, np.zeros(0), pore, pore
-    low = np.minimum.reduceat(pressure[pore], start[:-1])
-    edge_of = np.repeat(np.arange(len(pairs), dtype=np.int64), np.diff(start))
+    # The incidences run edge by edge.
+    first = np.flatnonzero(np.r_[True, edge_of[1:] != edge_of[:-1]])
+    low = np.minimum.reduceat(pressure[pore], first)
     return pairs, low, edge_of, pore
+
+
+def _joined_copies(network, pairs, edge_of, pore):
+    """The edges of a periodic network's vertex pairs joined by the sphere pair and the
+    shift between them (one edge a pair of spheres at a given relative image): each
+    edge as its first vertex pair, and the (edge, pore) incidences, each once."""
+    from tetrapore.packing.periodic import MAX_IMAGE
+
+    sphere, image = network.vertex_sphere, network.vertex_image
+    a, b = sphere[pairs[:, 0]], sphere[pairs[:, 1]]
+    rel = image[pairs[:, 1]] - image[pairs[:, 0]]
+    span = 4 * MAX_IMAGE + 1
+    code = ((rel[:, 0] + 2 * MAX_IMAGE) * span + rel[:, 1] + 2 * MAX_IMAGE) * span + (
+        rel[:, 2] + 2 * MAX_IMAGE
+    )
+    # The pair read from its lower sphere (from the lower code for a sphere and its copy).
+    flip = (a > b) | ((a == b) & (code > span**3 // 2))
+    lo, hi = np.where(flip, b, a), np.where(flip, a, b)
+    code = np.where(flip, span**3 - 1 - code, code)
+    key = (lo * network.packing.n + hi) * span**3 + code
+    _, first, edge = np.unique(key, return_index=True, return_inverse=True)
+    incidence = np.unique(np.column_stack([edge[edge_of], pore]), axis=0)
+    return pairs[first], incidence[:, 0], incidence[:, 1]
 
 
 def ring_loads(centres, radii, pairs, pc, theta, sigma, threads):

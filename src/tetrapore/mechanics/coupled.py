@@ -420,9 +420,8 @@ def coupled_drainage(
         raise TypeError(f"packing must be a tetrapore.Packing, got {type(packing).__name__}")
     if any(packing.periodic):
         raise ValueError(
-            "coupled_drainage is not available for periodic packings yet (the capillary "
-            "forces and the relaxation under them need walls on every axis); use a packing "
-            "with walls"
+            "coupled_drainage is not available for periodic packings yet (the relaxation "
+            "under the capillary loads has walls on every axis); use a packing with walls"
         )
     opts = _settings(
         packing, stiffness, friction, confining_stress, sigma, theta, unbalanced_tol,

@@ -278,7 +278,6 @@ def capillary_loads(
 
     if not isinstance(network, PoreNetwork):
         raise TypeError(f"network must be a tetrapore.PoreNetwork, got {type(network).__name__}")
-    network.require_walls("capillary mechanics")
     state, p = _check_state(network, state, pore_pressure)
     sigma = positive_number(sigma, "sigma (N/m)")
     theta = network.theta if theta is None else contact_angle(theta)
@@ -293,30 +292,39 @@ def capillary_loads(
         raise ValueError(f"counted must have shape {state.shape}, got {counted.shape}")
 
     packing = network.packing
-    c, r, n = packing.centres, packing.radii, packing.n
+    n = packing.n
+    # On a periodic network the kernels load the vertices (spheres and their
+    # copies); each copy's load, and its moment about its own centre, is its
+    # sphere's.
+    fold = _to_spheres(network)
     kernel = _core.pressure_loads(
-        c, r, np.ascontiguousarray(packing.box), network.pore_vertices, p, threads
+        network.vertex_centres,
+        np.ascontiguousarray(network.vertex_radii),
+        np.ascontiguousarray(network.vertex_box),
+        network.pore_vertices,
+        p,
+        threads,
     )
-    forces = {"pressure": kernel["sphere_force"]}
+    forces = {"pressure": fold(kernel["sphere_force"])}
     walls = {"pressure": kernel["wall_force"]}
-    moments = {"pressure": kernel["sphere_moment"]}
+    moments = {"pressure": fold(kernel["sphere_moment"])}
     non_wetting = np.isin(state, NON_WETTING_PHASES)
 
     void = _facet_void(network, kernel["facet_void_area"])
     men = _menisci(network, non_wetting, p, void, sigma, theta, threads)
-    forces["menisci"] = men["sphere_force"]
+    forces["menisci"] = fold(men["sphere_force"])
     walls["menisci"] = men["wall_force"]
-    moments["menisci"] = men["sphere_moment"]
+    moments["menisci"] = fold(men["sphere_moment"])
 
     rings = _rings(network, non_wetting, counted, p, pw, theta, sigma, threads)
-    forces["rings"], moments["rings"] = rings["force"], rings["moment"]
+    forces["rings"], moments["rings"] = fold(rings["force"]), fold(rings["moment"])
     walls["rings"] = np.zeros((6, 3))
 
     volume_box = float(np.prod(packing.box[1] - packing.box[0]))
     stress_by_kind = {k: moments[k].sum(axis=0) / volume_box for k in KINDS}
     moment = sum(moments[k] for k in KINDS)
     measured = _measured(network, counted, n)
-    solid = kernel["sphere_volume"]
+    solid = fold(kernel["sphere_volume"])
     v_measured = solid[measured].sum()
     # Summed in place (where=), not over a copy of the measured grains' moments.
     measured_moment = moment.sum(axis=0, where=measured[:, None, None])
@@ -381,22 +389,27 @@ def _interface_areas(men, rings, counted) -> dict:
 def _menisci(network, non_wetting, p, void, sigma, theta, threads) -> dict:
     """Interfaces in the throats whose two pores differ in phase or pressure (the kernel
     finds them), the high side the non-wetting pore, or for one phase the higher pressure."""
-    packing = network.packing
+    # The kernel orients each section by its pores' centroids: on a periodic
+    # network, the second pore's copy that meets the first.
+    pores, centroid, nw, pressure = network.second_pores_apart(
+        network.pore_centroid, non_wetting.view(np.uint8), p
+    )
     kernel = _core.meniscus_loads(
-        packing.centres,
-        packing.radii,
-        np.ascontiguousarray(packing.box),
+        network.vertex_centres,
+        np.ascontiguousarray(network.vertex_radii),
+        np.ascontiguousarray(network.vertex_box),
         network.throat_vertices,
-        network.throat_pores,
+        pores,
         void,
-        network.pore_centroid,
-        non_wetting.view(np.uint8),
-        p,
+        centroid,
+        nw,
+        pressure,
         sigma,
         theta,
         threads,
     )
-    t, high, low = kernel["throat"], kernel["high"], kernel["low"]
+    t = kernel["throat"]
+    high, low = network.pore_of_row(kernel["high"]), network.pore_of_row(kernel["low"])
     return {
         "throat": t,
         "nw_pore": high,
@@ -410,9 +423,10 @@ def _menisci(network, non_wetting, p, void, sigma, theta, threads) -> dict:
 
 
 def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
-    """Pendular rings at the sphere pairs all of whose pores are drained."""
-    packing = network.packing
-    c, r, n = packing.centres, packing.radii, packing.n
+    """Pendular rings at the sphere pairs all of whose pores are drained (their
+    vertices: on a periodic network, a copy may stand for a sphere)."""
+    c, r = network.vertex_centres, network.vertex_radii
+    n = len(r)
     pairs, pn_low, edge_of, pore_of = drained_edges(network, non_wetting, p, pw, sigma, threads)
     g = ring_loads(c, r, pairs, pn_low - pw, theta, sigma, threads)
     # Most drained edges hold no ring at this pressure: the sums run over those that do.
@@ -449,9 +463,20 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     }
 
 
+def _to_spheres(network):
+    """Sums of per-vertex arrays over the copies of each sphere (a periodic network's
+    vertices), or the arrays themselves (a network with walls)."""
+    if not any(network.periodic):
+        return lambda values: values
+    n, sphere = network.packing.n, network.vertex_sphere
+    return lambda values: scatter(np.zeros((n, *values.shape[1:])), sphere, values)
+
+
 def _measured(network, counted, n) -> np.ndarray:
     """Spheres all of whose pores (as vertices) are counted."""
     cells = network.pore_vertices
+    if any(network.periodic):
+        cells = np.where(cells >= 0, network.vertex_sphere[np.maximum(cells, 0)], cells)
     # Six slots past the spheres, where the wall codes -1 .. -6 index from the end:
     # the cells index the flags as they are, with no copy of their sphere ids.
     bad = np.zeros(n + 6, dtype=bool)

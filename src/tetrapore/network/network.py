@@ -266,13 +266,43 @@ class PoreNetwork:
             return self.packing.box
         return self._ghosts.box(self.packing)
 
-    def require_walls(self, what: str) -> None:
-        """Raise ValueError when the network is periodic: `what` needs a box with walls."""
-        if any(self.periodic):
-            raise ValueError(
-                f"{what} is not available for periodic networks yet; build the network of a "
-                "packing with walls on every axis"
-            )
+    def throat_ends(self, position: np.ndarray, throats=slice(None)):
+        """Per-pore points (M, 3) (m) at the two ends of `throats` (a slice, default all):
+        the first pore's, and the second's as its copy that meets the first (shifted
+        across the periodic faces of a periodic network)."""
+        a, b = self.throat_pores[throats, 0], self.throat_pores[throats, 1]
+        far = position[b]
+        if self._ghosts is not None:
+            far = far + self.throat_shift[throats] * (self.box[1] - self.box[0])
+        return position[a], far
+
+    def second_pores_apart(self, centroid: np.ndarray, *per_pore):
+        """What a throat kernel that reads both pores' centroids needs on a periodic
+        network: each throat's second pore as a row of its own after the pores, at the
+        centroid of its copy that meets the first.
+
+        Returns ``(throat_pores, centroid, *per_pore)``, the pore arrays with those
+        rows appended (the inputs themselves for a network with walls); a pore id
+        M + t of the kernel's output is the second pore of throat t.
+        """
+        if self._ghosts is None:
+            return (self.throat_pores, centroid, *per_pore)
+        second = self.throat_pores[:, 1]
+        _, far = self.throat_ends(centroid)
+        pores = np.column_stack([self.throat_pores[:, 0], self.n_pores + np.arange(self.n_throats)])
+        return (
+            pores,
+            np.ascontiguousarray(np.concatenate([centroid, far])),
+            *(np.ascontiguousarray(np.concatenate([v, v[second]])) for v in per_pore),
+        )
+
+    def pore_of_row(self, rows: np.ndarray) -> np.ndarray:
+        """The pores of rows of `second_pores_apart`'s arrays."""
+        rows = np.asarray(rows)
+        if self._ghosts is None:
+            return rows
+        extra = rows >= self.n_pores
+        return np.where(extra, self.throat_pores[np.where(extra, rows - self.n_pores, 0), 1], rows)
 
     @property
     def mean_diameter(self) -> float:
