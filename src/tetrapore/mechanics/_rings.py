@@ -31,7 +31,8 @@ def drained_edges(
     Returns
     -------
     pairs : (K, 2) int64
-        The edges (i < j), ascending.
+        The edges as vertex ids (i < j, ascending; on a periodic network one
+        vertex pair for each pair of spheres at a given shift, in key order).
     pn : (K,) float64
         Lowest non-wetting pressure around each edge (Pa).
     edge_of, pore_of : (E,) int64
@@ -44,7 +45,8 @@ def drained_edges(
     (`ring_loads`): every edge with a ring has a gap below 2 sigma over the
     least Pc of the drained pores, and only those edges are listed (with a
     margin of 1e-6 of it for round-off), so that the pairs too far apart at
-    every pressure cost no grouping.
+    every pressure cost no grouping. On a periodic network every near edge is
+    grouped, drained or not, and the copies joined by a sort: O(M log M).
     """
     m = network.n_pores
     pc = pressure[non_wetting] - pw
