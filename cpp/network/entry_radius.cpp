@@ -1058,10 +1058,26 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
     double a = lo, b = r_ins;
     bool a_known = r_min == 0, b_known = false;
     double g_lo = std::numeric_limits<double>::quiet_NaN();  // validity at lo, if known
-    double r = std::max(f * r_ins, lo + 0.01 * (r_ins - lo));
-    Eval ev = evaluate(s, r);
     rc = -1;
     status = 0;
+    // With a gap (r_min > 0) most sections of loose packings are clamped to
+    // r_min (status 1): H(lo) <= 0 decides it in one evaluation, where the
+    // Newton steps from the first guess would only reach lo (H decreasing)
+    // and evaluate it there. Otherwise that evaluation is kept for them.
+    Eval ev_lo{};
+    const bool lo_known = r_min > 0;
+    if (lo_known) {
+      ev_lo = evaluate(s, lo);
+      g_lo = ev_lo.valid;
+      if (!(ev_lo.valid < 0) && balance(s, ev_lo, lo) <= 0) {
+        status = 1;
+        rc = r_min;
+        ev_out = ev_lo;
+        have_ev = true;
+      }
+    }
+    double r = std::max(f * r_ins, lo + 0.01 * (r_ins - lo));
+    Eval ev = rc < 0 ? evaluate(s, r) : ev_lo;
     auto update = [&](double h) {
       if (h > 0) {
         a = r;
@@ -1083,8 +1099,8 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
       return brent([&](double x) { return evaluate(s, x).valid; }, lo, hi, g_lo, g_hi, tol);
     };
     double h = balance(s, ev, r);
-    if (h == 0) rc = r;
-    update(h);
+    if (h == 0 && rc < 0) rc = r;
+    if (status == 0) update(h);
     for (int it = 0; it < 100 && rc < 0; ++it) {
       double rn = ev.area / (ev.lnw + ev.lns * s.ct);
       // The Newton step rn - r is the error of r, and the error of rn is
@@ -1100,7 +1116,7 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
         break;
       }
       if (!(rn > a) && !a_known) {
-        const Eval ev_lo = evaluate(s, lo);
+        if (!lo_known) ev_lo = evaluate(s, lo);
         g_lo = ev_lo.valid;
         if (ev_lo.valid < 0) {
           status = 3;
@@ -1150,7 +1166,8 @@ EntryRadius entry_radius(const ThroatSection& section, double theta) {
       }
     }
   }
-  const Eval ev = have_ev ? ev_out : evaluate(s, std::max(rc, 1e-9 * r_ins));
+  // Status 3 describes no NW domain: nothing to evaluate.
+  const Eval ev = have_ev || status == 3 ? ev_out : evaluate(s, std::max(rc, 1e-9 * r_ins));
   EntryRadius out;
   out.r_inscribed = r_ins * L;
   // Clamped to the gap: exactly the pair's own value (see above).
