@@ -38,3 +38,20 @@ def periodic_packing(n, rng, periodic, *, side=1.0, spread=0.3):
         r = np.minimum(r, 0.99 * np.minimum(c, side - c)[:, walled].min(axis=1))
     keep = r > 1e-3 * side
     return tp.Packing(c[keep], r[keep], [[0, 0, 0], [side] * 3], periodic=periodic)
+
+
+def jittered_fcc(periodic, *, cells, jitter, radii, seed=8, a=1.0e-3):
+    """A dense FCC lattice of `cells`^3 unit cells of side `a` (m), sites jittered by
+    `jitter` of a, radii uniform in `radii` (times a), periodic along `periodic` and
+    kept 1 % off the walls of the other axes."""
+    rng = np.random.default_rng(seed)
+    base = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
+    g = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
+    c = ((g + base).reshape(-1, 3) + 0.25) * a + rng.uniform(-jitter, jitter, (4 * cells**3, 3)) * a
+    side = cells * a
+    wrap = np.array(tp.packing.periodic.periodic_axes(periodic))
+    c[:, wrap] = np.mod(c[:, wrap], side)
+    r = rng.uniform(*radii, len(c)) * a
+    if not wrap.all():
+        r = np.minimum(r, 0.99 * np.minimum(c, side - c)[:, ~wrap].min(axis=1))
+    return tp.Packing(c, r, [[0, 0, 0], [side] * 3], periodic=periodic)

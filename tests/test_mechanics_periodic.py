@@ -4,23 +4,7 @@ import numpy as np
 import pytest
 
 import tetrapore as tp
-from packings import periodic_packing
-
-
-def _jittered_fcc(periodic, seed=8):
-    """A dense jittered FCC packing in a periodic box (walls on the other axes)."""
-    rng = np.random.default_rng(seed)
-    cells, a = 5, 1.0e-3
-    base = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
-    g = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
-    c = ((g + base).reshape(-1, 3) + 0.25) * a + rng.uniform(-0.06, 0.06, (4 * cells**3, 3)) * a
-    side = cells * a
-    wrap = np.array(tp.packing.periodic.periodic_axes(periodic))
-    c[:, wrap] = np.mod(c[:, wrap], side)
-    r = rng.uniform(0.33, 0.355, len(c)) * a
-    if not wrap.all():
-        r = np.minimum(r, 0.99 * np.minimum(c, side - c)[:, ~wrap].min(axis=1))
-    return tp.Packing(c, r, [[0, 0, 0], [side] * 3], periodic=periodic)
+from packings import jittered_fcc, periodic_packing
 
 
 def test_a_uniform_pressure_loads_no_grain_of_a_periodic_box():
@@ -40,7 +24,7 @@ def test_a_uniform_pressure_loads_no_grain_of_a_periodic_box():
 
 @pytest.fixture(scope="module")
 def drained_xy():
-    p = _jittered_fcc("xy")
+    p = jittered_fcc("xy", cells=5, jitter=0.06, radii=(0.33, 0.355))
     net = tp.PoreNetwork.from_packing(p)
     return p, net, tp.capillary_forces(net, tp.drainage(net))
 

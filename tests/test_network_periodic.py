@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import tetrapore as tp
-from packings import periodic_packing
+from packings import jittered_fcc, periodic_packing
 from tetrapore.packing import PackingError
 
 
@@ -196,16 +196,7 @@ def test_what_needs_walls_says_so():
 @pytest.fixture(scope="module")
 def dense_xy():
     """A dense jittered-lattice packing periodic along x and y (walls on z)."""
-    rng = np.random.default_rng(8)
-    cells, a = 6, 1.0e-3
-    base = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
-    g = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
-    c = ((g + base).reshape(-1, 3) + 0.25) * a + rng.uniform(-0.07, 0.07, (4 * cells**3, 3)) * a
-    side = cells * a
-    c[:, :2] = np.mod(c[:, :2], side)
-    r = rng.uniform(0.3, 0.35, len(c)) * a
-    r = np.minimum(r, 0.99 * np.minimum(c[:, 2], side - c[:, 2]))
-    return tp.Packing(c, r, [[0, 0, 0], [side] * 3], periodic="xy")
+    return jittered_fcc("xy", cells=6, jitter=0.07, radii=(0.3, 0.35))
 
 
 def test_periodic_permeability_is_invariant_and_conserves_mass(dense_xy):
