@@ -47,6 +47,7 @@ def one(n: int, threads: int) -> dict:
         packing.radii,
         box,
         net.pore_vertices,
+        net.pore_neighbours,
         pressure,
         threads,
     )

@@ -18,13 +18,16 @@ using namespace tetrapore_bindings;
 namespace {
 
 nb::dict pressure_loads(nb::handle centres, nb::handle radii, nb::handle box, nb::handle cells,
-                        nb::handle pore_pressure, int threads) {
+                        nb::handle neighbours, nb::handle pore_pressure, int threads) {
   const char* fn = "pressure_loads";
   const Spheres s(fn, centres, radii, 1);
   const tetrapore::Box b = require_box(fn, box);
   s.require_inside(b);
   const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
   require_vertices(c, s.n, "cell");
+  const Ints nbrs(fn, "neighbours", neighbours, {c.rows(), 4},
+                  "(M, 4) with M the rows of cells (-1: no neighbour)");
+  require_ids(nbrs, -1, c.rows() - 1, "a cell index (0 to M-1) or -1 (no neighbour)");
   const Doubles p(fn, "pore_pressure", pore_pressure, {c.rows()},
                   "(M,) with M the rows of cells (Pa)");
   require_finite(p);
@@ -34,16 +37,17 @@ nb::dict pressure_loads(nb::handle centres, nb::handle radii, nb::handle box, nb
     nb::gil_scoped_release release;
     out = tetrapore::pressure_loads(
         s.centres.data(), s.radii.data(), s.n, b,
-        reinterpret_cast<const std::array<std::int64_t, 4>*>(c.data()), c.rows(), p.data(),
+        reinterpret_cast<const std::array<std::int64_t, 4>*>(c.data()),
+        reinterpret_cast<const std::array<std::int64_t, 4>*>(nbrs.data()), c.rows(), p.data(),
         threads);
   }
-  const std::size_t n = static_cast<std::size_t>(s.n), m = static_cast<std::size_t>(c.rows());
+  const std::size_t n = static_cast<std::size_t>(s.n), t = out.throat_void_area.size();
   nb::dict d;
   d["sphere_force"] = to_numpy(std::move(out.sphere_force), {n, 3});
   d["sphere_moment"] = to_numpy(std::move(out.sphere_moment), {n, 3, 3});
   d["sphere_volume"] = to_numpy(std::move(out.sphere_volume), {n});
   d["wall_force"] = to_numpy(std::move(out.wall_force), {6, 3});
-  d["facet_void_area"] = to_numpy(std::move(out.facet_void_area), {m, 4});
+  d["throat_void_area"] = to_numpy(std::move(out.throat_void_area), {t});
   return d;
 }
 
@@ -140,9 +144,11 @@ nb::dict meniscus_loads(nb::handle centres, nb::handle radii, nb::handle box, nb
 
 void export_mechanics(nb::module_& m) {
   m.def("pressure_loads", &pressure_loads, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
-        nb::arg("cells"), nb::arg("pore_pressure"), nb::arg("threads") = 0,
-        "Pressure loads of the pores: sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, "
-        "sphere_volume (N,) m^3, wall_force (6, 3) N, facet_void_area (M, 4) m^2.");
+        nb::arg("cells"), nb::arg("neighbours"), nb::arg("pore_pressure"), nb::arg("threads") = 0,
+        "Pressure loads of the pores (cells (M, 4), neighbours (M, 4), -1 for none): "
+        "sphere_force (N, 3) N, sphere_moment (N, 3, 3) N m, sphere_volume (N,) m^3, "
+        "wall_force (6, 3) N, throat_void_area (T,) m^2 in throat order (the facets whose "
+        "neighbour is a higher cell, cell by cell).");
   m.def("meniscus_loads", &meniscus_loads, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("facets"), nb::arg("throat_pores"), nb::arg("void_area"), nb::arg("centroid"),
         nb::arg("non_wetting"), nb::arg("pressure"), nb::arg("sigma"), nb::arg("theta"),

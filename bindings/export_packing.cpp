@@ -89,6 +89,7 @@ tetrapore::DemParams dem_params(const char* fn, nb::dict options) {
   const Count counts[] = {{"max_steps", &p.max_steps, 0},
                           {"settle_steps", &p.settle_steps, 1},
                           {"parallel_min", &p.parallel_min, 0},
+                          {"spatial_order_min", &p.spatial_order_min, 0},
                           {"threads", &threads, 0},
                           {"relax_jam_iterations", &p.relax_jam_iterations, 1},
                           {"relax_max_iterations", &p.relax_max_iterations, 0},

@@ -133,7 +133,7 @@ def _shares(n, **change):
 
 def _loads(n, **change):
     """Arguments of pressure_loads, one of them changed."""
-    args = {"c": n["c"], "r": n["r"], "box": n["box"], "cells": n["cells"],
+    args = {"c": n["c"], "r": n["r"], "box": n["box"], "cells": n["cells"], "nbrs": n["nbrs"],
             "p": np.ones(len(n["cells"])), "threads": 1}
     args.update(change)
     return tuple(args.values())
@@ -674,6 +674,10 @@ CASES = {
         ("cells-3-columns", lambda n: _loads(n, cells=n["cells"][:, :3]), r"shape \(M, 4\)"),
         ("cells-out-of-range", lambda n: _loads(n, cells=_with(n["cells"], (0, 0), 99)),
          "out of range"),
+        ("neighbours-short", lambda n: _loads(n, nbrs=n["nbrs"][:-1]),
+         r"neighbours must have shape"),
+        ("neighbour-out-of-range", lambda n: _loads(n, nbrs=_with(n["nbrs"], (1, 2), 10**6)),
+         "out of range"),
         ("pressure-short", lambda n: _loads(n, p=np.ones(len(n["cells"]) - 1)),
          r"pore_pressure must have shape"),
         ("pressure-nan", lambda n: _loads(n, p=_with(np.ones(len(n["cells"])), 2, np.nan)),
@@ -858,8 +862,9 @@ def test_empty_inputs_are_valid(net):
     none = np.zeros((0, 2), np.int64), np.zeros((0, 3), np.int64)
     shares = _core.throat_shares(c, r, box, net["centroid"], net["walls"], *none)
     assert [a.shape for a in shares] == [(0,), (0,), (0,)]
-    loads = _core.pressure_loads(c, r, box, np.zeros((0, 4), np.int64), np.zeros(0))
-    assert loads["facet_void_area"].shape == (0, 4) and not loads["sphere_force"].any()
+    none = np.zeros((0, 4), np.int64)
+    loads = _core.pressure_loads(c, r, box, none, none, np.zeros(0))
+    assert loads["throat_void_area"].shape == (0,) and not loads["sphere_force"].any()
     assert _core.pendular_rings(*[np.zeros(0)] * 4, 0.0, 0.07)["force"].shape == (0,)
     empty = _core.meniscus_loads(c, r, box, np.zeros((0, 3), np.int64),
                                  np.zeros((0, 2), np.int64), np.zeros(0), np.zeros((0, 3)),

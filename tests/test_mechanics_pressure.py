@@ -22,6 +22,7 @@ def _kernel(net, p):
         packing.radii,
         np.ascontiguousarray(packing.box),
         net.pore_vertices,
+        net.pore_neighbours,
         np.ascontiguousarray(p, dtype=np.float64),
         1,
     )

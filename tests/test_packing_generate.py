@@ -119,6 +119,33 @@ def test_one_and_two_threads_identical(kernel, psd, porosity):
     assert runs[0]["relax_iterations"] == runs[1]["relax_iterations"]
 
 
+@pytest.mark.parametrize(
+    "kernel, psd, porosity", [("refd", MONO, 0.47), ("fast", tp.culligan2004, 0.42)]
+)
+def test_renumbered_packing_comes_back_in_the_callers_order(kernel, psd, porosity):
+    # Big packings are worked along a space-filling curve; forced here at 600
+    # spheres. The spheres must come back in the order of the radii given, the
+    # packing as static and as dense, the same on one and two threads.
+    d = psd.sample(600, 0)
+    side = (np.sum(np.pi / 6 * d**3) / (1 - porosity)) ** (1 / 3)
+    runs = {}
+    for threads, order_min in ((1, 0), (2, 0), (1, 10**9)):
+        opts = {"seed": 5, "threads": threads, "target_porosity": porosity, "parallel_min": 0,
+                "spatial_order_min": order_min}
+        runs[threads, order_min] = KERNELS[kernel](d / 2, np.zeros(3), np.full(3, side), opts,
+                                                   None)
+    sorted_run, kept = runs[1, 0], runs[1, 10**9]
+    np.testing.assert_array_equal(sorted_run["centres"], runs[2, 0]["centres"])
+    for run in (sorted_run, kept):
+        assert run["status"] == 0 and run["unbalanced"] < 1e-3
+        # Radius i is the growth times the radius given for sphere i.
+        np.testing.assert_allclose(run["radii"], run["growth"] * d / 2, rtol=1e-15)
+        packing = tp.Packing(run["centres"], run["radii"], [[0, 0, 0], [side] * 3])
+        assert packing.porosity == pytest.approx(porosity, abs=2e-3)
+    # Another summation order is another trajectory, to an equally valid end.
+    assert not np.array_equal(sorted_run["centres"], kept["centres"])
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_box_given_keeps_the_box(method):
     p = tp.generate_packing(MONO, 0.47, box=6e-3, seed=2, progress=False, method=method)

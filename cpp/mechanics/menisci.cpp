@@ -64,18 +64,29 @@ MeniscusLoads meniscus_loads(const double* centres, const double* radii, std::in
                              const std::uint8_t* non_wetting, const double* pressure,
                              double sigma, double theta, int threads) {
   MeniscusLoads out;
-  for (std::int64_t t = 0; t < t_count; ++t) {
-    const std::int64_t a = throat_pores[t][0], b = throat_pores[t][1];
-    const bool differ = (non_wetting[a] != 0) != (non_wetting[b] != 0);
-    const double jump_ab = pressure[a] - pressure[b];
-    if (!differ && jump_ab == 0) continue;
-    // The high side: the non-wetting pore, or for one phase the higher pressure.
-    const bool a_high = differ ? non_wetting[a] != 0 : jump_ab > 0;
-    out.throat.push_back(t);
-    out.high.push_back(a_high ? a : b);
-    out.low.push_back(a_high ? b : a);
-    out.jump.push_back(pressure[out.high.back()] - pressure[out.low.back()]);
-  }
+  // The throats with an interface, found in parallel by fixed chunks and
+  // joined in chunk order (the list in throat order whatever the threads).
+  constexpr std::int64_t kChunks = 64;
+  std::vector<std::vector<std::int64_t>> found(kChunks);
+  parallel_for(kChunks, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t k = begin; k < end; ++k)
+      for (std::int64_t t = t_count * k / kChunks; t < t_count * (k + 1) / kChunks; ++t) {
+        const std::int64_t a = throat_pores[t][0], b = throat_pores[t][1];
+        if ((non_wetting[a] != 0) != (non_wetting[b] != 0) || pressure[a] != pressure[b])
+          found[k].push_back(t);
+      }
+  });
+  for (const auto& chunk : found)
+    for (std::int64_t t : chunk) {
+      const std::int64_t a = throat_pores[t][0], b = throat_pores[t][1];
+      const bool differ = (non_wetting[a] != 0) != (non_wetting[b] != 0);
+      // The high side: the non-wetting pore, or for one phase the higher pressure.
+      const bool a_high = differ ? non_wetting[a] != 0 : pressure[a] - pressure[b] > 0;
+      out.throat.push_back(t);
+      out.high.push_back(a_high ? a : b);
+      out.low.push_back(a_high ? b : a);
+      out.jump.push_back(pressure[out.high.back()] - pressure[out.low.back()]);
+    }
   const std::int64_t f = static_cast<std::int64_t>(out.throat.size());
   out.sphere_force.assign(static_cast<std::size_t>(3 * n), 0.0);
   out.sphere_moment.assign(static_cast<std::size_t>(9 * n), 0.0);

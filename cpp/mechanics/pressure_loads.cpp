@@ -358,9 +358,9 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
   const double qhi[3] = {hi[0] + rmax, hi[1] + rmax, hi[2] + rmax};
   std::int64_t cand[kMaxCandidates];
   int n_cand = 0;
-  grid.for_each_in(qlo, qhi, [&](std::int64_t i) {
-    const Vec3 ci = centre_of(centres, i);
-    const double r = radii[i];
+  grid.for_each_ball_in(qlo, qhi, [&](std::int64_t i, const SphereGrid::Ball& ball) {
+    const Vec3 ci = {ball[0], ball[1], ball[2]};
+    const double r = ball[3];
     for (int a = 0; a < 3; ++a)
       if (ci[a] + r <= lo[a] || ci[a] - r >= hi[a]) return;
     for (int f = 0; f < nf; ++f)
@@ -429,18 +429,22 @@ void loads_of_pore(const double* centres, const double* radii, const Box& box,
 
 PressureLoads pressure_loads(const double* centres, const double* radii, std::int64_t n,
                              const Box& box, const std::array<std::int64_t, 4>* cells,
-                             std::int64_t m, const double* pore_pressure, int threads) {
+                             const std::array<std::int64_t, 4>* neighbours, std::int64_t m,
+                             const double* pore_pressure, int threads) {
   PressureLoads out;
   out.sphere_force.assign(static_cast<std::size_t>(3 * n), 0.0);
   out.sphere_moment.assign(static_cast<std::size_t>(9 * n), 0.0);
   out.sphere_volume.assign(static_cast<std::size_t>(n), 0.0);
   out.wall_force.assign(18, 0.0);
-  out.facet_void_area.assign(static_cast<std::size_t>(4 * m), 0.0);
+  std::int64_t n_throats = 0;
+  for (std::int64_t c = 0; c < m; ++c)
+    for (int v = 0; v < 4; ++v) n_throats += neighbours[c][v] > c;
+  out.throat_void_area.assign(static_cast<std::size_t>(n_throats), 0.0);
   if (n == 0 || m == 0) return out;
   const double rmax = *std::max_element(radii, radii + n);
   // Cells of one largest radius: the query box (the region grown by it) then spans
   // fewer spheres than with cells of a diameter.
-  const SphereGrid grid(centres, n, rmax);
+  const SphereGrid grid(centres, n, rmax, radii);
   // Pores in waves, each computed in parallel into its own slot, the slots
   // summed in pore order (deterministic, memory bounded by the wave).
   parallel_waves<PoreLoads>(
@@ -448,8 +452,10 @@ PressureLoads pressure_loads(const double* centres, const double* radii, std::in
       [&](std::int64_t c, PoreLoads& pl) {
         loads_of_pore(centres, radii, box, grid, rmax, cells[c], pore_pressure[c], pl);
       },
-      [&](std::int64_t c, const PoreLoads& pl) {
-        for (int v = 0; v < 4; ++v) out.facet_void_area[4 * c + v] = pl.facet_void[v];
+      [&, t = std::int64_t{0}](std::int64_t c, const PoreLoads& pl) mutable {
+        // Pores come in ascending order: the throats in theirs.
+        for (int v = 0; v < 4; ++v)
+          if (neighbours[c][v] > c) out.throat_void_area[t++] = pl.facet_void[v];
         for (const Load& load : pl.loads) {
           if (load.id < 0) {
             const std::int64_t w = -load.id - 1;

@@ -33,18 +33,21 @@ struct PressureLoads {
   /// (6, 3) N: force on each wall, in wall order xmin, xmax, ymin, ymax,
   /// zmin, zmax (the whole wall face of each pore at its pressure).
   std::vector<double> wall_force;
-  /// (M, 4) m^2: void area of the facet opposite each cell vertex (the
-  /// facet's polygon less the grains' discs in its plane).
-  std::vector<double> facet_void_area;
+  /// (T) m^2: void area of each throat's facet (its polygon less the grains'
+  /// discs in its plane), in throat order: the facets whose neighbour is a
+  /// higher cell, cell by cell in vertex order.
+  std::vector<double> throat_void_area;
 };
 
-/// Pressure loads of the pores (cells, sphere ids >= 0 and wall codes < 0)
-/// at the pressures `pore_pressure` (M, Pa). Cost O(M) with a cell list of
-/// the spheres; memory O(N + M). Parallel over pores, summed in pore order,
-/// so the results do not depend on the thread count.
+/// Pressure loads of the pores (cells, sphere ids >= 0 and wall codes < 0,
+/// with their `neighbours` across the facet opposite each vertex, -1 for
+/// none) at the pressures `pore_pressure` (M, Pa). Cost O(M) with a cell
+/// list of the spheres; memory O(N + M). Parallel over pores, summed in pore
+/// order, so the results do not depend on the thread count.
 PressureLoads pressure_loads(const double* centres, const double* radii, std::int64_t n,
                              const Box& box, const std::array<std::int64_t, 4>* cells,
-                             std::int64_t m, const double* pore_pressure, int threads);
+                             const std::array<std::int64_t, 4>* neighbours, std::int64_t m,
+                             const double* pore_pressure, int threads);
 
 /// Area (m^2) and first moment about `origin` (m^3) of the convex polygon
 /// `poly` (k vertices in the plane through `origin` with unit normal

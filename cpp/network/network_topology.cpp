@@ -1,6 +1,7 @@
 #include "network/network_topology.h"
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -38,7 +39,7 @@ namespace {
 constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 
 /// The edges of drained_edges whose lower sphere is in [lo, hi); bit q of
-/// near[c] says that the spheres of pair q of cell c are within the gap.
+/// near[c] says that pair q of cell c is to be bucketed.
 TriangulationEdges drained_edges_from(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                       std::int64_t n, const std::uint8_t* drained,
                                       const std::vector<std::uint8_t>& near, std::int64_t lo,
@@ -133,17 +134,37 @@ void each_part(std::int64_t parts, Body&& body) {
 TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                  std::int64_t n, const double* centres, const double* radii,
                                  const std::uint8_t* drained, double max_gap, int threads) {
-  // The gaps once a cell: each range of spheres below visits the cells again.
+  // The pairs to bucket, once a cell (each range of spheres below visits the
+  // cells again): a drained pore's pairs within the gap, and an undrained
+  // pore's pairs that may be one of those (both spheres at such a pair), to
+  // strike them out. Deep in the wetting phase nothing is bucketed.
   std::vector<std::uint8_t> near(static_cast<std::size_t>(m), 0);
+  std::vector<std::atomic<std::uint8_t>> dry(static_cast<std::size_t>(n));
   parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t c = begin; c < end; ++c)
+    for (std::int64_t c = begin; c < end; ++c) {
+      if (!drained[c]) continue;
       for (int q = 0; q < 6; ++q) {
         const std::int64_t a = cells[c][kPairs[q][0]], b = cells[c][kPairs[q][1]];
         if (a < 0 || b < 0) continue;
         const Vec3 d = {centres[3 * b] - centres[3 * a], centres[3 * b + 1] - centres[3 * a + 1],
                         centres[3 * b + 2] - centres[3 * a + 2]};
-        if (norm(d) - radii[a] - radii[b] < max_gap) near[c] |= static_cast<std::uint8_t>(1u << q);
+        if (!(norm(d) - radii[a] - radii[b] < max_gap)) continue;
+        near[c] |= static_cast<std::uint8_t>(1u << q);
+        dry[a].store(1, std::memory_order_relaxed);
+        dry[b].store(1, std::memory_order_relaxed);
       }
+    }
+  });
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t c = begin; c < end; ++c) {
+      if (drained[c]) continue;
+      for (int q = 0; q < 6; ++q) {
+        const std::int64_t a = cells[c][kPairs[q][0]], b = cells[c][kPairs[q][1]];
+        if (a >= 0 && b >= 0 && dry[a].load(std::memory_order_relaxed) &&
+            dry[b].load(std::memory_order_relaxed))
+          near[c] |= static_cast<std::uint8_t>(1u << q);
+      }
+    }
   });
   // The edges by ranges of their lower sphere, one range a thread (each
   // scans the cells, and buckets and groups only its own edges), joined in

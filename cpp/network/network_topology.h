@@ -32,9 +32,11 @@ struct TriangulationEdges {
 /// pendular ring. Bucketed by the lower sphere (counting sort), then within
 /// each bucket the few distinct higher spheres sorted, those of an unflagged
 /// pore struck out, and the pores of the rest placed by counting. O(M) time
-/// and memory for bounded vertex degrees, the buckets holding only the edges
-/// within the gap; the gaps in parallel, the edges by ranges of their lower
-/// sphere in parallel (the result does not depend on the thread count).
+/// and memory for bounded vertex degrees; the buckets hold the flagged pores'
+/// edges within the gap and only those edges of the unflagged pores whose two
+/// spheres both have such an edge (the front of the flagged region); the gaps
+/// in parallel, the edges by ranges of their lower sphere in parallel (the
+/// result does not depend on the thread count).
 /// @param n  number of spheres (ids below it)
 TriangulationEdges drained_edges(const std::array<std::int64_t, 4>* cells, std::int64_t m,
                                  std::int64_t n, const double* centres, const double* radii,

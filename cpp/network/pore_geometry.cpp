@@ -265,7 +265,7 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
   // Cells of one largest diameter: a region meets the spheres of a few cells.
   // A very wide size range makes cells crowded with small spheres; the cost
   // then grows with the ratio of the largest to the smallest radius.
-  const SphereGrid grid(centres, n, 2.0 * rmax);
+  const SphereGrid grid(centres, n, 2.0 * rmax, radii);
 
   parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
     Polyhedron region;
@@ -284,9 +284,9 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
       const double qhi[3] = {hi[0] + rmax, hi[1] + rmax, hi[2] + rmax};
       double solid = 0.0;
       int n_hits = 0;
-      grid.for_each_in(qlo, qhi, [&](std::int64_t i) {
-        const Vec3 ci = point(centres, i);
-        const double r = radii[i];
+      grid.for_each_ball_in(qlo, qhi, [&](std::int64_t i, const SphereGrid::Ball& ball) {
+        const Vec3 ci = {ball[0], ball[1], ball[2]};
+        const double r = ball[3];
         for (int a = 0; a < 3; ++a)
           if (ci[a] + r <= lo[a] || ci[a] - r >= hi[a]) return;
         int vertex = -1;

@@ -12,6 +12,7 @@
 
 #include "common/parallel_for.h"
 #include "packing/loose_placement.h"
+#include "packing/spatial_order.h"
 
 namespace tetrapore {
 namespace {
@@ -26,8 +27,12 @@ inline void cross(const double* a, const double* b, double* c) {
 
 class Dem {
  public:
+  /// `renumber`: a packing of p.spatial_order_min spheres or more is worked
+  /// in the order of a space-filling curve of its start (spatial_order.h) and
+  /// `run` gives it back in the order of `radii`.
   Dem(const double* radii, std::int64_t n, const double lo[3], const double hi[3],
-      const DemParams& p, const std::vector<double>* start = nullptr, double start_s = 0)
+      const DemParams& p, const std::vector<double>* start = nullptr, double start_s = 0,
+      bool renumber = false)
       : n_(n), p_(p), R_(radii, radii + n), dense_start_(start != nullptr),
         box_(p.periodic, lo, hi) {
     for (int a = 0; a < 3; ++a) lo_[a] = lo[a], hi_[a] = hi[a];
@@ -56,6 +61,14 @@ class Dem {
     r_.resize(n);
     for (std::int64_t i = 0; i < n; ++i) r_[i] = s_ * R_[i];
     x_ = start ? *start : place_loose(r_, lo_, hi_, p.seed, box_);
+    if (renumber && n >= p.spatial_order_min) {
+      order_ = spatial_order(x_, lo_, hi_, 2.0 * s_ * rmax_);
+      x_ = take_rows(x_, order_, 3);
+      R_ = take_rows(R_, order_, 1);
+      r_ = take_rows(r_, order_, 1);
+      m_ = take_rows(m_, order_, 1);
+      inertia_ = take_rows(inertia_, order_, 1);
+    }
     v_.assign(3 * n, 0.0);
     w_.assign(3 * n, 0.0);
     f_.assign(3 * n, 0.0);
@@ -80,6 +93,7 @@ class Dem {
   std::int64_t n_;
   DemParams p_;
   std::vector<double> R_, r_, m_, inertia_, x_, v_, w_, f_, t_, xbuild_;
+  std::vector<std::int64_t> order_;  // sphere of each row when renumbered; empty: none
   double lo_[3], hi_[3];
   bool dense_start_;  // from a dense geometric packing near the target (dem_fast)
   PeriodicBox box_;   // the axes without walls
@@ -468,8 +482,8 @@ DemResult Dem::run(const std::function<bool(const DemProgress&)>& progress, doub
   }
   measure();
   box_.wrap_into(x_, lo_);
-  res.centres = x_;
-  res.radii = r_;
+  res.centres = order_.empty() ? x_ : put_rows(x_, order_, 3);
+  res.radii = order_.empty() ? r_ : put_rows(r_, order_, 1);
   res.growth = s_;
   res.friction = mu_;
   res.friction_reached = lowest_mu;
@@ -590,7 +604,7 @@ DemResult dem_refd(const double* radii, std::int64_t n, const double lo[3], cons
                    const std::function<bool(const DemProgress&)>& progress,
                    double progress_interval) {
   check_dem_input("dem_refd", radii, n, lo, hi, params);
-  Dem dem(radii, n, lo, hi, params);
+  Dem dem(radii, n, lo, hi, params, nullptr, 0, true);
   return dem.run(progress, progress_interval);
 }
 
@@ -631,7 +645,7 @@ DemResult dem_fast(const double* radii, std::int64_t n, const double lo[3], cons
     dem_params.start_friction = 0.0;
     dem_params.fast_steps = params.max_steps;  // settling a jam is no test of holding
   }
-  Dem dem(radii, n, lo, hi, dem_params, &g.centres, g.growth);
+  Dem dem(radii, n, lo, hi, dem_params, &g.centres, g.growth, true);
   DemResult res = dem.run(progress, progress_interval);
   res.relax_iterations = g.iterations;
   return res;

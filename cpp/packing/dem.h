@@ -55,6 +55,12 @@ struct DemParams {
   /// pairs at their nearest images, centres returned inside the box.
   int periodic = 0;
   std::int64_t parallel_min = 20000;  ///< fewer candidate pairs than this: one thread
+  /// dem_fast and dem_refd work this many spheres or more in the order of a
+  /// space-filling curve (packing/spatial_order.h), returned in the order of
+  /// the radii; below, the arrays fit the cache and the spheres keep the
+  /// placement's numbering (and the packings their numbers from before the
+  /// renumbering existed).
+  std::int64_t spatial_order_min = 50000;
   // dem_relax (a given packing under external loads).
   double relax_friction = 0.5;    ///< interparticle friction of dem_relax
   double stress_tol = 1e-2;       ///< servo walls: static when |net wall force| <= this * sigma A

@@ -7,6 +7,7 @@
 
 #include "common/parallel_for.h"
 #include "packing/loose_placement.h"
+#include "packing/spatial_order.h"
 
 namespace tetrapore {
 
@@ -15,7 +16,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
                                const std::function<bool(const DemProgress&)>& progress,
                                double interval) {
   constexpr double kPi = 3.14159265358979323846;
-  const std::vector<double> R(radii, radii + n);
+  std::vector<double> R(radii, radii + n);
   double vs = 0, rmin = R[0], rmax = R[0];
   for (double r : R) {
     vs += 4.0 / 3.0 * kPi * r * r * r;
@@ -29,6 +30,15 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
   ForceBiasedResult res;
   const PeriodicBox box(p.periodic, lo, hi);
   std::vector<double> x = place_loose(r, lo, hi, p.seed, box);
+  // A big packing is worked in the order of a space-filling curve
+  // (spatial_order.h), its centres given back in the caller's order.
+  std::vector<std::int64_t> order;
+  if (n >= p.spatial_order_min) {
+    order = spatial_order(x, lo, hi, 2.0 * s * rmax);
+    x = take_rows(x, order, 3);
+    R = take_rows(R, order, 1);
+    r = take_rows(r, order, 1);
+  }
   std::vector<double> v(3 * n, 0.0), push(3 * n, 0.0), wall_overlap(n, 0.0), xbuild;
   std::vector<double> pair_push(0), delta(0);
   PairList pairs;
@@ -163,7 +173,7 @@ ForceBiasedResult force_biased(const double* radii, std::int64_t n, const double
     }
   }
   box.wrap_into(x, lo);
-  res.centres = std::move(x);
+  res.centres = order.empty() ? std::move(x) : put_rows(x, order, 3);
   res.growth = s;
   res.iterations = it;
   return res;

@@ -11,7 +11,10 @@ sphere-wall contacts in the imbibition's ring criterion (residual
 non-wetting saturation of the paper's case 0.4425 -> 0.4187); 3, the MS-P
 section of a grain exactly tangent to a wall no longer depends on the
 facet's vertex order (entry pressures of such throats; grains that press
-into the walls, as in DEM packings, are unchanged).
+into the walls, as in DEM packings, are unchanged); 4, the generator
+works packings of 50000 spheres or more in the order of a space-filling
+curve (another summation order, so other packings of the same statistics;
+smaller packings are unchanged bit for bit).
 """
 
-MODEL_REVISION = 3
+MODEL_REVISION = 4

@@ -192,15 +192,6 @@ def scatter(out: np.ndarray, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
     return out
 
 
-def _facet_void(network, out_void):
-    """(T,) void area of each throat's section from the pore kernel (m^2), read from its
-    first pore (the two sides agree to round-off). The throats are listed by their first
-    pore in the order of its facets (`PoreNetwork.throat_pores`): the facets whose
-    neighbour is a higher pore, in row-major order."""
-    nb = network.pore_neighbours
-    return out_void[nb > np.arange(len(nb))[:, None]]
-
-
 def _check_state(network, state, pore_pressure):
     m = network.n_pores
     state = np.asarray(state)
@@ -302,27 +293,35 @@ def capillary_loads(
         np.ascontiguousarray(network.vertex_radii),
         np.ascontiguousarray(network.vertex_box),
         network.pore_vertices,
+        network.pore_neighbours,
         p,
         threads,
     )
+    volume_box = float(np.prod(packing.box[1] - packing.box[0]))
     forces = {"pressure": fold(kernel["sphere_force"])}
     walls = {"pressure": kernel["wall_force"]}
-    moments = {"pressure": fold(kernel["sphere_moment"])}
+    # The grains' moments are summed in place, into the pressure kernel's
+    # (N, 3, 3) array: no array of that size more than the kernels' own.
+    moment = fold(kernel["sphere_moment"])
+    stress_by_kind = {"pressure": moment.sum(axis=0) / volume_box}
     non_wetting = np.isin(state, NON_WETTING_PHASES)
 
-    void = _facet_void(network, kernel["facet_void_area"])
-    men = _menisci(network, non_wetting, p, void, sigma, theta, threads)
+    men = _menisci(network, non_wetting, p, kernel["throat_void_area"], sigma, theta, threads)
     forces["menisci"] = fold(men["sphere_force"])
     walls["menisci"] = men["wall_force"]
-    moments["menisci"] = fold(men["sphere_moment"])
+    men_moment = fold(men.pop("sphere_moment"))
+    stress_by_kind["menisci"] = men_moment.sum(axis=0) / volume_box
+    moment += men_moment
+    del men_moment
 
     rings = _rings(network, non_wetting, counted, p, pw, theta, sigma, threads)
-    forces["rings"], moments["rings"] = fold(rings["force"]), fold(rings["moment"])
+    forces["rings"] = fold(rings["force"])
     walls["rings"] = np.zeros((6, 3))
+    sphere = network.vertex_sphere if any(network.periodic) else None
+    for ids, m in rings["moments"]:
+        scatter(moment, ids if sphere is None else sphere[ids], m)
+    stress_by_kind["rings"] = rings["moment_sum"] / volume_box
 
-    volume_box = float(np.prod(packing.box[1] - packing.box[0]))
-    stress_by_kind = {k: moments[k].sum(axis=0) / volume_box for k in KINDS}
-    moment = sum(moments[k] for k in KINDS)
     measured = _measured(network, counted, n)
     solid = fold(kernel["sphere_volume"])
     v_measured = solid[measured].sum()
@@ -448,8 +447,6 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
     ri, rj = r[pairs[:, 0]], r[pairs[:, 1]]
     x0 = (d**2 + ri**2 - rj**2) / (2.0 * d) if k else np.zeros(0)
     uu = outer(axis, axis) * force_k[:, None, None]
-    moment = scatter(np.zeros((n, 3, 3)), pairs[:, 0], x0[:, None, None] * uu)
-    moment = scatter(moment, pairs[:, 1], (d - x0)[:, None, None] * uu)
     return {
         "pairs": pairs,
         "ring_force": force_k,
@@ -459,7 +456,12 @@ def _rings(network, non_wetting, counted, p, pw, theta, sigma, threads) -> dict:
         "contact": d <= (ri + rj) * (1 + 1e-9),
         "counted_share": share,
         "force": force,
-        "moment": moment,
+        # Each ring's moment on its two vertices, (ids, (K, 3, 3)) pairs, and their sum.
+        "moments": (
+            (pairs[:, 0], x0[:, None, None] * uu),
+            (pairs[:, 1], (d - x0)[:, None, None] * uu),
+        ),
+        "moment_sum": (d[:, None, None] * uu).sum(axis=0),
     }
 
 
