@@ -146,19 +146,25 @@ Aggregates compose(const Aggregates& first, const Aggregates& second) {
   return out;
 }
 
+Members members(const Aggregates& agg) {
+  const std::int64_t nc = agg.count;
+  Members out{std::vector<std::int64_t>(static_cast<std::size_t>(nc) + 1, 0), {}};
+  for (std::int32_t g : agg.of)
+    if (g >= 0) ++out.start[g + 1];
+  for (std::int64_t c = 0; c < nc; ++c) out.start[c + 1] += out.start[c];
+  out.row.resize(static_cast<std::size_t>(out.start[nc]));
+  std::vector<std::int64_t> fill(out.start.begin(), out.start.end() - 1);
+  const std::int64_t n = static_cast<std::int64_t>(agg.of.size());
+  for (std::int64_t i = 0; i < n; ++i)
+    if (agg.of[i] >= 0) out.row[fill[agg.of[i]]++] = static_cast<std::int32_t>(i);
+  return out;
+}
+
 CsrMatrix galerkin(const CsrMatrix& a, const Aggregates& agg, int threads) {
   const std::int64_t nc = agg.count;
-  // The rows of each aggregate, in increasing order (counting sort).
-  std::vector<std::int64_t> start(static_cast<std::size_t>(nc) + 1, 0);
-  for (std::int32_t g : agg.of)
-    if (g >= 0) ++start[g + 1];
-  for (std::int64_t c = 0; c < nc; ++c) start[c + 1] += start[c];
-  std::vector<std::int64_t> member(static_cast<std::size_t>(start[nc]));
-  {
-    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-    for (std::int64_t i = 0; i < a.n; ++i)
-      if (agg.of[i] >= 0) member[fill[agg.of[i]]++] = i;
-  }
+  const Members rows = members(agg);
+  const std::vector<std::int64_t>& start = rows.start;
+  const std::vector<std::int32_t>& member = rows.row;
   // Each block of coarse rows builds its own entries; joined in block order.
   const std::int64_t blocks = block_count(nc);
   std::vector<CsrMatrix> part(static_cast<std::size_t>(blocks));

@@ -32,6 +32,14 @@ Aggregates pair_aggregates(const CsrMatrix& a, double strength, bool drop_domina
 /// the coarse matrix of `first`).
 Aggregates compose(const Aggregates& first, const Aggregates& second);
 
+/// The rows of each aggregate in increasing order: those of aggregate c are
+/// row[start[c]] to row[start[c + 1] - 1] (counting sort; rows left out are in none).
+struct Members {
+  std::vector<std::int64_t> start;
+  std::vector<std::int32_t> row;
+};
+Members members(const Aggregates& agg);
+
 /// P^T A P for the 0/1 prolongation P of `agg`: the sum of the entries of A
 /// between every two aggregates (rows left out drop). Each coarse row is
 /// summed in the same order for any thread count.

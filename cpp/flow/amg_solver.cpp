@@ -68,7 +68,10 @@ AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int 
     Level& lv = levels_[l];
     lv.a = to_float(m, scale_, threads);
     lv.smoother = ChebyshevSmoother(m, lv.a, kDegree, kPairKey, scale_, threads);
-    if (l < maps.size()) lv.to_coarse = std::move(maps[l]);
+    if (l < maps.size()) {
+      lv.to_coarse = std::move(maps[l]);
+      lv.coarse_rows = members(lv.to_coarse);
+    }
     const std::size_t n = static_cast<std::size_t>(m.n);
     for (auto* vec : {&lv.rhs, &lv.sol, &lv.r, &lv.q, &lv.scratch}) vec->assign(n, 0.0f);
     if (l > 0 && l + 1 < levels_.size())
@@ -98,12 +101,19 @@ void AmgSolver::cycle(std::size_t l, const float* b, float* x) {
   float *r = lv.r.data(), *q = lv.q.data(), *s = lv.scratch.data();
   lv.smoother.smooth(lv.a, b, x, true, r, s, q, threads_);
   if (l + 1 == levels_.size()) return;  // coarsening stalled above a dense factor's size
-  residual(lv.a, x, b, r, threads_);
   Level& next = levels_[l + 1];
-  std::fill(next.rhs.begin(), next.rhs.end(), 0.0f);
+  residual(lv.a, x, b, r, threads_);
+  // Restricted: each aggregate sums its rows' residuals in increasing row order.
+  const Members& rows = lv.coarse_rows;
+  float* rc = next.rhs.data();
+  for_rows(next.a.n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t c = begin; c < end; ++c) {
+      float s = 0.0f;
+      for (std::int64_t m = rows.start[c]; m < rows.start[c + 1]; ++m) s += r[rows.row[m]];
+      rc[c] = s;
+    }
+  });
   const std::vector<std::int32_t>& agg = lv.to_coarse.of;
-  for (std::int64_t i = 0; i < n; ++i)
-    if (agg[i] >= 0) next.rhs[agg[i]] += r[i];
   if (l + 2 == levels_.size())
     cycle(l + 1, next.rhs.data(), next.sol.data());
   else
@@ -132,7 +142,7 @@ void AmgSolver::k_cycle(std::size_t l, const float* b, float* x) {
   std::copy(b, b + n, t);
   axpby(-a1, v, 1.0, t, n, threads_);
   if (dot(t, t, n, threads_) <= kSecondStep * kSecondStep * dot(b, b, n, threads_)) {
-    for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(a1 * c[i]);
+    axpby(a1, c, 0.0, x, n, threads_);
     return;
   }
   cycle(l, t, d);
@@ -141,11 +151,13 @@ void AmgSolver::k_cycle(std::size_t l, const float* b, float* x) {
                alpha2 = dot(d, t, n, threads_);
   const double rho2 = beta - gamma * gamma / rho1;
   if (!(rho2 > 0.0)) {
-    for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(a1 * c[i]);
+    axpby(a1, c, 0.0, x, n, threads_);
     return;
   }
   const double ac = a1 - gamma * alpha2 / (rho1 * rho2), ad = alpha2 / rho2;
-  for (std::int64_t i = 0; i < n; ++i) x[i] = static_cast<float>(ac * c[i] + ad * d[i]);
+  for_rows(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) x[i] = static_cast<float>(ac * c[i] + ad * d[i]);
+  });
 }
 
 double AmgSolver::precondition(const double* r, double largest, double* z, const double* q) {

@@ -57,6 +57,7 @@ class AmgSolver {
     FloatLaplacian a;  ///< the level's matrix times scale_ in single precision
     ChebyshevSmoother smoother;
     Aggregates to_coarse;  ///< empty on the coarsest level
+    Members coarse_rows;   ///< the rows of each aggregate of to_coarse
     // Work vectors: rhs and sol exchange with the finer level, c v t d w are
     // the K-cycle's, r q scratch the cycle's.
     std::vector<float> rhs, sol, c, v, t, d, w, r, q, scratch;

@@ -75,10 +75,19 @@ ChebyshevSmoother::ChebyshevSmoother(const CsrMatrix& a, const FloatLaplacian& a
   std::vector<float> v(static_cast<std::size_t>(n)), w(v.size()), q(v.size());
   for (std::int64_t i = 0; i < n; ++i) v[i] = 1.0f + 0.25f * static_cast<float>((i * 7919) % 13);
   double lambda = 1.0;
+  const float* inv = inv_diag_.data();
   for (int step = 0; step < kPowerSteps && n > 0; ++step) {
-    spmv(af, v.data(), q.data(), threads);
-    apply_inverse(q.data(), w.data(), threads);
-    const double vv = dot(v.data(), v.data(), n, threads);
+    // q = A v, its diagonal part of B^-1 and v . v in one pass.
+    const double vv = block_sum(n, af.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+      double sum = 0.0;
+      for (std::int64_t i = begin; i < end; ++i) {
+        q[i] = static_cast<float>(af.row_product(i, v.data()));
+        w[i] = inv[i] * q[i];
+        sum += static_cast<double>(v[i]) * static_cast<double>(v[i]);
+      }
+      return sum;
+    });
+    add_pair_terms(q.data(), w.data(), 1.0f, threads);
     const double ww = dot(w.data(), w.data(), n, threads);
     if (!(ww > 0.0)) break;
     lambda = std::sqrt(ww / vv);
@@ -118,15 +127,21 @@ void ChebyshevSmoother::smooth(const FloatLaplacian& a, const float* b, float* x
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
   // r = B^-1 (b - A x), d = r / theta.
+  const float* inv = inv_diag_.data();
   if (from_zero) {
     apply_inverse(b, r, threads);
     std::fill(x, x + n, 0.0f);
   } else {
-    residual(a, x, b, q, threads);
-    apply_inverse(q, r, threads);
+    // q = b - A x and its diagonal part of B^-1 in one pass.
+    for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        q[i] = static_cast<float>(b[i] - a.row_product(i, x));
+        r[i] = inv[i] * q[i];
+      }
+    });
+    add_pair_terms(q, r, 1.0f, threads);
   }
   axpby(1.0 / theta, r, 0.0, d, n, threads);
-  const float* inv = inv_diag_.data();
   for (int step = 1;; ++step) {
     if (step == degree_) {
       axpby(1.0, d, 1.0, x, n, threads);

@@ -1,6 +1,8 @@
 #include "flow/csr_matrix.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace tetrapore {
 
@@ -13,11 +15,17 @@ FloatLaplacian to_float(const CsrMatrix& a, double scale, int threads) {
   // Each row's off-diagonal count in parallel, then their running sum.
   for_rows(n, a.nnz(), threads, [&](std::int64_t begin, std::int64_t end) {
     for (std::int64_t i = begin; i < end; ++i) {
-      std::int64_t off = 0;
+      std::int32_t off = 0;
       for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) off += a.col[k] != i;
       out.ptr[i + 1] = off;
     }
   });
+  std::int64_t total = 0;
+  for (std::int64_t i = 0; i < n; ++i) total += out.ptr[i + 1];
+  if (total > kMaxCouplings)
+    throw std::invalid_argument("the system has " + std::to_string(total) +
+                                " off-diagonal entries, more than the multigrid's 2^31 - 1: "
+                                "solve it with solver='pyamg' or split the network");
   for (std::int64_t i = 0; i < n; ++i) out.ptr[i + 1] += out.ptr[i];
   out.col.resize(static_cast<std::size_t>(out.ptr[n]));
   out.w.resize(out.col.size());
