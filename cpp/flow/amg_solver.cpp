@@ -180,7 +180,8 @@ double AmgSolver::precondition(const double* r, double largest, double* z, const
   });
 }
 
-AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_iterations) {
+AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_iterations,
+                              double max_residual) {
   std::lock_guard<std::mutex> guard(busy_);
   const CsrMatrix& a = a_;
   const std::int64_t n = a.n;
@@ -198,7 +199,7 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
   double pq = 0.0;
   info.residual = 1.0;
   // Each pass does its vector operations and dot products at once (memory-bound).
-  while (info.iterations < max_iterations && info.residual > rtol) {
+  while (info.iterations < max_iterations && info.residual > rtol && !(largest <= max_residual)) {
     const double zq = precondition(r, largest, z, q);
     // Flexible CG: the new direction A-orthogonal to the last one.
     const double beta = info.iterations ? zq / pq : 0.0;
