@@ -75,15 +75,11 @@ void init(Solver* self, nb::handle indptr, nb::handle indices, nb::handle data,
   }
 }
 
-nb::tuple solve(Solver& self, nb::handle b, double rtol, int max_iterations,
-                double max_residual) {
+nb::tuple solve(Solver& self, nb::handle b, double rtol, int max_iterations) {
   const Doubles rhs("AmgSolver.solve", "b", b, {self.n}, "(n,) with n the unknowns");
   require_finite(rhs);
   if (!(rtol > 0.0 && rtol < 1.0))
     fail("AmgSolver.solve", "rtol = " + num(rtol) + ": a relative residual in (0, 1)");
-  if (!(max_residual >= 0.0) || !std::isfinite(max_residual))
-    fail("AmgSolver.solve", "max_residual = " + num(max_residual) +
-                                ": a largest residual entry to stop at, finite and >= 0 (0: none)");
   if (max_iterations < 1)
     fail("AmgSolver.solve", "max_iterations = " + std::to_string(max_iterations) +
                                 ": at least 1");
@@ -91,7 +87,7 @@ nb::tuple solve(Solver& self, nb::handle b, double rtol, int max_iterations,
   tetrapore::AmgSolveInfo info;
   {
     nb::gil_scoped_release release;
-    info = self.core->solve(rhs.data(), x.data(), rtol, max_iterations, max_residual);
+    info = self.core->solve(rhs.data(), x.data(), rtol, max_iterations);
   }
   return nb::make_tuple(to_numpy(std::move(x), {static_cast<std::size_t>(self.n)}),
                         info.iterations, info.residual);
@@ -143,13 +139,11 @@ void export_flow_solver(nb::module_& m) {
                      "CG preconditioned by aggregation multigrid for the pressure system A of "
                      "flow through conductances (scipy CSR arrays indptr, indices, data; "
                      "dirichlet (n,) the conductance of each unknown to fixed pressures). "
-                     "The hierarchy is built once; solve(b, rtol, max_iterations, max_residual) -> "
-                     "(x, iterations, residual of the CG recurrence relative to ||b||), "
-                     "stopping at rtol or once max |b - A x| <= max_residual (> 0).")
+                     "The hierarchy is built once; solve(b, rtol, max_iterations) -> (x, "
+                     "iterations, residual of the CG recurrence relative to ||b||).")
       .def("__init__", &init, nb::arg("indptr"), nb::arg("indices"), nb::arg("data"),
            nb::arg("dirichlet"), nb::arg("strength") = 0.1, nb::arg("threads") = 0)
-      .def("solve", &solve, nb::arg("b"), nb::arg("rtol"), nb::arg("max_iterations") = 1000,
-           nb::arg("max_residual") = 0.0)
+      .def("solve", &solve, nb::arg("b"), nb::arg("rtol"), nb::arg("max_iterations") = 1000)
       .def_prop_ro("level_sizes", [](const Solver& s) { return s.core->level_sizes(); })
       .def_prop_ro("level_nonzeros", [](const Solver& s) { return s.core->level_nonzeros(); });
 }

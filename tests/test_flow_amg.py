@@ -307,27 +307,3 @@ def test_bad_solve_arguments_are_refused():
     x, _, _ = s.solve(np.array([1.0, 0.0, 0.0, 0.0]), 1e-12)
     # Node 0 is held by g = 1 at 0 Pa and fed 1 m^3/s: every node ends at 1 Pa.
     np.testing.assert_allclose(x, np.ones(4), rtol=1e-12)
-
-
-def test_largest_residual_entry_stops_the_solve(rng):
-    """With max_residual, CG stops once no entry of its residual exceeds it (a mass
-    balance's target): the true residual's largest entry is then within the drift
-    of the recurrence, and the stop comes no later than a 2-norm target as small."""
-    edges, g, fixed = _flat_cells(rng, 24)
-    a, b, _ = pressure_system(len(fixed), edges, g, fixed)
-    s = _solver(a, np.maximum(a.sum(axis=1).A1, 0))
-    target = 1e-9 * np.abs(b).max()
-    x, iterations, _ = s.solve(b, 1e-15, 500, target)
-    _, by_norm, _ = s.solve(b, target / np.linalg.norm(b), 500)
-    assert np.abs(b - a @ x).max() <= 2.0 * target
-    assert 1 <= iterations <= by_norm
-    _, more, _ = s.solve(b, 1e-15, 500, 0.01 * target)
-    assert more > iterations
-
-
-@pytest.mark.parametrize("bad", [-1.0, math.inf, math.nan])
-def test_a_bad_max_residual_is_named(rng, bad):
-    edges, g, fixed = _grid(rng, 6, 1)
-    a, b, _ = pressure_system(len(fixed), edges, g, fixed)
-    with pytest.raises(ValueError, match="max_residual"):
-        _solver(a, np.maximum(a.sum(axis=1).A1, 0)).solve(b, 1e-10, 500, bad)

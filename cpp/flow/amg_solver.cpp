@@ -180,8 +180,7 @@ double AmgSolver::precondition(const double* r, double largest, double* z, const
   });
 }
 
-AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_iterations,
-                              double max_residual) {
+AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_iterations) {
   std::lock_guard<std::mutex> guard(busy_);
   const CsrMatrix& a = a_;
   const std::int64_t n = a.n;
@@ -199,7 +198,7 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
   double pq = 0.0;
   info.residual = 1.0;
   // Each pass does its vector operations and dot products at once (memory-bound).
-  while (info.iterations < max_iterations && info.residual > rtol && !(largest <= max_residual)) {
+  while (info.iterations < max_iterations && info.residual > rtol) {
     const double zq = precondition(r, largest, z, q);
     // Flexible CG: the new direction A-orthogonal to the last one.
     const double beta = info.iterations ? zq / pq : 0.0;

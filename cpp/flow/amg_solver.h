@@ -44,12 +44,9 @@ class AmgSolver {
   /// @param[in] threads   worker threads (0: all cores); results do not depend on it
   AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads);
 
-  /// x = A^-1 b to ||b - A x|| <= rtol ||b||, or max_i |b - A x|_i <=
-  /// `max_residual` (> 0: an absolute target in the largest entry, as a
-  /// mass balance needs), whichever comes first, from x = 0, at most
+  /// x = A^-1 b to ||b - A x|| <= rtol ||b|| from x = 0, at most
   /// `max_iterations` CG steps (the info says how far it got).
-  AmgSolveInfo solve(const double* b, double* x, double rtol, int max_iterations,
-                     double max_residual = 0.0);
+  AmgSolveInfo solve(const double* b, double* x, double rtol, int max_iterations);
 
   /// Unknowns and nonzeros of each level, finest first.
   std::vector<std::int64_t> level_sizes() const;

@@ -155,13 +155,10 @@ def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
 
 
 def prepare_solver(a, solver: str, *, dirichlet=None, threads: int = 0):
-    """A function ``solve(b, rtol, largest=0.0) -> (x, iterations)`` for the SPD matrix a.
+    """A function ``solve(b, rtol) -> (x, iterations)`` for the SPD matrix a.
 
     The setup (multigrid hierarchy, LU factors) is done once here, so that
     several right-hand sides (the refinements of a solution) share it.
-    `largest` > 0: solver "amg" stops too once no entry of the residual
-    exceeds it (a mass balance's target, in the units of b); the others
-    stop at rtol.
     `dirichlet`: the conductance of each unknown to fixed pressures (from
     `pressure_system`), which tells solver "amg" that the system is not
     singular; by default the row sums of a. `threads`: of solver "amg" (0:
@@ -170,13 +167,13 @@ def prepare_solver(a, solver: str, *, dirichlet=None, threads: int = 0):
     if solver not in SOLVERS:
         raise ValueError(f"solver={solver!r} is not known: use one of {', '.join(SOLVERS)}")
     if a.shape[0] == 0:
-        return lambda b, rtol, largest=0.0: (np.zeros(0), 0)
+        return lambda b, rtol: (np.zeros(0), 0)
     if solver == "amg":
         return _compiled_amg(a, dirichlet, threads)
     with _one_blas_thread():
         solve = {"pyamg": _pyamg, "direct": _direct, "cg": _jacobi_cg}[solver](a)
 
-    def limited(b, rtol, largest=0.0):
+    def limited(b, rtol):
         with _one_blas_thread():
             return solve(b, rtol)
 
@@ -235,11 +232,9 @@ def _compiled_amg(a, dirichlet, threads):
         np.asarray(dirichlet, float), threads=threads,
     )
 
-    def solve(b, rtol, largest=0.0):
+    def solve(b, rtol):
         # A margin for the drift of CG's recurrence residual from the true one.
-        x, iterations, _ = ml.solve(
-            np.ascontiguousarray(b, float), 0.5 * rtol, MAX_ITERATIONS, 0.5 * largest
-        )
+        x, iterations, _ = ml.solve(np.ascontiguousarray(b, float), 0.5 * rtol, MAX_ITERATIONS)
         return x, iterations
 
     return solve

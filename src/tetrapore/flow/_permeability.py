@@ -327,7 +327,7 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
         if balance <= tol or (roundoff and balance <= _roundoff(g, pressure, tp, q_in)):
             break
         r = b - matrix @ x
-        dx, more = solve(r, _correction_rtol(r, tol, q_in), largest=0.5 * tol * abs(q_in))
+        dx, more = solve(r, _correction_rtol(r, tol, q_in))
         x, iterations = x + dx, iterations + more
     else:
         raise RuntimeError(
