@@ -1,6 +1,10 @@
 """The compiled multigrid CG (`_core.AmgSolver`, solver="amg") against independent answers."""
 
+import concurrent.futures
 import math
+import os
+import select
+import signal
 
 import numpy as np
 import pytest
@@ -307,3 +311,44 @@ def test_bad_solve_arguments_are_refused():
     x, _, _ = s.solve(np.array([1.0, 0.0, 0.0, 0.0]), 1e-12)
     # Node 0 is held by g = 1 at 0 Pa and fed 1 m^3/s: every node ends at 1 Pa.
     np.testing.assert_allclose(x, np.ones(4), rtol=1e-12)
+
+
+def _grid_system(rng):
+    """A 40^3 lattice's system: enough work for the parallel loops to use the worker pool."""
+    edges, g, fixed = _grid(rng, 40, 3)
+    a, b, _ = pressure_system(len(fixed), edges, g, fixed)
+    return a, b, np.maximum(a.sum(axis=1).A1, 0)
+
+
+def test_solves_from_two_threads_at_once_give_the_same_bits(rng):
+    """The worker pool serves one loop at a time; a solve that finds it busy starts
+    threads of its own, with the same blocks and sums."""
+    a, b, dirichlet = _grid_system(rng)
+    alone = _solver(a, dirichlet, 2).solve(b, 1e-10, 500)
+    solvers = [_solver(a, dirichlet, 2) for _ in range(2)]
+    with concurrent.futures.ThreadPoolExecutor(2) as runner:
+        both = list(runner.map(lambda s: s.solve(b, 1e-10, 500), solvers))
+    for x, iterations, _ in both:
+        np.testing.assert_array_equal(x, alone[0])
+        assert iterations == alone[1]
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")
+def test_a_forked_child_solves_with_workers_of_its_own(rng):
+    """A forked child has none of its parent's pooled worker threads: it makes its
+    own (waiting on the parent's would hang) and gets the parent's bits."""
+    a, b, dirichlet = _grid_system(rng)
+    x, iterations, _ = _solver(a, dirichlet, 2).solve(b, 1e-10, 500)
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        y, again, _ = _solver(a, dirichlet, 2).solve(b, 1e-10, 500)
+        os.write(write, b"1" if np.array_equal(x, y) and again == iterations else b"0")
+        os._exit(0)
+    os.close(write)
+    ready, _, _ = select.select([read], [], [], 120.0)  # a child left waiting never writes
+    if not ready:
+        os.kill(pid, signal.SIGKILL)
+    _, status = os.waitpid(pid, 0)
+    assert ready and os.read(read, 1) == b"1" and status == 0

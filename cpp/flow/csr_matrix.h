@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/parallel_for.h"
+#include "flow/worker_pool.h"
 
 namespace tetrapore {
 
@@ -58,9 +59,10 @@ constexpr std::int64_t kBlockRows = 8192;
 inline std::int64_t block_count(std::int64_t n) { return (n + kBlockRows - 1) / kBlockRows; }
 
 /// Calls body(block) for every block in [0, blocks) from up to `threads`
-/// threads (0: all cores). Below `kShareWork` items of work a thread costs
-/// more to start than it saves, so one thread does it all. Each block is done
-/// by exactly one thread; the first exception is rethrown in the caller.
+/// threads (0: all cores), those of the worker pool when it is free (else
+/// started here). Below `kShareWork` items of work a thread costs more to
+/// wake than it saves, so one thread does it all. Each block is done by
+/// exactly one thread; the first exception is rethrown in the caller.
 template <class Body>
 void for_blocks(std::int64_t blocks, std::int64_t work, int threads, Body&& body) {
   constexpr std::int64_t kShareWork = 200000;
@@ -69,6 +71,7 @@ void for_blocks(std::int64_t blocks, std::int64_t work, int threads, Body&& body
     for (std::int64_t b = 0; b < blocks; ++b) body(b);
     return;
   }
+  if (run_on_pool(blocks, t, [&body](std::int64_t b) { body(b); })) return;
   std::atomic<std::int64_t> next{0};
   std::mutex lock;
   std::exception_ptr error;
