@@ -191,20 +191,23 @@ CsrMatrix galerkin(const CsrMatrix& a, const Aggregates& agg, int threads) {
       p.ptr.push_back(static_cast<std::int64_t>(p.col.size()));
     }
   });
+  // Each block's rows copied to where they start, in parallel.
+  std::vector<std::int64_t> offset(static_cast<std::size_t>(blocks) + 1, 0);
+  for (std::int64_t b = 0; b < blocks; ++b)
+    offset[b + 1] = offset[b] + static_cast<std::int64_t>(part[b].col.size());
   CsrMatrix out;
   out.n = nc;
-  out.ptr.reserve(static_cast<std::size_t>(nc) + 1);
-  std::int64_t total = 0;
-  for (const auto& p : part) total += static_cast<std::int64_t>(p.col.size());
-  out.col.reserve(static_cast<std::size_t>(total));
-  out.val.reserve(static_cast<std::size_t>(total));
-  for (auto& p : part) {
-    const std::int64_t offset = static_cast<std::int64_t>(out.col.size());
-    for (std::size_t k = 1; k < p.ptr.size(); ++k) out.ptr.push_back(offset + p.ptr[k]);
-    out.col.insert(out.col.end(), p.col.begin(), p.col.end());
-    out.val.insert(out.val.end(), p.val.begin(), p.val.end());
+  out.ptr.resize(static_cast<std::size_t>(nc) + 1);
+  out.col.resize(static_cast<std::size_t>(offset[blocks]));
+  out.val.resize(out.col.size());
+  for_blocks(blocks, offset[blocks], threads, [&](std::int64_t b) {
+    CsrMatrix& p = part[b];
+    for (std::size_t k = 1; k < p.ptr.size(); ++k)
+      out.ptr[b * kBlockRows + static_cast<std::int64_t>(k)] = offset[b] + p.ptr[k];
+    std::copy(p.col.begin(), p.col.end(), out.col.begin() + offset[b]);
+    std::copy(p.val.begin(), p.val.end(), out.val.begin() + offset[b]);
     p = CsrMatrix();
-  }
+  });
   return out;
 }
 

@@ -103,15 +103,17 @@ PressureSystem pressure_system(std::int64_t n, const std::array<std::int64_t, 2>
   });
   s.indptr.resize(static_cast<std::size_t>(f) + 1);
   for (std::int64_t r = 0; r < f; ++r) s.indptr[r + 1] = s.indptr[r] + row_size[r];
-  s.indices.reserve(static_cast<std::size_t>(s.indptr[f]));
-  s.data.reserve(static_cast<std::size_t>(s.indptr[f]));
-  for (auto& p : part) {
-    for (const auto& [j, v] : p) {
-      s.indices.push_back(j);
-      s.data.push_back(v);
+  s.indices.resize(static_cast<std::size_t>(s.indptr[f]));
+  s.data.resize(s.indices.size());
+  // Each block's entries copied to where its first row starts, in parallel.
+  for_blocks(blocks, start[f], threads, [&](std::int64_t b) {
+    std::int64_t k = s.indptr[b * kBlockRows];
+    for (const auto& [j, v] : part[b]) {
+      s.indices[k] = j;
+      s.data[k++] = v;
     }
-    p = {};
-  }
+    part[b] = {};
+  });
   return s;
 }
 
