@@ -43,6 +43,7 @@ class WorkerPool {
     }
     wake_.notify_all();
     work();
+    spin([&] { return finished_ == asked_; });
     std::exception_ptr error;
     {
       std::unique_lock<std::mutex> guard(lock_);
@@ -69,10 +70,19 @@ class WorkerPool {
     }
   }
 
+  /// Yields up to kSpins times until `ready`: loops follow each other within
+  /// microseconds, faster than a sleeping thread wakes.
+  template <class Ready>
+  static void spin(Ready&& ready) {
+    constexpr int kSpins = 200;
+    for (int k = 0; k < kSpins && !ready(); ++k) std::this_thread::yield();
+  }
+
   void loop(int id) {
     std::uint64_t seen = 0;
-    std::unique_lock<std::mutex> guard(lock_);
     for (;;) {
+      spin([&] { return generation_ != seen; });
+      std::unique_lock<std::mutex> guard(lock_);
       wake_.wait(guard, [&] { return generation_ != seen; });
       seen = generation_;
       if (id >= asked_) continue;
@@ -87,8 +97,10 @@ class WorkerPool {
   std::atomic<bool> busy_{false};
   std::mutex lock_;
   std::condition_variable wake_, done_;
-  int workers_ = 0, asked_ = 0, finished_ = 0;
-  std::uint64_t generation_ = 0;
+  int workers_ = 0;
+  // Read outside the lock while spinning, written under it.
+  std::atomic<int> asked_{0}, finished_{0};
+  std::atomic<std::uint64_t> generation_{0};
   const std::function<void(std::int64_t)>* job_ = nullptr;
   std::int64_t blocks_ = 0;
   std::atomic<std::int64_t> next_{0};
