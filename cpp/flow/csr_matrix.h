@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/parallel_for.h"
+#include "flow/worker_pool.h"
 
 namespace tetrapore {
 
@@ -34,14 +35,16 @@ struct CsrMatrix {
 /// to their rounding, 6e-8 of themselves), and the smoothing with them.
 struct FloatLaplacian {
   std::int64_t n = 0;
-  std::vector<std::int64_t> ptr{0};  ///< n + 1 offsets into col and w
-  std::vector<std::int32_t> col;     ///< off-diagonal columns
+  /// n + 1 offsets into col and w: 32 bits, 4 bytes a row less to read in
+  /// each product (8 % of the cycle's time measured at 1.8e6 unknowns).
+  std::vector<std::int32_t> ptr{0};
+  std::vector<std::int32_t> col;  ///< off-diagonal columns
   std::vector<float> w, excess;
   /// Row i of A x, summed in double.
   double row_product(std::int64_t i, const float* x) const {
     const float xi = x[i];
     double s = static_cast<double>(excess[i]) * xi;
-    for (std::int64_t k = ptr[i]; k < ptr[i + 1]; ++k)
+    for (std::int32_t k = ptr[i], end = ptr[i + 1]; k < end; ++k)
       s += static_cast<double>(w[k]) * (static_cast<double>(xi) - x[col[k]]);
     return s;
   }
@@ -56,9 +59,10 @@ constexpr std::int64_t kBlockRows = 8192;
 inline std::int64_t block_count(std::int64_t n) { return (n + kBlockRows - 1) / kBlockRows; }
 
 /// Calls body(block) for every block in [0, blocks) from up to `threads`
-/// threads (0: all cores). Below `kShareWork` items of work a thread costs
-/// more to start than it saves, so one thread does it all. Each block is done
-/// by exactly one thread; the first exception is rethrown in the caller.
+/// threads (0: all cores), those of the worker pool when it is free (else
+/// started here). Below `kShareWork` items of work a thread costs more to
+/// wake than it saves, so one thread does it all. Each block is done by
+/// exactly one thread; the first exception is rethrown in the caller.
 template <class Body>
 void for_blocks(std::int64_t blocks, std::int64_t work, int threads, Body&& body) {
   constexpr std::int64_t kShareWork = 200000;
@@ -67,6 +71,7 @@ void for_blocks(std::int64_t blocks, std::int64_t work, int threads, Body&& body
     for (std::int64_t b = 0; b < blocks; ++b) body(b);
     return;
   }
+  if (run_on_pool(blocks, t, [&body](std::int64_t b) { body(b); })) return;
   std::atomic<std::int64_t> next{0};
   std::mutex lock;
   std::exception_ptr error;
@@ -115,7 +120,11 @@ void sort_by_column(std::vector<Entry>& row) {
   }
 }
 
-/// `scale` A (`scale` a power of two: exact) in single precision.
+/// Most off-diagonal entries of a FloatLaplacian (its 32-bit row offsets).
+constexpr std::int64_t kMaxCouplings = 2147483647;
+
+/// `scale` A (`scale` a power of two: exact) in single precision; throws
+/// std::invalid_argument when A has more than kMaxCouplings off-diagonal entries.
 FloatLaplacian to_float(const CsrMatrix& a, double scale, int threads);
 
 /// y = A x.
