@@ -9,6 +9,7 @@
 #include "arrays.h"
 #include "checks.h"
 #include "flow/dual_centres.h"
+#include "flow/throat_fluxes.h"
 #include "flow/throat_shares.h"
 #include "network/throat_geometry.h"
 
@@ -101,6 +102,26 @@ nb::tuple corner_films(nb::handle centres, nb::handle radii, nb::handle box, nb:
   return nb::make_tuple(to_numpy(std::move(out.area), {t}), to_numpy(std::move(out.factor), {t}));
 }
 
+nb::tuple throat_fluxes(nb::handle pressure, nb::handle throat_pores, nb::handle conductance) {
+  const char* fn = "throat_fluxes";
+  const Doubles p(fn, "pressure", pressure, {-1}, "(M,) Pa");
+  const std::int64_t m = p.rows();
+  const Ints pores(fn, "throat_pores", throat_pores, {-1, 2}, "(T, 2)");
+  require_ids(pores, 0, m - 1, "a pore id, 0 to M - 1 = " + std::to_string(m - 1));
+  const std::int64_t t = pores.rows();
+  const Doubles g(fn, "conductance", conductance, {t},
+                  "(T,) with T the rows of throat_pores (m^3/(Pa s))");
+  tetrapore::ThroatFluxes out;
+  {
+    nb::gil_scoped_release release;
+    out = tetrapore::throat_fluxes(
+        p.data(), m, reinterpret_cast<const std::array<std::int64_t, 2>*>(pores.data()),
+        g.data(), t);
+  }
+  return nb::make_tuple(to_numpy(std::move(out.flux), {static_cast<std::size_t>(t)}),
+                        to_numpy(std::move(out.into), {static_cast<std::size_t>(m)}));
+}
+
 }  // namespace
 
 void export_flow(nb::module_& m) {
@@ -113,6 +134,10 @@ void export_flow(nb::module_& m) {
         nb::arg("throat_vertices"), nb::arg("threads") = 0,
         "(void_volume m^3, sphere_surface m^2, wall_surface m^2) of each throat's share of its "
         "two pores.");
+  m.def("throat_fluxes", &throat_fluxes, nb::arg("pressure"), nb::arg("throat_pores"),
+        nb::arg("conductance"),
+        "(flux (T,) m^3/s, into (M,) m^3/s): g (p_i - p_j) of each throat (i, j), 0 where a "
+        "pressure is NaN, and the net inflow into each pore.");
   m.def("corner_films", &corner_films, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("facets"), nb::arg("theta"), nb::arg("r"), nb::arg("threads") = 0,
         "(area m^2, factor m^4) of the wetting corner films of each facet at meniscus radius "

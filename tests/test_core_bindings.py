@@ -669,6 +669,14 @@ CASES = {
          "is_line"),
         ("theta-negative", lambda n: (_sections(), -0.1, np.full(2, 0.05)), "contact"),
     ],
+    "throat_fluxes": [
+        ("pores-out-of-range", lambda n: (np.zeros(3), np.array([[0, 3]]), np.ones(1)),
+         "out of range"),
+        ("conductance-short", lambda n: (np.zeros(3), np.array([[0, 1], [1, 2]]), np.ones(1)),
+         "conductance must have shape"),
+        ("pressure-2d", lambda n: (np.zeros((3, 1)), np.array([[0, 1]]), np.ones(1)),
+         "pressure must have shape"),
+    ],
     "pressure_loads": [
         ("radii-too-few", lambda n: _loads(n, r=n["r"][:-1]), "one radius"),
         ("cells-3-columns", lambda n: _loads(n, cells=n["cells"][:, :3]), r"shape \(M, 4\)"),
@@ -792,6 +800,10 @@ def test_the_cases_are_valid_without_their_fault(net):
     out = _core.imbibition(*_imb())
     np.testing.assert_array_equal(out["filling_pc"], [-np.inf, 200.0, 300.0, -np.inf])
     _core.drainage(*_graph(nw=np.array([0, 0, 1, 0], np.uint8)))
+    # 2 Pa over g = 0.5 from pore 0 to 1, nothing through the NaN pore 2.
+    flux, into = _core.throat_fluxes(np.array([2.0, 0.0, np.nan]), np.array([[0, 1], [1, 2]]),
+                                     np.array([0.5, 1.0]))
+    assert flux.tolist() == [1.0, 0.0] and into.tolist() == [-1.0, 1.0, 0.0]
     loads = _core.pressure_loads(*_loads(net))
     assert np.abs(loads["sphere_force"]).max() < 1e-12  # a uniform pressure of 1 Pa
     assert np.all(_core.pendular_rings(*_rings())["force"] > 0)

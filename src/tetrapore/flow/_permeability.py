@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tetrapore import _core
 from tetrapore._validation import check_threads
 from tetrapore.flow._linear import (
     SOLVERS,
@@ -17,7 +18,7 @@ from tetrapore.flow._linear import (
     prepare_solver,
     relative_residual,
 )
-from tetrapore.flow.conductance import _CHUNK, Conductances, check_network, throat_conductances
+from tetrapore.flow.conductance import Conductances, check_network, throat_conductances
 
 #: One darcy in m^2 (9.869233e-13).
 DARCY = 9.869233e-13
@@ -314,13 +315,11 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
     `solve`: the prepared solver of the matrix (`prepare_solver`).
     """
     x, iterations = solve(b, tol)
-    # The buffers of every pass, in place (12e6 throats at 1e6 spheres: a new
-    # array of them costs more than the arithmetic).
-    pressure, flux = fixed.copy(), np.empty(len(g))
+    pressure = fixed.copy()
     for _ in range(_REFINEMENTS + 1):
         pressure[free] = x
-        _fluxes(pressure, tp, g, flux)
-        into = _net_inflow(len(fixed), tp, flux)
+        # g (p_i - p_j), 0 where a pressure is NaN (undefined: it carries nothing).
+        flux, into = _core.throat_fluxes(pressure, tp, g)
         q_in, q_out = float(-into[inlet].sum()), float(into[outlet].sum())
         worst = float(np.abs(into[free]).max()) if len(free) else 0.0
         balance = worst / abs(q_in) if q_in else 0.0
@@ -337,18 +336,6 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
         )
     info = SolverInfo(solver, len(b), iterations, relative_residual(matrix, b, x))
     return pressure, flux, q_in, q_out, balance, info
-
-
-def _fluxes(pressure, tp, g, flux) -> None:
-    """flux = g (p_i - p_j) (m^3/s) for the throats (i, j) of tp, written into the (T,)
-    array flux; 0 where a pore's pressure is NaN (undefined: it carries nothing). In
-    slices, whose temporaries malloc reuses (see `conductance._distances`)."""
-    for begin in range(0, len(flux), _CHUNK):
-        part = slice(begin, begin + _CHUNK)
-        np.take(pressure, tp[part, 0], out=flux[part])
-        flux[part] -= pressure[tp[part, 1]]
-    flux *= g
-    np.nan_to_num(flux, copy=False, nan=0.0)
 
 
 _REFINEMENTS = 4
@@ -373,13 +360,6 @@ def _roundoff(g, pressure, tp, q) -> float:
     p = np.nan_to_num(np.abs(pressure), nan=0.0)
     worst = float((g * np.maximum(p[tp[:, 0]], p[tp[:, 1]])).max()) if len(g) else 0.0
     return 64.0 * np.finfo(float).eps * worst / abs(q) if q else 0.0
-
-
-def _net_inflow(n: int, throat_pores: np.ndarray, flux: np.ndarray) -> np.ndarray:
-    """(n,) net flux into each pore (m^3/s)."""
-    return np.bincount(throat_pores[:, 1], flux, minlength=n) - np.bincount(
-        throat_pores[:, 0], flux, minlength=n
-    )
 
 
 def kozeny_carman(packing) -> float:
