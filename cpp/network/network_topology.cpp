@@ -44,7 +44,7 @@ TriangulationEdges drained_edges_from(const std::array<std::int64_t, 4>* cells, 
                                       std::int64_t n, const std::uint8_t* drained,
                                       const std::vector<std::uint8_t>& near, std::int64_t lo,
                                       std::int64_t hi) {
-  // f(lower - lo, higher, pore) for the pores' edges within the gap and the range.
+  // f(lower - lo, higher, pore) for the pairs that near marks, in the range.
   auto each = [&](auto&& f) {
     for (std::int64_t c = 0; c < m; ++c) {
       if (near[c] == 0) continue;
