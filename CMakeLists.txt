@@ -48,6 +48,7 @@ add_library(tetrapore_core STATIC
   cpp/flow/chebyshev_smoother.cpp
   cpp/flow/dense_cholesky.cpp
   cpp/flow/laplacian_check.cpp
+  cpp/flow/held_rows.cpp
   cpp/flow/amg_solver.cpp
   cpp/flow/worker_pool.cpp
   cpp/flow/pressure_system.cpp

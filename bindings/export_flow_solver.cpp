@@ -54,13 +54,17 @@ struct Solver {
   std::int64_t n = 0;
 };
 
+void check_strength(const char* fn, double strength) {
+  if (!(strength > 0.0 && strength <= 1.0))
+    fail(fn, "strength = " + num(strength) + ": a fraction of the strongest coupling, in "
+                                             "(0, 1]");
+}
+
 void init(Solver* self, nb::handle indptr, nb::handle indices, nb::handle data,
           nb::handle dirichlet, double strength, int threads) {
   const Doubles fixed(kName, "dirichlet", dirichlet, {-1}, "(n,)");
   require_finite(fixed);
-  if (!(strength > 0.0 && strength <= 1.0))
-    fail(kName, "strength = " + num(strength) + ": a fraction of the strongest coupling, in "
-                                                "(0, 1]");
+  check_strength(kName, strength);
   require_threads(kName, threads);
   tetrapore::CsrMatrix a = csr_matrix(indptr, indices, data, fixed.rows());
   auto* s = new (self) Solver();
@@ -93,8 +97,21 @@ nb::tuple solve(Solver& self, nb::handle b, double rtol, int max_iterations) {
                         info.iterations, info.residual);
 }
 
-nb::tuple pressure_system(nb::handle edges, nb::handle g, nb::handle fixed, int threads) {
-  const char* fn = "pressure_system";
+/// b - A x, each row summed in column order (as SciPy's product).
+nb::ndarray<nb::numpy, double> residual(Solver& self, nb::handle b, nb::handle x) {
+  const Doubles rhs("AmgSolver.residual", "b", b, {self.n}, "(n,) with n the unknowns");
+  const Doubles at("AmgSolver.residual", "x", x, {self.n}, "(n,) with n the unknowns");
+  std::vector<double> r(static_cast<std::size_t>(self.n));
+  {
+    nb::gil_scoped_release release;
+    self.core->residual_in_double(rhs.data(), at.data(), r.data());
+  }
+  return to_numpy(std::move(r), {static_cast<std::size_t>(self.n)});
+}
+
+/// The checked system of `pressure_system` and `pressure_solver`.
+tetrapore::PressureSystem assemble(const char* fn, nb::handle edges, nb::handle g,
+                                   nb::handle fixed, int threads) {
   const Doubles p(fn, "fixed", fixed, {-1}, "(n,)");
   const std::int64_t n = p.rows();
   for (std::int64_t i = 0; i < n; ++i)
@@ -113,16 +130,42 @@ nb::tuple pressure_system(nb::handle edges, nb::handle g, nb::handle fixed, int 
       fail(fn, c.at(k) + " is " + num(c[k]) + ": a conductance (m^3 / (Pa s)) must be finite "
                                               "and >= 0");
   require_threads(fn, threads);
-  tetrapore::PressureSystem s;
-  {
+  try {
     nb::gil_scoped_release release;
-    s = tetrapore::pressure_system(
+    return tetrapore::pressure_system(
         n, reinterpret_cast<const std::array<std::int64_t, 2>*>(e.data()), c.data(), e.rows(),
         p.data(), threads);
+  } catch (const std::invalid_argument& error) {
+    fail(fn, error.what());
   }
-  const std::size_t f = s.free.size(), nnz = s.indices.size();
-  return nb::make_tuple(to_numpy(std::move(s.indptr), {f + 1}),
-                        to_numpy(std::move(s.indices), {nnz}), to_numpy(std::move(s.data), {nnz}),
+}
+
+nb::tuple pressure_system(nb::handle edges, nb::handle g, nb::handle fixed, int threads) {
+  tetrapore::PressureSystem s = assemble("pressure_system", edges, g, fixed, threads);
+  const std::size_t f = s.free.size(), nnz = s.a.col.size();
+  return nb::make_tuple(to_numpy(std::move(s.a.ptr), {f + 1}), to_numpy(std::move(s.a.col), {nnz}),
+                        to_numpy(std::move(s.a.val), {nnz}), to_numpy(std::move(s.rhs), {f}),
+                        to_numpy(std::move(s.free), {f}), to_numpy(std::move(s.dirichlet), {f}));
+}
+
+/// The system of `pressure_system` with its matrix moved into an AmgSolver
+/// (no copy of it in Python): (solver, b, free, dirichlet).
+nb::tuple pressure_solver(nb::handle edges, nb::handle g, nb::handle fixed, double strength,
+                          int threads) {
+  const char* fn = "pressure_solver";
+  check_strength(fn, strength);
+  tetrapore::PressureSystem s = assemble(fn, edges, g, fixed, threads);
+  Solver solver;
+  solver.n = s.a.n;
+  try {
+    nb::gil_scoped_release release;
+    solver.core = std::make_unique<tetrapore::AmgSolver>(std::move(s.a), s.dirichlet.data(),
+                                                         strength, threads);
+  } catch (const std::invalid_argument& e) {
+    fail(fn, e.what());
+  }
+  const std::size_t f = s.free.size();
+  return nb::make_tuple(nb::cast(std::move(solver), nb::rv_policy::move),
                         to_numpy(std::move(s.rhs), {f}), to_numpy(std::move(s.free), {f}),
                         to_numpy(std::move(s.dirichlet), {f}));
 }
@@ -135,6 +178,10 @@ void export_flow_solver(nb::module_& m) {
         "The SPD system of steady flow through conductances g (T,) m^3/(Pa s) on edges (T, 2), "
         "node pressures fixed (n,) Pa (NaN: free): (indptr, indices, data, b, free, dirichlet), "
         "on the free nodes joined to a fixed one by edges of g > 0.");
+  m.def("pressure_solver", &pressure_solver, nb::arg("edges"), nb::arg("g"), nb::arg("fixed"),
+        nb::arg("strength") = 0.1, nb::arg("threads") = 0,
+        "The system of pressure_system with its matrix moved into an AmgSolver, without a "
+        "copy in Python: (solver, b, free, dirichlet).");
   nb::class_<Solver>(m, kName,
                      "CG preconditioned by aggregation multigrid for the pressure system A of "
                      "flow through conductances (scipy CSR arrays indptr, indices, data; "
@@ -144,6 +191,7 @@ void export_flow_solver(nb::module_& m) {
       .def("__init__", &init, nb::arg("indptr"), nb::arg("indices"), nb::arg("data"),
            nb::arg("dirichlet"), nb::arg("strength") = 0.1, nb::arg("threads") = 0)
       .def("solve", &solve, nb::arg("b"), nb::arg("rtol"), nb::arg("max_iterations") = 1000)
+      .def("residual", &residual, nb::arg("b"), nb::arg("x"), "b - A x (n,), in double.")
       .def_prop_ro("level_sizes", [](const Solver& s) { return s.core->level_sizes(); })
       .def_prop_ro("level_nonzeros", [](const Solver& s) { return s.core->level_nonzeros(); });
 }

@@ -211,6 +211,14 @@ def _psys(**change):
     return tuple(args.values())
 
 
+def _psolver(**change):
+    """edges, g, fixed, strength, threads of `_psys`'s chain."""
+    edges, g, fixed, _ = _psys()
+    args = {"edges": edges, "g": g, "fixed": fixed, "strength": 0.1, "threads": 1}
+    args.update(change)
+    return tuple(args.values())
+
+
 CASES = {
     "regular_triangulation": [
         ("radii-too-few", lambda n: (n["c"], n["r"][:3], n["box"]), r"radii has 3 entries"),
@@ -660,6 +668,13 @@ CASES = {
         ("fixed-int", lambda n: _psys(fixed=np.array([1, 0, 0])), "float64"),
         ("threads", lambda n: _psys(threads=-1), "threads = -1"),
     ],
+    "pressure_solver": [
+        ("edges-self", lambda n: _psolver(edges=np.array([[0, 1], [1, 1]])), "to itself"),
+        ("g-nan", lambda n: _psolver(g=np.array([np.nan, 2.0])), r"g\[0\] is nan"),
+        ("fixed-inf", lambda n: _psolver(fixed=np.array([np.inf, np.nan, 0.0])), "finite"),
+        ("strength-zero", lambda n: _psolver(strength=0.0), "strength = 0"),
+        ("threads", lambda n: _psolver(threads=-1), "threads = -1"),
+    ],
     "section_corner_films": [
         ("solids-shape", lambda n: (_sections()[:, :, :5], 0.0, np.full(2, 0.05)),
          r"shape \(T, 3, 6\)"),
@@ -786,6 +801,10 @@ def test_the_cases_are_valid_without_their_fault(net):
     _, _, data, b, free, dirichlet = _core.pressure_system(*_psys())
     # One free node between g = 1 to 1 Pa and g = 2 to 0 Pa.
     assert (list(data), list(b), list(free), list(dirichlet)) == ([3.0], [1.0], [1], [3.0])
+    solver, b, free, dirichlet = _core.pressure_solver(*_psolver())
+    x, _, _ = solver.solve(b, 1e-12)
+    np.testing.assert_allclose(x, [1.0 / 3.0], rtol=1e-12)  # 1 Pa through g = 1, then g = 2
+    np.testing.assert_allclose(solver.residual(b, x), [0.0], atol=1e-15)
     out = _core.dem_refd(*_dem_args(max_steps=0, threads=1))
     assert out["steps"] == 0
     out = _core.dem_fast(*_dem_args(max_steps=0, relax_max_iterations=0, threads=1))

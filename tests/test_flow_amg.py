@@ -70,6 +70,42 @@ def test_random_graphs_match_a_direct_solve(rng, spread):
     assert len(_solver(a, np.maximum(a.sum(axis=1).A1, 0)).level_sizes) >= 3
 
 
+def _held_system(rng, n=2000):
+    """A random graph (six orders of conductance) whose fixed nodes hold 200
+    nodes through conductances 1e2 to 1e6 times their others (pores tied to
+    the inlet by a flat cell): the rows `HeldRows` eliminates, some of them
+    neighbours."""
+    edges, g = _random_graph(rng, n, 6)
+    fixed = np.full(n + 2, np.nan)
+    fixed[n], fixed[n + 1] = 250.0, -40.0  # Pa
+    held = rng.choice(n, 200, replace=False)
+    ties = np.stack([held, np.where(np.arange(200) % 2, n, n + 1)], 1)
+    strong = 10.0 ** rng.uniform(2.0, 6.0, 200) * 1e-9
+    edges = np.concatenate([edges, ties, [[0, n]]])
+    g = np.concatenate([g, strong, [1e-9]])
+    return pressure_system(n + 2, edges, g, fixed), held
+
+
+def test_held_rows_are_eliminated_and_the_solution_is_the_direct_one(rng):
+    (a, b, _), held = _held_system(rng)
+    dirichlet = np.maximum(a.sum(axis=1).A1, 0.0)
+    assert (dirichlet[held] > 0.9 * a.diagonal()[held]).all()
+    solver = _solver(a, dirichlet)
+    # Neighbouring held rows are not both eliminated: fewer rows go than are held.
+    assert len(b) - 200 < solver.level_sizes[0] < len(b)
+    x, iterations, _ = solver.solve(b, 1e-13, 500)
+    exact = scipy.sparse.linalg.spsolve(a.tocsc(), b)
+    # As in test_random_graphs_match_a_direct_solve: the condition number times the
+    # residual, which is measured against the right-hand side left after the
+    # elimination (the held rows' b, 1e2 to 1e6 times the rest, says nothing).
+    np.testing.assert_allclose(x, exact, rtol=0, atol=1e-6 * 250.0)
+    # The residual through the reduced matrix is b - A x of the whole system.
+    for v in (x, exact, np.random.default_rng(1).normal(size=len(b))):
+        scale = np.abs(a @ v).max()
+        np.testing.assert_allclose(solver.residual(b, v), b - a @ v, rtol=0, atol=1e-12 * scale)
+    assert 0 < iterations < 500
+
+
 @pytest.fixture(scope="module")
 def net():
     packing = tp.generate_packing(

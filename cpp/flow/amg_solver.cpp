@@ -45,8 +45,15 @@ double largest_entry(const CsrMatrix& a, int threads) {
 }  // namespace
 
 AmgSolver::AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads)
-    : a_(std::move(a)), threads_(threads) {
-  check_laplacian(a_, dirichlet, threads);
+    : threads_(threads) {
+  check_laplacian(a, dirichlet, threads);
+  held_ = HeldRows(a, dirichlet, threads);
+  a_ = held_.any() ? held_.take_reduced() : std::move(a);
+  if (held_.any()) {
+    a = CsrMatrix();
+    reduced_b_.assign(static_cast<std::size_t>(a_.n), 0.0);
+    reduced_x_.assign(reduced_b_.size(), 0.0);
+  }
   scale_ = power_of_two_below(largest_entry(a_, threads));
   // The double-precision matrices of the hierarchy, freed level by level.
   std::vector<CsrMatrix> matrices;
@@ -182,12 +189,24 @@ double AmgSolver::precondition(const double* r, double largest, double* z, const
 
 AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_iterations) {
   std::lock_guard<std::mutex> guard(busy_);
+  const double norm_b = std::sqrt(dot(b, b, held_.any() ? held_.n() : a_.n, threads_));
+  if (!held_.any()) return conjugate_gradients(b, x, rtol * norm_b, norm_b, max_iterations);
+  held_.reduce(b, reduced_b_.data());
+  const double norm_c = std::sqrt(dot(reduced_b_.data(), reduced_b_.data(), a_.n, threads_));
+  const AmgSolveInfo info = conjugate_gradients(
+      reduced_b_.data(), reduced_x_.data(), rtol * std::min(norm_b, norm_c), norm_b,
+      max_iterations);
+  held_.expand(reduced_x_.data(), b, x);
+  return info;
+}
+
+AmgSolveInfo AmgSolver::conjugate_gradients(const double* b, double* x, double target,
+                                            double norm, int max_iterations) {
   const CsrMatrix& a = a_;
   const std::int64_t n = a.n;
   AmgSolveInfo info;
   std::fill(x, x + n, 0.0);
-  const double norm_b = std::sqrt(dot(b, b, n, threads_));
-  if (norm_b == 0.0) return info;
+  if (norm == 0.0) return info;
   double *r = r_.data(), *z = z_.data(), *p = p_.data(), *q = q_.data();
   std::copy(b, b + n, r);
   std::fill(q, q + n, 0.0);
@@ -196,9 +215,9 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
   std::vector<double> pr(static_cast<std::size_t>(block_count(n)));
   std::vector<double> top(pr.size());
   double pq = 0.0;
-  info.residual = 1.0;
+  double rr = dot(b, b, n, threads_);
   // Each pass does its vector operations and dot products at once (memory-bound).
-  while (info.iterations < max_iterations && info.residual > rtol) {
+  while (info.iterations < max_iterations && std::sqrt(rr) > target) {
     const double zq = precondition(r, largest, z, q);
     // Flexible CG: the new direction A-orthogonal to the last one.
     const double beta = info.iterations ? zq / pq : 0.0;
@@ -219,7 +238,7 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
     double p_r = 0.0;
     for (double v : pr) p_r += v;
     const double alpha = p_r / pq;
-    const double rr = block_sum(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
+    rr = block_sum(n, n, threads_, [&](std::int64_t begin, std::int64_t end) {
       double sum = 0.0, most = 0.0;
       for (std::int64_t i = begin; i < end; ++i) {
         x[i] += alpha * p[i];
@@ -232,9 +251,24 @@ AmgSolveInfo AmgSolver::solve(const double* b, double* x, double rtol, int max_i
     });
     largest = *std::max_element(top.begin(), top.end());
     ++info.iterations;
-    info.residual = std::sqrt(rr) / norm_b;
   }
+  info.residual = std::sqrt(rr) / norm;
   return info;
+}
+
+void AmgSolver::residual_in_double(const double* b, const double* x, double* r) const {
+  if (held_.any()) {
+    held_.residual(a_, b, x, r, threads_);
+    return;
+  }
+  const CsrMatrix& a = a_;
+  for_rows(a.n, a.nnz(), threads_, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      double s = 0.0;
+      for (std::int64_t k = a.ptr[i]; k < a.ptr[i + 1]; ++k) s += a.val[k] * x[a.col[k]];
+      r[i] = b[i] - s;
+    }
+  });
 }
 
 std::vector<std::int64_t> AmgSolver::level_sizes() const {

@@ -24,6 +24,7 @@
 #include "flow/csr_matrix.h"
 #include "flow/chebyshev_smoother.h"
 #include "flow/dense_cholesky.h"
+#include "flow/held_rows.h"
 
 namespace tetrapore {
 
@@ -32,21 +33,29 @@ constexpr std::int64_t kCoarsest = 400;
 
 struct AmgSolveInfo {
   int iterations = 0;
-  double residual = 0.0;  ///< ||b - A x|| / ||b|| of the CG recurrence (0 when b = 0)
+  /// ||b - A x|| / ||b|| of the CG recurrence (0 when b = 0), the held rows' part
+  /// (0 to round-off) left out
+  double residual = 0.0;
 };
 
 class AmgSolver {
  public:
   /// Checks `a` (see `check_laplacian`, with `dirichlet` the conductance of
-  /// every row to fixed pressures) and builds the hierarchy.
+  /// every row to fixed pressures), eliminates the rows fixed pressures hold
+  /// (`HeldRows`) and builds the hierarchy of what is left.
   /// @param[in] strength  coupling, relative to a row's strongest, below which
   ///   two unknowns are not paired (0.1)
   /// @param[in] threads   worker threads (0: all cores); results do not depend on it
   AmgSolver(CsrMatrix a, const double* dirichlet, double strength, int threads);
 
-  /// x = A^-1 b to ||b - A x|| <= rtol ||b|| from x = 0, at most
-  /// `max_iterations` CG steps (the info says how far it got).
+  /// x = A^-1 b from x = 0 to ||b - A x|| <= rtol min(||b||, ||b_c||), b_c
+  /// the right-hand side with the held rows eliminated (far below ||b|| when
+  /// they carry most of it), in at most `max_iterations` CG steps (the info
+  /// says how far it got).
   AmgSolveInfo solve(const double* b, double* x, double rtol, int max_iterations);
+
+  /// r = b - A x in double, each row summed in column order.
+  void residual_in_double(const double* b, const double* x, double* r) const;
 
   /// Unknowns and nonzeros of each level, finest first.
   std::vector<std::int64_t> level_sizes() const;
@@ -69,12 +78,18 @@ class AmgSolver {
   /// single precision's range; returns z . q.
   double precondition(const double* r, double largest, double* z, const double* q);
 
-  CsrMatrix a_;  ///< the finest matrix, in double for the outer CG
+  /// CG on a_ x = b to ||b - a_ x|| <= target, the residual reported over `norm`.
+  AmgSolveInfo conjugate_gradients(const double* b, double* x, double target, double norm,
+                                   int max_iterations);
+
+  HeldRows held_;
+  CsrMatrix a_;  ///< the finest matrix (held rows eliminated), in double for the outer CG
   double scale_ = 1.0;
   std::vector<Level> levels_;
   DenseCholesky coarsest_;
   std::vector<double> coarse_b_, coarse_x_;
   std::vector<double> r_, z_, p_, q_;
+  std::vector<double> reduced_b_, reduced_x_;  ///< with held rows: b_c and its solution
   int threads_;
   std::mutex busy_;
 };

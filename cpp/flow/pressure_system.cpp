@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 #include <numeric>
 #include <utility>
 
@@ -49,6 +52,9 @@ PressureSystem pressure_system(std::int64_t n, const std::array<std::int64_t, 2>
       s.free.push_back(i);
     }
   const std::int64_t f = static_cast<std::int64_t>(s.free.size());
+  if (f >= std::numeric_limits<std::int32_t>::max())
+    throw std::invalid_argument("pressure_system: " + std::to_string(f) +
+                                " free nodes, at most 2^31 - 2 (32-bit columns)");
   // The live edges of each free node, in edge order (counting sort).
   std::vector<std::int64_t> start(static_cast<std::size_t>(f) + 1, 0);
   for (std::int64_t e = 0; e < t; ++e)
@@ -66,53 +72,63 @@ PressureSystem pressure_system(std::int64_t n, const std::array<std::int64_t, 2>
   }
   s.rhs.assign(static_cast<std::size_t>(f), 0.0);
   s.dirichlet.assign(static_cast<std::size_t>(f), 0.0);
-  // Each block of rows builds its entries; joined in block order.
+  // Row r's entries, off the diagonal by column in edge order, then the
+  // diagonal: the sums do not depend on the thread count.
+  auto build_row = [&](std::int64_t r, std::vector<std::pair<std::int64_t, double>>& row) {
+    const std::int64_t node = s.free[r];
+    double diag = 0.0;
+    row.clear();
+    for (std::int64_t k = start[r]; k < start[r + 1]; ++k) {
+      const std::int64_t e = incident[k];
+      const std::int64_t other = edges[e][0] == node ? edges[e][1] : edges[e][0];
+      diag += g[e];
+      if (index[other] >= 0) row.emplace_back(index[other], -g[e]);
+    }
+    row.emplace_back(r, diag);
+    sort_by_column(row);
+  };
+  // Two passes over blocks of rows, sizes then entries, so the entries go
+  // straight to their place: no per-block copies of all of them (half a
+  // gigabyte of fresh pages at 6e6 unknowns).
   const std::int64_t blocks = block_count(f);
-  std::vector<std::vector<std::pair<std::int64_t, double>>> part(
-      static_cast<std::size_t>(blocks));
-  std::vector<std::int64_t> row_size(static_cast<std::size_t>(f));
+  CsrMatrix& a = s.a;
+  a.n = f;
+  a.ptr.assign(static_cast<std::size_t>(f) + 1, 0);
   for_blocks(blocks, start[f], threads, [&](std::int64_t b) {
-    auto& out = part[b];
+    std::vector<std::pair<std::int64_t, double>> row;
+    for (std::int64_t r = b * kBlockRows; r < std::min(f, (b + 1) * kBlockRows); ++r) {
+      build_row(r, row);
+      std::int64_t distinct = 0;
+      for (std::size_t k = 0; k < row.size(); ++k)
+        distinct += k == 0 || row[k].first != row[k - 1].first;
+      a.ptr[r + 1] = distinct;
+    }
+  });
+  for (std::int64_t r = 0; r < f; ++r) a.ptr[r + 1] += a.ptr[r];
+  a.col.resize(static_cast<std::size_t>(a.ptr[f]));
+  a.val.resize(a.col.size());
+  for_blocks(blocks, start[f], threads, [&](std::int64_t b) {
     std::vector<std::pair<std::int64_t, double>> row;
     for (std::int64_t r = b * kBlockRows; r < std::min(f, (b + 1) * kBlockRows); ++r) {
       const std::int64_t node = s.free[r];
-      double diag = 0.0;
-      row.clear();
       for (std::int64_t k = start[r]; k < start[r + 1]; ++k) {
         const std::int64_t e = incident[k];
         const std::int64_t other = edges[e][0] == node ? edges[e][1] : edges[e][0];
-        diag += g[e];
-        if (index[other] >= 0) {
-          row.emplace_back(index[other], -g[e]);
-        } else {
+        if (index[other] < 0) {
           s.rhs[r] += g[e] * fixed[other];
           s.dirichlet[r] += g[e];
         }
       }
-      row.emplace_back(r, diag);
-      sort_by_column(row);
-      const std::size_t before = out.size();
+      build_row(r, row);
+      std::int64_t out = a.ptr[r];
       for (std::size_t k = 0; k < row.size();) {
         const std::int64_t j = row[k].first;
         double v = 0.0;
         for (; k < row.size() && row[k].first == j; ++k) v += row[k].second;
-        out.emplace_back(j, v);
+        a.col[out] = static_cast<std::int32_t>(j);
+        a.val[out++] = v;
       }
-      row_size[r] = static_cast<std::int64_t>(out.size() - before);
     }
-  });
-  s.indptr.resize(static_cast<std::size_t>(f) + 1);
-  for (std::int64_t r = 0; r < f; ++r) s.indptr[r + 1] = s.indptr[r] + row_size[r];
-  s.indices.resize(static_cast<std::size_t>(s.indptr[f]));
-  s.data.resize(s.indices.size());
-  // Each block's entries copied to where its first row starts, in parallel.
-  for_blocks(blocks, start[f], threads, [&](std::int64_t b) {
-    std::int64_t k = s.indptr[b * kBlockRows];
-    for (const auto& [j, v] : part[b]) {
-      s.indices[k] = j;
-      s.data[k++] = v;
-    }
-    part[b] = {};
   });
   return s;
 }

@@ -102,16 +102,38 @@ def _pressure_system(n, edges, g, fixed, threads=0):
     from tetrapore import _core
 
     sp = _scipy()
+    fixed, edges, g = _system_arrays(n, edges, g, fixed)
+    indptr, indices, data, b, free, dirichlet = _core.pressure_system(edges, g, fixed, threads)
+    a = sp.sparse.csr_matrix((data, indices, indptr), shape=(len(free),) * 2)
+    return a, b, free, dirichlet
+
+
+def _system_arrays(n, edges, g, fixed):
     fixed = np.asarray(fixed, dtype=np.float64)
     if fixed.shape != (n,):
         raise ValueError(f"fixed has shape {fixed.shape}, not ({n},): one entry a node")
     edges = np.ascontiguousarray(edges, dtype=np.int64).reshape(-1, 2)
-    g = np.ascontiguousarray(g, dtype=np.float64)
-    indptr, indices, data, b, free, dirichlet = _core.pressure_system(edges, g, fixed, threads)
-    # Through csr_array, which keeps the int64 indices that solver "amg" takes
-    # (csr_matrix narrows them to int32, two more copies of the nonzeros).
-    a = sp.sparse.csr_matrix(sp.sparse.csr_array((data, indices, indptr), shape=(len(free),) * 2))
-    return a, b, free, dirichlet
+    return fixed, edges, np.ascontiguousarray(g, dtype=np.float64)
+
+
+def flow_system(n, edges, g, fixed, solver: str, *, threads: int = 0):
+    """The pressure system of `pressure_system`, ready to solve with `solver`.
+
+    Returns ``(solve, residual, b, free)``: ``solve(b, rtol) -> (x, iterations)``
+    as `prepare_solver` gives it, ``residual(x) -> b - A x``, and b and free as
+    `pressure_system` gives them. For solver "amg" the matrix goes from the
+    assembly into the compiled solver without a copy in Python (at 6e6
+    unknowns its CSR arrays and their copy are 1 GB of fresh pages).
+    """
+    if solver != "amg":
+        a, b, free, dirichlet = _pressure_system(n, edges, g, fixed, threads)
+        solve = prepare_solver(a, solver, dirichlet=dirichlet, threads=threads)
+        return solve, lambda x: b - a @ x, b, free
+    from tetrapore import _core
+
+    fixed, edges, g = _system_arrays(n, edges, g, fixed)
+    ml, b, free, _ = _core.pressure_solver(edges, g, fixed, threads=threads)
+    return _amg_solve(ml), lambda x: ml.residual(b, x), b, free
 
 
 def solve_spd(a, b: np.ndarray, *, solver: str = "amg", rtol: float = 1e-12):
@@ -207,9 +229,10 @@ def check_residual(a, b, x, solver: str, iterations: int, rtol: float) -> Solver
 
 
 def relative_residual(a, b, x) -> float:
-    """||b - a x|| / ||b|| (0 when b = 0)."""
+    """||b - a x|| / ||b|| (0 when b = 0); `a` a matrix, or a function x -> b - a x."""
     norm_b = float(np.linalg.norm(b))
-    return float(np.linalg.norm(b - a @ x)) / norm_b if norm_b else 0.0
+    r = a(x) if callable(a) else b - a @ x
+    return float(np.linalg.norm(r)) / norm_b if norm_b else 0.0
 
 
 def _direct(a):
@@ -231,7 +254,10 @@ def _compiled_amg(a, dirichlet, threads):
         np.asarray(a.indptr, index), np.asarray(a.indices, index), np.asarray(a.data, float),
         np.asarray(dirichlet, float), threads=threads,
     )
+    return _amg_solve(ml)
 
+
+def _amg_solve(ml):
     def solve(b, rtol):
         # A margin for the drift of CG's recurrence residual from the true one.
         x, iterations, _ = ml.solve(np.ascontiguousarray(b, float), 0.5 * rtol, MAX_ITERATIONS)

@@ -14,8 +14,7 @@ from tetrapore._validation import check_threads
 from tetrapore.flow._linear import (
     SOLVERS,
     SolverInfo,
-    _pressure_system,
-    prepare_solver,
+    flow_system,
     relative_residual,
 )
 from tetrapore.flow.conductance import Conductances, check_network, throat_conductances
@@ -294,15 +293,16 @@ def wall_flow(tp, g, inlet, outlet, delta_p, solver, tol, *, roundoff=False, thr
     start = time.perf_counter()
     fixed = np.full(len(inlet), np.nan)
     fixed[inlet], fixed[outlet] = delta_p, 0.0
-    matrix, b, free, dirichlet = _pressure_system(len(inlet), tp, g, fixed, threads)
-    solve = prepare_solver(matrix, solver, dirichlet=dirichlet, threads=threads)
+    solve, residual, b, free = flow_system(len(inlet), tp, g, fixed, solver, threads=threads)
     setup = time.perf_counter()
-    *out, info = _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff)
+    *out, info = _solve(
+        solve, residual, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff
+    )
     seconds = {"setup_seconds": setup - start, "solve_seconds": time.perf_counter() - setup}
     return (*out, dataclasses.replace(info, **seconds))
 
 
-def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff):
+def _solve(solve, residual, b, free, fixed, tp, g, inlet, outlet, solver, tol, roundoff):
     """Pressures and fluxes with every free pore balanced to tol |Q|.
 
     A residual relative to ||b|| is not enough: b holds the large flows into
@@ -312,7 +312,7 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
     Each flux g (p_i - p_j) carries a round-off of about eps g max|p|; with
     `roundoff`, a balance within 64 times that of the flow is accepted too
     (a phase of small Q next to large conductances at the inlet pressure).
-    `solve`: the prepared solver of the matrix (`prepare_solver`).
+    `solve` and `residual`: those of the system (`flow_system`).
     """
     x, iterations = solve(b, tol)
     pressure = fixed.copy()
@@ -325,7 +325,7 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
         balance = worst / abs(q_in) if q_in else 0.0
         if balance <= tol or (roundoff and balance <= _roundoff(g, pressure, tp, q_in)):
             break
-        r = b - matrix @ x
+        r = residual(x)
         dx, more = solve(r, _correction_rtol(r, tol, q_in))
         x, iterations = x + dx, iterations + more
     else:
@@ -334,7 +334,7 @@ def _solve(solve, matrix, b, free, fixed, tp, g, inlet, outlet, solver, tol, rou
             f"tol = {tol:g}: round-off in the fluxes through the largest conductances "
             "(dual lengths near 0) limits it; loosen tol or use length='centroid'"
         )
-    info = SolverInfo(solver, len(b), iterations, relative_residual(matrix, b, x))
+    info = SolverInfo(solver, len(b), iterations, relative_residual(residual, b, x))
     return pressure, flux, q_in, q_out, balance, info
 
 
