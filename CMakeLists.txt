@@ -43,6 +43,7 @@ add_library(tetrapore_core STATIC
   cpp/flow/dual_centres.cpp
   cpp/flow/throat_shares.cpp
   cpp/flow/throat_fluxes.cpp
+  cpp/flow/throat_lengths.cpp
   cpp/flow/csr_matrix.cpp
   cpp/flow/aggregation.cpp
   cpp/flow/chebyshev_smoother.cpp

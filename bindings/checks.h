@@ -45,6 +45,8 @@ template <>
 inline const char* dtype_name<std::int64_t>() { return "int64"; }
 template <>
 inline const char* dtype_name<std::uint8_t>() { return "uint8"; }
+template <>
+inline const char* dtype_name<std::int8_t>() { return "int8"; }
 
 inline std::string describe(const nb::dlpack::dtype& d) {
   const char* kind = "unknown";
@@ -161,6 +163,7 @@ class ArrayArg {
 using Doubles = ArrayArg<double>;
 using Ints = ArrayArg<std::int64_t>;
 using Bytes = ArrayArg<std::uint8_t>;
+using SmallInts = ArrayArg<std::int8_t>;
 
 /// Every value finite.
 inline void require_finite(const Doubles& a) {

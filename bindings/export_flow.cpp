@@ -10,6 +10,7 @@
 #include "checks.h"
 #include "flow/dual_centres.h"
 #include "flow/throat_fluxes.h"
+#include "flow/throat_lengths.h"
 #include "flow/throat_shares.h"
 #include "network/throat_geometry.h"
 
@@ -122,6 +123,31 @@ nb::tuple throat_fluxes(nb::handle pressure, nb::handle throat_pores, nb::handle
                         to_numpy(std::move(out.into), {static_cast<std::size_t>(m)}));
 }
 
+nb::ndarray<nb::numpy, double> throat_lengths(nb::handle position, nb::handle throat_pores,
+                                              nb::handle shift, nb::handle period, int threads) {
+  const char* fn = "throat_lengths";
+  const Doubles p(fn, "position", position, {-1, 3}, "(M, 3) m");
+  const std::int64_t m = p.rows();
+  const Ints pores(fn, "throat_pores", throat_pores, {-1, 2}, "(T, 2)");
+  require_ids(pores, 0, m - 1, "a pore id, 0 to M - 1 = " + std::to_string(m - 1));
+  const std::int64_t t = pores.rows();
+  const SmallInts s(fn, "shift", shift, {-1, 3}, "(T, 3), or (0, 3) for none");
+  if (s.rows() != 0 && s.rows() != t)
+    fail(fn, "shift has " + std::to_string(s.rows()) + " rows, throat_pores " +
+                 std::to_string(t) + ": one row a throat, or none (no periodic images)");
+  const Doubles l(fn, "period", period, {3}, "(3,) m");
+  require_finite(l);
+  require_threads(fn, threads);
+  std::vector<double> out;
+  {
+    nb::gil_scoped_release release;
+    out = tetrapore::throat_lengths(
+        p.data(), reinterpret_cast<const std::array<std::int64_t, 2>*>(pores.data()),
+        s.rows() ? s.data() : nullptr, l.data(), t, threads);
+  }
+  return to_numpy(std::move(out), {static_cast<std::size_t>(t)});
+}
+
 }  // namespace
 
 void export_flow(nb::module_& m) {
@@ -129,6 +155,10 @@ void export_flow(nb::module_& m) {
         nb::arg("cells"), nb::arg("threads") = 0,
         "(M, 3) power centres of the cells (m); on the wall planes for cells with walls; NaN "
         "where none exists.");
+  m.def("throat_lengths", &throat_lengths, nb::arg("position"), nb::arg("throat_pores"),
+        nb::arg("shift"), nb::arg("period"), nb::arg("threads") = 0,
+        "(T,) distances (m) between each throat's two pores at position (M, 3) m, the second "
+        "shifted by shift (T, 3) int8 periods (3,) m (shift of 0 rows: none); NaN from NaN.");
   m.def("throat_shares", &throat_shares, nb::arg("centres"), nb::arg("radii"), nb::arg("box"),
         nb::arg("pore_centroid"), nb::arg("pore_walls"), nb::arg("throat_pores"),
         nb::arg("throat_vertices"), nb::arg("threads") = 0,

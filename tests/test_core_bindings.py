@@ -219,6 +219,19 @@ def _psolver(**change):
     return tuple(args.values())
 
 
+def _lengths(**change):
+    """position, throat_pores, shift, period, threads of one throat across a face."""
+    args = {
+        "position": np.array([[0.1, 0.0, 0.0], [0.9, 0.0, 0.0], [0.5, 0.5, 0.5]]),
+        "pores": np.array([[0, 1]]),
+        "shift": np.array([[-1, 0, 0]], np.int8),
+        "period": np.ones(3),
+        "threads": 1,
+    }
+    args.update(change)
+    return tuple(args.values())
+
+
 CASES = {
     "regular_triangulation": [
         ("radii-too-few", lambda n: (n["c"], n["r"][:3], n["box"]), r"radii has 3 entries"),
@@ -684,6 +697,13 @@ CASES = {
          "is_line"),
         ("theta-negative", lambda n: (_sections(), -0.1, np.full(2, 0.05)), "contact"),
     ],
+    "throat_lengths": [
+        ("pores-out-of-range", lambda n: _lengths(pores=np.array([[0, 3]])), "out of range"),
+        ("shift-int64", lambda n: _lengths(shift=np.zeros((1, 3), np.int64)), "int8"),
+        ("shift-rows", lambda n: _lengths(shift=np.zeros((2, 3), np.int8)), "one row a throat"),
+        ("period-nan", lambda n: _lengths(period=np.array([1.0, np.nan, 1.0])), r"period\[1\]"),
+        ("threads", lambda n: _lengths(threads=-1), "threads = -1"),
+    ],
     "throat_fluxes": [
         ("pores-out-of-range", lambda n: (np.zeros(3), np.array([[0, 3]]), np.ones(1)),
          "out of range"),
@@ -801,6 +821,7 @@ def test_the_cases_are_valid_without_their_fault(net):
     _, _, data, b, free, dirichlet = _core.pressure_system(*_psys())
     # One free node between g = 1 to 1 Pa and g = 2 to 0 Pa.
     assert (list(data), list(b), list(free), list(dirichlet)) == ([3.0], [1.0], [1], [3.0])
+    assert _core.throat_lengths(*_lengths()) == pytest.approx([0.2], rel=1e-15)  # across x
     solver, b, free, dirichlet = _core.pressure_solver(*_psolver())
     x, _, _ = solver.solve(b, 1e-12)
     np.testing.assert_allclose(x, [1.0 / 3.0], rtol=1e-12)  # 1 Pa through g = 1, then g = 2

@@ -24,6 +24,20 @@ def test_regions_tile_the_periodic_box(periodic_net):
     assert abs(periodic_net.pore_void_volume.sum() - void) <= 1e-9 * volume
 
 
+def test_throat_lengths_are_the_norms_of_the_throat_ends(periodic_net):
+    """The compiled lengths are NumPy's norm of the two ends, the second at its copy
+    that meets the first, bit for bit (the flow's L of the centroid rule)."""
+    from tetrapore.flow import throat_lengths
+
+    near, far = periodic_net.throat_ends(periodic_net.pore_centroid)
+    expected = np.linalg.norm(near - far, axis=1)
+    for threads in (1, 2):
+        length = throat_lengths(periodic_net, "centroid", threads=threads)
+        np.testing.assert_array_equal(length, expected)
+    # Without the shift the lengths of the throats across the faces would be a period long.
+    assert expected.max() < 0.5 * np.min(periodic_net.box[1] - periodic_net.box[0])
+
+
 def test_fully_periodic_pores_have_four_neighbours():
     net = tp.PoreNetwork.from_packing(periodic_packing(300, np.random.default_rng(3), True))
     assert (net.pore_neighbours >= 0).all()

@@ -70,24 +70,19 @@ def check_network(network) -> PoreNetwork:
     return network
 
 
-def _distances(network, position: np.ndarray) -> np.ndarray:
-    """(T,) distances (m) between each throat's two ends (`PoreNetwork.throat_ends`), the
-    squares added in axis order as np.linalg.norm does.
-
-    In slices of `_CHUNK` throats, whose temporaries malloc reuses: at 1e6
-    spheres (12e6 throats) each (T, 3) temporary of the whole is 288 MB that the
-    kernel pages in and zeroes, which cost more than the arithmetic (4.4 s of
-    the conductances' 9 s on the loaded machine).
-    """
-    length = np.empty(network.n_throats)
-    for begin in range(0, len(length), _CHUNK):
-        part = slice(begin, begin + _CHUNK)
-        near, far = network.throat_ends(position, part)
-        near -= far
-        np.square(near, out=near)
-        np.add(near[:, 0], near[:, 1], out=length[part])
-        length[part] += near[:, 2]
-    return np.sqrt(length, out=length)
+def _distances(network, position: np.ndarray, threads: int) -> np.ndarray:
+    """(T,) distances (m) between each throat's two ends (`PoreNetwork.throat_ends`),
+    the squares added in axis order as np.linalg.norm does (`_core.throat_lengths`:
+    at 1e6 spheres NumPy's passes over the 12e6 throats took 0.9 s of CPU)."""
+    shift = network.throat_shift if any(network.periodic) else np.zeros((0, 3), np.int8)
+    box = np.asarray(network.box, dtype=np.float64)
+    return _core.throat_lengths(
+        np.ascontiguousarray(position, dtype=np.float64),
+        np.ascontiguousarray(network.throat_pores),
+        np.ascontiguousarray(shift),
+        np.ascontiguousarray(box[1] - box[0]),
+        threads,
+    )
 
 
 def _choice(value, name: str, allowed: tuple) -> str:
@@ -130,7 +125,7 @@ def throat_lengths(network, rule: str = "dual", *, threads: int = 0) -> np.ndarr
             check_threads(threads),
         )
     a, b = network.throat_pores[:, 0], network.throat_pores[:, 1]
-    length = _distances(network, centres)
+    length = _distances(network, centres, check_threads(threads))
     # A length this small against the grains is a coincidence of dual centres, not a throat.
     tiny = 1e-9 * 2.0 * float(np.min(network.packing.radii))
     bad = np.nonzero(~(length > tiny))[0]
