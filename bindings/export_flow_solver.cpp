@@ -186,8 +186,10 @@ void export_flow_solver(nb::module_& m) {
                      "CG preconditioned by aggregation multigrid for the pressure system A of "
                      "flow through conductances (scipy CSR arrays indptr, indices, data; "
                      "dirichlet (n,) the conductance of each unknown to fixed pressures). "
-                     "The hierarchy is built once; solve(b, rtol, max_iterations) -> (x, "
-                     "iterations, residual of the CG recurrence relative to ||b||).")
+                     "The rows fixed pressures hold are eliminated, the hierarchy is built "
+                     "once; solve(b, rtol, max_iterations) -> (x, iterations, residual of the "
+                     "CG recurrence relative to ||b||), to rtol min(||b||, ||b_c||) with b_c "
+                     "the right-hand side left after the elimination.")
       .def("__init__", &init, nb::arg("indptr"), nb::arg("indices"), nb::arg("data"),
            nb::arg("dirichlet"), nb::arg("strength") = 0.1, nb::arg("threads") = 0)
       .def("solve", &solve, nb::arg("b"), nb::arg("rtol"), nb::arg("max_iterations") = 1000)
