@@ -102,7 +102,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
       } else {
         continue;
       }
-      bt = std::min(bt, std::max(pu, g.level_pc[g.level_of[r]]));
+      bt = std::min(bt, std::max(pu, g.level_pc[g.level_of(r)]));
     }
   }
   out.breakthrough_pc = bt;

@@ -11,7 +11,7 @@ void forward_trapping(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
                       const std::vector<I>& sources, const std::uint8_t* joins,
                       const std::uint8_t* defending, const std::uint8_t* reservoir,
                       InvasionEvents<I>& ev, Trapping& trapping) {
-  const std::size_t mm = g.offset.size() - 1;
+  const std::size_t mm = g.n_pores;
   // Components of the defending phase: label, reservoir pores in each, and
   // the event that cut each off (-2: linked; -1: cut off from the start).
   std::vector<std::int64_t> comp;
@@ -191,7 +191,7 @@ class LinkQuery {
  public:
   LinkQuery(const ThresholdGraph<I>& g, const std::uint8_t* defending,
             const std::uint8_t* reservoir)
-      : g_(g), st_(g.offset.size() - 1) {
+      : g_(g), st_(g.n_pores) {
     for (std::size_t p = 0; p < st_.size(); ++p)
       st_[p].flags = static_cast<std::uint8_t>((defending[p] ? kDefending : 0) |
                                                (reservoir[p] ? kReservoir : 0));
@@ -355,7 +355,7 @@ int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& f
                         const std::vector<I>& sources, const std::uint8_t* joins,
                         const std::uint8_t* defending, const std::uint8_t* reservoir,
                         InvasionEvents<I>& ev, Trapping& trapping, JoinTrapping method) {
-  const std::size_t mm = g.offset.size() - 1;
+  const std::size_t mm = g.n_pores;
   const std::vector<std::uint8_t> free0 = free;
   auto forward = [&] {
     free = free0;

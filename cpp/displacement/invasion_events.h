@@ -2,6 +2,7 @@
 // running extreme of the threshold over the events that happen.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "displacement/rank_front.h"
@@ -53,29 +54,34 @@ void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
                       InvasionEvents<I>& ev, Takes&& takes, AfterEvent&& after_event,
                       JoinsThrough&& joins_through) {
   RankFront<I> front(g.n_open);
+  // The pore each front throat leads into, written as it joins the front:
+  // often still in cache when it is popped, where g.ends would miss. (Its
+  // other end is never free again: sources are not free, and invaded pores
+  // stay taken.)
+  std::unique_ptr<I[]> into(new I[g.n_open]);
   auto push_front_of = [&](I p) {
     g.for_each_throat(p, [&](I r, I q) {
       if (!free[q]) return;
       // Into a cut-off cluster, or across a cut throat into another piece
       // of the defending phase: only where joins_through says.
       const bool reaches = (joins && joins[q]) || g.is_cut(r);
-      if (!reaches || joins_through(p)) front.push(r);
+      if (!reaches || joins_through(p)) {
+        front.push(r);
+        into[static_cast<std::size_t>(r)] = q;
+      }
     });
   };
   for (I p : sources) push_front_of(p);
   std::vector<I>& seq = ev.pores;
   while (!front.empty()) {
-    const I level = g.level_of[front.top()];
-    const I end = g.level_end[level];
+    const I level = g.level_of(static_cast<std::size_t>(front.top()));
     const std::size_t first = seq.size();
-    while (!front.empty() && front.top() < end) {
+    while (!front.empty() && g.level_of(static_cast<std::size_t>(front.top())) == level) {
       const I r = front.pop();
       if (!front.empty())  // its entry is most likely the next one read
-        __builtin_prefetch(&g.ends[2 * static_cast<std::size_t>(front.top())]);
-      const I a = g.ends[2 * static_cast<std::size_t>(r)];
-      const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
-      const I q = free[a] ? a : b;
-      if (!free[q] || !takes(q)) continue;  // both ends invaded already, or refused
+        __builtin_prefetch(&into[static_cast<std::size_t>(front.top())]);
+      const I q = into[static_cast<std::size_t>(r)];
+      if (!free[q] || !takes(q)) continue;  // invaded already, or refused
       free[q] = 0;
       seq.push_back(q);
     }

@@ -10,7 +10,7 @@ namespace tetrapore {
 template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           const std::uint8_t* defending, const std::uint8_t* reservoir) {
-  const std::size_t mm = g.offset.size() - 1;
+  const std::size_t mm = g.n_pores;
   const I never = std::numeric_limits<I>::max();
   const std::size_t n_events = ev.count();
   // pos[p]: event of invasion, `snever` for a defending pore never invaded,
@@ -97,9 +97,15 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
       for_defending_after(static_cast<I>(p), snever - 1, [&](I q) {
         if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
       });
+  // The pores to undo are known in advance: their adjacency is fetched some
+  // pores ahead, so that its misses overlap (each is a random line).
+  constexpr std::ptrdiff_t kAhead = 16;
+  std::ptrdiff_t ahead = static_cast<std::ptrdiff_t>(ev.pores.size()) - 1;
   for (std::size_t k = n_events; k-- > 0;) {
     const S e = static_cast<S>(k);
     const I k0 = ev.start[k], k1 = ev.start[k + 1];
+    for (; ahead >= 0 && ahead >= static_cast<std::ptrdiff_t>(k0) - kAhead; --ahead)
+      g.prefetch_throats(ev.pores[static_cast<std::size_t>(ahead)]);
     // Undo the event: its pores defend again, joined to each other and to
     // their defending neighbours (through throats it had not yet cut), and
     // its cut throats join their ends again. Each set of right after the

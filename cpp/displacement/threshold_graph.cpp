@@ -19,6 +19,16 @@ inline std::uint64_t order_key(double x) {
   return (k & sign) ? ~k : k | sign;
 }
 
+// The double of a key of order_key, but for 0 (+0 or -0: `zero` tells which).
+inline double key_value(std::uint64_t key, double zero) {
+  constexpr std::uint64_t sign = std::uint64_t{1} << 63;
+  if (key == sign) return zero;
+  const std::uint64_t k = (key & sign) ? key & ~sign : ~key;
+  double x;
+  std::memcpy(&x, &k, sizeof x);
+  return x;
+}
+
 struct KeyId {
   std::uint64_t key;
   std::uint64_t id;
@@ -108,56 +118,76 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
   radix_sort(ids);
   const std::size_t n_open = g.n_open = ids.size();
   std::vector<I> rank_of(n_ids, never);
+  g.n_pores = mm;
   g.ends.resize(2 * n_open);
   g.throat_of.resize(n_open);
-  g.level_of.resize(n_open);
+  g.level_first.assign(n_open / 64 + 1, 0);
+  g.levels_before.assign(n_open / 64 + 1, 0);
+  // In rank order, nothing but the key and the id is read (the value comes
+  // back from the key: a zero's sign from the link), so the links are read
+  // in id order below: random writes instead of random reads.
   for (std::size_t r = 0; r < n_open; ++r) {
-    const Link l = link(ids[r].id);
-    rank_of[ids[r].id] = static_cast<I>(r);
-    g.throat_of[r] = static_cast<I>(l.throat);
-    g.ends[2 * r] = static_cast<I>(l.a);
-    g.ends[2 * r + 1] = static_cast<I>(l.b);
+    const std::uint64_t id = ids[r].id;
+    rank_of[id] = static_cast<I>(r);
+    g.throat_of[r] = static_cast<I>(link(id).throat);
     // Threshold levels. Thresholds of one level are one threshold (equal
     // causes, or equal to round-off); the level's pressure is its largest
     // member, so that no pore is invaded short of its own threshold. The
     // split is a property of the set of values alone: labels do not enter
     // it, and relative differences do not change with the length unit.
     // +inf (an arc into a pore that is never invaded) is a level of its own.
-    const double v = l.value, prev = r ? g.level_pc.back() : v;
+    const double v = key_value(ids[r].key, ids[r].key == order_key(0.0) ? link(id).value : 0.0);
+    const double prev = r ? g.level_pc.back() : v;
+    if (r % 64 == 0) g.levels_before[r / 64] = static_cast<I>(g.level_pc.size());
     if (r == 0 || std::isinf(v) != std::isinf(prev) ||
         v - prev > tie_rtol * std::max(std::fabs(v), std::fabs(prev))) {
-      g.level_end.push_back(0);
+      g.level_first[r / 64] |= std::uint64_t{1} << (r % 64);
       g.level_pc.push_back(v);
     }
     g.level_pc.back() = v;  // ascending: the last member is the largest
-    g.level_end.back() = static_cast<I>(r + 1);
-    g.level_of[r] = static_cast<I>(g.level_end.size() - 1);
   }
   std::vector<KeyId>().swap(ids);
 
-  // Adjacency (CSR by counting sort) of entries (rank, other pore).
-  g.offset.assign(mm + 1, 0);
+  // Adjacency: degrees, the overflow of the pores with more than kSlots
+  // throats, then the entries (rank, other pore) in id order.
+  constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
+  std::vector<I> degree(mm, 0);
   for (std::size_t k = 0; k < n_ids; ++k) {
     if (rank_of[k] == never) continue;
     const std::size_t r = static_cast<std::size_t>(rank_of[k]);
-    ++g.offset[g.ends[2 * r] + 1];
-    if (!arcs) ++g.offset[g.ends[2 * r + 1] + 1];
+    const Link l = link(k);
+    g.ends[2 * r] = static_cast<I>(l.a);
+    g.ends[2 * r + 1] = static_cast<I>(l.b);
+    ++degree[l.a];
+    if (!arcs) ++degree[l.b];
   }
-  for (std::size_t p = 0; p < mm; ++p) g.offset[p + 1] += g.offset[p];
-  g.adj.resize(2 * static_cast<std::size_t>(g.offset[mm]));
-  std::vector<I> fill(g.offset.begin(), g.offset.end() - 1);
+  g.slots.assign(2 * ks * mm, -1);
+  std::size_t n_more = 0;
+  for (std::size_t p = 0; p < mm; ++p) {
+    if (static_cast<std::size_t>(degree[p]) <= ks) continue;
+    const std::size_t extra = static_cast<std::size_t>(degree[p]) - (ks - 1);
+    g.slots[2 * ks * p + 2 * ks - 2] = -static_cast<I>(extra);
+    g.slots[2 * ks * p + 2 * ks - 1] = static_cast<I>(n_more);
+    n_more += extra;
+  }
+  g.more.resize(2 * n_more);
+  std::vector<I> filled(mm, 0);
+  auto put = [&](I p, I r, I q) {
+    const std::size_t j = static_cast<std::size_t>(filled[p]++);
+    I* s = g.slots.data() + 2 * ks * static_cast<std::size_t>(p);
+    I* e = static_cast<std::size_t>(degree[p]) <= ks || j < ks - 1
+               ? s + 2 * j
+               : g.more.data() + 2 * (static_cast<std::size_t>(s[2 * ks - 1]) + j - (ks - 1));
+    e[0] = r;
+    e[1] = q;
+  };
   for (std::size_t k = 0; k < n_ids; ++k) {
     const I r = rank_of[k];
     if (r == never) continue;
-    const I a = g.ends[2 * static_cast<std::size_t>(r)];
-    const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
-    const std::size_t ka = 2 * static_cast<std::size_t>(fill[a]++);
-    g.adj[ka] = r;
-    g.adj[ka + 1] = b;
-    if (arcs) continue;
-    const std::size_t kb = 2 * static_cast<std::size_t>(fill[b]++);
-    g.adj[kb] = r;
-    g.adj[kb + 1] = a;
+    const Link l = link(k);
+    const I a = static_cast<I>(l.a), b = static_cast<I>(l.b);
+    put(a, r, b);
+    if (!arcs) put(b, r, a);
   }
   return g;
 }
@@ -205,7 +235,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
 template <class I>
 std::vector<std::uint8_t> reached_from(const ThresholdGraph<I>& g, const std::uint8_t* member,
                                        const std::uint8_t* seed) {
-  const std::size_t mm = g.offset.size() - 1;
+  const std::size_t mm = g.n_pores;
   std::vector<std::uint8_t> reached(mm, 0);
   std::vector<I> queue;
   for (std::size_t p = 0; p < mm; ++p)
@@ -226,7 +256,7 @@ std::vector<std::uint8_t> reached_from(const ThresholdGraph<I>& g, const std::ui
 template <class I>
 std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* member,
                               std::vector<std::int64_t>& label) {
-  const std::size_t mm = g.offset.size() - 1;
+  const std::size_t mm = g.n_pores;
   label.assign(mm, -1);
   std::int64_t n = 0;
   std::vector<I> queue;

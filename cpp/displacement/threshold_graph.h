@@ -12,13 +12,24 @@ namespace tetrapore {
 template <class I>
 struct ThresholdGraph {
   std::size_t n_open = 0;       ///< throats that take part
+  std::size_t n_pores = 0;      ///< pores of the graph (M)
   std::vector<I> throat_of;     ///< (n_open) throat id of each rank
   std::vector<I> ends;          ///< (2 n_open) the two pores of each rank
-  std::vector<I> level_of;      ///< (n_open) level of each rank
-  std::vector<I> level_end;     ///< (L) one past the last rank of each level
   std::vector<double> level_pc; ///< (L) pressure of each level: its largest threshold (Pa)
-  std::vector<I> offset;        ///< (M + 1) CSR offsets into adj, in pairs
-  std::vector<I> adj;           ///< (2 sum deg) (rank, other pore), in throat-id order per pore
+  /// Levels as bits over the ranks (bit r: rank r is the first of its level)
+  /// and the levels begun before each 64-rank word: a rank's level is a
+  /// popcount in T/6 bytes that stay in cache, where an array of T levels
+  /// read at the front's random ranks would miss on every event.
+  std::vector<std::uint64_t> level_first;
+  std::vector<I> levels_before;
+  /// Adjacency in kSlots (rank, other pore) slots a pore, in throat-id order:
+  /// one cache line for a pore of a tetrahedral network (at most 4 throats),
+  /// where CSR offsets cost a second miss. An unused slot has rank -1; a
+  /// pore of more throats holds kSlots - 1 in place and, in its last slot,
+  /// (-n, k): its other n throats at pairs k .. k + n of `more`.
+  static constexpr std::size_t kSlots = 4;
+  std::vector<I> slots;         ///< (2 kSlots M)
+  std::vector<I> more;          ///< (2 sum of the overflows) the overflowing (rank, other pore)
   /// (n_open) or empty: 1 for a throat the wetting phase holds between two
   /// non-wetting pores (snapped off): it does not join their non-wetting
   /// phase until that phase enters it again.
@@ -39,13 +50,34 @@ struct ThresholdGraph {
     }
   }
 
+  /// Level of rank r.
+  I level_of(std::size_t r) const {
+    const std::uint64_t upto = level_first[r >> 6] & (~std::uint64_t{0} >> (63 - (r & 63)));
+    return levels_before[r >> 6] + static_cast<I>(__builtin_popcountll(upto)) - 1;
+  }
+
+  /// Starts loading the adjacency of pore p into the cache.
+  void prefetch_throats(I p) const {
+    __builtin_prefetch(slots.data() + 2 * kSlots * static_cast<std::size_t>(p));
+  }
+
   /// Calls f(rank, other pore) for every open throat of pore p.
   template <class F>
   void for_each_throat(I p, F&& f) const {
-    for (std::size_t k = 2 * static_cast<std::size_t>(offset[p]),
-                     e = 2 * static_cast<std::size_t>(offset[p + 1]);
-         k < e; k += 2)
-      f(adj[k], adj[k + 1]);
+    const I* s = slots.data() + 2 * kSlots * static_cast<std::size_t>(p);
+    for (std::size_t k = 0; k < kSlots; ++k) {
+      const I r = s[2 * k];
+      if (r >= 0) {
+        f(r, s[2 * k + 1]);
+        continue;
+      }
+      if (r < -1)
+        for (std::size_t j = 2 * static_cast<std::size_t>(s[2 * k + 1]),
+                         e = j + 2 * static_cast<std::size_t>(-r);
+             j < e; j += 2)
+          f(more[j], more[j + 1]);
+      return;
+    }
   }
 };
 
