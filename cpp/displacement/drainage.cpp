@@ -90,9 +90,8 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   // pore through an open throat, at its level's pressure.
   double bt = std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < g.n_open; ++r) {
-    const std::int64_t t = g.throat_of[r];
-    for (int side = 0; side < 2; ++side) {
-      const std::int64_t u = tp[2 * t + side], w = tp[2 * t + 1 - side];
+    for (int side = 0; side < 2; ++side) {  // the ends in rank order: no random read
+      const std::int64_t u = g.ends[2 * r + side], w = g.ends[2 * r + 1 - side];
       if (role[w] != kWReservoir) continue;
       double pu;
       if (nw_linked[u]) {

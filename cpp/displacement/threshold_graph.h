@@ -53,7 +53,14 @@ struct ThresholdGraph {
   /// Level of rank r.
   I level_of(std::size_t r) const {
     const std::uint64_t upto = level_first[r >> 6] & (~std::uint64_t{0} >> (63 - (r & 63)));
-    return levels_before[r >> 6] + static_cast<I>(__builtin_popcountll(upto)) - 1;
+    return levels_before[r >> 6] + static_cast<I>(bit_count(upto)) - 1;
+  }
+  /// Set bits of x, inline (the builtin is a library call without -mpopcnt).
+  static std::uint64_t bit_count(std::uint64_t x) {
+    x -= (x >> 1) & 0x5555555555555555ULL;
+    x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+    x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+    return (x * 0x0101010101010101ULL) >> 56;
   }
 
   /// Starts loading the adjacency of pore p into the cache.
