@@ -78,8 +78,10 @@ void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
     const std::size_t first = seq.size();
     while (!front.empty() && g.level_of(static_cast<std::size_t>(front.top())) == level) {
       const I r = front.pop();
-      if (!front.empty())  // its entry is most likely the next one read
-        __builtin_prefetch(&into[static_cast<std::size_t>(front.top())]);
+      // The next throat on the front is the next one popped unless this
+      // event exposes a lower one: its pore's adjacency is fetched now, so
+      // that the two misses overlap.
+      if (!front.empty()) g.prefetch_throats(into[static_cast<std::size_t>(front.top())]);
       const I q = into[static_cast<std::size_t>(r)];
       if (!free[q] || !takes(q)) continue;  // invaded already, or refused
       free[q] = 0;
