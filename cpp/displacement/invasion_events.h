@@ -73,6 +73,10 @@ void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   };
   for (I p : sources) push_front_of(p);
   std::vector<I>& seq = ev.pores;
+  // Each pore is taken once, by one event: address space only, no copies.
+  seq.reserve(g.n_pores);
+  ev.start.reserve(g.n_pores + 1);
+  ev.level.reserve(g.n_pores);
   while (!front.empty()) {
     const I level = g.level_of(static_cast<std::size_t>(front.top()));
     const std::size_t first = seq.size();

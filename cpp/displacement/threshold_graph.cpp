@@ -121,6 +121,7 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
   g.n_pores = mm;
   g.ends.resize(2 * n_open);
   g.throat_of.resize(n_open);
+  g.level_pc.reserve(n_open);  // address space only: no copies as it grows
   g.level_first.assign(n_open / 64 + 1, 0);
   g.levels_before.assign(n_open / 64 + 1, 0);
   // In rank order, nothing but the key and the id is read (the value comes
