@@ -96,6 +96,28 @@ void radix_sort(std::vector<KeyId>& a) {
     lsd_sort(a.data() + start[k], b.data() + start[k], start[k + 1] - start[k]);
 }
 
+// Moves the adjacency of the pores with more than kSlots entries to `more`:
+// kSlots - 1 stay in place, the last slot points at the others, the one
+// it held first. `spilt`: the entries past kSlots of each pore, in id order
+// (p, rank, other pore); `degree`: the entries of each pore.
+template <class I, class Spilt>
+void overflow(ThresholdGraph<I>& g, std::vector<Spilt>& spilt, const std::vector<I>& degree) {
+  if (spilt.empty()) return;
+  constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
+  std::stable_sort(spilt.begin(), spilt.end(), [](const Spilt& x, const Spilt& y) { return x.p < y.p; });
+  g.more.reserve(4 * spilt.size());  // at most two pairs a spilt entry
+  for (std::size_t i = 0; i < spilt.size();) {
+    const I p = spilt[i].p;
+    I* last = g.slots.data() + 2 * ks * static_cast<std::size_t>(p) + 2 * (ks - 1);
+    const std::size_t n = static_cast<std::size_t>(degree[p]) - (ks - 1);
+    const I start = static_cast<I>(g.more.size() / 2);
+    g.more.insert(g.more.end(), {last[0], last[1]});
+    for (; i < spilt.size() && spilt[i].p == p; ++i) g.more.insert(g.more.end(), {spilt[i].r, spilt[i].q});
+    last[0] = -static_cast<I>(n);
+    last[1] = start;
+  }
+}
+
 // A link to rank: a throat (in the adjacency of both its pores) or an arc
 // (in the adjacency of its source pore a only).
 struct Link {
@@ -149,36 +171,23 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
   }
   std::vector<KeyId>().swap(ids);
 
-  // Adjacency: degrees, the overflow of the pores with more than kSlots
-  // throats, then the entries (rank, other pore) in id order.
+  // Adjacency, in one pass in id order: the first kSlots entries (rank,
+  // other pore) of a pore in place, the rest set aside (none on a
+  // tetrahedral network) and moved to `more` after.
   constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
-  std::vector<I> degree(mm, 0);
-  for (std::size_t k = 0; k < n_ids; ++k) {
-    if (rank_of[k] == never) continue;
-    const std::size_t r = static_cast<std::size_t>(rank_of[k]);
-    const Link l = link(k);
-    g.ends[2 * r] = static_cast<I>(l.a);
-    g.ends[2 * r + 1] = static_cast<I>(l.b);
-    ++degree[l.a];
-    if (!arcs) ++degree[l.b];
-  }
   g.slots.assign(2 * ks * mm, -1);
-  std::size_t n_more = 0;
-  for (std::size_t p = 0; p < mm; ++p) {
-    if (static_cast<std::size_t>(degree[p]) <= ks) continue;
-    const std::size_t extra = static_cast<std::size_t>(degree[p]) - (ks - 1);
-    g.slots[2 * ks * p + 2 * ks - 2] = -static_cast<I>(extra);
-    g.slots[2 * ks * p + 2 * ks - 1] = static_cast<I>(n_more);
-    n_more += extra;
-  }
-  g.more.resize(2 * n_more);
   std::vector<I> filled(mm, 0);
+  struct Spilt {
+    I p, r, q;
+  };
+  std::vector<Spilt> spilt;  // in id order
   auto put = [&](I p, I r, I q) {
     const std::size_t j = static_cast<std::size_t>(filled[p]++);
-    I* s = g.slots.data() + 2 * ks * static_cast<std::size_t>(p);
-    I* e = static_cast<std::size_t>(degree[p]) <= ks || j < ks - 1
-               ? s + 2 * j
-               : g.more.data() + 2 * (static_cast<std::size_t>(s[2 * ks - 1]) + j - (ks - 1));
+    if (j >= ks) {
+      spilt.push_back({p, r, q});
+      return;
+    }
+    I* e = g.slots.data() + 2 * ks * static_cast<std::size_t>(p) + 2 * j;
     e[0] = r;
     e[1] = q;
   };
@@ -187,9 +196,12 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
     if (r == never) continue;
     const Link l = link(k);
     const I a = static_cast<I>(l.a), b = static_cast<I>(l.b);
+    g.ends[2 * static_cast<std::size_t>(r)] = a;
+    g.ends[2 * static_cast<std::size_t>(r) + 1] = b;
     put(a, r, b);
     if (!arcs) put(b, r, a);
   }
+  overflow(g, spilt, filled);
   return g;
 }
 
