@@ -195,18 +195,19 @@ def drainage(
         initial_state=_frozen(state0),
         initial_cut=_frozen(initial_cut),
         reentry_pc=_frozen(reentry),
-        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3)),
+        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3), dbar),
     )
 
 
-def _common_fields(network, bc, win, sigma, theta, pc_start, times) -> dict:
-    """The fields every displacement result has: conditions, sizes, timings."""
+def _common_fields(network, bc, win, sigma, theta, pc_start, times, dbar) -> dict:
+    """The fields every displacement result has: conditions, sizes, timings
+    (`dbar`: the network's mean diameter, m, read once)."""
     t0, t1, t2, t3 = times
     return {
         "pc_start": pc_start,
         "sigma": sigma,
         "theta": theta,
-        "mean_diameter": float(network.mean_diameter),
+        "mean_diameter": dbar,
         "sides": bc.sides if bc.sides is not None else "custom",
         "window": win,
         "axis": bc.axis,

@@ -187,7 +187,7 @@ def imbibition(
         criterion=criterion,
         films=films,
         snap_off=snap_off,
-        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3)),
+        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3), dbar),
     )
 
 

@@ -352,8 +352,8 @@ class PoreNetwork:
         """
         sigma = positive_number(sigma, "sigma (N/m)")
         r = self.entry_radius(theta, degrees=degrees)
-        with np.errstate(divide="ignore"):
-            return np.where(r > 0, sigma / np.where(r > 0, r, 1.0), np.inf)
+        # sigma / r where r > 0, inf elsewhere (NaN too), in three passes.
+        return np.divide(sigma, r, out=np.full(r.shape, np.inf), where=r > 0)
 
     def to_openpnm(self, **options):
         """This network as an OpenPNM 3 `Network`; see `tetrapore.network.openpnm.to_openpnm`."""
