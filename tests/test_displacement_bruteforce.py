@@ -205,7 +205,19 @@ CASES += [(10, "open", True), (11, "closed", True), (12, "open", "near"), (13, "
 
 @pytest.mark.parametrize(("seed", "sides", "ties"), CASES)
 def test_continuous_matches_bruteforce(seed, sides, ties):
-    net = random_network(seed, ties=ties)
+    _assert_continuous_matches_bruteforce(random_network(seed, ties=ties), sides)
+
+
+@pytest.mark.parametrize("ties", [False, True])
+def test_pores_of_many_throats_match_bruteforce(ties):
+    # 12 nearest neighbours: pores of 12 to 25 throats, past the engine's 4
+    # adjacency slots a pore (the rest in its overflow list, in order).
+    net = random_network(40, m=160, k=12, ties=ties)
+    assert np.bincount(net.throat_pores.ravel()).max() > 12
+    _assert_continuous_matches_bruteforce(net, "open")
+
+
+def _assert_continuous_matches_bruteforce(net, sides):
     res = tp.drainage(net, sides=sides)
     inv, trap, bt, events = brute_continuous(net, sides)
     np.testing.assert_array_equal(res.invasion_pc, np.where(roles(net, sides) == INT, inv, np.inf))
