@@ -13,6 +13,10 @@ fresh process that loads the network, so its peak memory (VmHWM) is its own:
   compile is not counted). The building of its Network and Phase objects is
   timed apart.
 
+Each side reports wall time and CPU time (the process's, all its threads):
+on a shared machine the wall time of either side swings with the others'
+load, the CPU time much less.
+
 The two trap differently (OpenPNM traps after the invasion, by throats;
 tetrapore after every event, by pores), so only the times are compared.
 
@@ -44,10 +48,11 @@ def _tetrapore(path: str) -> dict:
     import tetrapore as tp
 
     net = tp.PoreNetwork.load(path)
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     res = tp.drainage(net)
     return {
         "drainage_s": time.perf_counter() - t,
+        "drainage_cpu_s": time.process_time() - c,
         "engine_s": res.timings["engine_s"],
         "trapped_pores": int((res.trapped.pore_cluster >= 0).sum()),
         "peak_mib": _peak_mib(),
@@ -61,12 +66,13 @@ def _invasion_percolation(op, coords, conns, pe, inlets, outlets) -> tuple:
     phase["throat.entry_pressure"] = pe
     ip = op.algorithms.InvasionPercolation(network=pn, phase=phase)
     t1 = time.perf_counter()
+    c1 = time.process_time()
     ip.set_inlet_BC(pores=inlets)
     ip.run()
     ip.set_outlet_BC(pores=outlets)
     ip.apply_trapping()
     t2 = time.perf_counter()
-    return ip, t1 - t0, t2 - t1
+    return ip, t1 - t0, t2 - t1, time.process_time() - c1
 
 
 def _openpnm(path: str) -> dict:
@@ -90,12 +96,13 @@ def _openpnm(path: str) -> dict:
         np.flatnonzero(srole == 1), np.flatnonzero(srole == 2),
     )  # fmt: skip
     op.Workspace().clear()
-    ip, build_s, run_s = _invasion_percolation(
+    ip, build_s, run_s, run_cpu_s = _invasion_percolation(
         op, net.pore_centroid, net.throat_pores, pe, inlets, outlets
     )
     return {
         "build_s": build_s,
         "ip_with_trapping_s": run_s,
+        "ip_with_trapping_cpu_s": run_cpu_s,
         "trapped_pores": int(ip["pore.trapped"].sum()),
         "peak_mib": _peak_mib(),
     }
@@ -128,7 +135,8 @@ def main(argv=None) -> None:
             rows[side] = json.loads(out.stdout.splitlines()[-1])
             print(side, rows[side])
     ratio = rows["openpnm"]["ip_with_trapping_s"] / rows["tetrapore"]["drainage_s"]
-    print(f"OpenPNM invasion + trapping / tetrapore drainage = {ratio:.1f}")
+    cpu = rows["openpnm"]["ip_with_trapping_cpu_s"] / rows["tetrapore"]["drainage_cpu_s"]
+    print(f"OpenPNM invasion + trapping / tetrapore drainage = {ratio:.1f} (wall), {cpu:.1f} (CPU)")
 
 
 if __name__ == "__main__":

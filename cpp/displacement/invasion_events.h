@@ -61,7 +61,12 @@ void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
   std::unique_ptr<I[]> into(new I[g.n_open]);
   auto push_front_of = [&](I p) {
     g.for_each_throat(p, [&](I r, I q) {
-      if (!free[q]) return;
+      if (!free[q]) {
+        // A throat that q put on the front, into p: p is taken now, so it
+        // would be popped for nothing (a miss on `into`): off the front.
+        front.erase(r);
+        return;
+      }
       // Into a cut-off cluster, or across a cut throat into another piece
       // of the defending phase: only where joins_through says.
       const bool reaches = (joins && joins[q]) || g.is_cut(r);

@@ -33,6 +33,18 @@ class RankFront {
       i >>= 6;
     }
   }
+  /// Removes r if it is there (nothing otherwise).
+  void erase(I r) {
+    std::size_t i = static_cast<std::size_t>(r);
+    for (auto& lv : level_) {
+      std::uint64_t& w = lv[i >> 6];
+      const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+      if (!(w & bit)) return;
+      w &= ~bit;
+      if (w != 0) return;
+      i >>= 6;
+    }
+  }
   I top() const {
     std::size_t i = 0;
     for (std::size_t l = level_.size(); l-- > 0;)
