@@ -442,16 +442,17 @@ def _carried(cluster, which, pc_trap):
 
 
 def _clusters(cluster, cluster_pc, volume, weight):
-    # Bin 0 collects the pores of no cluster (-1); the sums of each cluster
-    # add its pores in the same (ascending) order as a masked bincount would.
-    # No cluster (often the non-wetting ones): no pass over the pores.
+    # Over the member pores only, in ascending order: each cluster's sums add
+    # its pores in the same order as a bincount over all pores would. No
+    # cluster (often the non-wetting ones): no pass over the pores.
     nc = cluster_pc.shape[0]
     if nc == 0:
         sums, n_in = (np.zeros(0), np.zeros(0)), np.zeros(0, dtype=np.int64)
     else:
-        bins = cluster + 1
-        sums = (np.bincount(bins, weights=w, minlength=nc + 1)[1:] for w in (volume, weight))
-        n_in = np.bincount(bins, minlength=nc + 1)[1:].astype(np.int64)
+        member = np.flatnonzero(cluster >= 0)
+        bins = cluster[member]
+        sums = (np.bincount(bins, weights=w[member], minlength=nc) for w in (volume, weight))
+        n_in = np.bincount(bins, minlength=nc).astype(np.int64)
     in_volume, in_counted = sums
     return TrappedClusters(
         pore_cluster=_frozen(cluster),
