@@ -57,17 +57,18 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     }
     return p;
   };
-  auto unite = [&](I a, I b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
+  // Joins the sets of roots a and b; returns the root of the union.
+  auto unite_roots = [&](I a, I b) {
+    if (a == b) return a;
     if (size[a] < size[b]) std::swap(a, b);
     parent[b] = a;
     size[a] += size[b];
     linked[a] = linked[a] | linked[b];
     next[tail[a]] = head[b];
     tail[a] = tail[b];
+    return a;
   };
+  auto unite = [&](I a, I b) { unite_roots(find(a), find(b)); };
   Trapping out;
   out.cluster.assign(mm, -1);
   std::vector<std::int64_t> found_event;  // in the order found
@@ -84,13 +85,13 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
       if (pos[q] > e && (!cuts || cut[r] > e)) f(q);
     });
   };
-  auto record = [&](I q, S e) {
-    const I r = find(q);
+  auto record_root = [&](I r, S e) {
     if (!linked[r] && seen[r] != e) {
       seen[r] = e;
       touched_push(r);
     }
   };
+  auto record = [&](I q, S e) { record_root(find(q), e); };
 
   for (std::size_t p = 0; p < mm; ++p)
     if (pos[p] == snever)
@@ -114,9 +115,9 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     // right after the event are ever recorded (one find a neighbour).
     touched.clear();
     auto join = [&](I a, I q) {
-      if (pos[q] > e) record(q, e);
-      unite(a, q);
-      seen[find(a)] = e;
+      const I root_q = find(q);
+      if (pos[q] > e) record_root(root_q, e);
+      seen[unite_roots(find(a), root_q)] = e;
     };
     for (I i = k0; i < k1; ++i) {
       const I p = ev.pores[i];
