@@ -10,7 +10,7 @@ namespace tetrapore {
 template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           const std::uint8_t* defending, const std::uint8_t* reservoir) {
-  const std::size_t mm = g.offset.size() - 1;
+  const std::size_t mm = g.n_pores;
   const I never = std::numeric_limits<I>::max();
   const std::size_t n_events = ev.count();
   // pos[p]: event of invasion, `snever` for a defending pore never invaded,
@@ -57,17 +57,18 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     }
     return p;
   };
-  auto unite = [&](I a, I b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
+  // Joins the sets of roots a and b; returns the root of the union.
+  auto unite_roots = [&](I a, I b) {
+    if (a == b) return a;
     if (size[a] < size[b]) std::swap(a, b);
     parent[b] = a;
     size[a] += size[b];
     linked[a] = linked[a] | linked[b];
     next[tail[a]] = head[b];
     tail[a] = tail[b];
+    return a;
   };
+  auto unite = [&](I a, I b) { unite_roots(find(a), find(b)); };
   Trapping out;
   out.cluster.assign(mm, -1);
   std::vector<std::int64_t> found_event;  // in the order found
@@ -84,22 +85,28 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
       if (pos[q] > e && (!cuts || cut[r] > e)) f(q);
     });
   };
-  auto record = [&](I q, S e) {
-    const I r = find(q);
+  auto record_root = [&](I r, S e) {
     if (!linked[r] && seen[r] != e) {
       seen[r] = e;
       touched_push(r);
     }
   };
+  auto record = [&](I q, S e) { record_root(find(q), e); };
 
   for (std::size_t p = 0; p < mm; ++p)
     if (pos[p] == snever)
       for_defending_after(static_cast<I>(p), snever - 1, [&](I q) {
         if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
       });
+  // The pores to undo are known in advance: their adjacency is fetched some
+  // pores ahead, so that its misses overlap (each is a random line).
+  constexpr std::ptrdiff_t kAhead = 16;
+  std::ptrdiff_t ahead = static_cast<std::ptrdiff_t>(ev.pores.size()) - 1;
   for (std::size_t k = n_events; k-- > 0;) {
     const S e = static_cast<S>(k);
     const I k0 = ev.start[k], k1 = ev.start[k + 1];
+    for (; ahead >= 0 && ahead >= static_cast<std::ptrdiff_t>(k0) - kAhead; --ahead)
+      g.prefetch_throats(ev.pores[static_cast<std::size_t>(ahead)]);
     // Undo the event: its pores defend again, joined to each other and to
     // their defending neighbours (through throats it had not yet cut), and
     // its cut throats join their ends again. Each set of right after the
@@ -108,9 +115,9 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     // right after the event are ever recorded (one find a neighbour).
     touched.clear();
     auto join = [&](I a, I q) {
-      if (pos[q] > e) record(q, e);
-      unite(a, q);
-      seen[find(a)] = e;
+      const I root_q = find(q);
+      if (pos[q] > e) record_root(root_q, e);
+      seen[unite_roots(find(a), root_q)] = e;
     };
     for (I i = k0; i < k1; ++i) {
       const I p = ev.pores[i];

@@ -195,18 +195,19 @@ def drainage(
         initial_state=_frozen(state0),
         initial_cut=_frozen(initial_cut),
         reentry_pc=_frozen(reentry),
-        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3)),
+        **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3), dbar),
     )
 
 
-def _common_fields(network, bc, win, sigma, theta, pc_start, times) -> dict:
-    """The fields every displacement result has: conditions, sizes, timings."""
+def _common_fields(network, bc, win, sigma, theta, pc_start, times, dbar) -> dict:
+    """The fields every displacement result has: conditions, sizes, timings
+    (`dbar`: the network's mean diameter, m, read once)."""
     t0, t1, t2, t3 = times
     return {
         "pc_start": pc_start,
         "sigma": sigma,
         "theta": theta,
-        "mean_diameter": float(network.mean_diameter),
+        "mean_diameter": dbar,
         "sides": bc.sides if bc.sides is not None else "custom",
         "window": win,
         "axis": bc.axis,
@@ -441,17 +442,24 @@ def _carried(cluster, which, pc_trap):
 
 
 def _clusters(cluster, cluster_pc, volume, weight):
-    # Bin 0 collects the pores of no cluster (-1); the sums of each cluster
-    # add its pores in the same (ascending) order as a masked bincount would.
+    # Over the member pores only, in ascending order: each cluster's sums add
+    # its pores in the same order as a bincount over all pores would. No
+    # cluster (often the non-wetting ones): no pass over the pores.
     nc = cluster_pc.shape[0]
-    bins = cluster + 1
-    n_in = np.bincount(bins, minlength=nc + 1)
+    if nc == 0:
+        sums, n_in = (np.zeros(0), np.zeros(0)), np.zeros(0, dtype=np.int64)
+    else:
+        member = np.flatnonzero(cluster >= 0)
+        bins = cluster[member]
+        sums = (np.bincount(bins, weights=w[member], minlength=nc) for w in (volume, weight))
+        n_in = np.bincount(bins, minlength=nc).astype(np.int64)
+    in_volume, in_counted = sums
     return TrappedClusters(
         pore_cluster=_frozen(cluster),
         pc_trap=_frozen(cluster_pc),
-        volume=_frozen(np.bincount(bins, weights=volume, minlength=nc + 1)[1:]),
-        counted_volume=_frozen(np.bincount(bins, weights=weight, minlength=nc + 1)[1:]),
-        n_pores=_frozen(n_in[1:].astype(np.int64)),
+        volume=_frozen(in_volume),
+        counted_volume=_frozen(in_counted),
+        n_pores=_frozen(n_in),
     )
 
 
