@@ -3,6 +3,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -20,6 +21,16 @@ nb::ndarray<nb::numpy, T> to_numpy(std::vector<T>&& v, std::initializer_list<std
   auto* owner = new std::vector<T>(std::move(v));
   nb::capsule cap(owner, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
   return nb::ndarray<nb::numpy, T>(owner->data(), shape, cap);
+}
+
+/// Moves rows of N values into a new (rows, N) numpy array (no copy of the data).
+template <class T, std::size_t N>
+nb::ndarray<nb::numpy, T> to_numpy(std::vector<std::array<T, N>>&& v) {
+  static_assert(sizeof(std::array<T, N>) == N * sizeof(T));
+  auto* owner = new std::vector<std::array<T, N>>(std::move(v));
+  nb::capsule cap(owner,
+                  [](void* p) noexcept { delete static_cast<std::vector<std::array<T, N>>*>(p); });
+  return nb::ndarray<nb::numpy, T>(reinterpret_cast<T*>(owner->data()), {owner->size(), N}, cap);
 }
 
 }  // namespace tetrapore_bindings

@@ -28,21 +28,18 @@ const std::array<std::int64_t, 4>* as_cells(const Ints& cells) {
   return reinterpret_cast<const std::array<std::int64_t, 4>*>(cells.data());
 }
 
-nb::tuple triangulate(nb::handle centres, nb::handle radii, nb::handle box) {
+nb::tuple triangulate(nb::handle centres, nb::handle radii, nb::handle box, int threads) {
   const char* fn = "regular_triangulation";
+  require_threads(fn, threads);
   const Spheres s(fn, centres, radii, 1);
   const tetrapore::Box b = require_box(fn, box);
   s.require_inside(b);
   tetrapore::RegularTriangulation rt;
   {
     nb::gil_scoped_release release;
-    rt = tetrapore::regular_triangulation(s.centres.data(), s.radii.data(), s.n, b);
+    rt = tetrapore::regular_triangulation(s.centres.data(), s.radii.data(), s.n, b, threads);
   }
-  const std::size_t m = rt.cells.size();
-  std::vector<std::int64_t> cells(4 * m), nbrs(4 * m);
-  std::memcpy(cells.data(), rt.cells.data(), sizeof(std::int64_t) * 4 * m);
-  std::memcpy(nbrs.data(), rt.neighbours.data(), sizeof(std::int64_t) * 4 * m);
-  return nb::make_tuple(to_numpy(std::move(cells), {m, 4}), to_numpy(std::move(nbrs), {m, 4}),
+  return nb::make_tuple(to_numpy(std::move(rt.cells)), to_numpy(std::move(rt.neighbours)),
                         to_numpy(std::move(rt.hidden), {static_cast<std::size_t>(s.n)}));
 }
 
@@ -222,10 +219,11 @@ void export_network(nb::module_& m) {
         "triangulation indices, neighbours (C,4) int64 canonical indices (-1: unmatched), "
         "shift (C,4,3) int8 image of each neighbour's copy, unmatched facet count.");
   m.def("regular_triangulation", &triangulate, nb::arg("centres").none(),
-        nb::arg("radii").none(), nb::arg("box").none(),
+        nb::arg("radii").none(), nb::arg("box").none(), nb::arg("threads") = 0,
         "Regular triangulation with six wall vertices. centres (N,3) float64 in the box, "
         "radii (N,) float64 > 0, box (2,3) float64 (m) -> (cells (M,4), neighbours (M,4), "
-        "hidden (N,) uint8).");
+        "hidden (N,) uint8). threads (0: all cores) number the cells; the result does not "
+        "depend on it.");
   m.def("pore_geometry", &pore_geometry, nb::arg("centres").none(), nb::arg("radii").none(),
         nb::arg("box").none(), nb::arg("cells").none(), nb::arg("threads") = 0,
         "Per cell (M,4) int64 of sphere ids and wall codes: region volume (M,), void volume "

@@ -214,6 +214,7 @@ def _psys(**change):
 CASES = {
     "regular_triangulation": [
         ("radii-too-few", lambda n: (n["c"], n["r"][:3], n["box"]), r"radii has 3 entries"),
+        ("threads", lambda n: (n["c"], n["r"], n["box"], -1), "threads = -1"),
         ("centres-float32", lambda n: (n["c"].astype(np.float32), n["r"], n["box"]), "float64"),
         ("centres-int", lambda n: (n["c"].astype(np.int64), n["r"], n["box"]), "float64"),
         ("centres-list", lambda n: (n["c"].tolist(), n["r"], n["box"]), "got list"),

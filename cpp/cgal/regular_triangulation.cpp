@@ -11,6 +11,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/parallel_for.h"
+#include "common/parallel_sort.h"
+
 namespace tetrapore {
 namespace {
 
@@ -48,7 +51,7 @@ std::uint64_t spread_bits(std::uint64_t x) {
 }  // namespace
 
 RegularTriangulation regular_triangulation(const double* centres, const double* radii,
-                                           std::int64_t n, const Box& box) {
+                                           std::int64_t n, const Box& box, int threads) {
   if (n <= 0) throw std::invalid_argument("regular_triangulation: no spheres");
   double size = 0.0;
   double mid[3];
@@ -83,45 +86,56 @@ RegularTriangulation regular_triangulation(const double* centres, const double* 
 
   // Number the cells along a Morton curve of their spheres' mean centre: CGAL's
   // own order is scattered by memory reuse, and every later pass (volumes,
-  // throats, drainage) walks neighbouring cells. O(M log M) for the sort.
+  // throats, drainage) walks neighbouring cells. O(M log M) for the sort. The
+  // keys, the sort and the copy out run on `threads` (a third of the stage,
+  // 1.7 s of CPU at 1e6 spheres); each cell's slots are its own, so the
+  // result does not depend on the thread count.
   std::vector<Rt::Cell_handle> handles;
   handles.reserve(rt.number_of_finite_cells());
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> order;  // (Morton key, CGAL order)
-  order.reserve(rt.number_of_finite_cells());
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) handles.push_back(c);
+  const std::int64_t m = static_cast<std::int64_t>(handles.size());
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> order(handles.size());  // (key, CGAL order)
   double scale[3];
   for (int a = 0; a < 3; ++a) scale[a] = ((1u << 21) - 1) / std::max(box.hi[a] - box.lo[a], 1e-300);
-  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
-    double mean[3] = {0, 0, 0};
-    int real = 0;
-    for (int k = 0; k < 4; ++k) {
-      if (c->vertex(k)->info() < 0) continue;
-      const double* p = centres + 3 * c->vertex(k)->info();
-      for (int a = 0; a < 3; ++a) mean[a] += p[a];
-      ++real;
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      const Rt::Cell_handle c = handles[static_cast<std::size_t>(i)];
+      double mean[3] = {0, 0, 0};
+      int real = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (c->vertex(k)->info() < 0) continue;
+        const double* p = centres + 3 * c->vertex(k)->info();
+        for (int a = 0; a < 3; ++a) mean[a] += p[a];
+        ++real;
+      }
+      std::uint64_t key = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double q = real ? (mean[a] / real - box.lo[a]) * scale[a] : 0.0;
+        key |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0))) << a;
+      }
+      order[static_cast<std::size_t>(i)] = {key, static_cast<std::uint64_t>(i)};
     }
-    std::uint64_t key = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double q = real ? (mean[a] / real - box.lo[a]) * scale[a] : 0.0;
-      key |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0))) << a;
-    }
-    order.emplace_back(key, handles.size());
-    handles.push_back(c);
-  }
+  });
   // Ties are broken by CGAL's order, so the numbering is deterministic.
-  std::sort(order.begin(), order.end());
-  std::int64_t index = 0;
-  for (auto& entry : order) handles[entry.second]->info() = index++;
-  out.cells.resize(static_cast<std::size_t>(index));
-  out.neighbours.resize(static_cast<std::size_t>(index));
-  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
-    auto& cell = out.cells[static_cast<std::size_t>(c->info())];
-    auto& next = out.neighbours[static_cast<std::size_t>(c->info())];
-    for (int k = 0; k < 4; ++k) {
-      cell[k] = c->vertex(k)->info();
-      auto nb = c->neighbor(k);
-      next[k] = rt.is_infinite(nb) ? -1 : nb->info();
+  parallel_sort(order, threads);
+  auto cell_at = [&](std::int64_t i) { return handles[order[static_cast<std::size_t>(i)].second]; };
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) cell_at(i)->info() = i;
+  });
+  out.cells.resize(static_cast<std::size_t>(m));
+  out.neighbours.resize(static_cast<std::size_t>(m));
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      const Rt::Cell_handle c = cell_at(i);
+      auto& cell = out.cells[static_cast<std::size_t>(i)];
+      auto& next = out.neighbours[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 4; ++k) {
+        cell[k] = c->vertex(k)->info();
+        auto nb = c->neighbor(k);
+        next[k] = rt.is_infinite(nb) ? -1 : nb->info();
+      }
     }
-  }
+  });
   return out;
 }
 

@@ -24,9 +24,11 @@ struct RegularTriangulation {
 
 /// Regular triangulation of n spheres (centres (n,3) row-major, radii (n)) in box.
 /// Sequential CGAL insertion after spatial sorting: deterministic, and on two
-/// cores faster than CGAL's parallel insertion. O(N log N) time, O(N) memory.
+/// cores faster than CGAL's parallel insertion (benchmarks/results/network.md);
+/// the cells' numbering on `threads` (0: all cores), the same for any count.
+/// O(N log N) time, O(N) memory.
 /// @throws std::invalid_argument when n == 0.
 RegularTriangulation regular_triangulation(const double* centres, const double* radii,
-                                           std::int64_t n, const Box& box);
+                                           std::int64_t n, const Box& box, int threads = 0);
 
 }  // namespace tetrapore

@@ -59,8 +59,15 @@ class Ghosts:
         return _wall_box(packing.box, packing.periodic, self.margin)
 
 
-def triangulate(packing):
+def triangulate(packing, threads: int = 0):
     """Canonical cells of the periodic triangulation of `packing`.
+
+    Parameters
+    ----------
+    packing : Packing
+        The spheres and box (m), periodic along at least one axis.
+    threads : int, optional
+        Threads that number the cells (0: all cores); the result does not depend on it.
 
     Returns
     -------
@@ -87,7 +94,9 @@ def triangulate(packing):
     centres, box_q = _exact_frame(packing)
     while True:
         c, r, sphere, image = ghost_copies(centres, packing.radii, box_q, periodic, margin)
-        cells, neighbours, _ = _core.regular_triangulation(c, r, _wall_box(box_q, periodic, margin))
+        cells, neighbours, _ = _core.regular_triangulation(
+            c, r, _wall_box(box_q, periodic, margin), threads
+        )
         keep, neighbours, shift, unmatched = _core.periodic_cells(
             cells, neighbours, sphere, image, periodic
         )

@@ -133,8 +133,8 @@ class PoreNetwork:
         degrees : bool, optional
             Read `theta` in degrees.
         threads : int, optional
-            Worker threads for the geometry (0: all cores). The results do not
-            depend on it.
+            Worker threads for the cells' numbering and the geometry (0: all
+            cores). The results do not depend on it.
         progress : bool, optional
             Show the progress of the geometry passes (tqdm if installed, else
             lines on stderr); by default for packings of more than 1e5 spheres.
@@ -157,7 +157,7 @@ class PoreNetwork:
         bar.say(f"triangulating {packing.n} spheres")
         extra, margin = {}, None
         if any(packing.periodic):
-            cells, neighbours, shift, hidden, ghosts = _periodic.triangulate(packing)
+            cells, neighbours, shift, hidden, ghosts = _periodic.triangulate(packing, threads)
             c, r, box = ghosts.centres(packing), packing.radii[ghosts.sphere], ghosts.box(packing)
             extra = {
                 "vertex_sphere": ghosts.sphere,
@@ -166,7 +166,7 @@ class PoreNetwork:
             }
             margin = ghosts.margin
         else:
-            cells, neighbours, hidden = _core.regular_triangulation(c, r, box)
+            cells, neighbours, hidden = _core.regular_triangulation(c, r, box, threads)
         t1 = time.perf_counter()
         parts = bar.chunks(
             len(cells), "pores", lambda a, b: _core.pore_geometry(c, r, box, cells[a:b], threads)
