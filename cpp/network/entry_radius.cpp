@@ -464,19 +464,32 @@ int line_circle(V p, V u, V c, double rho, double* ts) {
   return 2;
 }
 
-/// Centres equidistant from two lines a, b and a third site t. The centres
-/// lie on the lines' bisector (n_a - n_b) . x = b_a - b_b, written x = p + s u
-/// with its distance to both lines r = r0 + k s; the third site then gives a
-/// linear or quadratic equation in s. Well conditioned however close to
-/// parallel the lines are, where solving the two line equations together is
-/// not (a band of constant width, k = 0, as between a wall and the edge of
-/// two equal-height spheres, is where the largest empty circle often lies).
-int equidistant_lines(const Site& a, const Site& b, const Site& t, V* xs, double* rs) {
+/// The bisector of two lines a, b, (n_a - n_b) . x = b_a - b_b, written
+/// x = p + s u, with the distance to both lines r = r0 + k s. Well
+/// conditioned however close to parallel the lines are, where solving the two
+/// line equations together is not (a band of constant width, k = 0, as between
+/// a wall and the edge of two equal-height spheres, is where the largest empty
+/// circle often lies).
+struct Bisector {
+  bool exists;  // false: parallel lines with the same side, no centre between them
+  V p, u;
+  double r0, k;
+};
+
+Bisector line_bisector(const Site& a, const Site& b) {
   const V d = a.c - b.c;
   const double dd = dot(d, d);
-  if (!(dd > 1e-24)) return 0;  // parallel with the same side: no centre between them
+  if (!(dd > 1e-24)) return {false, {0, 0}, {0, 0}, 0, 0};
   const V p = ((a.R - b.R) / dd) * d, u = (1.0 / std::sqrt(dd)) * perp(d);
-  const double r0 = dot(a.c, p) - a.R, k = dot(a.c, u);
+  return {true, p, u, dot(a.c, p) - a.R, dot(a.c, u)};
+}
+
+/// Centres equidistant from the two lines of `bis` and a third site t: the
+/// third site gives a linear or quadratic equation in s.
+int equidistant_lines(const Bisector& bis, const Site& t, V* xs, double* rs) {
+  if (!bis.exists) return 0;
+  const V p = bis.p, u = bis.u;
+  const double r0 = bis.r0, k = bis.k;
   double ss[2];
   int m = 0;
   if (t.line) {
@@ -509,49 +522,32 @@ int equidistant_lines(const Site& a, const Site& b, const Site& t, V* xs, double
   return n;
 }
 
-/// Centres (x, r > 0) equidistant, at distance r, from three sites: up to two.
-/// One circle (if any) is the base; the other two sites give linear equations
-/// a . x = b0 + b1 r, so x = x0 + r x1, and the base gives a quadratic in r.
-int equidistant(const Site* t, V* xs, double* rs) {
-  // Two lines or more: along the bisector of the two most nearly opposite.
-  int la = -1, lb = -1;
-  double most = 2;
-  for (int q = 0; q < 3; ++q)
-    for (int w = q + 1; w < 3; ++w)
-      if (t[q].line && t[w].line && dot(t[q].c, t[w].c) < most) {
-        most = dot(t[q].c, t[w].c);
-        la = q;
-        lb = w;
-      }
-  if (la >= 0) return equidistant_lines(t[la], t[lb], t[3 - la - lb], xs, rs);
-  // At most one line, so at least two circles: the first is the base.
-  const int base = t[0].line ? 1 : 0;
-  struct Eq {
-    V a;
-    double b0, b1;
-  } eq[2];
-  int ne = 0;
-  for (int q = 0; q < 3; ++q) {
-    if (q == base) continue;
-    if (t[q].line) {
-      eq[ne++] = {t[q].c, t[q].R, 1.0};
-    } else {
-      const Site& o = t[base];
-      eq[ne++] = {2.0 * (t[q].c - o.c),
-                  o.R * o.R - t[q].R * t[q].R - dot(o.c, o.c) + dot(t[q].c, t[q].c),
-                  2 * (o.R - t[q].R)};
-    }
-  }
-  const double det = cross(eq[0].a, eq[1].a);
-  if (!(det * det > 1e-28 * dot(eq[0].a, eq[0].a) * dot(eq[1].a, eq[1].a))) return 0;
+/// A site's equation relative to a base circle o: a . x = b0 + b1 r for the
+/// centres x at distance r from both.
+struct Eq {
+  V a;
+  double b0, b1;
+};
+
+Eq relative_to(const Site& o, const Site& t) {
+  if (t.line) return {t.c, t.R, 1.0};
+  return {2.0 * (t.c - o.c), o.R * o.R - t.R * t.R - dot(o.c, o.c) + dot(t.c, t.c),
+          2 * (o.R - t.R)};
+}
+
+/// Centres equidistant from the base circle o and the two sites of the
+/// equations e0, e1: x = x0 + r x1 from the equations, a quadratic in r from the base.
+int equidistant_circle(const Site& o, const Eq& e0, const Eq& e1, V* xs, double* rs) {
+  const double det = cross(e0.a, e1.a);
+  if (!(det * det > 1e-28 * dot(e0.a, e0.a) * dot(e1.a, e1.a))) return 0;
   auto solve = [&](double r0, double r1) {
-    return V{(r0 * eq[1].a.y - r1 * eq[0].a.y) / det, (eq[0].a.x * r1 - eq[1].a.x * r0) / det};
+    return V{(r0 * e1.a.y - r1 * e0.a.y) / det, (e0.a.x * r1 - e1.a.x * r0) / det};
   };
-  const V x0 = solve(eq[0].b0, eq[1].b0), x1 = solve(eq[0].b1, eq[1].b1);
+  const V x0 = solve(e0.b0, e1.b0), x1 = solve(e0.b1, e1.b1);
   double roots[2];
   int nr = 0;
-  const V g = x0 - t[base].c;
-  const double R = t[base].R;
+  const V g = x0 - o.c;
+  const double R = o.R;
   const double qa = dot(x1, x1) - 1, qb = dot(x1, g) - R, qc = dot(g, g) - R * R;
   if (std::fabs(qa) < 1e-14) {
     if (qb != 0) roots[nr++] = -qc / (2 * qb);
@@ -565,6 +561,37 @@ int equidistant(const Site* t, V* xs, double* rs) {
     }
   }
   return keep_positive(roots, nr, x0, x1, xs, rs);
+}
+
+/// Of the lines among three sites (two or three), the two most nearly
+/// opposite (the first such pair on a tie); false when fewer than two are lines.
+bool opposite_lines(const Site* t, int* la, int* lb) {
+  *la = -1;
+  double most = 2;
+  for (int q = 0; q < 3; ++q)
+    for (int w = q + 1; w < 3; ++w)
+      if (t[q].line && t[w].line && dot(t[q].c, t[w].c) < most) {
+        most = dot(t[q].c, t[w].c);
+        *la = q;
+        *lb = w;
+      }
+  return *la >= 0;
+}
+
+/// Centres (x, r > 0) equidistant, at distance r, from three sites: up to two.
+/// Two lines or more: along the bisector of the two most nearly opposite.
+/// Otherwise one circle is the base (the first) and the other two sites give
+/// linear equations in x and r.
+int equidistant(const Site* t, V* xs, double* rs) {
+  int la, lb;
+  if (opposite_lines(t, &la, &lb))
+    return equidistant_lines(line_bisector(t[la], t[lb]), t[3 - la - lb], xs, rs);
+  const int base = t[0].line ? 1 : 0;
+  Eq eq[2];
+  int ne = 0;
+  for (int q = 0; q < 3; ++q)
+    if (q != base) eq[ne++] = relative_to(t[base], t[q]);
+  return equidistant_circle(t[base], eq[0], eq[1], xs, rs);
 }
 
 /// Whether the open discs cover the segment [a, b] (up to isolated points).
@@ -650,26 +677,58 @@ double inscribed_radius(const Section& s) {
       if (!(site_distance(edges[k], x) > 0)) return false;
     return true;
   };
-  V xs[2];
-  double rs[2];
-  const int nr = equidistant(solids, xs, rs);
+  V tangent_x[2];
+  double tangent_r[2];
+  const int nr = equidistant(solids, tangent_x, tangent_r);
   double best = -1, r_in_polygon = -1;
   for (int q = 0; q < nr; ++q) {
-    if (!in_polygon(xs[q])) continue;
-    r_in_polygon = std::max(r_in_polygon, rs[q]);
-    if (clearance(edges, s.nv, xs[q]) >= rs[q] - 1e-12) best = std::max(best, rs[q]);
+    if (!in_polygon(tangent_x[q])) continue;
+    r_in_polygon = std::max(r_in_polygon, tangent_r[q]);
+    if (clearance(edges, s.nv, tangent_x[q]) >= tangent_r[q] - 1e-12)
+      best = std::max(best, tangent_r[q]);
   }
   double gap = 0;
   for (int k = 0; k < 3; ++k) gap = std::max(gap, half_gap(s, k));
   if (best > 0 && best >= r_in_polygon && best >= gap) return best;
+  // The search. Sites are the circles (nc) then lines, so a triple's base
+  // circle is its first site; the equations of pairs with a base circle and
+  // the bisectors of line pairs are each computed once for the (up to 10)
+  // triples that share them, with the operations of equidistant (same bits).
   Site sites[7];
   const int n = section_sites(s, edges, sites);
+  int nc = 0;
+  while (nc < n && !sites[nc].line) ++nc;
+  Eq eq[3][7];
+  for (int a = 0; a < nc; ++a)
+    for (int b = a + 1; b < n; ++b) eq[a][b] = relative_to(sites[a], sites[b]);
+  Bisector bis[7][7];
+  for (int a = nc; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) bis[a][b] = line_bisector(sites[a], sites[b]);
   best = 0;
+  V xs[2];
+  double rs[2];
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b)
       for (int c = b + 1; c < n; ++c) {
-        const Site t[3] = {sites[a], sites[b], sites[c]};
-        const int m = equidistant(t, xs, rs);
+        int m;
+        if (c < nc) {
+          // The three circles: the tangent circles above (the same sites in the same order).
+          m = nr;
+          for (int q = 0; q < m; ++q) {
+            xs[q] = tangent_x[q];
+            rs[q] = tangent_r[q];
+          }
+        } else if (b < nc) {
+          m = equidistant_circle(sites[a], eq[a][b], eq[a][c], xs, rs);
+        } else if (a < nc) {
+          m = equidistant_lines(bis[b][c], sites[a], xs, rs);
+        } else {
+          const int id[3] = {a, b, c};
+          const Site t[3] = {sites[a], sites[b], sites[c]};
+          int la, lb;
+          opposite_lines(t, &la, &lb);
+          m = equidistant_lines(bis[id[la]][id[lb]], t[3 - la - lb], xs, rs);
+        }
         for (int q = 0; q < m; ++q)
           if (rs[q] > best && in_polygon(xs[q])) best = std::max(best, clearance(sites, n, xs[q]));
       }
