@@ -644,11 +644,18 @@ int section_sites(const Section& s, const Site* edges, Site* out) {
   return n;
 }
 
-/// Distance of x to the nearest site (negative inside a circle or behind a line).
-double clearance(const Site* sites, int n, V x) {
+/// max(floor, distance of x to the nearest site) (negative inside a circle
+/// or behind a line). The minimum is the same in any order, and once a
+/// distance is at most `floor` the rest cannot raise the result: the lines
+/// (no square root; last in `sites`) are tried first, and the search stops there.
+double clearance(const Site* sites, int n, V x,
+                 double floor = -std::numeric_limits<double>::infinity()) {
   double f = std::numeric_limits<double>::infinity();
-  for (int q = 0; q < n; ++q) f = std::min(f, site_distance(sites[q], x));
-  return f;
+  for (int q = n - 1; q >= 0; --q) {
+    f = std::min(f, site_distance(sites[q], x));
+    if (f <= floor) return floor;
+  }
+  return std::max(floor, f);
 }
 
 /// Radius of the largest empty circle of the section: inside the polygon and
@@ -730,7 +737,7 @@ double inscribed_radius(const Section& s) {
           m = equidistant_lines(bis[id[la]][id[lb]], t[3 - la - lb], xs, rs);
         }
         for (int q = 0; q < m; ++q)
-          if (rs[q] > best && in_polygon(xs[q])) best = std::max(best, clearance(sites, n, xs[q]));
+          if (rs[q] > best && in_polygon(xs[q])) best = clearance(sites, n, xs[q], best);
       }
   return best;
 }
