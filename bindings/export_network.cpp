@@ -4,6 +4,7 @@
 #include <nanobind/ndarray.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "arrays.h"
 #include "cgal/regular_triangulation.h"
 #include "checks.h"
+#include "common/parallel_for.h"
 #include "network/network_topology.h"
 #include "network/periodic_cells.h"
 #include "network/pore_geometry.h"
@@ -94,44 +96,61 @@ nb::tuple throat_geometry(nb::handle centres, nb::handle radii, nb::handle box,
 // so that each throat's vertices are the facet of both its pores.
 // `sphere` (or nullptr): the sphere of each vertex id, for a periodic network,
 // whose neighbours hold copies of the facet's spheres.
-void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs,
-                        const std::int64_t* sphere) {
-  const std::int64_t m = cells.rows();
+// What is wrong with the facets of cell c ("" when nothing; built only on failure).
+std::string neighbour_error(const Ints& cells, const Ints& nbrs, const std::int64_t* sphere,
+                            std::int64_t c) {
   auto of = [&](std::int64_t v) { return sphere && v >= 0 ? sphere[v] : v; };
-  for (std::int64_t c = 0; c < m; ++c)
-    for (int k = 0; k < 4; ++k) {
-      const std::int64_t d = nbrs[4 * c + k];
-      if (d < 0) continue;
-      // Built only on failure: this loop runs over every facet.
-      auto where = [&] {
-        return "neighbours[" + std::to_string(c) + ", " + std::to_string(k) + "] = " +
-               std::to_string(d);
-      };
-      if (d == c) fail(fn, where() + ": a cell is not its own neighbour");
-      // A periodic cell may meet two copies of another across two facets:
-      // then each lists the other as often.
-      int back = 0, forth = 0;
-      for (int j = 0; j < 4; ++j) back += nbrs[4 * d + j] == c, forth += nbrs[4 * c + j] == d;
-      if (sphere ? back != forth : back != 1)
-        fail(fn, where() + " but neighbours[" + std::to_string(d) + "] does not list cell " +
-                     std::to_string(c) + (sphere ? " as often" : " exactly once") +
-                     ": neighbours must be symmetric");
-      for (int j = 0; j < 4; ++j) {
-        if (j == k) continue;
-        bool shared = false;
-        for (int i = 0; i < 4; ++i)
-          shared = shared || of(cells[4 * d + i]) == of(cells[4 * c + j]);
-        if (!shared)
-          fail(fn, where() + " but cell " + std::to_string(d) + " does not hold vertex " +
-                       std::to_string(cells[4 * c + j]) +
-                       " of the facet they share: pass the cells and neighbours of one "
-                       "triangulation");
-      }
+  for (int k = 0; k < 4; ++k) {
+    const std::int64_t d = nbrs[4 * c + k];
+    if (d < 0) continue;
+    auto where = [&] {
+      return "neighbours[" + std::to_string(c) + ", " + std::to_string(k) + "] = " +
+             std::to_string(d);
+    };
+    if (d == c) return where() + ": a cell is not its own neighbour";
+    // A periodic cell may meet two copies of another across two facets:
+    // then each lists the other as often.
+    int back = 0, forth = 0;
+    for (int j = 0; j < 4; ++j) back += nbrs[4 * d + j] == c, forth += nbrs[4 * c + j] == d;
+    if (sphere ? back != forth : back != 1)
+      return where() + " but neighbours[" + std::to_string(d) + "] does not list cell " +
+             std::to_string(c) + (sphere ? " as often" : " exactly once") +
+             ": neighbours must be symmetric";
+    for (int j = 0; j < 4; ++j) {
+      if (j == k) continue;
+      bool shared = false;
+      for (int i = 0; i < 4; ++i) shared = shared || of(cells[4 * d + i]) == of(cells[4 * c + j]);
+      if (!shared)
+        return where() + " but cell " + std::to_string(d) + " does not hold vertex " +
+               std::to_string(cells[4 * c + j]) +
+               " of the facet they share: pass the cells and neighbours of one triangulation";
     }
+  }
+  return {};
 }
 
-nb::tuple network_topology(nb::handle cells, nb::handle neighbours, nb::handle vertex_sphere) {
+// The cells are checked on `threads`; the error names the first bad cell, so
+// it is the same on any thread count.
+void require_neighbours(const char* fn, const Ints& cells, const Ints& nbrs,
+                        const std::int64_t* sphere, int threads) {
+  const std::int64_t m = cells.rows();
+  std::atomic<std::int64_t> first{m};
+  tetrapore::parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t c = begin; c < end && c < first.load(std::memory_order_relaxed); ++c) {
+      if (neighbour_error(cells, nbrs, sphere, c).empty()) continue;
+      std::int64_t seen = first.load();
+      while (c < seen && !first.compare_exchange_weak(seen, c)) {
+      }
+      return;
+    }
+  });
+  if (first < m) fail(fn, neighbour_error(cells, nbrs, sphere, first));
+}
+
+nb::tuple network_topology(nb::handle cells, nb::handle neighbours, nb::handle vertex_sphere,
+                           int threads) {
   const char* fn = "network_topology";
+  require_threads(fn, threads);
   const Ints c(fn, "cells", cells, {-1, 4}, "(M, 4)");
   const Ints nb_(fn, "neighbours", neighbours, {-1, 4}, "(M, 4)");
   const std::int64_t m = c.rows();
@@ -148,11 +167,11 @@ nb::tuple network_topology(nb::handle cells, nb::handle neighbours, nb::handle v
     require_ids(c, -6, sphere->rows() - 1, "a vertex id (0 to V-1) or a wall code (-6 to -1)");
     require_ids(*sphere, 0, INT64_MAX, "a sphere id >= 0");
   }
-  require_neighbours(fn, c, nb_, sphere ? sphere->data() : nullptr);
+  require_neighbours(fn, c, nb_, sphere ? sphere->data() : nullptr, threads);
   tetrapore::NetworkTopology t;
   {
     nb::gil_scoped_release release;
-    t = tetrapore::network_topology(as_cells(c), as_cells(nb_), m);
+    t = tetrapore::network_topology(as_cells(c), as_cells(nb_), m, threads);
   }
   const std::size_t n = t.throat_pores.size() / 2;
   return nb::make_tuple(to_numpy(std::move(t.throat_pores), {n, 2}),
@@ -230,9 +249,11 @@ void export_network(nb::module_& m) {
         "(M,), region centroid (M,3), is_pore (M,) uint8. threads 0: all cores.");
   m.def("network_topology", &network_topology, nb::arg("cells").none(),
         nb::arg("neighbours").none(), nb::arg("vertex_sphere") = nb::none(),
+        nb::arg("threads") = 0,
         "Throats (T,2) and their facet vertices (T,3), and pore wall bits (M,) uint8, of "
         "cells (M,4) and neighbours (M,4) int64 of one triangulation; vertex_sphere (V,) "
-        "int64: the sphere of each vertex of a periodic network (neighbours hold copies).");
+        "int64: the sphere of each vertex of a periodic network (neighbours hold copies). "
+        "threads 0: all cores; the result does not depend on it.");
   m.def("drained_edges", &drained_edges, nb::arg("cells").none(), nb::arg("centres").none(),
         nb::arg("radii").none(), nb::arg("drained").none(), nb::arg("max_gap"),
         nb::arg("threads") = 0,

@@ -51,3 +51,33 @@ def test_cells_follow_the_morton_curve(packing):
     c, k = np.nonzero(neighbours >= 0)
     back = neighbours[neighbours[c, k]]
     assert np.all((back == c[:, None]).sum(1) == 1)
+
+
+def test_throats_are_the_same_on_one_and_two_threads(packing):
+    box = np.ascontiguousarray(packing.box)
+    cells, neighbours, _ = _core.regular_triangulation(packing.centres, packing.radii, box, 2)
+    one = _core.network_topology(cells, neighbours, None, 1)
+    two = _core.network_topology(cells, neighbours, None, 2)
+    for a, b in zip(one, two, strict=True):
+        assert np.array_equal(a, b)
+    pores, vertices, _ = one
+    # Each facet listed once, by its lower cell, and its vertices are those of both cells.
+    assert np.all(pores[:, 0] < pores[:, 1]) and np.all(np.diff(pores[:, 0]) >= 0)
+    assert 2 * len(pores) + np.count_nonzero(neighbours < 0) == neighbours.size
+    for side in (0, 1):
+        held = (cells[pores[:, side]][:, :, None] == vertices[:, None, :]).any(1)
+        assert held.all()
+
+
+def test_a_broken_neighbour_is_named_the_same_on_any_thread_count(packing):
+    box = np.ascontiguousarray(packing.box)
+    cells, neighbours, _ = _core.regular_triangulation(packing.centres, packing.radii, box, 2)
+    bad = neighbours.copy()
+    m = len(cells)
+    # Two cells far apart break symmetry; the error names the lower one.
+    for c in (m - 10, m // 3):
+        k = int(np.argmax(bad[c] >= 0))
+        bad[c, k] = (bad[c, k] + 1) % m
+    for threads in (1, 2):
+        with pytest.raises(ValueError, match=rf"neighbours\[{m // 3}, "):
+            _core.network_topology(cells, bad, None, threads)

@@ -14,23 +14,38 @@
 namespace tetrapore {
 
 NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
-                                 const std::array<std::int64_t, 4>* neighbours, std::int64_t m) {
+                                 const std::array<std::int64_t, 4>* neighbours, std::int64_t m,
+                                 int threads) {
+  // Each pair once, from its lower cell (-1: no neighbour). The first throat
+  // of each cell by a prefix sum of the counts, so that the cells fill their
+  // own rows in parallel.
+  auto listed = [&](std::int64_t c, int k) { return neighbours[c][k] > c; };
+  std::vector<std::int64_t> first(static_cast<std::size_t>(m) + 1, 0);
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t c = begin; c < end; ++c)
+      for (int k = 0; k < 4; ++k) first[c + 1] += listed(c, k);
+  });
+  for (std::int64_t c = 0; c < m; ++c) first[c + 1] += first[c];
   NetworkTopology out;
   out.pore_walls.assign(static_cast<std::size_t>(m), 0);
-  out.throat_pores.reserve(static_cast<std::size_t>(4 * m));
-  out.throat_vertices.reserve(static_cast<std::size_t>(6 * m));
-  for (std::int64_t c = 0; c < m; ++c) {
-    for (int k = 0; k < 4; ++k) {
-      const std::int64_t v = cells[c][k];
-      if (is_wall(v)) out.pore_walls[c] |= static_cast<std::uint8_t>(1u << (-v - 1));
-      const std::int64_t other = neighbours[c][k];
-      if (other <= c) continue;  // each pair once, from its lower cell; -1: no neighbour
-      out.throat_pores.push_back(c);
-      out.throat_pores.push_back(other);
-      for (int j = 0; j < 4; ++j)
-        if (j != k) out.throat_vertices.push_back(cells[c][j]);
+  out.throat_pores.resize(static_cast<std::size_t>(2 * first[m]));
+  out.throat_vertices.resize(static_cast<std::size_t>(3 * first[m]));
+  parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t c = begin; c < end; ++c) {
+      std::int64_t t = first[c];
+      for (int k = 0; k < 4; ++k) {
+        const std::int64_t v = cells[c][k];
+        if (is_wall(v)) out.pore_walls[c] |= static_cast<std::uint8_t>(1u << (-v - 1));
+        if (!listed(c, k)) continue;
+        out.throat_pores[2 * t] = c;
+        out.throat_pores[2 * t + 1] = neighbours[c][k];
+        std::int64_t* vertices = &out.throat_vertices[3 * t];
+        for (int j = 0; j < 4; ++j)
+          if (j != k) *vertices++ = cells[c][j];
+        ++t;
+      }
     }
-  }
+  });
   return out;
 }
 

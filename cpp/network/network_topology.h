@@ -14,9 +14,11 @@ struct NetworkTopology {
 
 /// One throat per pair of neighbouring cells (listed by the lower cell, in the
 /// order of its facets), the facet opposite vertex k holding the other three
-/// vertices in order. O(M) time and memory.
+/// vertices in order. O(M) time and memory, on `threads` (0: all cores) with
+/// the same result on any count.
 NetworkTopology network_topology(const std::array<std::int64_t, 4>* cells,
-                                 const std::array<std::int64_t, 4>* neighbours, std::int64_t m);
+                                 const std::array<std::int64_t, 4>* neighbours, std::int64_t m,
+                                 int threads = 0);
 
 /// Sphere-sphere edges of the triangulation and the pores around each.
 struct TriangulationEdges {

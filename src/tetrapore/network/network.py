@@ -184,7 +184,7 @@ class PoreNetwork:
             cells, neighbours = cells[keep], new_id[neighbours[keep]]
             region, void, centroid = region[keep], void[keep], centroid[keep]
         throat_pores, throat_vertices, walls = _core.network_topology(
-            cells, neighbours, extra.get("vertex_sphere")
+            cells, neighbours, extra.get("vertex_sphere"), threads
         )
         parts = bar.chunks(
             len(throat_vertices),
