@@ -195,7 +195,8 @@ bool pore_region(const std::array<std::int64_t, 4>& cell, const double* centres,
     for (int j = i + 1; j < n_walls; ++j)
       if (wall_axis(walls[i]) == wall_axis(walls[j])) return false;
 
-  region = Polyhedron();
+  // Emptied, not rebuilt: a new Polyhedron would zero and copy its 2 KB of arrays.
+  region.n_vertices = region.n_faces = 0;
   for (int k = 0; k < n_real; ++k) region.add_vertex(point(centres, real[k]));
   switch (n_walls) {
     case 0:
