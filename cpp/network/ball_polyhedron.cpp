@@ -106,9 +106,10 @@ void Polyhedron::add_face(std::initializer_list<int> loop) {
 Vec3 Polyhedron::face_normal(int f) const {
   // Newell's normal (twice the area vector): robust for planar loops of any size.
   Vec3 nrm = {0, 0, 0};
-  for (int k = 0; k < face_size[f]; ++k) {
+  const int m = face_size[f];
+  for (int k = 0; k < m; ++k) {
     const Vec3& a = vertex[face[f][k]];
-    const Vec3& b = vertex[face[f][(k + 1) % face_size[f]]];
+    const Vec3& b = vertex[face[f][k + 1 < m ? k + 1 : 0]];  // no division in this hot loop
     nrm[0] += (a[1] - b[1]) * (a[2] + b[2]);
     nrm[1] += (a[2] - b[2]) * (a[0] + b[0]);
     nrm[2] += (a[0] - b[0]) * (a[1] + b[1]);
@@ -118,11 +119,14 @@ Vec3 Polyhedron::face_normal(int f) const {
 
 void Polyhedron::bounds(double lo[3], double hi[3]) const {
   for (int a = 0; a < 3; ++a) {
-    lo[a] = hi[a] = vertex[0][a];
+    // In locals: stores through lo and hi could alias the vertices for the compiler.
+    double l = vertex[0][a], h = l;
     for (int v = 1; v < n_vertices; ++v) {
-      lo[a] = std::min(lo[a], vertex[v][a]);
-      hi[a] = std::max(hi[a], vertex[v][a]);
+      l = std::min(l, vertex[v][a]);
+      h = std::max(h, vertex[v][a]);
     }
+    lo[a] = l;
+    hi[a] = h;
   }
 }
 
