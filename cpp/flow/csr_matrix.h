@@ -11,6 +11,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "common/parallel_for.h"
@@ -118,6 +119,48 @@ void sort_by_column(std::vector<Entry>& row) {
     for (; m > 0 && e.first < row[m - 1].first; --m) row[m] = row[m - 1];
     row[m] = e;
   }
+}
+
+/// The matrix of m rows whose row r is what `build_row(r, row)` puts in `row`:
+/// (column, value) entries, which it sorts with `sort_by_column`; the values
+/// of one column are summed in their order. Two passes over fixed blocks of
+/// rows, sizes then entries, so the entries go straight to their place (no
+/// per-block copies) and do not depend on the thread count. `work`: the
+/// entries in all, to decide whether threads pay.
+template <class BuildRow>
+CsrMatrix csr_from_rows(std::int64_t m, std::int64_t work, int threads, BuildRow&& build_row) {
+  CsrMatrix a;
+  a.n = m;
+  a.ptr.assign(static_cast<std::size_t>(m) + 1, 0);
+  const std::int64_t blocks = block_count(m);
+  for_blocks(blocks, work, threads, [&](std::int64_t b) {
+    std::vector<std::pair<std::int64_t, double>> row;
+    for (std::int64_t r = b * kBlockRows; r < std::min(m, (b + 1) * kBlockRows); ++r) {
+      build_row(r, row);
+      std::int64_t distinct = 0;
+      for (std::size_t k = 0; k < row.size(); ++k)
+        distinct += k == 0 || row[k].first != row[k - 1].first;
+      a.ptr[r + 1] = distinct;
+    }
+  });
+  for (std::int64_t r = 0; r < m; ++r) a.ptr[r + 1] += a.ptr[r];
+  a.col.resize(static_cast<std::size_t>(a.ptr[m]));
+  a.val.resize(a.col.size());
+  for_blocks(blocks, work, threads, [&](std::int64_t b) {
+    std::vector<std::pair<std::int64_t, double>> row;
+    for (std::int64_t r = b * kBlockRows; r < std::min(m, (b + 1) * kBlockRows); ++r) {
+      build_row(r, row);
+      std::int64_t out = a.ptr[r];
+      for (std::size_t k = 0; k < row.size();) {
+        const std::int64_t j = row[k].first;
+        double v = 0.0;
+        for (; k < row.size() && row[k].first == j; ++k) v += row[k].second;
+        a.col[out] = static_cast<std::int32_t>(j);
+        a.val[out++] = v;
+      }
+    }
+  });
+  return a;
 }
 
 /// Most off-diagonal entries of a FloatLaplacian (its 32-bit row offsets).

@@ -55,8 +55,7 @@ HeldRows::HeldRows(const CsrMatrix& a, const double* dirichlet, int threads) : n
   }
 
   // Row r of S: row kept_[r] of A on the kept columns, and for each held
-  // neighbour h, -a_kh / a_hh times row h; sorted by column (stably) and summed
-  // in that order, so the entries do not depend on the thread count.
+  // neighbour h, -a_kh / a_hh times row h.
   const std::int64_t m = kept();
   auto build_row = [&](std::int64_t r, std::vector<std::pair<std::int64_t, double>>& row) {
     const std::int64_t i = kept_[r];
@@ -74,37 +73,7 @@ HeldRows::HeldRows(const CsrMatrix& a, const double* dirichlet, int threads) : n
     }
     sort_by_column(row);
   };
-  CsrMatrix& s = reduced_;
-  s.n = m;
-  s.ptr.assign(static_cast<std::size_t>(m) + 1, 0);
-  const std::int64_t blocks = block_count(m);
-  for_blocks(blocks, a.nnz(), threads, [&](std::int64_t b) {
-    std::vector<std::pair<std::int64_t, double>> row;
-    for (std::int64_t r = b * kBlockRows; r < std::min(m, (b + 1) * kBlockRows); ++r) {
-      build_row(r, row);
-      std::int64_t distinct = 0;
-      for (std::size_t k = 0; k < row.size(); ++k)
-        distinct += k == 0 || row[k].first != row[k - 1].first;
-      s.ptr[r + 1] = distinct;
-    }
-  });
-  for (std::int64_t r = 0; r < m; ++r) s.ptr[r + 1] += s.ptr[r];
-  s.col.resize(static_cast<std::size_t>(s.ptr[m]));
-  s.val.resize(s.col.size());
-  for_blocks(blocks, a.nnz(), threads, [&](std::int64_t b) {
-    std::vector<std::pair<std::int64_t, double>> row;
-    for (std::int64_t r = b * kBlockRows; r < std::min(m, (b + 1) * kBlockRows); ++r) {
-      build_row(r, row);
-      std::int64_t out = s.ptr[r];
-      for (std::size_t k = 0; k < row.size();) {
-        const std::int64_t j = row[k].first;
-        double v = 0.0;
-        for (; k < row.size() && row[k].first == j; ++k) v += row[k].second;
-        s.col[out] = static_cast<std::int32_t>(j);
-        s.val[out++] = v;
-      }
-    }
-  });
+  reduced_ = csr_from_rows(m, a.nnz(), threads, build_row);
 }
 
 void HeldRows::reduce(const double* b, double* bc) const {

@@ -87,49 +87,19 @@ PressureSystem pressure_system(std::int64_t n, const std::array<std::int64_t, 2>
     row.emplace_back(r, diag);
     sort_by_column(row);
   };
-  // Two passes over blocks of rows, sizes then entries, so the entries go
-  // straight to their place: no per-block copies of all of them (half a
-  // gigabyte of fresh pages at 6e6 unknowns).
-  const std::int64_t blocks = block_count(f);
-  CsrMatrix& a = s.a;
-  a.n = f;
-  a.ptr.assign(static_cast<std::size_t>(f) + 1, 0);
-  for_blocks(blocks, start[f], threads, [&](std::int64_t b) {
-    std::vector<std::pair<std::int64_t, double>> row;
-    for (std::int64_t r = b * kBlockRows; r < std::min(f, (b + 1) * kBlockRows); ++r) {
-      build_row(r, row);
-      std::int64_t distinct = 0;
-      for (std::size_t k = 0; k < row.size(); ++k)
-        distinct += k == 0 || row[k].first != row[k - 1].first;
-      a.ptr[r + 1] = distinct;
-    }
-  });
-  for (std::int64_t r = 0; r < f; ++r) a.ptr[r + 1] += a.ptr[r];
-  a.col.resize(static_cast<std::size_t>(a.ptr[f]));
-  a.val.resize(a.col.size());
-  for_blocks(blocks, start[f], threads, [&](std::int64_t b) {
-    std::vector<std::pair<std::int64_t, double>> row;
-    for (std::int64_t r = b * kBlockRows; r < std::min(f, (b + 1) * kBlockRows); ++r) {
-      const std::int64_t node = s.free[r];
+  // The edges to fixed nodes, row by row in edge order.
+  for_rows(f, start[f], threads, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t r = begin; r < end; ++r)
       for (std::int64_t k = start[r]; k < start[r + 1]; ++k) {
         const std::int64_t e = incident[k];
-        const std::int64_t other = edges[e][0] == node ? edges[e][1] : edges[e][0];
+        const std::int64_t other = edges[e][0] == s.free[r] ? edges[e][1] : edges[e][0];
         if (index[other] < 0) {
           s.rhs[r] += g[e] * fixed[other];
           s.dirichlet[r] += g[e];
         }
       }
-      build_row(r, row);
-      std::int64_t out = a.ptr[r];
-      for (std::size_t k = 0; k < row.size();) {
-        const std::int64_t j = row[k].first;
-        double v = 0.0;
-        for (; k < row.size() && row[k].first == j; ++k) v += row[k].second;
-        a.col[out] = static_cast<std::int32_t>(j);
-        a.val[out++] = v;
-      }
-    }
   });
+  s.a = csr_from_rows(f, start[f], threads, build_row);
   return s;
 }
 
