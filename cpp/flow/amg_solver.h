@@ -54,7 +54,8 @@ class AmgSolver {
   /// says how far it got).
   AmgSolveInfo solve(const double* b, double* x, double rtol, int max_iterations);
 
-  /// r = b - A x in double, each row summed in column order.
+  /// r = b - A x of the system given, in double (through the reduced matrix
+  /// when rows are held, `HeldRows::residual`).
   void residual_in_double(const double* b, const double* x, double* r) const;
 
   /// Unknowns and nonzeros of each level, finest first.

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
-#include <numeric>
 #include <utility>
 
 #include "flow/csr_matrix.h"
