@@ -133,7 +133,7 @@ def drainage(
     theta = contact_angle(theta)
     mode, pressures, steps = _check_mode(continuous, pressures, steps)
     tie_rtol = _check_tie_rtol(tie_rtol)
-    m, nt, throats, volume, centroid = _read_network(network)
+    m, nt, throats, volume, centroid, dbar = _read_network(network)
     bc = _boundary(network, m, boundary, sides, axis, inlet)
     win = _check_window(window)
     role = bc.roles()
@@ -161,10 +161,11 @@ def drainage(
     if bc.reservoirs_meet:
         breakthrough = pc_start
     # Only wetting pores drain: the reconnected non-wetting ones weigh nothing.
-    drain_weight = np.where(start.nw, 0.0, weight)
+    drain_weight, nw_volume = weight, 0.0
+    if nw0 is not None:
+        drain_weight, nw_volume = np.where(start.nw, 0.0, weight), float(weight[start.nw].sum())
     pc, sw, residual = _curve(
-        mode, pressures, steps, inv_pc, order, drain_weight, float(weight[start.nw].sum()),
-        pc_start,
+        mode, pressures, steps, inv_pc, order, drain_weight, nw_volume, pc_start
     )
     cluster_pc = out["cluster_pc"].copy()
     at_start = out["cluster_at_start"].astype(bool)
@@ -177,7 +178,6 @@ def drainage(
     state0 = _initial_states(role, start.nw, cluster, at_start, cut_off_nw)
     state = _final_states(state0, order, cluster, nw_cluster)
     initial_cut, reentry = _reentry(throats, entry, start, role, cut_off_nw, inv_pc, pc_start)
-    dbar = float(network.mean_diameter)
     t3 = time.perf_counter()
     return DrainageResult(
         pc=_frozen(pc),
@@ -284,13 +284,14 @@ def _curve(mode, pressures, steps, inv_pc, order, weight, nw_volume, pc_start):
     """
     # Wetting volume left after each invasion of the order, as tail sums of
     # non-negative terms: monotone and within [0, 1] without any clipping.
-    drained_w = weight[order]
-    never = float(weight[~np.isfinite(inv_pc)].sum())
+    # take and compress: the same arrays as fancy and boolean indexing, faster.
+    drained_w = np.take(weight, order)
+    never = float(np.compress(~np.isfinite(inv_pc), weight).sum())
     tail = np.zeros(order.shape[0] + 1)
     tail[:-1] = np.cumsum(drained_w[::-1])[::-1]
     remaining = never + tail
     total = remaining[0] + nw_volume
-    pcs = inv_pc[order]
+    pcs = np.take(inv_pc, order)
     if mode == "continuous":
         if pcs.shape[0]:
             ends = np.flatnonzero(np.append(pcs[1:] != pcs[:-1], True)) + 1
@@ -321,9 +322,12 @@ def _initial_states(role, nw, cluster, at_start, cut_off_nw):
 
 def _role_states(role, nw):
     """Phase codes of the roles (interior pores wetting), then `nw` non-wetting."""
-    state = np.array(
-        [Phase.WETTING, Phase.NW_RESERVOIR, Phase.W_RESERVOIR, Phase.EXCLUDED], dtype=np.int8
-    )[role]
+    state = np.take(
+        np.array(
+            [Phase.WETTING, Phase.NW_RESERVOIR, Phase.W_RESERVOIR, Phase.EXCLUDED], dtype=np.int8
+        ),
+        role,
+    )
     state[nw] = Phase.NON_WETTING
     return state
 
@@ -339,7 +343,8 @@ def _final_states(initial, order, cluster, nw_cluster):
     # pores of `order`), trapped wetting, or still cut off non-wetting.
     state = initial.copy()
     state[order] = Phase.NON_WETTING
-    state[cluster >= 0] = Phase.TRAPPED_WETTING
+    # By index: a boolean assignment of many pores is 4 times slower.
+    state[np.flatnonzero(cluster >= 0)] = Phase.TRAPPED_WETTING
     state[nw_cluster >= 0] = Phase.TRAPPED_NON_WETTING
     return state
 
@@ -450,8 +455,10 @@ def _clusters(cluster, cluster_pc, volume, weight):
         sums, n_in = (np.zeros(0), np.zeros(0)), np.zeros(0, dtype=np.int64)
     else:
         member = np.flatnonzero(cluster >= 0)
-        bins = cluster[member]
-        sums = (np.bincount(bins, weights=w[member], minlength=nc) for w in (volume, weight))
+        bins = np.take(cluster, member)
+        sums = (
+            np.bincount(bins, weights=np.take(w, member), minlength=nc) for w in (volume, weight)
+        )
         n_in = np.bincount(bins, minlength=nc).astype(np.int64)
     in_volume, in_counted = sums
     return TrappedClusters(
@@ -533,7 +540,8 @@ def _check_window(window):
 
 
 def _read_network(network):
-    """Checks the network's arrays and returns them as the engine wants them."""
+    """Checks the network's arrays and returns them as the engine wants them, with
+    the mean diameter (m, read once: it is computed on each access)."""
     missing = [
         a
         for a in (
@@ -570,5 +578,5 @@ def _read_network(network):
     walls = np.asarray(network.pore_walls)
     if walls.shape != (m,):
         raise ValueError(f"pore_walls must have shape ({m},), got {walls.shape}")
-    positive_number(float(network.mean_diameter), "network.mean_diameter (m)")
-    return m, nt, throats, volume, centroid
+    dbar = positive_number(float(network.mean_diameter), "network.mean_diameter (m)")
+    return m, nt, throats, volume, centroid, dbar

@@ -115,7 +115,7 @@ def imbibition(
     theta = contact_angle(theta)
     tie_rtol = _check_tie_rtol(tie_rtol)
     snap_off = _check_films(films, snap_off)
-    m, nt, throats, volume, centroid = _read_network(network)
+    m, nt, throats, volume, centroid, dbar = _read_network(network)
     bc = _boundary(network, m, boundary, sides, axis, inlet)
     win = _check_window(window)
     role = bc.roles()
@@ -166,7 +166,6 @@ def imbibition(
     pc, sw = _curve(mode, pressures, steps, pc_start, filling, order, weight, start.nw)
     nw_end = np.isin(state, (Phase.NON_WETTING, Phase.TRAPPED_NON_WETTING))
     residual_nw = float(weight[nw_end].sum()) / float(weight.sum())
-    dbar = float(network.mean_diameter)
     t3 = time.perf_counter()
     return ImbibitionResult(
         pc=_frozen(pc),
