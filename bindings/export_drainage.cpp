@@ -40,9 +40,10 @@ const std::uint8_t* optional_flags(const char* fn, const char* name, nb::handle 
 
 nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::handle role_obj,
                   nb::handle initial_nw_obj, nb::handle initial_cut_obj, double pc_start,
-                  double tie_rtol, const std::string& join_name) {
+                  double tie_rtol, const std::string& join_name, int threads) {
   constexpr const char* fn = "drainage";
   const tetrapore::JoinTrapping join = join_trapping(fn, join_name);
+  require_threads(fn, threads);
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Doubles entry_pc(fn, "entry_pc", entry_pc_obj, {-1}, "(T,)");
   const Bytes role(fn, "role", role_obj, {-1}, "(M,)");
@@ -59,7 +60,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   try {
     nb::gil_scoped_release release;
     r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, cut, m,
-                            pc_start, tie_rtol, join);
+                            pc_start, tie_rtol, join, threads);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -131,7 +132,7 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
 void export_drainage(nb::module_& m) {
   m.def("drainage", &drainage, nb::arg("throat_pores"), nb::arg("entry_pc"), nb::arg("role"),
         nb::arg("initial_nw").none(), nb::arg("initial_cut").none(), nb::arg("pc_start"),
-        nb::arg("tie_rtol"), nb::arg("join_trapping") = "auto",
+        nb::arg("tie_rtol"), nb::arg("join_trapping") = "auto", nb::arg("threads") = 0,
         "Drainage with trapping on a pore graph from any initial state -> dict of "
         "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), cluster_at_start (C,), "
         "nw_cluster (M,), "
@@ -141,7 +142,8 @@ void export_drainage(nb::module_& m) {
         "non-wetting pores (None: none); pc_start: Pc at the start. Pa throughout. Entry pressures within tie_rtol (relative) "
         "of each other are one threshold (see drainage.h); join_trapping: 'auto', 'forward' or "
         "'reverse', how trapping is found when cut-off clusters join (forward_trapping.h; the "
-        "result does not depend on it), trapping_passes: the reverse passes used (0: forward).");
+        "result does not depend on it), trapping_passes: the reverse passes used (0: forward); "
+        "threads: of the ranking's sort (0: all cores; the same result on any number).");
   m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
         nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
         nb::arg("initial_cut").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),

@@ -494,6 +494,25 @@ def test_primary_drainage_is_drainage_from_the_wetting_state():
         np.testing.assert_array_equal(a[k], b[k], err_msg=k)
 
 
+
+@pytest.mark.parametrize("ties", [False, True, "near"])
+def test_threads_do_not_change_the_drainage(ties):
+    # Past 8192 open throats the ranking sorts buckets of thresholds on the
+    # threads given: each bucket by one thread, so the same ranks on any number.
+    net = random_network(70, m=6000, ties=ties)
+    assert np.isfinite(net.pe).sum() > 8192
+    role = roles(net, "open").astype(np.uint8)
+    args = (net.throat_pores, net.pe, role, None, None, 0.0, TIE_RTOL, "auto")
+    one = _core.drainage(*args, threads=1)
+    assert np.isfinite(one["invasion_pc"]).sum() > 1000 and one["cluster_pc"].shape[0] > 10
+    for threads in (2, 3, 0):
+        other = _core.drainage(*args, threads=threads)
+        for k in one:
+            np.testing.assert_array_equal(one[k], other[k], err_msg=f"{k}, {threads} threads")
+    a, b = tp.drainage(net, threads=1), tp.drainage(net, threads=2)
+    np.testing.assert_array_equal(a.state, b.state)
+    np.testing.assert_array_equal(a.sw, b.sw)
+
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("join", ["auto", "forward", "reverse"])
 def test_drainage_with_snapped_off_throats_matches_bruteforce(seed, join):

@@ -262,6 +262,8 @@ def test_csv_dataframe_plot_summary(tmp_path):
         ({"steps": 0}, "steps"),
         ({"axis": 3}, "axis"),
         ({"inlet": "top"}, "inlet"),
+        ({"threads": -1}, "threads"),
+        ({"threads": 1.5}, "threads"),
     ],
 )
 def test_bad_inputs(kwargs, match):

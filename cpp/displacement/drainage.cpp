@@ -20,7 +20,7 @@ template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
                          const std::uint8_t* initial_cut, std::int64_t m, double pc_start,
-                         double tie_rtol, JoinTrapping join) {
+                         double tie_rtol, JoinTrapping join, int threads) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   bool any_nw = false;
@@ -32,7 +32,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     wetting[p] = w_res[p] || (role[p] == kInterior && !nw[p]);
     any_nw = any_nw || (role[p] == kInterior && nw[p]);
   }
-  ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol);
+  ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol, threads);
   g.set_cut(tp, nt, nw, initial_cut);
   const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
   // Wetting pores cut off at the start must not drain (through them the
@@ -114,7 +114,7 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                               std::int64_t n_pores, double pc_start, double tie_rtol,
-                              JoinTrapping join) {
+                              JoinTrapping join, int threads) {
   check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!(pc_start >= 0 && std::isfinite(pc_start)))
     throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
@@ -132,9 +132,9 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
-                             n_pores, pc_start, tie_rtol, join);
+                             n_pores, pc_start, tie_rtol, join, threads);
   return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
-                           n_pores, pc_start, tie_rtol, join);
+                           n_pores, pc_start, tie_rtol, join, threads);
 }
 
 }  // namespace tetrapore

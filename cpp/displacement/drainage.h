@@ -99,12 +99,14 @@ struct DrainageEngineResult {
 ///                          which two thresholds are one (in [0, 1e-3))
 /// @param[in] join          how trapping is found when cut-off clusters join
 ///                          (forward_trapping.h); the result does not depend on it
+/// @param[in] threads       threads of the ranking's sort (0: all cores); the
+///                          result does not depend on it
 /// @throws std::invalid_argument on ids out of range, NaN or negative Pe, bad roles,
 ///         pc_start or tie_rtol out of range.
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                               std::int64_t n_pores, double pc_start, double tie_rtol,
-                              JoinTrapping join);
+                              JoinTrapping join, int threads);
 
 }  // namespace tetrapore

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include "common/parallel_for.h"
+
 namespace tetrapore {
 namespace {
 
@@ -67,8 +69,9 @@ void lsd_sort(KeyId* a, KeyId* b, std::size_t n) {
 // Stable sort on the key (so ties keep the input order, the throat ids): one
 // scatter into 2048 buckets by the top bits of the key, then an LSD radix sort
 // of each bucket, which fits in cache. O(T), one pass over memory plus
-// in-cache passes; a skewed distribution only makes some buckets bigger.
-void radix_sort(std::vector<KeyId>& a) {
+// in-cache passes; a skewed distribution only makes some buckets bigger. The
+// buckets are disjoint, so `threads` threads sort them with the same result.
+void radix_sort(std::vector<KeyId>& a, int threads) {
   const std::size_t n = a.size();
   if (n < 2) return;
   std::uint64_t lo = a[0].key, hi = a[0].key;
@@ -92,8 +95,10 @@ void radix_sort(std::vector<KeyId>& a) {
     for (const KeyId& e : a) b[fill[(e.key - lo) >> shift]++] = e;
   }
   a.swap(b);
-  for (std::size_t k = 0; k < kTop; ++k)
-    lsd_sort(a.data() + start[k], b.data() + start[k], start[k + 1] - start[k]);
+  parallel_for(static_cast<std::int64_t>(kTop), threads, [&](std::int64_t k0, std::int64_t k1) {
+    for (std::size_t k = static_cast<std::size_t>(k0); k < static_cast<std::size_t>(k1); ++k)
+      lsd_sort(a.data() + start[k], b.data() + start[k], start[k + 1] - start[k]);
+  });
 }
 
 // Moves the adjacency of the pores with more than kSlots entries to `more`:
@@ -131,13 +136,13 @@ struct Link {
 // trapped clusters are found depends on it). `link(id)` gives link `id`;
 // `ids` are those that take part, ascending, with their keys. Links are
 // made on the fly so that no copy of them is held: O(n) sorting (radix)
-// plus O(M + n), with n_ids entries of rank_of.
+// plus O(M + n), with n_ids entries of rank_of; `threads` sort.
 template <class I, class LinkOf>
 ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&& link,
-                             std::size_t mm, double tie_rtol, bool arcs) {
+                             std::size_t mm, double tie_rtol, bool arcs, int threads) {
   const I never = std::numeric_limits<I>::max();
   ThresholdGraph<I> g;
-  radix_sort(ids);
+  radix_sort(ids, threads);
   const std::size_t n_open = g.n_open = ids.size();
   std::vector<I> rank_of(n_ids, never);
   g.n_pores = mm;
@@ -210,7 +215,7 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
 template <class I>
 ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std::int64_t nt,
                                   const std::uint8_t* excluded, std::int64_t m,
-                                  double tie_rtol) {
+                                  double tie_rtol, int threads) {
   // A throat conducts (either phase) when its threshold is finite and neither
   // end is excluded: a closed throat (inf) has no opening for any fluid.
   std::vector<KeyId> ids;
@@ -220,7 +225,7 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
       ids.push_back({order_key(pe[t]), static_cast<std::uint64_t>(t)});
   auto link = [&](std::uint64_t t) { return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], pe[t]}; };
   return rank_links<I>(ids, static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
-                       tie_rtol, false);
+                       tie_rtol, false, threads);
 }
 
 template <class I>
@@ -242,7 +247,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
       ids.push_back({order_key(link(id).value), id});
   }
   return rank_links<I>(ids, 2 * static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
-                       tie_rtol, true);
+                       tie_rtol, true, 1);
 }
 
 template <class I>
@@ -299,10 +304,10 @@ template std::vector<std::uint8_t> reached_from(const ThresholdGraph<std::int64_
                                                 const std::uint8_t*, const std::uint8_t*);
 template ThresholdGraph<std::int32_t> threshold_graph(const std::int64_t*, const double*,
                                                       std::int64_t, const std::uint8_t*,
-                                                      std::int64_t, double);
+                                                      std::int64_t, double, int);
 template ThresholdGraph<std::int64_t> threshold_graph(const std::int64_t*, const double*,
                                                       std::int64_t, const std::uint8_t*,
-                                                      std::int64_t, double);
+                                                      std::int64_t, double, int);
 template ThresholdGraph<std::int32_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
                                                        std::int64_t, const double*,
                                                        const std::uint8_t*, std::int64_t, double);

@@ -105,14 +105,15 @@ std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* me
 /// Ranks the throats that take part (finite threshold, neither end in
 /// `excluded`) and splits the sorted thresholds into levels wherever two
 /// neighbours differ by more than tie_rtol of the larger. O(T) sorting (radix)
-/// plus O(M + T) for the adjacency.
+/// plus O(M + T) for the adjacency. The sort runs on `threads` threads (0: all
+/// cores), with the same result on any number.
 /// @param[in] throat_pores  #T by 2 pore ids, checked by the caller
 /// @param[in] threshold     #T thresholds, Pa (inf: closed)
 /// @param[in] excluded      #M flags, 1 for a pore that takes no part
 template <class I>
 ThresholdGraph<I> threshold_graph(const std::int64_t* throat_pores, const double* threshold,
                                   std::int64_t n_throats, const std::uint8_t* excluded,
-                                  std::int64_t n_pores, double tie_rtol);
+                                  std::int64_t n_pores, double tie_rtol, int threads = 1);
 
 /// The graph of a pore-keyed invasion (the invading phase takes a pore at
 /// the pore's own threshold, through any open throat): every open throat

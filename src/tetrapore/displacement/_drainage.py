@@ -9,7 +9,12 @@ import time
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import as_float_array, contact_angle, positive_number
+from tetrapore._validation import (
+    as_float_array,
+    check_threads,
+    contact_angle,
+    positive_number,
+)
 from tetrapore.displacement.boundary import _NW_RES, BoundaryConditions
 from tetrapore.displacement.phases import Phase
 from tetrapore.displacement.result import DrainageResult, TrappedClusters, _frozen
@@ -34,6 +39,7 @@ def drainage(
     initial=None,
     pc_start: float = 0.0,
     tie_rtol: float = TIE_RTOL,
+    threads: int = 0,
 ) -> DrainageResult:
     """Drainage of a pore network with trapping: primary, or from any state.
 
@@ -116,6 +122,9 @@ def drainage(
         own throat's entry pressure). The default, 1e-9, is far above the
         round-off of the MS-P solution (about 1e-12, more after large
         translations) and far below any physical resolution.
+    threads : int
+        Threads of the engine's ranking of the thresholds (0, the default: all
+        cores). The result is the same on any number of threads.
 
     Returns
     -------
@@ -133,6 +142,7 @@ def drainage(
     theta = contact_angle(theta)
     mode, pressures, steps = _check_mode(continuous, pressures, steps)
     tie_rtol = _check_tie_rtol(tie_rtol)
+    threads = check_threads(threads)
     m, nt, throats, volume, centroid, dbar = _read_network(network)
     bc = _boundary(network, m, boundary, sides, axis, inlet)
     win = _check_window(window)
@@ -152,6 +162,7 @@ def drainage(
         None if start.cut is None else start.cut.view(np.uint8),
         pc_start,
         tie_rtol,
+        threads=threads,
     )
     inv_pc, order, cluster, nw_cluster = (
         out[k] for k in ("invasion_pc", "order", "cluster", "nw_cluster")
