@@ -17,7 +17,7 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   // -1 off the defending graph, so that "p defends after event e" is pos > e.
   using S = std::make_signed_t<I>;
   const S snever = std::numeric_limits<S>::max();
-  std::vector<S> pos(mm);
+  UninitVector<S> pos(mm);  // all written below
   for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
   // cut[r]: event that cuts throat rank r out of the defending graph (snever:
   // none; -1: cut before the start, as the graph's own cut throats).
@@ -37,8 +37,8 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   // Union by size with path halving: no recursion. Member lists of the sets
   // are only ever concatenated, so the members of a set stay one contiguous
   // run head..tail of the list after later unions.
-  std::vector<I> parent(mm), size(mm, 1);
-  std::vector<I> head(mm), tail(mm), next(mm, never);
+  UninitVector<I> parent(mm), head(mm), tail(mm);  // all written below
+  std::vector<I> size(mm, 1), next(mm, never);
   std::vector<std::uint8_t> linked(mm);
   std::vector<S> seen(mm, -1);  // event at which a set was last recorded
   struct Segment {

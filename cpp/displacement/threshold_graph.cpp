@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "common/parallel_for.h"
 
@@ -35,6 +36,7 @@ struct KeyId {
   std::uint64_t key;
   std::uint64_t id;
 };
+using KeyIds = UninitVector<KeyId>;  // written in full before read
 
 // Stable LSD radix sort of a[0, n) on the key, 11 bits a pass, skipping the
 // digits on which all keys agree; b is scratch of n entries.
@@ -71,7 +73,7 @@ void lsd_sort(KeyId* a, KeyId* b, std::size_t n) {
 // of each bucket, which fits in cache. O(T), one pass over memory plus
 // in-cache passes; a skewed distribution only makes some buckets bigger. The
 // buckets are disjoint, so `threads` threads sort them with the same result.
-void radix_sort(std::vector<KeyId>& a, int threads) {
+void radix_sort(KeyIds& a, int threads) {
   const std::size_t n = a.size();
   if (n < 2) return;
   std::uint64_t lo = a[0].key, hi = a[0].key;
@@ -80,7 +82,7 @@ void radix_sort(std::vector<KeyId>& a, int threads) {
     hi = std::max(hi, e.key);
   }
   const std::uint64_t span = hi - lo;
-  std::vector<KeyId> b(n);
+  KeyIds b(n);
   if (span < 4096 || n < 8192) {
     lsd_sort(a.data(), b.data(), n);
     return;
@@ -138,7 +140,7 @@ struct Link {
 // made on the fly so that no copy of them is held: O(n) sorting (radix)
 // plus O(M + n), with n_ids entries of rank_of; `threads` sort.
 template <class I, class LinkOf>
-ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&& link,
+ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
                              std::size_t mm, double tie_rtol, bool arcs, int threads) {
   const I never = std::numeric_limits<I>::max();
   ThresholdGraph<I> g;
@@ -153,32 +155,52 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
   g.levels_before.assign(n_open / 64 + 1, 0);
   // In rank order, nothing but the key and the id is read (the value comes
   // back from the key: a zero's sign from the link), so the links are read
-  // in id order below: random writes instead of random reads.
-  for (std::size_t r = 0; r < n_open; ++r) {
-    const std::uint64_t id = ids[r].id;
-    rank_of[id] = static_cast<I>(r);
-    g.throat_of[r] = static_cast<I>(link(id).throat);
-    // Threshold levels. Thresholds of one level are one threshold (equal
-    // causes, or equal to round-off); the level's pressure is its largest
-    // member, so that no pore is invaded short of its own threshold. The
-    // split is a property of the set of values alone: labels do not enter
-    // it, and relative differences do not change with the length unit.
-    // +inf (an arc into a pore that is never invaded) is a level of its own.
-    const double v = key_value(ids[r].key, ids[r].key == order_key(0.0) ? link(id).value : 0.0);
-    const double prev = r ? g.level_pc.back() : v;
-    if (r % 64 == 0) g.levels_before[r / 64] = static_cast<I>(g.level_pc.size());
-    if (r == 0 || std::isinf(v) != std::isinf(prev) ||
-        v - prev > tie_rtol * std::max(std::fabs(v), std::fabs(prev))) {
-      g.level_first[r / 64] |= std::uint64_t{1} << (r % 64);
-      g.level_pc.push_back(v);
+  // in id order below: random writes instead of random reads. Two jobs over
+  // the ranks, on two threads when there are: the permutation (random
+  // writes) and the levels (a running scan); each writes its own arrays.
+  auto permute = [&]() {
+    for (std::size_t r = 0; r < n_open; ++r) {
+      const std::uint64_t id = ids[r].id;
+      rank_of[id] = static_cast<I>(r);
+      g.throat_of[r] = static_cast<I>(link(id).throat);
     }
-    g.level_pc.back() = v;  // ascending: the last member is the largest
+  };
+  auto levels = [&]() {
+    // Thresholds of one level are one threshold (equal causes, or equal to
+    // round-off); the level's pressure is its largest member, so that no
+    // pore is invaded short of its own threshold. The split is a property
+    // of the set of values alone: labels do not enter it, and relative
+    // differences do not change with the length unit. +inf (an arc into a
+    // pore that is never invaded) is a level of its own. level_pc is
+    // reserved: push_back does not allocate (nor throw) on this thread.
+    for (std::size_t r = 0; r < n_open; ++r) {
+      const double v =
+          key_value(ids[r].key, ids[r].key == order_key(0.0) ? link(ids[r].id).value : 0.0);
+      const double prev = r ? g.level_pc.back() : v;
+      if (r % 64 == 0) g.levels_before[r / 64] = static_cast<I>(g.level_pc.size());
+      if (r == 0 || std::isinf(v) != std::isinf(prev) ||
+          v - prev > tie_rtol * std::max(std::fabs(v), std::fabs(prev))) {
+        g.level_first[r / 64] |= std::uint64_t{1} << (r % 64);
+        g.level_pc.push_back(v);
+      }
+      g.level_pc.back() = v;  // ascending: the last member is the largest
+    }
+  };
+  const bool two = resolve_threads(threads) > 1 && n_open >= 8192;
+  if (two) {
+    std::thread scan(levels);
+    permute();
+    scan.join();
+  } else {
+    permute();
+    levels();
   }
-  std::vector<KeyId>().swap(ids);
+  KeyIds().swap(ids);
 
-  // Adjacency, in one pass in id order: the first kSlots entries (rank,
-  // other pore) of a pore in place, the rest set aside (none on a
-  // tetrahedral network) and moved to `more` after.
+  // Adjacency, in id order: the first kSlots entries (rank, other pore) of
+  // a pore in place, the rest set aside (none on a tetrahedral network) and
+  // moved to `more` after. The ends by rank are a second job over the same
+  // links (on a second thread when there is one): each job writes its own arrays.
   constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
   g.slots.assign(2 * ks * mm, -1);
   std::vector<I> filled(mm, 0);
@@ -196,15 +218,31 @@ ThresholdGraph<I> rank_links(std::vector<KeyId>& ids, std::size_t n_ids, LinkOf&
     e[0] = r;
     e[1] = q;
   };
-  for (std::size_t k = 0; k < n_ids; ++k) {
-    const I r = rank_of[k];
-    if (r == never) continue;
-    const Link l = link(k);
-    const I a = static_cast<I>(l.a), b = static_cast<I>(l.b);
-    g.ends[2 * static_cast<std::size_t>(r)] = a;
-    g.ends[2 * static_cast<std::size_t>(r) + 1] = b;
-    put(a, r, b);
-    if (!arcs) put(b, r, a);
+  auto adjacency = [&]() {
+    for (std::size_t k = 0; k < n_ids; ++k) {
+      const I r = rank_of[k];
+      if (r == never) continue;
+      const Link l = link(k);
+      put(static_cast<I>(l.a), r, static_cast<I>(l.b));
+      if (!arcs) put(static_cast<I>(l.b), r, static_cast<I>(l.a));
+    }
+  };
+  auto ends = [&]() {
+    for (std::size_t k = 0; k < n_ids; ++k) {
+      const I r = rank_of[k];
+      if (r == never) continue;
+      const Link l = link(k);
+      g.ends[2 * static_cast<std::size_t>(r)] = static_cast<I>(l.a);
+      g.ends[2 * static_cast<std::size_t>(r) + 1] = static_cast<I>(l.b);
+    }
+  };
+  if (two) {
+    std::thread by_rank(ends);
+    adjacency();
+    by_rank.join();
+  } else {
+    adjacency();
+    ends();
   }
   overflow(g, spilt, filled);
   return g;
@@ -218,7 +256,7 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
                                   double tie_rtol, int threads) {
   // A throat conducts (either phase) when its threshold is finite and neither
   // end is excluded: a closed throat (inf) has no opening for any fluid.
-  std::vector<KeyId> ids;
+  KeyIds ids;
   ids.reserve(static_cast<std::size_t>(nt));
   for (std::int64_t t = 0; t < nt; ++t)
     if (std::isfinite(pe[t]) && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]])
@@ -239,7 +277,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
     const std::int64_t a = tp[2 * t + s], b = tp[2 * t + 1 - s];
     return Link{static_cast<std::int64_t>(t), a, b, pore_threshold[b]};
   };
-  std::vector<KeyId> ids;
+  KeyIds ids;
   ids.reserve(2 * static_cast<std::size_t>(nt));
   for (std::int64_t t = 0; t < nt; ++t) {
     if (!open[t] || excluded[tp[2 * t]] || excluded[tp[2 * t + 1]]) continue;

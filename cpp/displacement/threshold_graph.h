@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/uninit_vector.h"
+
 namespace tetrapore {
 
 /// Open throats ranked by (threshold, throat id), their levels and the
@@ -13,8 +15,8 @@ template <class I>
 struct ThresholdGraph {
   std::size_t n_open = 0;       ///< throats that take part
   std::size_t n_pores = 0;      ///< pores of the graph (M)
-  std::vector<I> throat_of;     ///< (n_open) throat id of each rank
-  std::vector<I> ends;          ///< (2 n_open) the two pores of each rank
+  UninitVector<I> throat_of;    ///< (n_open) throat id of each rank
+  UninitVector<I> ends;         ///< (2 n_open) the two pores of each rank
   std::vector<double> level_pc; ///< (L) pressure of each level: its largest threshold (Pa)
   /// Levels as bits over the ranks (bit r: rank r is the first of its level)
   /// and the levels begun before each 64-rank word: a rank's level is a
