@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/uninit_vector.h"
+
 namespace tetrapore {
 
 /// Open throats ranked by (threshold, throat id), their levels and the
@@ -13,8 +15,8 @@ template <class I>
 struct ThresholdGraph {
   std::size_t n_open = 0;       ///< throats that take part
   std::size_t n_pores = 0;      ///< pores of the graph (M)
-  std::vector<I> throat_of;     ///< (n_open) throat id of each rank
-  std::vector<I> ends;          ///< (2 n_open) the two pores of each rank
+  UninitVector<I> throat_of;    ///< (n_open) throat id of each rank
+  UninitVector<I> ends;         ///< (2 n_open) the two pores of each rank
   std::vector<double> level_pc; ///< (L) pressure of each level: its largest threshold (Pa)
   /// Levels as bits over the ranks (bit r: rank r is the first of its level)
   /// and the levels begun before each 64-rank word: a rank's level is a
@@ -105,14 +107,15 @@ std::int64_t label_components(const ThresholdGraph<I>& g, const std::uint8_t* me
 /// Ranks the throats that take part (finite threshold, neither end in
 /// `excluded`) and splits the sorted thresholds into levels wherever two
 /// neighbours differ by more than tie_rtol of the larger. O(T) sorting (radix)
-/// plus O(M + T) for the adjacency.
+/// plus O(M + T) for the adjacency. The sort runs on `threads` threads (0: all
+/// cores), with the same result on any number.
 /// @param[in] throat_pores  #T by 2 pore ids, checked by the caller
 /// @param[in] threshold     #T thresholds, Pa (inf: closed)
 /// @param[in] excluded      #M flags, 1 for a pore that takes no part
 template <class I>
 ThresholdGraph<I> threshold_graph(const std::int64_t* throat_pores, const double* threshold,
                                   std::int64_t n_throats, const std::uint8_t* excluded,
-                                  std::int64_t n_pores, double tie_rtol);
+                                  std::int64_t n_pores, double tie_rtol, int threads = 1);
 
 /// The graph of a pore-keyed invasion (the invading phase takes a pore at
 /// the pore's own threshold, through any open throat): every open throat
