@@ -12,6 +12,19 @@
 namespace tetrapore {
 namespace {
 
+/// a() and b(), on two threads at once when `two` (each writes its own arrays).
+template <class A, class B>
+void both(bool two, A& a, B& b) {
+  if (!two) {
+    a();
+    b();
+    return;
+  }
+  std::thread other(b);
+  a();
+  other.join();
+}
+
 // Key of a double whose unsigned order is the numeric order (-0 maps to +0,
 // so that it ties with 0 as it compares equal; +inf is the largest).
 inline std::uint64_t order_key(double x) {
@@ -187,14 +200,7 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
     }
   };
   const bool two = resolve_threads(threads) > 1 && n_open >= 8192;
-  if (two) {
-    std::thread scan(levels);
-    permute();
-    scan.join();
-  } else {
-    permute();
-    levels();
-  }
+  both(two, permute, levels);
   KeyIds().swap(ids);
 
   // Adjacency, in id order: the first kSlots entries (rank, other pore) of
@@ -236,14 +242,7 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
       g.ends[2 * static_cast<std::size_t>(r) + 1] = static_cast<I>(l.b);
     }
   };
-  if (two) {
-    std::thread by_rank(ends);
-    adjacency();
-    by_rank.join();
-  } else {
-    adjacency();
-    ends();
-  }
+  both(two, adjacency, ends);
   overflow(g, spilt, filled);
   return g;
 }
