@@ -467,7 +467,7 @@ def _clusters(cluster, cluster_pc, volume, weight):
     else:
         member = np.flatnonzero(cluster >= 0)
         bins = np.take(cluster, member)
-        sums = (
+        sums = tuple(
             np.bincount(bins, weights=np.take(w, member), minlength=nc) for w in (volume, weight)
         )
         n_in = np.bincount(bins, minlength=nc).astype(np.int64)
