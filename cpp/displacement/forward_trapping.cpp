@@ -169,183 +169,126 @@ namespace {
 /// path between an untrapped pore and the reservoir, so the answer is the one
 /// of the invasion with trapping.
 ///
-/// Certificates: a snapshot at the start takes the hop distance of every
-/// defending pore to the reservoir (breadth-first), and orders the pores by
-/// it, then by id. A pore is vouched for while a neighbour before it is (a
-/// reservoir pore always is): every chain of vouchers ends on the reservoir,
-/// through pores still there. An invaded pore stops vouching, and a pore
-/// whose last voucher stops does too, in turn (each loss O(1) a throat).
-/// A question searches from its pore, nearest to the reservoir first, for a
-/// vouched pore: found, linked, and the pores the search went through are
-/// vouched for from it on, one hop after the pore they were reached from;
-/// run out, the pore is trapped, and so is every pore met, for good (later
-/// searches stop on them: the searches that run out cost O(M) together).
-/// The searches that find a pore cost their way around the pores invaded
-/// near the asking one: measured, not bounded (benchmarks/results/cycle.md).
-/// Taking the snapshot again (in full, or from the pores that lost their
-/// vouchers) cost more than it saved, measured on the secondary drainage of
-/// 6e6 pores: 28 s with 13 full snapshots, 29 to 31 s with repairs, 21 to
-/// 23 s with none.
+/// Certificates from a bolder invasion: the invasion N that joins every
+/// cluster it meets (no question asked) takes, by the time its pressure
+/// passes a level M, a superset of what this invasion has taken by then: each
+/// step here is a step N may take. So a defending pore still linked in N when
+/// N passes M is linked here before any event once the running pressure of
+/// the events before it is M. One reverse union-find over N's events gives
+/// every pore the level, `lasts`, up to which N keeps it linked. A question
+/// at running level M searches breadth-first from its pore, through pores
+/// present before its event, for a pore with lasts > M: found, linked; run
+/// out, trapped, and so is every pore met, for good (later searches stop on
+/// them, so the searches that run out cost O(M) together). The searches
+/// that find a certificate cost the pores between the asking one and N's
+/// linked region: measured, not bounded (benchmarks/results/cycle.md).
 template <class I>
 class LinkQuery {
  public:
-  LinkQuery(const ThresholdGraph<I>& g, const std::uint8_t* defending,
-            const std::uint8_t* reservoir)
-      : g_(g), st_(g.n_pores) {
-    for (std::size_t p = 0; p < st_.size(); ++p)
-      st_[p].flags = static_cast<std::uint8_t>((defending[p] ? kDefending : 0) |
-                                               (reservoir[p] ? kReservoir : 0));
-    snapshot();
+  /// `free` is the invasion's own, read as it goes.
+  LinkQuery(const ThresholdGraph<I>& g, const std::vector<std::uint8_t>& free,
+            const std::vector<I>& sources, const std::uint8_t* joins,
+            const std::uint8_t* defending, const std::uint8_t* reservoir)
+      : g_(g), free_(free), flags_(g.n_pores) {
+    for (std::size_t p = 0; p < flags_.size(); ++p)
+      if (defending[p]) flags_[p] = free[p] ? kDefending : kDefending | kFixed;
+    certify(sources, joins, defending, reservoir);
   }
 
-  /// Pore q is invaded by event e (the one being built).
-  void take(I q, I e) {
-    st_[q].taken_in = e;
-    stop_vouching(q);
+  /// Pore q is invaded by event e, the one being built.
+  void take(I q, std::int64_t e) {
+    if (e != event_) {  // a new event: the last one's pores are gone for good
+      for (I u : current_) flags_[u] &= static_cast<std::uint8_t>(~kCurrent);
+      current_.clear();
+      event_ = e;
+      before_ = running_;
+    }
+    flags_[q] |= kCurrent;
+    current_.push_back(q);
   }
+
+  /// The event being built is complete at `level`.
+  void event_done(I level) { running_ = std::max(running_, level); }
 
   /// True unless pore p of the event being built was trapped before it.
   bool linked(I p) {
     if (!has(p, kDefending)) return true;  // of the invading phase from the start
     if (!has(p, kAsked)) {
       const bool found = search(p);
-      st_[p].flags |= kAsked | (found ? kLinked : 0);
+      flags_[p] |= kAsked | (found ? kLinked : 0);
     }
     return has(p, kLinked);
   }
 
  private:
-  // The snapshot: hops to the reservoir breadth-first, and every pore's
-  // vouchers (all its neighbours before it).
-  void snapshot() {
-    std::vector<I> order;
-    for (std::size_t p = 0; p < st_.size(); ++p)
-      if (has(static_cast<I>(p), kReservoir)) {
-        st_[p].hops = 0;
-        order.push_back(static_cast<I>(p));
-      }
-    for (std::size_t k = 0; k < order.size(); ++k)
-      g_.for_each_throat(order[k], [&](I r, I q) {
-        if (st_[q].hops != kFar || !has(q, kDefending) || g_.is_cut(r)) return;
-        st_[q].hops = st_[order[k]].hops + 1;
-        order.push_back(q);
-      });
-    for (I q : order)
-      g_.for_each_throat(q, [&](I r, I n) {
-        if (st_[n].hops != kFar && before(q, n) && !g_.is_cut(r)) ++st_[n].vouchers;
-      });
-  }
+  static constexpr I kNever = -1;  // lasts of a pore N never links
+  static constexpr I kAlways = std::numeric_limits<I>::max();
 
-  bool has(I q, std::uint8_t flag) const { return st_[q].flags & flag; }
-  bool vouched(I q) const { return has(q, kReservoir) || st_[q].vouchers > 0; }
-  // The order pores vouch in: by hops, then by id (a strict order, so that
-  // every chain of vouchers ends on the reservoir).
-  bool before(I a, I b) const {
-    return st_[a].hops < st_[b].hops || (st_[a].hops == st_[b].hops && a < b);
-  }
-
-  void stop_vouching(I q) {
-    if (!vouched(q) || st_[q].hops == kFar) return;
-    st_[q].vouchers = 0;
-    stack_.assign(1, q);
-    while (!stack_.empty()) {
-      const I u = stack_.back();
-      stack_.pop_back();
-      g_.for_each_throat(u, [&](I r, I n) {
-        if (st_[n].vouchers > 0 && before(u, n) && !g_.is_cut(r) && --st_[n].vouchers == 0)
-          stack_.push_back(n);
-      });
+  // N's invasion and trapping, and each pore's `lasts`: the running level
+  // of N's event that took it or cut it off (kAlways: neither, kNever:
+  // never linked).
+  void certify(const std::vector<I>& sources, const std::uint8_t* joins,
+               const std::uint8_t* defending, const std::uint8_t* reservoir) {
+    std::vector<std::uint8_t> free = free_;
+    const InvasionEvents<I> ev = invasion_events(g_, free, sources, joins);
+    const Trapping n = reverse_trapping(g_, ev, defending, reservoir);
+    std::vector<I> run_of(ev.count());
+    lasts_.assign(flags_.size(), kAlways);
+    I running = kNever;
+    for (std::size_t e = 0; e < ev.count(); ++e) {
+      run_of[e] = running = std::max(running, ev.level[e]);
+      for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) lasts_[ev.pores[k]] = running;
+    }
+    for (std::size_t p = 0; p < flags_.size(); ++p) {
+      const std::int64_t c = n.cluster[p];
+      if (c < 0) continue;
+      const std::int64_t cut = n.cluster_event[static_cast<std::size_t>(c)];
+      lasts_[p] = cut < 0 ? kNever : run_of[static_cast<std::size_t>(cut)];
     }
   }
 
-  // Pore n, not vouched for, at `hops`: vouched for by its vouched neighbours
-  // before it, and vouching for its vouched neighbours after it.
-  void rehang(I n, I hops) {
-    st_[n].hops = hops;
-    std::uint8_t count = 0;
-    g_.for_each_throat(n, [&](I r, I m) {
-      if (g_.is_cut(r) || st_[m].hops == kFar || st_[m].taken_in >= 0 || !vouched(m)) return;
-      if (before(m, n))
-        ++count;
-      else if (!has(m, kReservoir))
-        ++st_[m].vouchers;
-    });
-    st_[n].vouchers = count;
-  }
+  bool has(I q, std::uint8_t flag) const { return flags_[q] & flag; }
 
   bool search(I p) {
     if (has(p, kTrapped)) return false;
-    const I e = st_[p].taken_in;
-    // Present before event e: defending, not invaded by an earlier event.
+    if (lasts_[p] > before_) return true;
+    // Present before the event: of the defending phase and not yet invaded,
+    // or invaded by this event.
     auto present = [&](I q) {
-      return has(q, kDefending) && (st_[q].taken_in < 0 || st_[q].taken_in >= e);
+      return has(q, kDefending) && (free_[q] || has(q, kCurrent | kFixed));
     };
     met_.assign(1, p);
-    st_[p].flags |= kSeen;
-    heap_.assign(1, {st_[p].hops, p});
+    flags_[p] |= kSeen;
     bool trapped_met = false, found = false;
-    while (!heap_.empty() && !trapped_met) {
-      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-      const I q = heap_.back().second;
-      heap_.pop_back();
-      st_[q].flags |= kPopped;
-      if (st_[q].taken_in < 0 && vouched(q)) {
-        vouch_from(q, p);
-        found = true;
-        break;
-      }
-      g_.for_each_throat(q, [&](I r, I n) {
-        if (has(n, kSeen) || g_.is_cut(r) || !present(n)) return;
+    for (std::size_t k = 0; k < met_.size() && !found && !trapped_met; ++k) {
+      g_.for_each_throat(met_[k], [&](I r, I n) {
+        if (found || has(n, kSeen) || g_.is_cut(r) || !present(n)) return;
         trapped_met = trapped_met || has(n, kTrapped);  // in a piece found trapped
-        st_[n].flags |= kSeen;
+        found = lasts_[n] > before_;
+        flags_[n] |= kSeen;
         met_.push_back(n);
-        heap_.push_back({st_[n].hops, n});
-        std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
       });
     }
     // A search that ran out leaves its piece trapped for good.
-    const std::uint8_t keep = static_cast<std::uint8_t>(~(kSeen | kPopped));
+    const std::uint8_t keep = static_cast<std::uint8_t>(~kSeen);
     const std::uint8_t mark = found ? 0 : kTrapped;
-    for (I q : met_) st_[q].flags = static_cast<std::uint8_t>((st_[q].flags & keep) | mark);
+    for (I q : met_) flags_[q] = static_cast<std::uint8_t>((flags_[q] & keep) | mark);
     return found;
   }
 
-  // The search from p found the vouched pore v: the pores it went through
-  // that stay after this event are vouched for from v on, breadth-first
-  // (each by the one it was reached from, and by every other vouched
-  // neighbour before it), and vouch in turn for their vouched neighbours
-  // after them, so that the counts stay exact.
-  void vouch_from(I v, I p) {
-    queue_.assign(1, v);
-    for (std::size_t k = 0; k < queue_.size(); ++k) {
-      const I u = queue_[k];
-      g_.for_each_throat(u, [&](I r, I n) {
-        if (g_.is_cut(r) || !has(n, kPopped) || n == p || st_[n].taken_in >= 0 || vouched(n))
-          return;
-        rehang(n, st_[u].hops + 1);
-        queue_.push_back(n);
-      });
-    }
-  }
-
-  static constexpr I kFar = std::numeric_limits<I>::max();
-  // Flags of a pore: of the defending phase, a reservoir pore, found in a
-  // trapped piece (for good), asked (and the answer), and met / gone
-  // through by the search under way (cleared when it ends).
-  static constexpr std::uint8_t kDefending = 1, kReservoir = 2, kTrapped = 4, kAsked = 8,
-                                kLinked = 16, kSeen = 32, kPopped = 64;
+  // Flags of a pore: of the defending phase, defending but never free (a
+  // reservoir pore, or one cut off from the start), invaded by the event
+  // being built, found in a trapped piece (for good), asked (and the
+  // answer), and met by the search under way (cleared when it ends).
+  static constexpr std::uint8_t kDefending = 1, kFixed = 2, kCurrent = 4, kTrapped = 8,
+                                kAsked = 16, kLinked = 32, kSeen = 64;
   const ThresholdGraph<I>& g_;
-  // What the searches and the vouchers read of a pore, packed (12 bytes
-  // with 32-bit ids: the cascades and searches are bound by these reads).
-  struct Pore {
-    I hops = kFar;              // hops to the reservoir at the snapshot, kFar: none
-    I taken_in = -1;            // event that invaded the pore, -1: none yet
-    std::uint8_t vouchers = 0;  // neighbours before it that vouch for it
-    std::uint8_t flags = 0;
-  };
-  std::vector<Pore> st_;
-  std::vector<I> met_, stack_, queue_;
-  std::vector<std::pair<I, I>> heap_;  // (hops, pore), the nearest first
+  const std::vector<std::uint8_t>& free_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<I> lasts_;  // N keeps a pore linked while its running level is below this
+  std::int64_t event_ = -1;
+  I running_ = kNever, before_ = kNever;  // running level of the events done, and before this one
+  std::vector<I> current_, met_;
 };
 
 }  // namespace
@@ -367,10 +310,13 @@ int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& f
   if (method == JoinTrapping::kAuto) {
     free = free0;
     ev = InvasionEvents<I>();
-    LinkQuery<I> link(g, defending, reservoir);
+    LinkQuery<I> link(g, free, sources, joins, defending, reservoir);
     invade_by_levels(g, free, sources, joins, ev,
-                     [&](I q) { return link.take(q, static_cast<I>(ev.level.size())), true; },
-                     [](std::int64_t, std::size_t) {},
+                     [&](I q) {
+                       link.take(q, static_cast<std::int64_t>(ev.level.size()));
+                       return true;
+                     },
+                     [&](std::int64_t e, std::size_t) { link.event_done(ev.level[e]); },
                      [&](I p) { return joins[p] || link.linked(p); });
     trapping = reverse_trapping(g, ev, defending, reservoir);
     return 1;

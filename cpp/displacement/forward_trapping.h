@@ -55,9 +55,12 @@ constexpr int kJoinPasses = 64;
 /// cut-off cluster of `joins` or cross a cut throat, a search asks whether
 /// that pore was linked to the reservoir just before the event (the only
 /// decisions trapping changes: invading trapped pores otherwise changes
-/// nothing); then reverse union-find finds the trapping of the events, in
-/// one pass (see LinkQuery in forward_trapping.cpp for the searches and
-/// their cost). kReverse: passes of the invasion without trapping, with the
+/// nothing); the searches stop on pores that a bolder invasion, run first
+/// (every cluster joined, no question asked), still holds linked at the
+/// same pressure (see LinkQuery in forward_trapping.cpp); then reverse
+/// union-find finds the trapping of the events. Two invasions and two
+/// reverse passes, O((M + T) log T), plus the searches. kReverse: passes of
+/// the invasion without trapping, with the
 /// pores found trapped before their own invasion in the last pass blocked
 /// from reaching clusters and crossing cut throats, until the blocked pores
 /// are exactly the trapped ones that asked; each pass costs one primary
