@@ -26,6 +26,7 @@ target_include_directories(tetrapore_cgal PUBLIC cpp)
 target_link_libraries(tetrapore_cgal PRIVATE CGAL::CGAL)
 
 add_library(tetrapore_core STATIC
+  cpp/common/freed_memory.cpp
   cpp/packing/overlaps.cpp
   cpp/network/ball_polyhedron.cpp
   cpp/network/pore_geometry.cpp

@@ -1,6 +1,8 @@
 // The one compiled module, tetrapore._core: one export function per area.
 #include <nanobind/nanobind.h>
 
+#include "common/freed_memory.h"
+
 namespace nb = nanobind;
 
 void export_flow_solver(nb::module_& m);
@@ -22,4 +24,7 @@ NB_MODULE(_core, m) {
   export_flow(m);
   export_flow_solver(m);
   export_mechanics(m);
+  m.def("keep_freed_memory", &tetrapore::keep_freed_memory, nb::arg("keep"),
+        "Begin (True) or end (False) a stretch of work during which freed memory stays "
+        "with the process for reuse -> number of stretches under way");
 }

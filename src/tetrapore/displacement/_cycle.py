@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tetrapore._memory import freed_memory_kept
 from tetrapore.displacement._drainage import drainage
 from tetrapore.displacement._imbibition import imbibition
 from tetrapore.displacement.curves import curve_axes, write_curve_csv
@@ -129,6 +130,7 @@ class CycleResult:
         return "\n".join(lines)
 
 
+@freed_memory_kept()
 def cycle(
     network,
     reversals,
