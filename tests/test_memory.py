@@ -28,10 +28,10 @@ def test_stretches_nest_and_end():
         _core.keep_freed_memory(False)
 
 
-def test_a_failing_displacement_ends_its_stretch():
+def test_a_failing_cycle_ends_its_stretch():
     net = random_network(5)
     with pytest.raises(ValueError, match="sigma"):
-        tp.drainage(net, sigma=-1.0)
+        tp.cycle(net, [1e3, 0.0], sigma=-1.0)
     assert _stretches() == 0
 
 

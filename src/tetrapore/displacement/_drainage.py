@@ -9,7 +9,6 @@ import time
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._memory import freed_memory_kept
 from tetrapore._validation import (
     as_float_array,
     check_threads,
@@ -24,7 +23,6 @@ from tetrapore.displacement.result import DrainageResult, TrappedClusters, _froz
 TIE_RTOL = 1e-9
 
 
-@freed_memory_kept()
 def drainage(
     network,
     sigma: float = 0.0728,

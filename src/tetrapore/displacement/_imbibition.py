@@ -7,7 +7,6 @@ import time
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._memory import freed_memory_kept
 from tetrapore._validation import contact_angle, positive_number
 from tetrapore.displacement._drainage import (
     TIE_RTOL,
@@ -30,7 +29,6 @@ from tetrapore.displacement.phases import Phase
 from tetrapore.displacement.result import _frozen
 
 
-@freed_memory_kept()
 def imbibition(
     network,
     initial,
