@@ -82,9 +82,10 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
 nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb::handle snap_obj,
                     nb::handle role_obj, nb::handle fill_obj, nb::handle initial_nw_obj,
                     nb::handle initial_cut_obj, double pc_start, double tie_rtol, bool films,
-                    const std::string& join_name) {
+                    const std::string& join_name, int threads) {
   constexpr const char* fn = "imbibition";
   const tetrapore::JoinTrapping join = join_trapping(fn, join_name);
+  require_threads(fn, threads);
   const Ints throat_pores(fn, "throat_pores", throat_pores_obj, {-1, 2}, "(T, 2)");
   const Bytes throat_open(fn, "throat_open", throat_open_obj, {-1}, "(T,)");
   const Doubles snap(fn, "snap_pc", snap_obj, {-1}, "(T,)");
@@ -107,7 +108,7 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
     nb::gil_scoped_release release;
     r = tetrapore::imbibition(throat_pores.data(), throat_open.data(), snap.data(), nt,
                               role.data(), fill.data(), initial_nw.data(), cut, m, pc_start,
-                              tie_rtol, films, join);
+                              tie_rtol, films, join, threads);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -147,9 +148,10 @@ void export_drainage(nb::module_& m) {
   m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
         nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
         nb::arg("initial_cut").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),
-        nb::arg("films"), nb::arg("join_trapping") = "auto",
+        nb::arg("films"), nb::arg("join_trapping") = "auto", nb::arg("threads") = 0,
         "Imbibition with trapping of the non-wetting phase from a given state, with or "
         "without wetting films -> dict of filling_pc (M,), order (K,), snap_pc (T,), cluster "
         "(M,), cluster_pc (C,), cluster_at_start (C,), w_cluster (M,), w_rejoin_pc (W,). "
-        "Thresholds in Pa, -inf: never (see imbibition.h).");
+        "Thresholds in Pa, -inf: never (see imbibition.h); threads: of the ranking's sorts "
+        "(0: all cores; the same result on any number).");
 }

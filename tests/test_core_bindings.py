@@ -14,7 +14,8 @@ import pytest
 import tetrapore as tp
 from tetrapore import _core
 
-NOT_HERE = set()
+# Functions without array arguments, checked where they are used.
+NOT_HERE = {"keep_freed_memory"}  # tests/test_memory.py
 
 
 @pytest.fixture(scope="module")

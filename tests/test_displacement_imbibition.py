@@ -284,3 +284,27 @@ def test_imbibition_without_films_matches_bruteforce(seed, ties, start, join):
     assert trapped.sum() > 0 and (filling > -np.inf).sum() > 5
     if start == "drained":
         assert cut_off_w.any() and (rejoin[cut_off_w] > -np.inf).any()
+
+
+@pytest.mark.parametrize("films", [True, False])
+@pytest.mark.parametrize("ties", [False, True])
+def test_threads_do_not_change_the_imbibition(films, ties):
+    # Large enough that the rankings sort on every thread given: past 8192
+    # open throats the buckets of thresholds, past 2^17 the events with films
+    # (pores and throats), each part by one thread, so the same order on any
+    # number.
+    net = random_network(75, m=40000, ties=ties)
+    role = roles(net, "open").astype(np.uint8)
+    rng = np.random.default_rng(7)
+    nw0 = ((rng.random(net.n_pores) < 0.7) & (role == INT)).view(np.uint8)
+    fill = rng.integers(1, 6, net.n_pores) * 100.0 if ties else rng.uniform(100.0, 900.0, net.n_pores)
+    snap = rng.uniform(50.0, 700.0, net.n_throats)
+    open_ = np.isfinite(net.pe).view(np.uint8)
+    assert net.n_pores + open_.sum() > 2**17
+    args = (net.throat_pores, open_, snap, role, fill, nw0, None, 1000.0, TIE_RTOL, films)
+    one = _core.imbibition(*args, threads=1)
+    assert (one["filling_pc"] > -np.inf).sum() > 1000 and one["cluster_pc"].shape[0] > 10
+    for threads in (2, 3, 0):
+        other = _core.imbibition(*args, threads=threads)
+        for k in one:
+            np.testing.assert_array_equal(one[k], other[k], err_msg=f"{k}, {threads} threads")

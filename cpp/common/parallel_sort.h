@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <thread>
 #include <vector>
 
@@ -9,12 +10,13 @@
 
 namespace tetrapore {
 
-/// Sorts v ascending: std::sort on `threads` contiguous parts at once (0: all
-/// cores), then neighbouring parts merged pairwise, a level's merges at once.
-/// For elements of which no two compare equal (e.g. pairs made unique by an
-/// index) the result is the one sorted order, whatever the thread count.
-template <class T>
-void parallel_sort(std::vector<T>& v, int threads) {
+/// Sorts v ascending by `less`: std::sort on `threads` contiguous parts at
+/// once (0: all cores), then neighbouring parts merged pairwise, a level's
+/// merges at once. For elements of which no two compare equal (e.g. pairs
+/// made unique by an index) the result is the one sorted order, whatever the
+/// thread count.
+template <class T, class Less = std::less<T>>
+void parallel_sort(std::vector<T>& v, int threads, Less less = Less()) {
   const std::int64_t n = static_cast<std::int64_t>(v.size());
   // Parts of at least 2^16 elements: below that a thread costs more than it saves.
   const int parts = static_cast<int>(
@@ -28,14 +30,15 @@ void parallel_sort(std::vector<T>& v, int threads) {
     job(count - 1);
     for (auto& t : pool) t.join();
   };
-  each(parts, [&](int p) { std::sort(v.begin() + bound[p], v.begin() + bound[p + 1]); });
+  each(parts, [&](int p) { std::sort(v.begin() + bound[p], v.begin() + bound[p + 1], less); });
   for (int width = 1; width < parts; width *= 2) {
     const int merges = (parts + 2 * width - 1) / (2 * width);
     each(merges, [&](int k) {
       const int a = 2 * k * width, mid = std::min(parts, a + width),
                 b = std::min(parts, a + 2 * width);
       if (mid < b)
-        std::inplace_merge(v.begin() + bound[a], v.begin() + bound[mid], v.begin() + bound[b]);
+        std::inplace_merge(v.begin() + bound[a], v.begin() + bound[mid], v.begin() + bound[b],
+                           less);
     });
   }
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/parallel_sort.h"
 #include "displacement/forward_trapping.h"
 #include "displacement/invasion_events.h"
 #include "displacement/reverse_trapping.h"
@@ -28,7 +29,7 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
                                   const double* snap, std::int64_t nt, const std::uint8_t* role,
                                   const double* fill, const std::uint8_t* initial_nw,
                                   const std::uint8_t* initial_cut, std::int64_t m,
-                                  double pc_start, double tie_rtol) {
+                                  double pc_start, double tie_rtol, int threads) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm);
   for (std::size_t p = 0; p < mm; ++p) {
@@ -41,7 +42,7 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
   std::vector<double> zero(static_cast<std::size_t>(nt));
   for (std::int64_t t = 0; t < nt; ++t)
     zero[t] = open[t] ? 0.0 : std::numeric_limits<double>::infinity();
-  ThresholdGraph<I> g = threshold_graph<I>(tp, zero.data(), nt, excluded.data(), m, 0.0);
+  ThresholdGraph<I> g = threshold_graph<I>(tp, zero.data(), nt, excluded.data(), m, 0.0, threads);
   g.set_cut(tp, nt, nw, initial_cut);  // snapped off before: no joint, no second snap-off
   const std::vector<std::uint8_t> linked = reached_from(g, nw.data(), nw_res.data());
 
@@ -58,8 +59,9 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
       el.push_back({s, true, static_cast<std::int64_t>(r)});
   }
   // Downwards by threshold; ties by kind and id only fix the listing order
-  // inside an event, which changes nothing.
-  std::sort(el.begin(), el.end(), [](const Element& x, const Element& y) {
+  // inside an event, which changes nothing. No two elements are equal: the
+  // same order on any number of threads.
+  parallel_sort(el, threads, [](const Element& x, const Element& y) {
     if (x.pc != y.pc) return x.pc > y.pc;
     if (x.throat != y.throat) return x.throat < y.throat;
     return x.id < y.id;
@@ -160,7 +162,8 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
                                      std::int64_t nt, const std::uint8_t* role,
                                      const double* fill, const std::uint8_t* initial_nw,
                                      const std::uint8_t* initial_cut, std::int64_t m,
-                                     double pc_start, double tie_rtol, JoinTrapping join) {
+                                     double pc_start, double tie_rtol, JoinTrapping join,
+                                     int threads) {
   const std::size_t mm = static_cast<std::size_t>(m);
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   std::vector<double> order_value(mm);
@@ -174,7 +177,7 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
     order_value[p] = fills ? -fill[p] : std::numeric_limits<double>::infinity();
   }
   ThresholdGraph<I> g =
-      pore_keyed_graph<I>(tp, open, nt, order_value.data(), excluded.data(), m, tie_rtol);
+      pore_keyed_graph<I>(tp, open, nt, order_value.data(), excluded.data(), m, tie_rtol, threads);
   g.set_cut(tp, nt, nw, initial_cut);
   const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
   const std::vector<std::uint8_t> w_linked = reached_from(g, wetting.data(), w_res.data());
@@ -223,7 +226,7 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   const std::uint8_t* role, const double* fill_pc,
                                   const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                                   std::int64_t n_pores, double pc_start, double tie_rtol,
-                                  bool films, JoinTrapping join) {
+                                  bool films, JoinTrapping join, int threads) {
   check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
   if (!std::isfinite(pc_start))
     throw std::invalid_argument("pc_start must be a finite capillary pressure (Pa)");
@@ -250,17 +253,17 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
   if (!films)
     return narrow ? without_films<std::int32_t>(throat_pores, throat_open, n_throats, role,
                                                 fill_pc, initial_nw, initial_cut, n_pores,
-                                                pc_start, tie_rtol, join)
+                                                pc_start, tie_rtol, join, threads)
                   : without_films<std::int64_t>(throat_pores, throat_open, n_throats, role,
                                                 fill_pc, initial_nw, initial_cut, n_pores,
-                                                pc_start, tie_rtol, join);
+                                                pc_start, tie_rtol, join, threads);
   ImbibitionEngineResult out =
       narrow ? with_films<std::int32_t>(throat_pores, throat_open, snap_pc, n_throats, role,
                                         fill_pc, initial_nw, initial_cut, n_pores, pc_start,
-                                        tie_rtol)
+                                        tie_rtol, threads)
              : with_films<std::int64_t>(throat_pores, throat_open, snap_pc, n_throats, role,
                                         fill_pc, initial_nw, initial_cut, n_pores, pc_start,
-                                        tie_rtol);
+                                        tie_rtol, threads);
   out.w_cluster.assign(static_cast<std::size_t>(n_pores), -1);  // the films reach every pore
   return out;
 }

@@ -85,6 +85,8 @@ struct ImbibitionEngineResult {
 /// @param[in] tie_rtol      as in drainage.h
 /// @param[in] films         whether the wetting phase reaches every pore (films)
 /// @param[in] join          as in drainage.h (without films)
+/// @param[in] threads       of the ranking's sorts (0: all cores); the result is
+///                          the same on any number
 /// @throws std::invalid_argument on ids out of range, NaN thresholds, bad
 ///         roles or flags, a non-finite pc_start or tie_rtol out of range.
 ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::uint8_t* throat_open,
@@ -92,6 +94,6 @@ ImbibitionEngineResult imbibition(const std::int64_t* throat_pores, const std::u
                                   const std::uint8_t* role, const double* fill_pc,
                                   const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                                   std::int64_t n_pores, double pc_start, double tie_rtol,
-                                  bool films, JoinTrapping join);
+                                  bool films, JoinTrapping join, int threads);
 
 }  // namespace tetrapore

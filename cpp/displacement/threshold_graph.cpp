@@ -269,7 +269,7 @@ template <class I>
 ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* open,
                                    std::int64_t nt, const double* pore_threshold,
                                    const std::uint8_t* excluded, std::int64_t m,
-                                   double tie_rtol) {
+                                   double tie_rtol, int threads) {
   // Arc 2t + s of throat t leads from its pore s into its pore 1 - s.
   auto link = [&](std::uint64_t id) {
     const std::uint64_t t = id / 2, s = id % 2;
@@ -284,7 +284,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
       ids.push_back({order_key(link(id).value), id});
   }
   return rank_links<I>(ids, 2 * static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
-                       tie_rtol, true, 1);
+                       tie_rtol, true, threads);
 }
 
 template <class I>
@@ -347,9 +347,11 @@ template ThresholdGraph<std::int64_t> threshold_graph(const std::int64_t*, const
                                                       std::int64_t, double, int);
 template ThresholdGraph<std::int32_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
                                                        std::int64_t, const double*,
-                                                       const std::uint8_t*, std::int64_t, double);
+                                                       const std::uint8_t*, std::int64_t, double,
+                                                       int);
 template ThresholdGraph<std::int64_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
                                                        std::int64_t, const double*,
-                                                       const std::uint8_t*, std::int64_t, double);
+                                                       const std::uint8_t*, std::int64_t, double,
+                                                       int);
 
 }  // namespace tetrapore

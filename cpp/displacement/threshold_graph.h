@@ -129,10 +129,11 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* throat_pores, const double
 /// phase). O(T) sorting plus O(M + T).
 /// @param[in] open            #T flags, 1 for a throat open to the fluids
 /// @param[in] pore_threshold  #M thresholds (finite, or +inf)
+/// @param[in] threads         of the sort, as threshold_graph's
 template <class I>
 ThresholdGraph<I> pore_keyed_graph(const std::int64_t* throat_pores, const std::uint8_t* open,
                                    std::int64_t n_throats, const double* pore_threshold,
                                    const std::uint8_t* excluded, std::int64_t n_pores,
-                                   double tie_rtol);
+                                   double tie_rtol, int threads = 1);
 
 }  // namespace tetrapore

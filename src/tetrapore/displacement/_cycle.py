@@ -146,6 +146,7 @@ def cycle(
     inlet: str | None = None,
     boundary=None,
     steps: int | None = None,
+    threads: int = 0,
 ) -> CycleResult:
     """A capillary cycle from full wetting saturation through the given reversals.
 
@@ -174,6 +175,9 @@ def cycle(
         its start to its reversal (steps + 1 equilibria). Nothing drains
         below Pc = 0, so a drainage branch from below 0 starts its steps at
         0. Default: continuous, every event.
+    threads : int
+        Threads of the engines' rankings (0, the default: all cores); the
+        result is the same on any number.
 
     Returns
     -------
@@ -199,7 +203,14 @@ def cycle(
         isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1
     ):
         raise ValueError(f"steps must be a positive integer (steps per branch), got {steps!r}")
-    common = {"window": window, "sides": sides, "axis": axis, "inlet": inlet, "boundary": boundary}
+    common = {
+        "window": window,
+        "sides": sides,
+        "axis": axis,
+        "inlet": inlet,
+        "boundary": boundary,
+        "threads": threads,
+    }
     branches = []
     start, pc0 = None, 0.0
     for k, pc1 in enumerate(rev):

@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from tetrapore import _core
-from tetrapore._validation import contact_angle, positive_number
+from tetrapore._validation import check_threads, contact_angle, positive_number
 from tetrapore.displacement._drainage import (
     TIE_RTOL,
     _boundary,
@@ -48,6 +48,7 @@ def imbibition(
     inlet: str | None = None,
     boundary=None,
     tie_rtol: float = TIE_RTOL,
+    threads: int = 0,
 ) -> ImbibitionResult:
     """Imbibition from a drained state: Pc falls and the wetting phase comes back.
 
@@ -100,7 +101,7 @@ def imbibition(
         Stepped mode with `steps` uniform steps from `pc_start` down to 0.
     continuous : bool, optional
         Record every event (the default when neither pressures nor steps).
-    window, sides, axis, inlet, boundary, tie_rtol
+    window, sides, axis, inlet, boundary, tie_rtol, threads
         As in `drainage`.
 
     Returns
@@ -114,6 +115,7 @@ def imbibition(
     sigma = positive_number(sigma, "sigma (N/m)")
     theta = contact_angle(theta)
     tie_rtol = _check_tie_rtol(tie_rtol)
+    threads = check_threads(threads)
     snap_off = _check_films(films, snap_off)
     m, nt, throats, volume, centroid, dbar = _read_network(network)
     bc = _boundary(network, m, boundary, sides, axis, inlet)
@@ -123,10 +125,12 @@ def imbibition(
     start = _initial(initial, bc, m, nt)
     pc_start = _pc_start(pc_start, initial)
     mode, pressures, steps = _check_falling_mode(continuous, pressures, steps, pc_start)
-    fill = np.ascontiguousarray(filling_pressure(network, sigma, theta, criterion))
+    fill = np.ascontiguousarray(
+        filling_pressure(network, sigma, theta, criterion, threads=threads)
+    )
     entry = np.asarray(network.entry_pressure(sigma, theta))
     snap = (
-        np.ascontiguousarray(snap_off_pressure(network, sigma, theta, snap_off))
+        np.ascontiguousarray(snap_off_pressure(network, sigma, theta, snap_off, threads=threads))
         if snap_off != "off"
         else np.full(nt, -np.inf)
     )
@@ -143,6 +147,7 @@ def imbibition(
         pc_start,
         tie_rtol,
         films,
+        threads=threads,
     )
     t2 = time.perf_counter()
     filling, order, cluster = out["filling_pc"], out["order"], out["cluster"]
