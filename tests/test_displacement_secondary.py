@@ -113,9 +113,10 @@ def test_bad_initial_states_are_refused(network):
         tp.drainage(network, initial=np.zeros(m - 1, np.int8))
     with pytest.raises(ValueError, match="integer phase codes"):
         tp.drainage(network, initial=np.zeros(m))
-    excluded = np.full(m, Phase.EXCLUDED, np.int8)
-    with pytest.raises(ValueError, match="no phase"):
-        tp.drainage(network, initial=excluded)
+    for dtype in (np.int8, np.int64):  # int8 codes are read by a table, others by np.isin
+        for code in (Phase.EXCLUDED, -1, 7):
+            with pytest.raises(ValueError, match="no phase"):
+                tp.drainage(network, initial=np.full(m, code, dtype))
     with pytest.raises(ValueError, match="pc_start"):
         tp.drainage(network, pc_start=-1.0)
 

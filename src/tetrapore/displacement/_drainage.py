@@ -421,7 +421,8 @@ def _initial(initial, bc, m, nt) -> _Start:
             f"(or a result), got dtype {codes.dtype} and shape {codes.shape}"
         )
     interior = bc.interior
-    known = np.isin(codes, _NW_CODES) | np.isin(codes, _W_CODES)
+    nw_code = _is_code(codes, _NW_CODES)
+    known = nw_code | _is_code(codes, _W_CODES)
     bad = np.flatnonzero(interior & ~known)
     if bad.size:
         raise ValueError(
@@ -436,7 +437,17 @@ def _initial(initial, bc, m, nt) -> _Start:
             raise ValueError(
                 f"the initial state's cut throats must be ({nt},) bool, got {cut.dtype} {cut.shape}"
             )
-    return _Start(interior & np.isin(codes, _NW_CODES), pc_w, pc_nw, cut)
+    return _Start(interior & nw_code, pc_w, pc_nw, cut)
+
+
+def _is_code(codes, members):
+    """(M,) bool: codes among `members` (non-negative); by a table for int8
+    codes, the dtype of every result's state (np.isin sorts)."""
+    if codes.dtype != np.int8:
+        return np.isin(codes, members)
+    table = np.zeros(256, dtype=bool)
+    table[members] = True
+    return table[codes.view(np.uint8)]
 
 
 def _carried(cluster, which, pc_trap):
