@@ -297,7 +297,8 @@ def test_threads_do_not_change_the_imbibition(films, ties):
     role = roles(net, "open").astype(np.uint8)
     rng = np.random.default_rng(7)
     nw0 = ((rng.random(net.n_pores) < 0.7) & (role == INT)).view(np.uint8)
-    fill = rng.integers(1, 6, net.n_pores) * 100.0 if ties else rng.uniform(100.0, 900.0, net.n_pores)
+    m = net.n_pores
+    fill = rng.integers(1, 6, m) * 100.0 if ties else rng.uniform(100.0, 900.0, m)
     snap = rng.uniform(50.0, 700.0, net.n_throats)
     open_ = np.isfinite(net.pe).view(np.uint8)
     assert net.n_pores + open_.sum() > 2**17
