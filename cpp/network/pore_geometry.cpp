@@ -272,7 +272,10 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
     Polyhedron region;
     std::int64_t real[4];
     int n_real;
-    std::int64_t hits[256];
+    // The spheres met, as the grid holds them (in cell order): the lens
+    // pass reads them here rather than at their ids, which a DEM packing
+    // scatters over memory.
+    SphereGrid::Ball hit_ball[256];
     int hit_vertex[256];
     for (std::int64_t c = begin; c < end; ++c) {
       if (!pore_region(cells[c], centres, box, region, n_real, real)) continue;
@@ -298,18 +301,18 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
         if (v <= 0.0) return;
         solid += v;
         if (n_hits < 256) {
-          hits[n_hits] = i;
+          hit_ball[n_hits] = ball;
           hit_vertex[n_hits++] = vertex;
         }
       });
       for (int p = 0; p < n_hits; ++p)
         for (int q = p + 1; q < n_hits; ++q) {
-          const std::int64_t i = hits[p], j = hits[q];
-          const Vec3 ci = point(centres, i), cj = point(centres, j);
+          const SphereGrid::Ball &bi = hit_ball[p], &bj = hit_ball[q];
+          const Vec3 ci = {bi[0], bi[1], bi[2]}, cj = {bj[0], bj[1], bj[2]};
           const Vec3 dij = sub(cj, ci);
-          const double reach = radii[i] + radii[j];
+          const double reach = bi[3] + bj[3];
           if (dot(dij, dij) >= reach * reach) continue;
-          solid -= lens_in_region(region, planes, ci, radii[i], cj, radii[j], hit_vertex[p],
+          solid -= lens_in_region(region, planes, ci, bi[3], cj, bj[3], hit_vertex[p],
                                   hit_vertex[q]);
         }
       out.is_pore[c] = 1;
