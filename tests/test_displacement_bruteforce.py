@@ -540,3 +540,24 @@ def test_drainage_with_snapped_off_throats_matches_bruteforce(seed, join):
         net.throat_pores, net.pe, role, nw0.astype(np.uint8), None, 0.0, TIE_RTOL
     )
     assert cut0.sum() > 5 and not np.array_equal(free["invasion_pc"], out["invasion_pc"])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_join_trapping_ways_agree_on_larger_graphs(seed):
+    # Graphs ten times those of the brute force, where the searches for a
+    # certificate (join_trapping="auto") run longer: the reverse passes
+    # (iterated to consistency) and the forward search agree with them.
+    net = random_network(1000 + seed, m=3000, ties=(False, True)[seed % 2])
+    role = roles(net, "open" if seed % 2 else "closed").astype(np.uint8)
+    nw0 = initial_state(net, seed, role)
+    rng = np.random.default_rng(seed)
+    a, b = net.throat_pores.T
+    nw = nw0 | (role == NW)
+    cut = ((rng.random(net.n_throats) < 0.5) & nw[a] & nw[b]).astype(np.uint8)
+    args = (net.throat_pores, net.pe, role, nw0.astype(np.uint8), cut, 0.0, TIE_RTOL)
+    auto, reverse, forward = (_core.drainage(*args, j) for j in ("auto", "reverse", "forward"))
+    assert reverse["trapping_passes"] > 2  # the first passes disagree: joins through trapped pores
+    for k in ("invasion_pc", "cluster", "cluster_pc", "nw_cluster"):
+        np.testing.assert_array_equal(auto[k], reverse[k], err_msg=k)
+    np.testing.assert_array_equal(auto["invasion_pc"], forward["invasion_pc"])
+    np.testing.assert_array_equal(auto["cluster"] >= 0, forward["cluster"] >= 0)
