@@ -263,10 +263,12 @@ PoreGeometry pore_geometry(const double* centres, const double* radii, std::int6
   out.centroid.assign(static_cast<std::size_t>(3 * m), 0.0);
   out.is_pore.assign(static_cast<std::size_t>(m), 0);
   const double rmax = *std::max_element(radii, radii + n);
-  // Cells of one largest diameter: a region meets the spheres of a few cells.
-  // A very wide size range makes cells crowded with small spheres; the cost
-  // then grows with the ratio of the largest to the smallest radius.
-  const SphereGrid grid(centres, n, 2.0 * rmax, radii);
+  // Cells of one largest radius: a region's query (its bounds widened by that
+  // radius) covers a few cells. Cells of a diameter cost 15 % more on a DEM
+  // packing of the Culligan grading (radii 0.3 to 0.7 mm), where the widened
+  // query holds many small spheres that miss the region; the cost still grows
+  // with the ratio of the largest to the smallest radius.
+  const SphereGrid grid(centres, n, rmax, radii);
 
   parallel_for(m, threads, [&](std::int64_t begin, std::int64_t end) {
     Polyhedron region;
