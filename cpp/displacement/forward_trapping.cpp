@@ -172,16 +172,17 @@ namespace {
 /// Certificates from a bolder invasion: the invasion N that joins every
 /// cluster it meets (no question asked) takes, by the time its pressure
 /// passes a level M, a superset of what this invasion has taken by then: each
-/// step here is a step N may take. So a defending pore still linked in N when
-/// N passes M is linked here before any event once the running pressure of
-/// the events before it is M. One reverse union-find over N's events gives
-/// every pore the level, `lasts`, up to which N keeps it linked. A question
-/// at running level M searches breadth-first from its pore, through pores
-/// present before its event, for a pore with lasts > M: found, linked; run
-/// out, trapped, and so is every pore met, for good (later searches stop on
-/// them, so the searches that run out cost O(M) together). The searches
-/// that find a certificate cost the pores between the asking one and N's
-/// linked region: measured, not bounded (benchmarks/results/cycle.md).
+/// step here is a step N may take. So a defending pore that N still holds
+/// linked when its pressure passes M is linked here just before any event
+/// whose earlier events reached at most level M. One reverse union-find over
+/// N's events gives every pore the level, `lasts`, up to which N keeps it
+/// linked. A question at running level M searches breadth-first from its
+/// pore, through pores present before its event, for a pore with lasts > M:
+/// found, linked; run out, trapped, and so is every pore met, for good
+/// (later searches stop on them, so the searches that run out cost O(M)
+/// together). The searches that find a certificate cost the pores between
+/// the asking one and N's linked region: measured, not bounded
+/// (benchmarks/results/cycle.md).
 template <class I>
 class LinkQuery {
  public:
