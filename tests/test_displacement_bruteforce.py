@@ -513,6 +513,30 @@ def test_threads_do_not_change_the_drainage(ties):
     np.testing.assert_array_equal(a.state, b.state)
     np.testing.assert_array_equal(a.sw, b.sw)
 
+
+@pytest.mark.parametrize("join", ["auto", "forward", "reverse"])
+def test_threads_do_not_change_the_secondary_drainage(join):
+    # From a state with non-wetting pores (some throats snapped off between
+    # them) the searches of the two linked phases run on two threads, and so
+    # does the work that waits for no event beside the invasion with trapping.
+    net = random_network(71, m=6000, ties=True)
+    role = roles(net, "open").astype(np.uint8)
+    nw0 = initial_state(net, 0, role)
+    a, b = net.throat_pores.T
+    nw = nw0 | (role == NW)
+    cut0 = (np.random.default_rng(0).random(net.n_throats) < 0.2) & nw[a] & nw[b]
+    args = (net.throat_pores, net.pe, role, nw0.astype(np.uint8), cut0.astype(np.uint8), 0.0,
+            TIE_RTOL, join)  # fmt: skip
+    one = _core.drainage(*args, threads=1)
+    # Some cut-off clusters rejoin, some stay cut off, some wetting pores trap.
+    reconnected = nw0 & np.isfinite(one["invasion_pc"])
+    assert reconnected.any() and one["n_nw_clusters"] > 0 and one["cluster_pc"].shape[0] > 10
+    assert np.isfinite(one["breakthrough_pc"])
+    for threads in (2, 3, 0):
+        other = _core.drainage(*args, threads=threads)
+        for k in one:
+            np.testing.assert_array_equal(one[k], other[k], err_msg=f"{k}, {threads} threads")
+
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("join", ["auto", "forward", "reverse"])
 def test_drainage_with_snapped_off_throats_matches_bruteforce(seed, join):

@@ -1,4 +1,4 @@
-// Deterministic parallel loop over independent items.
+// Deterministic parallel loop over independent items, and two jobs at once.
 //
 // Each index is computed by exactly one thread and writes only its own output
 // slot, so results are bit-identical whatever the thread count.
@@ -56,6 +56,34 @@ void parallel_for(std::int64_t n, int threads, Body&& body) {
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+/// a() and b(), on two threads at once when `two` (each must write only its
+/// own data). An exception of either is rethrown in the caller once both
+/// have ended (a's first).
+template <class A, class B>
+void both(bool two, A&& a, B&& b) {
+  if (!two) {
+    a();
+    b();
+    return;
+  }
+  std::exception_ptr error;
+  std::thread other([&]() {
+    try {
+      b();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    a();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
   if (error) std::rethrow_exception(error);
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/parallel_for.h"
 #include "displacement/forward_trapping.h"
 #include "displacement/invasion_events.h"
 #include "displacement/reverse_trapping.h"
@@ -16,12 +17,34 @@
 namespace tetrapore {
 namespace {
 
+// An open throat into a wetting-reservoir pore: the other pore and the
+// pressure of the throat's level (Pa).
+template <class I>
+struct Exit {
+  I pore;
+  double pc;
+};
+
+// The exits of the graph, in rank order (the ends in rank order: no random read).
+template <class I>
+std::vector<Exit<I>> exits(const ThresholdGraph<I>& g, const std::uint8_t* role) {
+  std::vector<Exit<I>> out;
+  for (std::size_t r = 0; r < g.n_open; ++r)
+    for (int side = 0; side < 2; ++side)
+      if (role[g.ends[2 * r + 1 - side]] == kWReservoir)
+        out.push_back({g.ends[2 * r + side], g.level_pc[g.level_of(r)]});
+  return out;
+}
+
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
                          const std::uint8_t* initial_cut, std::int64_t m, double pc_start,
                          double tie_rtol, JoinTrapping join, int threads) {
   const std::size_t mm = static_cast<std::size_t>(m);
+  // Independent jobs run two at a time when there are two threads: each
+  // writes its own arrays, so the result is the same on any number.
+  const bool two = resolve_threads(threads) > 1;
   std::vector<std::uint8_t> excluded(mm), nw(mm), nw_res(mm), wetting(mm), w_res(mm);
   bool any_nw = false;
   for (std::size_t p = 0; p < mm; ++p) {
@@ -34,12 +57,12 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   }
   ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol, threads);
   g.set_cut(tp, nt, nw, initial_cut);
-  const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
   // Wetting pores cut off at the start must not drain (through them the
   // invasion could meet a cut-off cluster). With no non-wetting phase at the
   // start they cannot: trapping finds them, so the search is skipped.
-  const std::vector<std::uint8_t> w_linked =
-      any_nw ? reached_from(g, wetting.data(), w_res.data()) : wetting;
+  std::vector<std::uint8_t> nw_linked, w_linked;
+  both(two && any_nw, [&]() { nw_linked = reached_from(g, nw.data(), nw_res.data()); },
+       [&]() { w_linked = any_nw ? reached_from(g, wetting.data(), w_res.data()) : wetting; });
   std::vector<I> sources;
   std::vector<std::uint8_t> may_invade(mm), cut_off_nw(mm);
   for (std::size_t p = 0; p < mm; ++p) {
@@ -48,24 +71,36 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     may_invade[p] = role[p] == kInterior && ((wetting[p] && w_linked[p]) || cut_off_nw[p]);
   }
 
+  DrainageEngineResult out;
   InvasionEvents<I> ev;
   Trapping trapping;
   int passes = 1;
   std::vector<std::uint8_t> free = may_invade;
+  DefendingSets<I> sets;
+  std::vector<Exit<I>> outlet;
+  // What does not depend on the events, made while the invasion runs. With
+  // no non-wetting phase at the start none is cut off: no cluster to label.
+  auto aside = [&]() {
+    out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
+    outlet = exits(g, role);
+    if (any_nw) return;
+    out.nw_cluster.assign(mm, -1);
+    sets = defending_sets<I>(mm, wetting.data(), w_res.data());
+  };
   if (!any_nw) {
-    ev = invasion_events(g, free, sources, nullptr);
-    trapping = reverse_trapping(g, ev, wetting.data(), w_res.data());
+    both(two, [&]() { ev = invasion_events(g, free, sources, nullptr); }, aside);
+    trapping = reverse_trapping(g, ev, std::move(sets));
   } else {
     // Cut-off clusters join through invaded pores only: trapping must be
     // known as the invasion goes (see forward_trapping.h).
-    passes = trapping_with_joins(g, free, sources, cut_off_nw.data(), wetting.data(),
-                                 w_res.data(), ev, trapping, join);
+    both(two, [&]() {
+      passes = trapping_with_joins(g, free, sources, cut_off_nw.data(), wetting.data(),
+                                   w_res.data(), ev, trapping, join);
+    }, aside);
   }
   const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, pc_start);
 
-  DrainageEngineResult out;
   out.trapping_passes = passes;
-  out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
   for (std::size_t e = 0; e < ev.count(); ++e)
     for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) {
@@ -82,27 +117,27 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   out.cluster = std::move(trapping.cluster);
 
   // Non-wetting clusters still cut off: components of the cut-off pores never reconnected.
-  std::vector<std::uint8_t> still(mm);
-  for (std::size_t p = 0; p < mm; ++p) still[p] = cut_off_nw[p] && !std::isfinite(out.invasion_pc[p]);
-  out.n_nw_clusters = label_components(g, still.data(), out.nw_cluster);
+  if (any_nw) {
+    std::vector<std::uint8_t> still(mm);
+    for (std::size_t p = 0; p < mm; ++p)
+      still[p] = cut_off_nw[p] && !std::isfinite(out.invasion_pc[p]);
+    out.n_nw_clusters = label_components(g, still.data(), out.nw_cluster);
+  }
 
   // Breakthrough: the linked non-wetting phase reaches a wetting-reservoir
   // pore through an open throat, at its level's pressure.
   double bt = std::numeric_limits<double>::infinity();
-  for (std::size_t r = 0; r < g.n_open; ++r) {
-    for (int side = 0; side < 2; ++side) {  // the ends in rank order: no random read
-      const std::int64_t u = g.ends[2 * r + side], w = g.ends[2 * r + 1 - side];
-      if (role[w] != kWReservoir) continue;
-      double pu;
-      if (nw_linked[u]) {
-        pu = pc_start;
-      } else if (role[u] == kInterior && std::isfinite(out.invasion_pc[u])) {
-        pu = out.invasion_pc[u];
-      } else {
-        continue;
-      }
-      bt = std::min(bt, std::max(pu, g.level_pc[g.level_of(r)]));
+  for (const Exit<I>& x : outlet) {
+    const I u = x.pore;
+    double pu;
+    if (nw_linked[u]) {
+      pu = pc_start;
+    } else if (role[u] == kInterior && std::isfinite(out.invasion_pc[u])) {
+      pu = out.invasion_pc[u];
+    } else {
+      continue;
     }
+    bt = std::min(bt, std::max(pu, x.pc));
   }
   out.breakthrough_pc = bt;
   return out;

@@ -8,17 +8,44 @@
 namespace tetrapore {
 
 template <class I>
+DefendingSets<I> defending_sets(std::size_t mm, const std::uint8_t* defending,
+                                const std::uint8_t* reservoir) {
+  using S = typename DefendingSets<I>::S;
+  const S snever = std::numeric_limits<S>::max();
+  DefendingSets<I> s;
+  s.pos.resize(mm);  // these four all written below
+  s.parent.resize(mm);
+  s.head.resize(mm);
+  s.tail.resize(mm);
+  s.size.assign(mm, 1);
+  s.next.assign(mm, std::numeric_limits<I>::max());
+  s.linked.resize(mm);
+  s.seen.assign(mm, -1);
+  for (std::size_t p = 0; p < mm; ++p) {
+    s.pos[p] = defending[p] ? snever : -1;
+    s.parent[p] = s.head[p] = s.tail[p] = static_cast<I>(p);
+    s.linked[p] = reservoir[p];
+  }
+  s.cluster.assign(mm, -1);
+  return s;
+}
+
+template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           const std::uint8_t* defending, const std::uint8_t* reservoir) {
+  return reverse_trapping(g, ev, defending_sets<I>(g.n_pores, defending, reservoir));
+}
+
+template <class I>
+Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                          DefendingSets<I>&& sets) {
   const std::size_t mm = g.n_pores;
-  const I never = std::numeric_limits<I>::max();
   const std::size_t n_events = ev.count();
   // pos[p]: event of invasion, `snever` for a defending pore never invaded,
   // -1 off the defending graph, so that "p defends after event e" is pos > e.
-  using S = std::make_signed_t<I>;
+  using S = typename DefendingSets<I>::S;
   const S snever = std::numeric_limits<S>::max();
-  UninitVector<S> pos(mm);  // all written below
-  for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
+  UninitVector<S>& pos = sets.pos;
   // cut[r]: event that cuts throat rank r out of the defending graph (snever:
   // none; -1: cut before the start, as the graph's own cut throats).
   const bool cuts = !ev.throats.empty() || !g.cut.empty();
@@ -29,27 +56,24 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     for (I k = ev.throat_start[e]; k < ev.throat_start[e + 1]; ++k)
       cut[ev.throats[k]] = static_cast<S>(e);
   // Pores of the invading phase that an event merely joins (see
-  // invasion_events) are not on the defending graph: they keep pos -1.
+  // invasion_events) are not on the defending graph: they keep pos -1. (A
+  // pore is in one event at most: a defending one still has pos snever.)
   for (std::size_t e = 0; e < n_events; ++e)
     for (I k = ev.start[e]; k < ev.start[e + 1]; ++k)
-      if (defending[ev.pores[k]]) pos[ev.pores[k]] = static_cast<S>(e);
+      if (pos[ev.pores[k]] >= 0) pos[ev.pores[k]] = static_cast<S>(e);
 
   // Union by size with path halving: no recursion. Member lists of the sets
   // are only ever concatenated, so the members of a set stay one contiguous
   // run head..tail of the list after later unions.
-  UninitVector<I> parent(mm), head(mm), tail(mm);  // all written below
-  std::vector<I> size(mm, 1), next(mm, never);
-  std::vector<std::uint8_t> linked(mm);
-  std::vector<S> seen(mm, -1);  // event at which a set was last recorded
+  UninitVector<I>&parent = sets.parent, &head = sets.head, &tail = sets.tail;
+  std::vector<I>&size = sets.size, &next = sets.next;
+  std::vector<std::uint8_t>& linked = sets.linked;
+  std::vector<S>& seen = sets.seen;
   struct Segment {
     I root, first, last;
   };
   std::vector<Segment> touched;
   auto touched_push = [&](I r) { touched.push_back({r, head[r], tail[r]}); };
-  for (std::size_t p = 0; p < mm; ++p) {
-    parent[p] = head[p] = tail[p] = static_cast<I>(p);
-    linked[p] = reservoir[p];
-  }
   auto find = [&](I p) {
     while (parent[p] != p) {
       parent[p] = parent[parent[p]];
@@ -70,7 +94,7 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   };
   auto unite = [&](I a, I b) { unite_roots(find(a), find(b)); };
   Trapping out;
-  out.cluster.assign(mm, -1);
+  out.cluster = std::move(sets.cluster);
   std::vector<std::int64_t> found_event;  // in the order found
   auto trap = [&](I first, I last, std::int64_t event) {
     const std::int64_t id = static_cast<std::int64_t>(found_event.size());
@@ -165,6 +189,14 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   return out;
 }
 
+template DefendingSets<std::int32_t> defending_sets(std::size_t, const std::uint8_t*,
+                                                    const std::uint8_t*);
+template DefendingSets<std::int64_t> defending_sets(std::size_t, const std::uint8_t*,
+                                                    const std::uint8_t*);
+template Trapping reverse_trapping(const ThresholdGraph<std::int32_t>&,
+                                   const InvasionEvents<std::int32_t>&, DefendingSets<std::int32_t>&&);
+template Trapping reverse_trapping(const ThresholdGraph<std::int64_t>&,
+                                   const InvasionEvents<std::int64_t>&, DefendingSets<std::int64_t>&&);
 template Trapping reverse_trapping(const ThresholdGraph<std::int32_t>&,
                                    const InvasionEvents<std::int32_t>&, const std::uint8_t*,
                                    const std::uint8_t*);

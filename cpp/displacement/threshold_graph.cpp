@@ -5,25 +5,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <thread>
 
 #include "common/parallel_for.h"
 
 namespace tetrapore {
 namespace {
-
-/// a() and b(), on two threads at once when `two` (each writes its own arrays).
-template <class A, class B>
-void both(bool two, A& a, B& b) {
-  if (!two) {
-    a();
-    b();
-    return;
-  }
-  std::thread other(b);
-  a();
-  other.join();
-}
 
 // Key of a double whose unsigned order is the numeric order (-0 maps to +0,
 // so that it ties with 0 as it compares equal; +inf is the largest).
