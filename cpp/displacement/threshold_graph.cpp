@@ -241,11 +241,27 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
                                   double tie_rtol, int threads) {
   // A throat conducts (either phase) when its threshold is finite and neither
   // end is excluded: a closed throat (inf) has no opening for any fluid.
-  KeyIds ids;
-  ids.reserve(static_cast<std::size_t>(nt));
-  for (std::int64_t t = 0; t < nt; ++t)
-    if (std::isfinite(pe[t]) && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]])
-      ids.push_back({order_key(pe[t]), static_cast<std::uint64_t>(t)});
+  KeyIds ids(static_cast<std::size_t>(nt));  // cut to the open throats below
+  // The keys of the open throats of [t0, t1) from ids[t0] on; returns how many.
+  auto keys = [&](std::int64_t t0, std::int64_t t1) {
+    std::size_t n = static_cast<std::size_t>(t0);
+    for (std::int64_t t = t0; t < t1; ++t)
+      if (std::isfinite(pe[t]) && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]])
+        ids[n++] = {order_key(pe[t]), static_cast<std::uint64_t>(t)};
+    return n - static_cast<std::size_t>(t0);
+  };
+  // On two threads, each half of the throats; the second half's keys then
+  // follow the first's, so that the ids ascend as the stable sort needs.
+  const std::int64_t half = nt / 2;
+  std::size_t n0 = 0, n1 = 0;
+  if (resolve_threads(threads) > 1 && nt >= 8192) {
+    both(true, [&]() { n0 = keys(0, half); }, [&]() { n1 = keys(half, nt); });
+    std::copy(ids.begin() + half, ids.begin() + half + static_cast<std::ptrdiff_t>(n1),
+              ids.begin() + static_cast<std::ptrdiff_t>(n0));
+  } else {
+    n0 = keys(0, nt);
+  }
+  ids.resize(n0 + n1);
   auto link = [&](std::uint64_t t) { return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], pe[t]}; };
   return rank_links<I>(ids, static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
                        tie_rtol, false, threads);
