@@ -98,17 +98,18 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
                                    w_res.data(), ev, trapping, join);
     }, aside);
   }
-  const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, pc_start);
-
   out.trapping_passes = passes;
   out.order.reserve(ev.pores.size());
-  for (std::size_t e = 0; e < ev.count(); ++e)
-    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) {
-      const I p = ev.pores[k];
-      if (trapping.cluster[p] >= 0) continue;
-      out.invasion_pc[p] = event_pc[e];
-      out.order.push_back(p);
-    }
+  // The pores of an event that does not happen are all trapped: none is output.
+  const std::vector<double> event_pc =
+      running_event_pc(g, ev, trapping.cluster, pc_start, [&](std::size_t e, double pc) {
+        for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) {
+          const I p = ev.pores[k];
+          if (trapping.cluster[p] >= 0) continue;
+          out.invasion_pc[p] = pc;
+          out.order.push_back(p);
+        }
+      });
   out.cluster_pc.reserve(trapping.cluster_event.size());
   for (std::int64_t e : trapping.cluster_event) {
     out.cluster_pc.push_back(e < 0 ? pc_start : event_pc[e]);

@@ -18,17 +18,7 @@ InvasionEvents<I> invasion_events(const ThresholdGraph<I>& g, std::vector<std::u
 template <class I>
 std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                                      const std::vector<std::int64_t>& cluster, double start) {
-  std::vector<double> pc(ev.count(), std::numeric_limits<double>::infinity());
-  double running = start;
-  for (std::size_t e = 0; e < ev.count(); ++e) {
-    bool happens = false;
-    for (I k = ev.start[e]; k < ev.start[e + 1] && !happens; ++k)
-      happens = cluster[ev.pores[k]] < 0;
-    if (!happens) continue;
-    running = std::max(running, g.level_pc[ev.level[e]]);
-    pc[e] = running;
-  }
-  return pc;
+  return running_event_pc(g, ev, cluster, start, [](std::size_t, double) {});
 }
 
 template InvasionEvents<std::int32_t> invasion_events(const ThresholdGraph<std::int32_t>&,

@@ -1,7 +1,9 @@
 // Invasion percolation by threshold levels, without trapping, and the
 // running extreme of the threshold over the events that happen.
 #pragma once
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -119,5 +121,26 @@ void invade_by_levels(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& fre
 template <class I>
 std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                                      const std::vector<std::int64_t>& cluster, double start);
+
+/// running_event_pc, calling happened(e, pc) for each event e that happens
+/// as soon as its pressure is known (e ascending): outputs by event made in
+/// the same pass, while its pores are still in cache.
+template <class I, class Happened>
+std::vector<double> running_event_pc(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                                     const std::vector<std::int64_t>& cluster, double start,
+                                     Happened&& happened) {
+  std::vector<double> pc(ev.count(), std::numeric_limits<double>::infinity());
+  double running = start;
+  for (std::size_t e = 0; e < ev.count(); ++e) {
+    bool happens = false;
+    for (I k = ev.start[e]; k < ev.start[e + 1] && !happens; ++k)
+      happens = cluster[ev.pores[k]] < 0;
+    if (!happens) continue;
+    running = std::max(running, g.level_pc[ev.level[e]]);
+    pc[e] = running;
+    happened(e, running);
+  }
+  return pc;
+}
 
 }  // namespace tetrapore
