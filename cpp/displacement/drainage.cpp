@@ -151,20 +151,27 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                               std::int64_t n_pores, double pc_start, double tie_rtol,
                               JoinTrapping join, int threads) {
-  check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
-  if (!(pc_start >= 0 && std::isfinite(pc_start)))
-    throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
-                                std::to_string(pc_start));
-  for (std::int64_t p = 0; initial_nw && p < n_pores; ++p)
-    if (initial_nw[p] > 1)
-      throw std::invalid_argument("initial_nw[" + std::to_string(p) + "] = " +
-                                  std::to_string(initial_nw[p]) +
-                                  "; flags are 0 (wetting) or 1 (non-wetting)");
-  for (std::int64_t t = 0; t < n_throats; ++t)
-    if (std::isnan(entry_pc[t]) || entry_pc[t] < 0)
-      throw std::invalid_argument("throat " + std::to_string(t) +
-                                  " has a NaN or negative entry pressure; entry pressures "
-                                  "must be >= 0 Pa (inf for a closed throat)");
+  // The entry pressures are checked beside the rest, on a second thread when
+  // there is one; an error of the rest is reported first, as in sequence.
+  auto check_rest = [&]() {
+    check_pore_graph(throat_pores, n_throats, role, n_pores, tie_rtol);
+    if (!(pc_start >= 0 && std::isfinite(pc_start)))
+      throw std::invalid_argument("pc_start must be a finite capillary pressure >= 0 Pa, got " +
+                                  std::to_string(pc_start));
+    for (std::int64_t p = 0; initial_nw && p < n_pores; ++p)
+      if (initial_nw[p] > 1)
+        throw std::invalid_argument("initial_nw[" + std::to_string(p) + "] = " +
+                                    std::to_string(initial_nw[p]) +
+                                    "; flags are 0 (wetting) or 1 (non-wetting)");
+  };
+  auto check_entry = [&]() {
+    for (std::int64_t t = 0; t < n_throats; ++t)
+      if (std::isnan(entry_pc[t]) || entry_pc[t] < 0)
+        throw std::invalid_argument("throat " + std::to_string(t) +
+                                    " has a NaN or negative entry pressure; entry pressures "
+                                    "must be >= 0 Pa (inf for a closed throat)");
+  };
+  both(resolve_threads(threads) > 1 && n_throats >= 8192, check_rest, check_entry);
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
