@@ -27,13 +27,16 @@ def as_float_array(value, name: str, *, ndim: int, width: int | None = None) -> 
         raise ValueError(f"{name} must have shape {shape}, got an array of shape {arr.shape}")
     if width is not None and arr.shape[1] != width:
         raise ValueError(f"{name} must have shape (N, {width}), got {arr.shape}")
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        rows = np.unique(np.nonzero(bad)[0])
-        raise ValueError(
-            f"{name} has NaN or infinite values at index {_list(rows)}; "
-            "remove or correct those entries"
-        )
+    # A NaN or an infinity makes the sum non-finite: one pass and no mask when
+    # all are finite; the mask only when the sum is not (an overflow, say).
+    if not math.isfinite(arr.sum()):
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            rows = np.unique(np.nonzero(bad)[0])
+            raise ValueError(
+                f"{name} has NaN or infinite values at index {_list(rows)}; "
+                "remove or correct those entries"
+            )
     return np.ascontiguousarray(arr)
 
 

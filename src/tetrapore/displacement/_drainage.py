@@ -553,6 +553,9 @@ def _check_window(window):
 def _read_network(network):
     """Checks the network's arrays and returns them as the engine wants them, with
     the mean diameter (m, read once: it is computed on each access)."""
+    # The mean diameter is computed on each access (a pass over the spheres):
+    # read once, here, not also by hasattr.
+    dbar = getattr(network, "mean_diameter", None)
     missing = [
         a
         for a in (
@@ -565,7 +568,7 @@ def _read_network(network):
             "mean_diameter",
             "entry_pressure",
         )
-        if not hasattr(network, a)
+        if (dbar is None if a == "mean_diameter" else not hasattr(network, a))
     ]
     if missing:
         raise TypeError(
@@ -589,5 +592,5 @@ def _read_network(network):
     walls = np.asarray(network.pore_walls)
     if walls.shape != (m,):
         raise ValueError(f"pore_walls must have shape ({m},), got {walls.shape}")
-    dbar = positive_number(float(network.mean_diameter), "network.mean_diameter (m)")
+    dbar = positive_number(float(dbar), "network.mean_diameter (m)")
     return m, nt, throats, volume, centroid, dbar
