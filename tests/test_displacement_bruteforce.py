@@ -514,6 +514,20 @@ def test_threads_do_not_change_the_drainage(ties):
     np.testing.assert_array_equal(a.sw, b.sw)
 
 
+@pytest.mark.parametrize("threads", [1, 2, 0])
+def test_threads_do_not_change_which_error_is_reported(threads):
+    # The entry pressures are checked beside the other checks on two threads:
+    # with both wrong, the error is still the one a check in sequence meets first.
+    net = random_network(70, m=6000)
+    role = roles(net, "open").astype(np.uint8)
+    pe = net.pe.copy()
+    pe[net.n_throats - 1] = np.nan
+    with pytest.raises(ValueError, match=f"throat {net.n_throats - 1} has a NaN"):
+        _core.drainage(net.throat_pores, pe, role, None, None, 0.0, TIE_RTOL, threads=threads)
+    with pytest.raises(ValueError, match="pc_start must be a finite"):
+        _core.drainage(net.throat_pores, pe, role, None, None, -1.0, TIE_RTOL, threads=threads)
+
+
 @pytest.mark.parametrize("join", ["auto", "forward", "reverse"])
 def test_threads_do_not_change_the_secondary_drainage(join):
     # From a state with non-wetting pores (some throats snapped off between

@@ -76,16 +76,14 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   Trapping trapping;
   int passes = 1;
   std::vector<std::uint8_t> free = may_invade;
-  DefendingSets<I> sets;
+  DefendingSets<I> sets(any_nw ? 0 : mm);
   std::vector<Exit<I>> outlet;
-  // What does not depend on the events, made while the invasion runs. With
-  // no non-wetting phase at the start none is cut off: no cluster to label.
+  // What does not depend on the events, made while the invasion runs. (The
+  // outputs wait for the union-find to free its memory: made earlier, they
+  // would raise the peak and fault in fresh pages.)
   auto aside = [&]() {
-    out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
     outlet = exits(g, role);
-    if (any_nw) return;
-    out.nw_cluster.assign(mm, -1);
-    sets = defending_sets<I>(mm, wetting.data(), w_res.data());
+    if (!any_nw) sets.start(wetting.data(), w_res.data());
   };
   if (!any_nw) {
     both(two, [&]() { ev = invasion_events(g, free, sources, nullptr); }, aside);
@@ -99,6 +97,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     }, aside);
   }
   out.trapping_passes = passes;
+  out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
   // The pores of an event that does not happen are all trapped: none is output.
   const std::vector<double> event_pc =
@@ -117,8 +116,11 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   }
   out.cluster = std::move(trapping.cluster);
 
-  // Non-wetting clusters still cut off: components of the cut-off pores never reconnected.
-  if (any_nw) {
+  // Non-wetting clusters still cut off: components of the cut-off pores never
+  // reconnected. With no non-wetting phase at the start none is cut off.
+  if (!any_nw) {
+    out.nw_cluster.assign(mm, -1);
+  } else {
     std::vector<std::uint8_t> still(mm);
     for (std::size_t p = 0; p < mm; ++p)
       still[p] = cut_off_nw[p] && !std::isfinite(out.invasion_pc[p]);

@@ -4,41 +4,43 @@
 #include <algorithm>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace tetrapore {
 
 template <class I>
-DefendingSets<I> defending_sets(std::size_t mm, const std::uint8_t* defending,
-                                const std::uint8_t* reservoir) {
-  using S = typename DefendingSets<I>::S;
+DefendingSets<I>::DefendingSets(std::size_t n)
+    : pos(n), parent(n), head(n), tail(n), size(n), next(n), linked(n), seen(n) {
+  cluster.reserve(n);  // address space: written by start()
+}
+
+template <class I>
+void DefendingSets<I>::start(const std::uint8_t* defending, const std::uint8_t* reservoir) {
   const S snever = std::numeric_limits<S>::max();
-  DefendingSets<I> s;
-  s.pos.resize(mm);  // these four all written below
-  s.parent.resize(mm);
-  s.head.resize(mm);
-  s.tail.resize(mm);
-  s.size.assign(mm, 1);
-  s.next.assign(mm, std::numeric_limits<I>::max());
-  s.linked.resize(mm);
-  s.seen.assign(mm, -1);
-  for (std::size_t p = 0; p < mm; ++p) {
-    s.pos[p] = defending[p] ? snever : -1;
-    s.parent[p] = s.head[p] = s.tail[p] = static_cast<I>(p);
-    s.linked[p] = reservoir[p];
+  const I never = std::numeric_limits<I>::max();
+  for (std::size_t p = 0; p < pos.size(); ++p) {
+    pos[p] = defending[p] ? snever : -1;
+    parent[p] = head[p] = tail[p] = static_cast<I>(p);
+    size[p] = 1;
+    next[p] = never;
+    linked[p] = reservoir[p];
+    seen[p] = -1;
   }
-  s.cluster.assign(mm, -1);
-  return s;
+  cluster.assign(pos.size(), -1);
 }
 
 template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           const std::uint8_t* defending, const std::uint8_t* reservoir) {
-  return reverse_trapping(g, ev, defending_sets<I>(g.n_pores, defending, reservoir));
+  DefendingSets<I> sets(g.n_pores);
+  sets.start(defending, reservoir);
+  return reverse_trapping(g, ev, std::move(sets));
 }
 
 template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
-                          DefendingSets<I>&& sets) {
+                          DefendingSets<I>&& given) {
+  DefendingSets<I> sets = std::move(given);  // freed on return: later outputs reuse the memory
   const std::size_t mm = g.n_pores;
   const std::size_t n_events = ev.count();
   // pos[p]: event of invasion, `snever` for a defending pore never invaded,
@@ -66,9 +68,9 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   // are only ever concatenated, so the members of a set stay one contiguous
   // run head..tail of the list after later unions.
   UninitVector<I>&parent = sets.parent, &head = sets.head, &tail = sets.tail;
-  std::vector<I>&size = sets.size, &next = sets.next;
-  std::vector<std::uint8_t>& linked = sets.linked;
-  std::vector<S>& seen = sets.seen;
+  UninitVector<I>&size = sets.size, &next = sets.next;
+  UninitVector<std::uint8_t>& linked = sets.linked;
+  UninitVector<S>& seen = sets.seen;
   struct Segment {
     I root, first, last;
   };
@@ -189,10 +191,8 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   return out;
 }
 
-template DefendingSets<std::int32_t> defending_sets(std::size_t, const std::uint8_t*,
-                                                    const std::uint8_t*);
-template DefendingSets<std::int64_t> defending_sets(std::size_t, const std::uint8_t*,
-                                                    const std::uint8_t*);
+template struct DefendingSets<std::int32_t>;
+template struct DefendingSets<std::int64_t>;
 template Trapping reverse_trapping(const ThresholdGraph<std::int32_t>&,
                                    const InvasionEvents<std::int32_t>&, DefendingSets<std::int32_t>&&);
 template Trapping reverse_trapping(const ThresholdGraph<std::int64_t>&,

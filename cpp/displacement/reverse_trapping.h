@@ -22,25 +22,24 @@ struct Trapping {
 
 /// The union-find of reverse_trapping before any event: every pore its own
 /// set, the defending pores marked, the reservoir ones linked. It does not
-/// depend on the events, so it can be made while the invasion runs.
+/// depend on the events, so it can be set while the invasion runs: the
+/// memory is taken on the calling thread (where the freed memory of the
+/// ranking is at hand, without fresh pages), written by start() on any.
 template <class I>
 struct DefendingSets {
   using S = std::make_signed_t<I>;
+  explicit DefendingSets(std::size_t n_pores = 0);
+  /// Sets the state before any event (flags as reverse_trapping's). O(M).
+  void start(const std::uint8_t* defending, const std::uint8_t* reservoir);
   /// event of invasion of each pore, max of S for a defending pore (until
   /// the events are known: never invaded), -1 off the defending graph
   UninitVector<S> pos;
   /// union by size; member lists head..tail chained by next
-  UninitVector<I> parent, head, tail;
-  std::vector<I> size, next;
-  std::vector<std::uint8_t> linked;  ///< a set that holds a reservoir pore
-  std::vector<S> seen;               ///< event at which a set was last recorded
-  std::vector<std::int64_t> cluster; ///< (M) -1: the trapping's output, before any trap
+  UninitVector<I> parent, head, tail, size, next;
+  UninitVector<std::uint8_t> linked;  ///< a set that holds a reservoir pore
+  UninitVector<S> seen;               ///< event at which a set was last recorded
+  std::vector<std::int64_t> cluster;  ///< (M) -1: the trapping's output, before any trap
 };
-
-/// The sets of reverse_trapping for `n_pores` pores (flags as there). O(M).
-template <class I>
-DefendingSets<I> defending_sets(std::size_t n_pores, const std::uint8_t* defending,
-                                const std::uint8_t* reservoir);
 
 /// The defending phase is trapped where no path of defending pores (through
 /// open throats) links it to a defending reservoir pore. With the events of
@@ -62,8 +61,8 @@ template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           const std::uint8_t* defending, const std::uint8_t* reservoir);
 
-/// reverse_trapping from sets made beforehand by defending_sets (of the same
-/// flags), which it uses up.
+/// reverse_trapping from sets started beforehand (with the same flags),
+/// which it uses up.
 template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           DefendingSets<I>&& sets);

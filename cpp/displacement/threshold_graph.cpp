@@ -164,9 +164,7 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
       g.throat_of[r] = static_cast<I>(link(id).throat);
     }
   };
-  constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
   auto levels = [&]() {
-    g.slots.assign(2 * ks * mm, -1);  // the adjacency's, filled below: beside the permutation
     // Thresholds of one level are one threshold (equal causes, or equal to
     // round-off); the level's pressure is its largest member, so that no
     // pore is invaded short of its own threshold. The split is a property
@@ -195,6 +193,8 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
   // a pore in place, the rest set aside (none on a tetrahedral network) and
   // moved to `more` after. The ends by rank are a second job over the same
   // links (on a second thread when there is one): each job writes its own arrays.
+  constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
+  g.slots.assign(2 * ks * mm, -1);
   std::vector<I> filled(mm, 0);
   struct Spilt {
     I p, r, q;
