@@ -57,6 +57,9 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   }
   ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol, threads);
   g.set_cut(tp, nt, nw, initial_cut);
+  // Each array freed once past its last use: later ones reuse its memory
+  // instead of faulting in fresh pages. The throat ids are not read past the cut.
+  UninitVector<I>().swap(g.throat_of);
   // Wetting pores cut off at the start must not drain (through them the
   // invasion could meet a cut-off cluster). With no non-wetting phase at the
   // start they cannot: trapping finds them, so the search is skipped.
@@ -96,6 +99,9 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
                                    w_res.data(), ev, trapping, join);
     }, aside);
   }
+  // The ends by rank: read by the exits and for the throats an event cuts
+  // (none in a drainage), not past here.
+  if (ev.throats.empty()) UninitVector<I>().swap(g.ends);
   out.trapping_passes = passes;
   out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
