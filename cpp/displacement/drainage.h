@@ -99,8 +99,11 @@ struct DrainageEngineResult {
 ///                          which two thresholds are one (in [0, 1e-3))
 /// @param[in] join          how trapping is found when cut-off clusters join
 ///                          (forward_trapping.h); the result does not depend on it
-/// @param[in] threads       threads of the ranking's sort (0: all cores); the
-///                          result does not depend on it
+/// @param[in] threads       threads of the ranking (0: all cores); with two or
+///                          more, independent jobs also run two at a time (the
+///                          checks, the union-find's set-up beside the invasion,
+///                          the two linked-phase searches); the result does not
+///                          depend on it
 /// @throws std::invalid_argument on ids out of range, NaN or negative Pe, bad roles,
 ///         pc_start or tie_rtol out of range.
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,

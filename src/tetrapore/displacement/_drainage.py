@@ -123,8 +123,10 @@ def drainage(
         round-off of the MS-P solution (about 1e-12, more after large
         translations) and far below any physical resolution.
     threads : int
-        Threads of the engine's ranking of the thresholds (0, the default: all
-        cores). The result is the same on any number of threads.
+        Threads of the engine (0, the default: all cores): its ranking of the
+        thresholds, and independent jobs two at a time (the union-find's
+        set-up beside the invasion, say). The result is the same on any
+        number of threads.
 
     Returns
     -------
