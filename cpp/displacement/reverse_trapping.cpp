@@ -4,21 +4,50 @@
 #include <algorithm>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace tetrapore {
 
 template <class I>
+DefendingSets<I>::DefendingSets(std::size_t n)
+    : pos(n), parent(n), head(n), tail(n), size(n), next(n), linked(n), seen(n) {
+  cluster.reserve(n);  // address space: written by start()
+}
+
+template <class I>
+void DefendingSets<I>::start(const std::uint8_t* defending, const std::uint8_t* reservoir) {
+  const S snever = std::numeric_limits<S>::max();
+  const I never = std::numeric_limits<I>::max();
+  for (std::size_t p = 0; p < pos.size(); ++p) {
+    pos[p] = defending[p] ? snever : -1;
+    parent[p] = head[p] = tail[p] = static_cast<I>(p);
+    size[p] = 1;
+    next[p] = never;
+    linked[p] = reservoir[p];
+    seen[p] = -1;
+  }
+  cluster.assign(pos.size(), -1);
+}
+
+template <class I>
 Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
                           const std::uint8_t* defending, const std::uint8_t* reservoir) {
+  DefendingSets<I> sets(g.n_pores);
+  sets.start(defending, reservoir);
+  return reverse_trapping(g, ev, std::move(sets));
+}
+
+template <class I>
+Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& ev,
+                          DefendingSets<I>&& given) {
+  DefendingSets<I> sets = std::move(given);  // freed on return: later outputs reuse the memory
   const std::size_t mm = g.n_pores;
-  const I never = std::numeric_limits<I>::max();
   const std::size_t n_events = ev.count();
   // pos[p]: event of invasion, `snever` for a defending pore never invaded,
   // -1 off the defending graph, so that "p defends after event e" is pos > e.
-  using S = std::make_signed_t<I>;
+  using S = typename DefendingSets<I>::S;
   const S snever = std::numeric_limits<S>::max();
-  UninitVector<S> pos(mm);  // all written below
-  for (std::size_t p = 0; p < mm; ++p) pos[p] = defending[p] ? snever : -1;
+  UninitVector<S>& pos = sets.pos;
   // cut[r]: event that cuts throat rank r out of the defending graph (snever:
   // none; -1: cut before the start, as the graph's own cut throats).
   const bool cuts = !ev.throats.empty() || !g.cut.empty();
@@ -29,27 +58,24 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     for (I k = ev.throat_start[e]; k < ev.throat_start[e + 1]; ++k)
       cut[ev.throats[k]] = static_cast<S>(e);
   // Pores of the invading phase that an event merely joins (see
-  // invasion_events) are not on the defending graph: they keep pos -1.
+  // invasion_events) are not on the defending graph: they keep pos -1. (A
+  // pore is in one event at most: a defending one still has pos snever.)
   for (std::size_t e = 0; e < n_events; ++e)
     for (I k = ev.start[e]; k < ev.start[e + 1]; ++k)
-      if (defending[ev.pores[k]]) pos[ev.pores[k]] = static_cast<S>(e);
+      if (pos[ev.pores[k]] >= 0) pos[ev.pores[k]] = static_cast<S>(e);
 
   // Union by size with path halving: no recursion. Member lists of the sets
   // are only ever concatenated, so the members of a set stay one contiguous
   // run head..tail of the list after later unions.
-  UninitVector<I> parent(mm), head(mm), tail(mm);  // all written below
-  std::vector<I> size(mm, 1), next(mm, never);
-  std::vector<std::uint8_t> linked(mm);
-  std::vector<S> seen(mm, -1);  // event at which a set was last recorded
+  UninitVector<I>&parent = sets.parent, &head = sets.head, &tail = sets.tail;
+  UninitVector<I>&size = sets.size, &next = sets.next;
+  UninitVector<std::uint8_t>& linked = sets.linked;
+  UninitVector<S>& seen = sets.seen;
   struct Segment {
     I root, first, last;
   };
   std::vector<Segment> touched;
   auto touched_push = [&](I r) { touched.push_back({r, head[r], tail[r]}); };
-  for (std::size_t p = 0; p < mm; ++p) {
-    parent[p] = head[p] = tail[p] = static_cast<I>(p);
-    linked[p] = reservoir[p];
-  }
   auto find = [&](I p) {
     while (parent[p] != p) {
       parent[p] = parent[parent[p]];
@@ -70,7 +96,7 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   };
   auto unite = [&](I a, I b) { unite_roots(find(a), find(b)); };
   Trapping out;
-  out.cluster.assign(mm, -1);
+  out.cluster = std::move(sets.cluster);
   std::vector<std::int64_t> found_event;  // in the order found
   auto trap = [&](I first, I last, std::int64_t event) {
     const std::int64_t id = static_cast<std::int64_t>(found_event.size());
@@ -165,6 +191,12 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   return out;
 }
 
+template struct DefendingSets<std::int32_t>;
+template struct DefendingSets<std::int64_t>;
+template Trapping reverse_trapping(const ThresholdGraph<std::int32_t>&,
+                                   const InvasionEvents<std::int32_t>&, DefendingSets<std::int32_t>&&);
+template Trapping reverse_trapping(const ThresholdGraph<std::int64_t>&,
+                                   const InvasionEvents<std::int64_t>&, DefendingSets<std::int64_t>&&);
 template Trapping reverse_trapping(const ThresholdGraph<std::int32_t>&,
                                    const InvasionEvents<std::int32_t>&, const std::uint8_t*,
                                    const std::uint8_t*);
