@@ -96,7 +96,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     // known as the invasion goes (see forward_trapping.h).
     both(two, [&]() {
       passes = trapping_with_joins(g, free, sources, cut_off_nw.data(), wetting.data(),
-                                   w_res.data(), ev, trapping, join);
+                                   w_res.data(), ev, trapping, join, two);
     }, aside);
   }
   // The ends by rank: read by the exits and for the throats an event cuts

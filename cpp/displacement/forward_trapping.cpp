@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/parallel_for.h"
+
 namespace tetrapore {
 
 template <class I>
@@ -187,13 +189,14 @@ template <class I>
 class LinkQuery {
  public:
   /// `free` is the invasion's own, read as it goes.
+  /// `two`: N's union-find sets start on a second thread beside its invasion.
   LinkQuery(const ThresholdGraph<I>& g, const std::vector<std::uint8_t>& free,
             const std::vector<I>& sources, const std::uint8_t* joins,
-            const std::uint8_t* defending, const std::uint8_t* reservoir)
+            const std::uint8_t* defending, const std::uint8_t* reservoir, bool two)
       : g_(g), free_(free), flags_(g.n_pores) {
     for (std::size_t p = 0; p < flags_.size(); ++p)
       if (defending[p]) flags_[p] = free[p] ? kDefending : kDefending | kFixed;
-    certify(sources, joins, defending, reservoir);
+    certify(sources, joins, defending, reservoir, two);
   }
 
   /// Pore q is invaded by event e, the one being built.
@@ -229,10 +232,13 @@ class LinkQuery {
   // of N's event that took it or cut it off (kAlways: neither, kNever:
   // never linked).
   void certify(const std::vector<I>& sources, const std::uint8_t* joins,
-               const std::uint8_t* defending, const std::uint8_t* reservoir) {
+               const std::uint8_t* defending, const std::uint8_t* reservoir, bool two) {
     std::vector<std::uint8_t> free = free_;
-    const InvasionEvents<I> ev = invasion_events(g_, free, sources, joins);
-    const Trapping n = reverse_trapping(g_, ev, defending, reservoir);
+    InvasionEvents<I> ev;
+    DefendingSets<I> sets(flags_.size());
+    both(two, [&]() { ev = invasion_events(g_, free, sources, joins); },
+         [&]() { sets.start(defending, reservoir); });
+    const Trapping n = reverse_trapping(g_, ev, std::move(sets));
     std::vector<I> run_of(ev.count());
     lasts_.assign(flags_.size(), kAlways);
     I running = kNever;
@@ -298,7 +304,8 @@ template <class I>
 int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                         const std::vector<I>& sources, const std::uint8_t* joins,
                         const std::uint8_t* defending, const std::uint8_t* reservoir,
-                        InvasionEvents<I>& ev, Trapping& trapping, JoinTrapping method) {
+                        InvasionEvents<I>& ev, Trapping& trapping, JoinTrapping method,
+                        bool two) {
   const std::size_t mm = g.n_pores;
   const std::vector<std::uint8_t> free0 = free;
   auto forward = [&] {
@@ -311,15 +318,18 @@ int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& f
   if (method == JoinTrapping::kAuto) {
     free = free0;
     ev = InvasionEvents<I>();
-    LinkQuery<I> link(g, free, sources, joins, defending, reservoir);
-    invade_by_levels(g, free, sources, joins, ev,
-                     [&](I q) {
-                       link.take(q, static_cast<std::int64_t>(ev.level.size()));
-                       return true;
-                     },
-                     [&](std::int64_t e, std::size_t) { link.event_done(ev.level[e]); },
-                     [&](I p) { return joins[p] || link.linked(p); });
-    trapping = reverse_trapping(g, ev, defending, reservoir);
+    LinkQuery<I> link(g, free, sources, joins, defending, reservoir, two);
+    DefendingSets<I> sets(mm);
+    both(two, [&]() {
+      invade_by_levels(g, free, sources, joins, ev,
+                       [&](I q) {
+                         link.take(q, static_cast<std::int64_t>(ev.level.size()));
+                         return true;
+                       },
+                       [&](std::int64_t e, std::size_t) { link.event_done(ev.level[e]); },
+                       [&](I p) { return joins[p] || link.linked(p); });
+    }, [&]() { sets.start(defending, reservoir); });
+    trapping = reverse_trapping(g, ev, std::move(sets));
     return 1;
   }
   std::vector<std::uint8_t> blocked(mm, 0), asked(mm, 0);
@@ -360,11 +370,13 @@ int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& f
 template int trapping_with_joins(const ThresholdGraph<std::int32_t>&,
                                   std::vector<std::uint8_t>&, const std::vector<std::int32_t>&,
                                   const std::uint8_t*, const std::uint8_t*, const std::uint8_t*,
-                                  InvasionEvents<std::int32_t>&, Trapping&, JoinTrapping);
+                                  InvasionEvents<std::int32_t>&, Trapping&, JoinTrapping,
+                                  bool);
 template int trapping_with_joins(const ThresholdGraph<std::int64_t>&,
                                   std::vector<std::uint8_t>&, const std::vector<std::int64_t>&,
                                   const std::uint8_t*, const std::uint8_t*, const std::uint8_t*,
-                                  InvasionEvents<std::int64_t>&, Trapping&, JoinTrapping);
+                                  InvasionEvents<std::int64_t>&, Trapping&, JoinTrapping,
+                                  bool);
 template void forward_trapping(const ThresholdGraph<std::int32_t>&, std::vector<std::uint8_t>&,
                                const std::vector<std::int32_t>&, const std::uint8_t*,
                                const std::uint8_t*, const std::uint8_t*,

@@ -67,11 +67,14 @@ constexpr int kJoinPasses = 64;
 /// drainage, O((M + T) log T), and the passes grow with size. kForward:
 /// forward_trapping. The events of kAuto and kReverse may hold pores
 /// invaded after they were trapped (cluster >= 0), as a primary drainage's do.
+/// `two` (kAuto): the union-find's sets start on a second thread beside each
+/// invasion (the result is the same).
 /// @return the reverse union-find passes used, 0 when forward_trapping decided
 template <class I>
 int trapping_with_joins(const ThresholdGraph<I>& g, std::vector<std::uint8_t>& free,
                         const std::vector<I>& sources, const std::uint8_t* joins,
                         const std::uint8_t* defending, const std::uint8_t* reservoir,
-                        InvasionEvents<I>& events, Trapping& trapping, JoinTrapping method);
+                        InvasionEvents<I>& events, Trapping& trapping, JoinTrapping method,
+                        bool two = false);
 
 }  // namespace tetrapore

@@ -194,7 +194,8 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
   InvasionEvents<I> ev;
   Trapping trapping;
   out.trapping_passes = trapping_with_joins(g, free, sources, joins.data(), nw.data(),
-                                           nw_res.data(), ev, trapping, join);
+                                           nw_res.data(), ev, trapping, join,
+                                           resolve_threads(threads) > 1);
   const std::vector<double> event_pc = running_event_pc(g, ev, trapping.cluster, -pc_start);
 
   out.filling_pc.assign(mm, kNever);
