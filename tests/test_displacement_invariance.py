@@ -161,6 +161,38 @@ def test_imbibition_and_snap_off_are_invariant(packings):
             )
 
 
+def test_cycles_are_invariant(packings):
+    # The secondary drainage after a main imbibition (cut-off non-wetting
+    # clusters that join, the certificates of docs/model.md), with and without
+    # films: the same states of every branch renumbered, rescaled and mirrored.
+    rng = np.random.default_rng(11)
+    packing = packings[1]
+    net = tp.PoreNetwork.from_packing(packing)
+    keys = pore_keys(net, np.arange(packing.n), _identity_walls())
+    # A reversal above the last invasion, so that round-off in the scaled
+    # thresholds cannot move a pore across it.
+    pmax = 1.01 * float(tp.drainage(net).pc[-1])
+    refs = {films: tp.cycle(net, [pmax, 0.0, pmax], films=films) for films in (True, False)}
+    secondary = refs[True].branches[2].result
+    assert np.isfinite(secondary.invasion_pc).sum() > 10 and len(secondary.trapped) > 0
+    for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
+        if name == "shifted 1 m":
+            continue  # gap-set thresholds move with the rounded coordinates (see above)
+        onet = tp.PoreNetwork.from_packing(other)
+        where = {key: i for i, key in enumerate(pore_keys(onet, smap, wmap))}
+        idx = np.array([where[key] for key in keys])
+        for films, ref in refs.items():
+            got = tp.cycle(onet, [pmax / scale, 0.0, pmax / scale], films=films, axis=axis,
+                           inlet=inlet)  # fmt: skip
+            for k, (a, b) in enumerate(zip(got.branches, ref.branches, strict=True)):
+                what = f"{name}, films={films}, branch {k}"
+                np.testing.assert_array_equal(a.result.state[idx], b.result.state, err_msg=what)
+            a, b = got.branches[2].result, ref.branches[2].result
+            np.testing.assert_allclose(
+                a.invasion_pc[idx] * scale, b.invasion_pc, rtol=PC_RTOL_DEFAULT, err_msg=name
+            )
+
+
 def test_snap_off_lies_between_entry_and_inscribed_radius(packings):
     # Every section, walls included: the thread snaps off as Pc falls below
     # entry (r_snap >= r_entry) and before the menisci fill the section.

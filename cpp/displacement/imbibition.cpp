@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/parallel_for.h"
 #include "common/parallel_sort.h"
 #include "displacement/forward_trapping.h"
 #include "displacement/invasion_events.h"
