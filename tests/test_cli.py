@@ -37,6 +37,10 @@ def test_pack_network_drain_pipeline(tmp_path, capsys):
     packing = tp.read_packing(pack)
     assert packing.n == 150 and packing.metadata["seed"] == 3
     assert main(["network", str(pack), "--out", str(tmp_path / "net.npz")]) == 0
+    assert main(["network", str(pack), "--out", str(tmp_path / "z.npz"), "--compress"]) == 0
+    plain, packed = (tp.PoreNetwork.load(tmp_path / f) for f in ("net.npz", "z.npz"))
+    np.testing.assert_array_equal(plain.throat_entry_radius, packed.throat_entry_radius)
+    assert (tmp_path / "z.npz").stat().st_size < (tmp_path / "net.npz").stat().st_size
     out = tmp_path / "drain"
     window = ["0.5e-3"] * 3 + ["3e-3"] * 3
     assert (

@@ -6,6 +6,7 @@ kill pytest, which is itself a failure.
 
 import json
 import re
+import struct
 import zipfile
 
 import numpy as np
@@ -71,6 +72,40 @@ def test_round_trip_keeps_every_array_and_attribute(tmp_path, make):
     # A second round trip writes the same arrays.
     again = tp.PoreNetwork.load(back.save(tmp_path / "m.npz"))
     assert_same(net, again)
+
+
+def test_compressed_and_plain_files_hold_the_same_network(tmp_path, saved):
+    """Both ways of saving give back the same network; np.load reads the plain file
+    as the arrays themselves (it is an ordinary .npz archive)."""
+    _, net, arrays = saved
+    plain = net.save(tmp_path / "plain.npz")
+    packed = net.save(tmp_path / "packed.npz", compress=True)
+    with zipfile.ZipFile(plain) as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_STORED}
+    with zipfile.ZipFile(packed) as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_DEFLATED}
+    assert packed.stat().st_size < plain.stat().st_size
+    assert_same(tp.PoreNetwork.load(plain), tp.PoreNetwork.load(packed))
+    with np.load(plain) as z:
+        assert set(z.files) == set(arrays)
+        for name in z.files:
+            np.testing.assert_array_equal(z[name], arrays[name], strict=True)
+
+
+def test_one_flipped_bit_in_a_plain_array_is_caught_by_its_crc(tmp_path, saved):
+    """A flip inside the data of a stored member (a value that could pass every other
+    check) is refused by the member's CRC-32, naming the member."""
+    path, _, _ = saved
+    raw = bytearray(path.read_bytes())
+    with zipfile.ZipFile(path) as z:
+        info = z.getinfo("throat_area.npy")
+    name_length, extra_length = struct.unpack("<HH", raw[info.header_offset + 26 :][:4])
+    start = info.header_offset + 30 + name_length + extra_length
+    raw[start + info.file_size - 8] ^= 0x01  # the lowest bit of the last area
+    target = tmp_path / "flipped.npz"
+    target.write_bytes(bytes(raw))
+    with pytest.raises(NetworkFileError, match=r"flipped\.npz.*throat_area\.npy.*CRC-32"):
+        tp.PoreNetwork.load(target)
 
 
 def test_file_holds_a_format_version_and_exactly_the_known_arrays(saved):

@@ -24,6 +24,11 @@ def add_parser(sub) -> None:
     )
     p.add_argument("--threads", type=integer, default=0, help="worker threads (0: all cores)")
     p.add_argument("--out", metavar="FILE.npz", help="write every network array to FILE.npz")
+    p.add_argument(
+        "--compress",
+        action="store_true",
+        help="deflate FILE.npz: about half the size, many times slower to write and read",
+    )
     p.set_defaults(run=run)
 
 
@@ -49,5 +54,5 @@ def run(args) -> int:
         f"throats {t['throats_s']:.3f} s"
     )
     if args.out:
-        print(f"arrays written to {net.save(args.out)}")
+        print(f"arrays written to {net.save(args.out, compress=args.compress)}")
     return 0

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore import _core
+from tetrapore._npz import read_npz, write_npz
 from tetrapore._validation import _list, check_threads, contact_angle, positive_number
 from tetrapore.network import _periodic
 from tetrapore.packing import Packing
@@ -389,14 +390,24 @@ class PoreNetwork:
             f"<PoreNetwork pores={self.n_pores} throats={self.n_throats} spheres={self.packing.n}>"
         )
 
-    def save(self, path) -> Path:
-        """Write the network and its packing to a compressed ``.npz`` file; returns the path.
+    def save(self, path, *, compress: bool = False) -> Path:
+        """Write the network and its packing to an ``.npz`` file; returns the path.
 
         Every array, the contact angle, the timings and the whole packing
         (centres, radii, box in metres, `wall_tolerance`, metadata as JSON)
         are kept, with the file format version `FORMAT_VERSION`, so that
         `load` gives back an equal network. The file is written under a
         temporary name and renamed, so a failed write leaves no partial file.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file to write (no suffix is added).
+        compress : bool
+            Deflate the arrays: the file is about half the size (the indices
+            shrink, the geometry hardly does), but writing and reading take
+            many times longer (1e6 spheres: 645 MB against 1.43 GB, written
+            in 37 s against about 2 s). `load` reads either.
 
         Raises
         ------
@@ -423,7 +434,7 @@ class PoreNetwork:
         partial = path.with_name(path.name + ".partial")
         try:
             with open(partial, "wb") as f:  # a file object: numpy adds no ".npz"
-                np.savez_compressed(f, **fields)
+                write_npz(f, fields, compress=compress)
             os.replace(partial, path)
         finally:
             partial.unlink(missing_ok=True)
@@ -536,9 +547,7 @@ def _read_npz(path: Path) -> dict:
             raise NetworkFileError(f"{path}: not a network file (.npz, a zip archive); {_REBUILD}")
         f.seek(0)
         try:
-            # Our own file object: np.load leaks the file it opens when the zip is damaged.
-            with np.load(f, allow_pickle=False) as npz:
-                data = {name: npz[name] for name in npz.files}
+            data = read_npz(f)
         # Damaged zip and .npy headers fail in many ways (BadZipFile, zlib.error,
         # NotImplementedError for an unknown compression, RuntimeError for a flag
         # read as encryption, struct.error, MemoryError for an absurd shape...):
