@@ -309,3 +309,40 @@ def test_threads_do_not_change_the_imbibition(films, ties):
         other = _core.imbibition(*args, threads=threads)
         for k in one:
             np.testing.assert_array_equal(one[k], other[k], err_msg=f"{k}, {threads} threads")
+
+
+
+def test_thresholds_kept_for_the_network_follow_sigma_theta_and_criterion():
+    """The imbibition keeps its thresholds for the network, keyed by what they depend
+    on: after earlier calls, other sigma, theta, criterion or snap-off model give the
+    values computed afresh (sigma halved: every pressure halved exactly)."""
+    from tetrapore.displacement._imbibition import _thresholds
+    from tetrapore.network.pore_filling import filling_pressure
+    from tetrapore.network.snap_off import snap_off_pressure
+
+    packing = tp.generate_packing("culligan2004", 0.45, n=300, seed=4, progress=False)
+    net = tp.PoreNetwork.from_packing(packing)
+    drained = tp.drainage(net)
+    first = tp.imbibition(net, drained)
+    half = tp.imbibition(net, drained, sigma=0.0364, pc_start=0.5 * drained.pc[-1])
+    finite = np.isfinite(first.filling_pc)
+    assert finite.sum() > 100
+    np.testing.assert_array_equal(half.filling_pc[finite], 0.5 * first.filling_pc[finite])
+    for sigma, theta, criterion, snap in [
+        (0.0728, 0.0, "rings", "rings"),
+        (0.0364, 0.0, "rings", "rings"),
+        (0.0728, 0.4, "rings", "rings"),
+        (0.0728, 0.0, "inscribed", "rings"),
+        (0.0728, 0.0, "rings", "section"),
+        (0.0728, 0.0, "rings", "off"),
+    ]:
+        fill, is_open, snap_pc = _thresholds(net, sigma, theta, criterion, snap, 0)
+        fresh = tp.PoreNetwork.from_packing(packing)
+        np.testing.assert_array_equal(fill, filling_pressure(fresh, sigma, theta, criterion))
+        np.testing.assert_array_equal(is_open, np.isfinite(fresh.entry_pressure(sigma, theta)))
+        want = (
+            np.full(net.n_throats, -np.inf)
+            if snap == "off"
+            else snap_off_pressure(fresh, sigma, theta, snap)
+        )
+        np.testing.assert_array_equal(snap_pc, want)

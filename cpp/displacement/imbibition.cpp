@@ -45,20 +45,25 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
     zero[t] = open[t] ? 0.0 : std::numeric_limits<double>::infinity();
   ThresholdGraph<I> g = threshold_graph<I>(tp, zero.data(), nt, excluded.data(), m, 0.0, threads);
   g.set_cut(tp, nt, nw, initial_cut);  // snapped off before: no joint, no second snap-off
-  const std::vector<std::uint8_t> linked = reached_from(g, nw.data(), nw_res.data());
 
   // What can happen: linked non-wetting pores fill, throats between two
-  // linked non-wetting pores (not both reservoir pores) snap off.
+  // linked non-wetting pores (not both reservoir pores) snap off. Listed
+  // while a second thread, when there is one, sets up the union-find.
   std::vector<Element> el;
-  for (std::size_t p = 0; p < mm; ++p)
-    if (role[p] == kInterior && linked[p] && fill[p] > kNever)
-      el.push_back({fill[p], false, static_cast<std::int64_t>(p)});
-  for (std::size_t r = 0; r < g.n_open; ++r) {
-    const I a = g.ends[2 * r], b = g.ends[2 * r + 1];
-    const double s = snap[g.throat_of[r]];
-    if (linked[a] && linked[b] && !(nw_res[a] && nw_res[b]) && s > kNever && !g.is_cut(r))
-      el.push_back({s, true, static_cast<std::int64_t>(r)});
-  }
+  auto elements = [&]() {
+    const std::vector<std::uint8_t> linked = reached_from(g, nw.data(), nw_res.data());
+    for (std::size_t p = 0; p < mm; ++p)
+      if (role[p] == kInterior && linked[p] && fill[p] > kNever)
+        el.push_back({fill[p], false, static_cast<std::int64_t>(p)});
+    for (std::size_t r = 0; r < g.n_open; ++r) {
+      const I a = g.ends[2 * r], b = g.ends[2 * r + 1];
+      const double s = snap[g.throat_of[r]];
+      if (linked[a] && linked[b] && !(nw_res[a] && nw_res[b]) && s > kNever && !g.is_cut(r))
+        el.push_back({s, true, static_cast<std::int64_t>(r)});
+    }
+  };
+  DefendingSets<I> sets(mm);
+  both(resolve_threads(threads) > 1, elements, [&]() { sets.start(nw.data(), nw_res.data()); });
   // Downwards by threshold; ties by kind and id only fix the listing order
   // inside an event, which changes nothing. No two elements are equal: the
   // same order on any number of threads.
@@ -97,7 +102,7 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
   if (ev.throats.empty()) ev.throat_start.clear();
   std::vector<Element>().swap(el);
 
-  Trapping trapping = reverse_trapping(g, ev, nw.data(), nw_res.data());
+  Trapping trapping = reverse_trapping(g, ev, std::move(sets));
 
   // Which events happen: a filling of a pore not trapped, or a snap-off with
   // both ends still linked right after the event (neither trapped before it

@@ -108,9 +108,6 @@ def imbibition(
     -------
     ImbibitionResult
     """
-    from tetrapore.network.pore_filling import filling_pressure
-    from tetrapore.network.snap_off import snap_off_pressure
-
     t0 = time.perf_counter()
     sigma = positive_number(sigma, "sigma (N/m)")
     theta = contact_angle(theta)
@@ -125,20 +122,12 @@ def imbibition(
     start = _initial(initial, bc, m, nt)
     pc_start = _pc_start(pc_start, initial)
     mode, pressures, steps = _check_falling_mode(continuous, pressures, steps, pc_start)
-    fill = np.ascontiguousarray(
-        filling_pressure(network, sigma, theta, criterion, threads=threads)
-    )
-    entry = np.asarray(network.entry_pressure(sigma, theta))
-    snap = (
-        np.ascontiguousarray(snap_off_pressure(network, sigma, theta, snap_off, threads=threads))
-        if snap_off != "off"
-        else np.full(nt, -np.inf)
-    )
+    fill, is_open, snap = _thresholds(network, sigma, theta, criterion, snap_off, threads)
     t1 = time.perf_counter()
 
     out = _core.imbibition(
         throats,
-        np.isfinite(entry).view(np.uint8),
+        is_open,
         snap,
         role,
         fill,
@@ -193,6 +182,27 @@ def imbibition(
         snap_off=snap_off,
         **_common_fields(network, bc, win, sigma, theta, pc_start, (t0, t1, t2, t3), dbar),
     )
+
+
+def _thresholds(network, sigma, theta, criterion, snap_off, threads):
+    """The pores' filling pressures (Pa), the open throats (uint8) and their snap-off
+    pressures (Pa), kept for the network (`_derived`): the branches of a cycle ask
+    for the same ones, and at 6e6 pores they cost 0.6 s of NumPy a call."""
+    from tetrapore.network._derived import derived
+    from tetrapore.network.pore_filling import filling_pressure
+    from tetrapore.network.snap_off import snap_off_pressure
+
+    def compute():
+        fill = filling_pressure(network, sigma, theta, criterion, threads=threads)
+        is_open = np.isfinite(network.entry_pressure(sigma, theta)).view(np.uint8)
+        snap = (
+            snap_off_pressure(network, sigma, theta, snap_off, threads=threads)
+            if snap_off != "off"
+            else np.full(len(is_open), -np.inf)
+        )
+        return tuple(np.ascontiguousarray(a) for a in (fill, is_open, snap))
+
+    return derived(network, ("imbibition thresholds", sigma, theta, criterion, snap_off), compute)
 
 
 def _check_films(films, snap_off) -> str:
