@@ -20,7 +20,10 @@ load, the CPU time much less.
 The two trap differently (OpenPNM traps after the invasion, by throats;
 tetrapore after every event, by pores), so only the times are compared.
 
-    python benchmarks/bench_openpnm.py [--spheres 1.7e5]
+    python benchmarks/bench_openpnm.py [--spheres 1.7e5] [--repeat K]
+
+With ``--repeat K`` each side runs K times, alternating, and the ratio is that
+of the medians (OpenPNM's own time moves by 20 % from run to run).
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -111,6 +115,9 @@ def _openpnm(path: str) -> dict:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spheres", type=float, default=1.7e5)
+    ap.add_argument(
+        "--repeat", type=int, default=1, help="runs of each side, alternating (medians reported)"
+    )
     ap.add_argument("--child", nargs=2, metavar=("SIDE", "NET"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
@@ -126,17 +133,25 @@ def main(argv=None) -> None:
         net = tp.PoreNetwork.from_packing(dense_packing(int(args.spheres)), progress=False)
         net.save(path)
         print(f"network: {net.packing.n} spheres, {net.n_pores} pores, {net.n_throats} throats")
-        rows = {}
-        for side in ("tetrapore", "openpnm"):
-            out = subprocess.run(
-                [sys.executable, __file__, "--child", side, path],
-                check=True, capture_output=True, text=True,
-            )  # fmt: skip
-            rows[side] = json.loads(out.stdout.splitlines()[-1])
-            print(side, rows[side])
-    ratio = rows["openpnm"]["ip_with_trapping_s"] / rows["tetrapore"]["drainage_s"]
-    cpu = rows["openpnm"]["ip_with_trapping_cpu_s"] / rows["tetrapore"]["drainage_cpu_s"]
-    print(f"OpenPNM invasion + trapping / tetrapore drainage = {ratio:.1f} (wall), {cpu:.1f} (CPU)")
+        rows = {"tetrapore": [], "openpnm": []}
+        for _ in range(args.repeat):  # the sides alternate: both see the same moments
+            for side in rows:
+                out = subprocess.run(
+                    [sys.executable, __file__, "--child", side, path],
+                    check=True, capture_output=True, text=True,
+                )  # fmt: skip
+                rows[side].append(json.loads(out.stdout.splitlines()[-1]))
+                print(side, rows[side][-1])
+
+    def median(side, key):
+        return statistics.median(row[key] for row in rows[side])
+
+    ratio = median("openpnm", "ip_with_trapping_s") / median("tetrapore", "drainage_s")
+    cpu = median("openpnm", "ip_with_trapping_cpu_s") / median("tetrapore", "drainage_cpu_s")
+    print(
+        f"OpenPNM invasion + trapping / tetrapore drainage = {ratio:.1f} (wall), {cpu:.1f} (CPU)"
+        + (f", medians of {args.repeat} runs each" if args.repeat > 1 else "")
+    )
 
 
 if __name__ == "__main__":
