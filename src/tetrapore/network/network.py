@@ -406,8 +406,9 @@ class PoreNetwork:
         compress : bool
             Deflate the arrays: the file is about half the size (the indices
             shrink, the geometry hardly does), but writing and reading take
-            many times longer (1e6 spheres: 645 MB against 1.43 GB, written
-            in 37 s against about 2 s). `load` reads either.
+            several times longer (1e6 spheres on a 2-core machine: 645 MB
+            against 1.43 GB, saved in 37 s against 7 s, loaded in 13 to 20 s
+            against 5 to 6 s). `load` reads either.
 
         Raises
         ------
