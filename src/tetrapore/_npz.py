@@ -13,6 +13,7 @@ reads them. O(size of the file).
 
 from __future__ import annotations
 
+import math
 import struct
 import zipfile
 import zlib
@@ -81,7 +82,7 @@ def _stored_member(file, info: zipfile.ZipInfo) -> np.ndarray:
     if dtype.hasobject:
         raise ValueError(f"member {info.filename!r} holds Python objects, which are not read")
     header_length = file.tell() - start
-    count = int(np.prod(shape, dtype=np.int64))
+    count = math.prod(shape)  # exact: a damaged shape cannot wrap around
     if header_length + count * dtype.itemsize != info.file_size:
         raise ValueError(
             f"member {info.filename!r}: its array of shape {shape} does not fill its "
