@@ -92,6 +92,42 @@ def test_compressed_and_plain_files_hold_the_same_network(tmp_path, saved):
             np.testing.assert_array_equal(z[name], arrays[name], strict=True)
 
 
+@pytest.mark.parametrize("compress", [False, True])
+def test_progress_counts_every_byte_in_pieces(tmp_path, saved, monkeypatch, compress):
+    """write_npz and read_npz report bytes that add up to the arrays' and to the
+    members', in pieces of at most CHUNK bytes (Ctrl-C gets through between them)."""
+    from tetrapore import _npz
+
+    _, _, arrays = saved
+    monkeypatch.setattr(_npz, "CHUNK", 4096)  # several pieces even for this small network
+    written, read = [], []
+    path = tmp_path / "n.npz"
+    with open(path, "wb") as f:
+        _npz.write_npz(f, arrays, compress=compress, progress=lambda n, t: written.append((n, t)))
+    with open(path, "rb") as f:
+        back = _npz.read_npz(f, progress=lambda n, t: read.append((n, t)))
+    for name, value in arrays.items():
+        np.testing.assert_array_equal(back[name], value, strict=True)
+    data = sum(v.nbytes for v in arrays.values())
+    with zipfile.ZipFile(path) as z:
+        members = sum(i.file_size for i in z.infolist())
+    assert sum(n for n, _ in written) == data and {t for _, t in written} == {data}
+    assert sum(n for n, _ in read) == members and {t for _, t in read} == {members}
+    assert len(written) > 10 and max(n for n, _ in written + read) <= 4096
+
+
+def test_save_and_load_show_progress_when_asked(tmp_path, saved, capsys):
+    _, net, _ = saved
+    path = net.save(tmp_path / "n.npz", progress=True)
+    assert_same(net, tp.PoreNetwork.load(path, progress=True))
+    err = capsys.readouterr().err
+    assert "network saved" in err and "network loaded" in err
+    tp.PoreNetwork.load(net.save(tmp_path / "quiet.npz", progress=False), progress=False)
+    assert capsys.readouterr().err == ""  # and by default for small networks
+    tp.PoreNetwork.load(net.save(tmp_path / "default.npz"))
+    assert capsys.readouterr().err == ""
+
+
 def test_one_flipped_bit_in_a_plain_array_is_caught_by_its_crc(tmp_path, saved):
     """A flip inside the data of a stored member (a value that could pass every other
     check) is refused by the member's CRC-32, naming the member."""

@@ -9,6 +9,7 @@ Mayer-Stowe-Princen entry radius of its cross-section (SPEC 4.3).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
@@ -390,7 +391,7 @@ class PoreNetwork:
             f"<PoreNetwork pores={self.n_pores} throats={self.n_throats} spheres={self.packing.n}>"
         )
 
-    def save(self, path, *, compress: bool = False) -> Path:
+    def save(self, path, *, compress: bool = False, progress: bool | None = None) -> Path:
         """Write the network and its packing to an ``.npz`` file; returns the path.
 
         Every array, the contact angle, the timings and the whole packing
@@ -409,6 +410,10 @@ class PoreNetwork:
             several times longer (1e6 spheres on a 2-core machine: 645 MB
             against 1.43 GB, saved in 37 s against 7 s, loaded in 13 to 20 s
             against 5 to 6 s). `load` reads either.
+        progress : bool, optional
+            Show the bytes written (tqdm if installed, else a line on
+            stderr); by default for networks of more than 512 MB (about 4e5
+            spheres). Ctrl-C stops the write within 64 MB, leaving no file.
 
         Raises
         ------
@@ -433,17 +438,28 @@ class PoreNetwork:
             fields["ghost_margin"] = np.array(self._ghosts.margin, dtype=np.float64)
             fields.update({name: getattr(self, name) for name in _PERIODIC_ARRAYS})
         partial = path.with_name(path.name + ".partial")
+        size = sum(np.asarray(v).nbytes for v in fields.values())
+        stages = _Stages(size > _BIG_FILE if progress is None else bool(progress))
         try:
-            with open(partial, "wb") as f:  # a file object: numpy adds no ".npz"
-                write_npz(f, fields, compress=compress)
+            with open(partial, "wb") as f, stages.byte_bar("saved") as bar:
+                write_npz(f, fields, compress=compress, progress=bar)
             os.replace(partial, path)
         finally:
             partial.unlink(missing_ok=True)
         return path
 
     @classmethod
-    def load(cls, path) -> PoreNetwork:
+    def load(cls, path, *, progress: bool | None = None) -> PoreNetwork:
         """Read a network written by `save`, checking everything in it.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file written by `save`.
+        progress : bool, optional
+            Show the bytes read (tqdm if installed, else a line on stderr);
+            by default for files of more than 512 MB. Ctrl-C stops the read
+            within 64 MB.
 
         Raises
         ------
@@ -462,7 +478,7 @@ class PoreNetwork:
         their neighbours (`_core.network_topology`) and compared.
         """
         path = Path(path)
-        data = _read_npz(path)
+        data = _read_npz(path, progress)
         _check_format(path, data)
         packing = _packing_from(path, data)
         theta = _scalar(path, data, "theta")
@@ -539,7 +555,7 @@ def _to_json(value: dict, what: str) -> str:
         ) from None
 
 
-def _read_npz(path: Path) -> dict:
+def _read_npz(path: Path, progress: bool | None) -> dict:
     """Every array of the file, read in full (so that damage shows here)."""
     if path.is_dir():
         raise NetworkFileError(f"{path}: is a folder; give the network file (.npz) in it")
@@ -547,8 +563,11 @@ def _read_npz(path: Path) -> dict:
         if f.read(4) not in (b"PK\x03\x04", b"PK\x05\x06"):
             raise NetworkFileError(f"{path}: not a network file (.npz, a zip archive); {_REBUILD}")
         f.seek(0)
+        big = os.fstat(f.fileno()).st_size > _BIG_FILE
+        stages = _Stages(big if progress is None else bool(progress))
         try:
-            data = read_npz(f)
+            with stages.byte_bar("loaded") as bar:
+                data = read_npz(f, progress=bar)
         # Damaged zip and .npy headers fail in many ways (BadZipFile, zlib.error,
         # NotImplementedError for an unknown compression, RuntimeError for a flag
         # read as encryption, struct.error, MemoryError for an absurd shape...):
@@ -745,15 +764,36 @@ class _Stages:
         if self.enabled:
             print(f"network: {text}", file=sys.stderr, flush=True)
 
-    def chunks(self, n: int, what: str, work) -> list:
-        bar = None
-        if self.enabled:
-            try:
-                from tqdm import tqdm
+    def _bar(self, total: int, what: str, unit: str):
+        """A tqdm bar, or None (disabled, or no tqdm: then one line instead)."""
+        if not self.enabled:
+            return None
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            self.say(f"{what}: {total} {unit}")
+            return None
+        return tqdm(total=total, desc=f"network {what}", unit=unit, unit_scale=True)
 
-                bar = tqdm(total=n, desc=f"network {what}", unit=what[:-1], unit_scale=True)
-            except ImportError:
-                self.say(f"{what}: {n}")
+    @contextlib.contextmanager
+    def byte_bar(self, what: str):
+        """A `progress(n, total)` for the file passes: a bar of bytes, made at the first call."""
+        bars = []  # the bar once made (None inside when there is none to show)
+
+        def progress(n: int, total: int) -> None:
+            if not bars:
+                bars.append(self._bar(total, what, "B"))
+            if bars[0] is not None:
+                bars[0].update(n)
+
+        try:
+            yield progress
+        finally:
+            if bars and bars[0] is not None:
+                bars[0].close()
+
+    def chunks(self, n: int, what: str, work) -> list:
+        bar = self._bar(n, what, what[:-1])
         out = []
         try:
             for a in range(0, max(n, 1), self.CHUNK):
@@ -766,6 +806,9 @@ class _Stages:
                 bar.close()
         return out
 
+
+# Files (and networks) above this many bytes show their progress by default.
+_BIG_FILE = 1 << 29
 
 _ARRAYS = (
     "pore_vertices",
