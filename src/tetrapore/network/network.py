@@ -409,7 +409,8 @@ class PoreNetwork:
             shrink, the geometry hardly does), but writing and reading take
             several times longer (1e6 spheres on a 2-core machine: 645 MB
             against 1.43 GB, saved in 37 s against 7 s, loaded in 13 to 20 s
-            against 5 to 6 s). `load` reads either.
+            against 6 s, 13 s when the file is not in the page cache).
+            `load` reads either.
         progress : bool, optional
             Show the bytes written (tqdm if installed, else a line on
             stderr); by default for networks of more than 512 MB (about 4e5
