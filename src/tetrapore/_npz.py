@@ -8,10 +8,9 @@ its array: an uncompressed (stored) member, being one contiguous run of the
 file, straight from the file with its zip CRC-32 checked over the array's
 memory, so that damage still shows; a deflated one through `zipfile`'s
 stream, which checks its CRC. Both go in pieces of `CHUNK` bytes, after each
-of which `progress(n, total)` is told (bytes of array data) and Ctrl-C gets
-through. The files are
-ordinary ``.npz`` archives (a stored one byte for byte what ``np.savez``
-writes): ``np.load`` reads them. O(size of the file).
+of which `progress(n, total)` is told the bytes moved and Ctrl-C gets through.
+The files are ordinary ``.npz`` archives (a stored one byte for byte what
+``np.savez`` writes): ``np.load`` reads them. O(size of the file).
 """
 
 from __future__ import annotations
