@@ -88,6 +88,19 @@ def pore_keys(network, sphere_map, wall_map):
     return [tuple(row) for row in np.sort(mapped, axis=1)]
 
 
+def transformed_networks(packing, keys, rng, *, shifted=True):
+    """(name, network, idx, scale, axis, inlet) for each way `transformations` writes
+    `packing`: idx[i] is the pore of the new network that is pore i (key keys[i]) of
+    the original one. `shifted=False` leaves out the 1 m translation."""
+    for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
+        if name == "shifted 1 m" and not shifted:
+            continue
+        onet = tp.PoreNetwork.from_packing(other)
+        where = {key: i for i, key in enumerate(pore_keys(onet, smap, wmap))}
+        assert sorted(where) == sorted(keys), f"{name}: other pores"
+        yield name, onet, np.array([where[key] for key in keys]), scale, axis, inlet
+
+
 def test_drainage_is_invariant_on_dem_packings(packings):
     rng = np.random.default_rng(2026)
     n_tied = []
@@ -98,12 +111,7 @@ def test_drainage_is_invariant_on_dem_packings(packings):
         n_tied.append(np.mean(np.isclose(finite[1:], finite[:-1], rtol=1e-12, atol=0)))
         keys = pore_keys(net, np.arange(packing.n), _identity_walls())
         ref = {sides: tp.drainage(net, sides=sides) for sides in ("open", "closed")}
-        for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
-            onet = tp.PoreNetwork.from_packing(other)
-            okeys = pore_keys(onet, smap, wmap)
-            where = {key: i for i, key in enumerate(okeys)}
-            assert sorted(where) == sorted(keys), f"packing {k}, {name}: other pores"
-            idx = np.array([where[key] for key in keys])
+        for name, onet, idx, scale, axis, inlet in transformed_networks(packing, keys, rng):
             for sides, res in ref.items():
                 got = tp.drainage(onet, sides=sides, axis=axis, inlet=inlet)
                 what = f"packing {k}, {name}, {sides} sides"
@@ -144,12 +152,10 @@ def test_imbibition_and_snap_off_are_invariant(packings):
     refs = [tp.imbibition(net, drained, **opts) for opts in options]
     assert np.isfinite(refs[0].snap_pc).sum() > 10 and len(refs[0].trapped_nw) > 3
     assert np.isfinite(refs[1].snap_pc).sum() > 0 and len(refs[2].trapped) > 0
-    for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
-        if name == "shifted 1 m":
-            continue  # gap-set thresholds move with the rounded coordinates (see above)
-        onet = tp.PoreNetwork.from_packing(other)
-        where = {key: i for i, key in enumerate(pore_keys(onet, smap, wmap))}
-        idx = np.array([where[key] for key in keys])
+    # Not shifted: gap-set thresholds move with the rounded coordinates (see above).
+    for name, onet, idx, scale, axis, inlet in transformed_networks(
+        packing, keys, rng, shifted=False
+    ):
         odrained = tp.drainage(onet, axis=axis, inlet=inlet)
         for opts, ref in zip(options, refs, strict=True):
             what = f"{name}, {opts}"
@@ -175,12 +181,10 @@ def test_cycles_are_invariant(packings):
     refs = {films: tp.cycle(net, [pmax, 0.0, pmax], films=films) for films in (True, False)}
     secondary = refs[True].branches[2].result
     assert np.isfinite(secondary.invasion_pc).sum() > 10 and len(secondary.trapped) > 0
-    for name, other, smap, wmap, scale, axis, inlet in transformations(packing, rng):
-        if name == "shifted 1 m":
-            continue  # gap-set thresholds move with the rounded coordinates (see above)
-        onet = tp.PoreNetwork.from_packing(other)
-        where = {key: i for i, key in enumerate(pore_keys(onet, smap, wmap))}
-        idx = np.array([where[key] for key in keys])
+    # Not shifted: gap-set thresholds move with the rounded coordinates (see above).
+    for name, onet, idx, scale, axis, inlet in transformed_networks(
+        packing, keys, rng, shifted=False
+    ):
         for films, ref in refs.items():
             got = tp.cycle(onet, [pmax / scale, 0.0, pmax / scale], films=films, axis=axis,
                            inlet=inlet)  # fmt: skip
