@@ -162,6 +162,8 @@ def test_save_to_a_name_without_suffix_and_no_partial_file(tmp_path):
     path = net.save(tmp_path / "network")
     assert path.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["network"]
     assert_same(net, tp.PoreNetwork.load(path))
+    with pytest.raises(OSError, match=r"could not write .*missing.*n\.npz.*nothing was changed"):
+        net.save(tmp_path / "missing" / "n.npz")
     net.packing.metadata["bad"] = np.arange(3)  # not JSON
     with pytest.raises(ValueError, match="packing metadata cannot be saved"):
         net.save(tmp_path / "other.npz")

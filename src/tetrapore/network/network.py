@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from tetrapore import _core
+from tetrapore._files import atomic_path
 from tetrapore._npz import read_npz, write_npz
 from tetrapore._validation import _list, check_threads, contact_angle, positive_number
 from tetrapore.network import _periodic
@@ -420,6 +421,9 @@ class PoreNetwork:
         ------
         ValueError
             When the packing metadata cannot be written as JSON.
+        OSError
+            When the file cannot be written (no such folder, full disk), naming
+            `path`; nothing is changed.
         """
         path = Path(path)
         fields = {
@@ -438,15 +442,10 @@ class PoreNetwork:
         if self._ghosts is not None:
             fields["ghost_margin"] = np.array(self._ghosts.margin, dtype=np.float64)
             fields.update({name: getattr(self, name) for name in _PERIODIC_ARRAYS})
-        partial = path.with_name(path.name + ".partial")
         size = sum(np.asarray(v).nbytes for v in fields.values())
         stages = _Stages(size > _BIG_FILE if progress is None else bool(progress))
-        try:
-            with open(partial, "wb") as f, stages.byte_bar("saved") as bar:
-                write_npz(f, fields, compress=compress, progress=bar)
-            os.replace(partial, path)
-        finally:
-            partial.unlink(missing_ok=True)
+        with atomic_path(path) as tmp, open(tmp, "wb") as f, stages.byte_bar("saved") as bar:
+            write_npz(f, fields, compress=compress, progress=bar)
         return path
 
     @classmethod
