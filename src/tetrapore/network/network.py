@@ -721,20 +721,26 @@ def _checked_arrays(path: Path, data: dict, packing: Packing) -> dict:
     _in_range(path, "pore_vertices", cells, -6, len(sphere) - 1)
     try:
         # Checks the ids and the neighbour relation, and rebuilds the throats.
-        derived = _core.network_topology(cells, neighbours, sphere if periodic else None)
+        derived = list(_core.network_topology(cells, neighbours, sphere if periodic else None))
     except ValueError as exc:
         raise NetworkFileError(
             f"{path}: arrays 'pore_vertices' and 'pore_neighbours' do not form a "
             f"triangulation: {exc}; {_REBUILD}"
         ) from None
-    for name, value in zip(("throat_pores", "throat_vertices", "pore_walls"), derived, strict=True):
-        if not np.array_equal(arrays[name], value):
+    # Each rebuilt array freed once compared, and the vertices marked a column
+    # at a time: at 1e7 spheres the rebuilt throats are 4.9 GB and an (M, 4)
+    # gather 1.9 GB on top of the network's 14 GB.
+    for k, name in enumerate(("throat_pores", "throat_vertices", "pore_walls")):
+        same = np.array_equal(arrays[name], derived[k])
+        derived[k] = None
+        if not same:
             raise NetworkFileError(
                 f"{path}: array {name!r} does not match 'pore_vertices' and 'pore_neighbours'; "
                 f"{_REBUILD}"
             )
     vertex = np.zeros(n, dtype=bool)
-    vertex[sphere[cells[cells >= 0]]] = True
+    for column in cells.T:
+        vertex[sphere[column[column >= 0]]] = True
     if (arrays["hidden"] & vertex).any():
         raise NetworkFileError(
             f"{path}: array 'hidden' marks spheres that are pore vertices; {_REBUILD}"
