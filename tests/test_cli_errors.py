@@ -66,6 +66,7 @@ def test_unparsable_command_lines_are_one_line(capsys, argv, pattern):
         (["pack", "--porosity", "1.2", "--n", "5", "-o", "p"], r"between 0 and 1"),
         (["pack", "--porosity", "0.4", "--n", "0", "-o", "p"], r"--n must be an integer >= 1"),
         (["network", "p.txt", "--threads", "-2"], r"--threads must be an integer >= 0"),
+        (["network", "p.txt", "--compress"], r"--compress deflates the file of --out: give --out"),
     ],
 )
 def test_values_out_of_range_are_one_line_before_any_work(capsys, argv, pattern):

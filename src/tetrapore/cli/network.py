@@ -37,6 +37,8 @@ def run(args) -> int:
     from tetrapore._files import writable_folder
     from tetrapore.budget import check_spheres
 
+    if args.compress and not args.out:
+        raise ValueError("--compress deflates the file of --out: give --out FILE.npz too")
     if args.out:
         out = Path(args.out)
         if out.is_dir():
