@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -442,9 +441,7 @@ class PoreNetwork:
         if self._ghosts is not None:
             fields["ghost_margin"] = np.array(self._ghosts.margin, dtype=np.float64)
             fields.update({name: getattr(self, name) for name in _PERIODIC_ARRAYS})
-        size = sum(np.asarray(v).nbytes for v in fields.values())
-        stages = _Stages(size > _BIG_FILE if progress is None else bool(progress))
-        with atomic_path(path) as tmp, open(tmp, "wb") as f, stages.byte_bar("saved") as bar:
+        with atomic_path(path) as tmp, open(tmp, "wb") as f, _byte_bar("saved", progress) as bar:
             write_npz(f, fields, compress=compress, progress=bar)
         return path
 
@@ -563,10 +560,8 @@ def _read_npz(path: Path, progress: bool | None) -> dict:
         if f.read(4) not in (b"PK\x03\x04", b"PK\x05\x06"):
             raise NetworkFileError(f"{path}: not a network file (.npz, a zip archive); {_REBUILD}")
         f.seek(0)
-        big = os.fstat(f.fileno()).st_size > _BIG_FILE
-        stages = _Stages(big if progress is None else bool(progress))
         try:
-            with stages.byte_bar("loaded") as bar:
+            with _byte_bar("loaded", progress) as bar:
                 data = read_npz(f, progress=bar)
         # Damaged zip and .npy headers fail in many ways (BadZipFile, zlib.error,
         # NotImplementedError for an unknown compression, RuntimeError for a flag
@@ -781,23 +776,6 @@ class _Stages:
             return None
         return tqdm(total=total, desc=f"network {what}", unit=unit, unit_scale=True)
 
-    @contextlib.contextmanager
-    def byte_bar(self, what: str):
-        """A `progress(n, total)` for the file passes: a bar of bytes, made at the first call."""
-        bars = []  # the bar once made (None inside when there is none to show)
-
-        def progress(n: int, total: int) -> None:
-            if not bars:
-                bars.append(self._bar(total, what, "B"))
-            if bars[0] is not None:
-                bars[0].update(n)
-
-        try:
-            yield progress
-        finally:
-            if bars and bars[0] is not None:
-                bars[0].close()
-
     def chunks(self, n: int, what: str, work) -> list:
         bar = self._bar(n, what, what[:-1])
         out = []
@@ -815,6 +793,26 @@ class _Stages:
 
 # Files (and networks) above this many bytes show their progress by default.
 _BIG_FILE = 1 << 29
+
+
+@contextlib.contextmanager
+def _byte_bar(what: str, progress: bool | None):
+    """A `progress(n, total)` for the file passes: a bar of bytes, made at the first
+    call, shown if `progress` (None: for more than `_BIG_FILE` bytes in all)."""
+    bars = []  # the bar once made (None inside when there is none to show)
+
+    def tell(n: int, total: int) -> None:
+        if not bars:
+            show = total > _BIG_FILE if progress is None else bool(progress)
+            bars.append(_Stages(show)._bar(total, what, "B"))
+        if bars[0] is not None:
+            bars[0].update(n)
+
+    try:
+        yield tell
+    finally:
+        if bars and bars[0] is not None:
+            bars[0].close()
 
 _ARRAYS = (
     "pore_vertices",
