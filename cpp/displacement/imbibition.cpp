@@ -185,8 +185,10 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
   ThresholdGraph<I> g =
       pore_keyed_graph<I>(tp, open, nt, order_value.data(), excluded.data(), m, tie_rtol, threads);
   g.set_cut(tp, nt, nw, initial_cut);
-  const std::vector<std::uint8_t> nw_linked = reached_from(g, nw.data(), nw_res.data());
-  const std::vector<std::uint8_t> w_linked = reached_from(g, wetting.data(), w_res.data());
+  std::vector<std::uint8_t> nw_linked, w_linked;
+  both(resolve_threads(threads) > 1,
+       [&]() { nw_linked = reached_from(g, nw.data(), nw_res.data()); },
+       [&]() { w_linked = reached_from(g, wetting.data(), w_res.data()); });
   std::vector<I> sources;
   std::vector<std::uint8_t> free(mm), joins(mm);
   for (std::size_t p = 0; p < mm; ++p) {

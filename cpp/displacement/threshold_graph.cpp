@@ -132,68 +132,57 @@ struct Link {
   double value;  // the threshold it is ranked by
 };
 
-// Ranks the links by (value, id), splits the sorted values into levels and
-// builds the adjacency, in id order for each pore (the order in which
-// trapped clusters are found depends on it). `link(id)` gives link `id`;
-// `ids` are those that take part, ascending, with their keys. Links are
-// made on the fly so that no copy of them is held: O(n) sorting (radix)
-// plus O(M + n), with n_ids entries of rank_of; `threads` sort.
-template <class I, class LinkOf>
-ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
-                             std::size_t mm, double tie_rtol, bool arcs, int threads) {
-  const I never = std::numeric_limits<I>::max();
-  ThresholdGraph<I> g;
-  radix_sort(ids, threads);
-  const std::size_t n_open = g.n_open = ids.size();
-  std::vector<I> rank_of(n_ids, never);
-  g.n_pores = mm;
-  g.ends.resize(2 * n_open);
-  g.throat_of.resize(n_open);
-  g.level_pc.reserve(n_open);  // address space only: no copies as it grows
-  g.level_first.assign(n_open / 64 + 1, 0);
-  g.levels_before.assign(n_open / 64 + 1, 0);
-  // In rank order, nothing but the key and the id is read (the value comes
-  // back from the key: a zero's sign from the link), so the links are read
-  // in id order below: random writes instead of random reads. Two jobs over
-  // the ranks, on two threads when there are: the permutation (random
-  // writes) and the levels (a running scan); each writes its own arrays.
-  auto permute = [&]() {
-    for (std::size_t r = 0; r < n_open; ++r) {
-      const std::uint64_t id = ids[r].id;
-      rank_of[id] = static_cast<I>(r);
-      g.throat_of[r] = static_cast<I>(link(id).throat);
-    }
-  };
-  auto levels = [&]() {
-    // Thresholds of one level are one threshold (equal causes, or equal to
-    // round-off); the level's pressure is its largest member, so that no
-    // pore is invaded short of its own threshold. The split is a property
-    // of the set of values alone: labels do not enter it, and relative
-    // differences do not change with the length unit. +inf (an arc into a
-    // pore that is never invaded) is a level of its own. level_pc is
-    // reserved: push_back does not allocate (nor throw) on this thread.
-    for (std::size_t r = 0; r < n_open; ++r) {
-      const double v =
-          key_value(ids[r].key, ids[r].key == order_key(0.0) ? link(ids[r].id).value : 0.0);
-      const double prev = r ? g.level_pc.back() : v;
-      if (r % 64 == 0) g.levels_before[r / 64] = static_cast<I>(g.level_pc.size());
-      if (r == 0 || std::isinf(v) != std::isinf(prev) ||
-          v - prev > tie_rtol * std::max(std::fabs(v), std::fabs(prev))) {
-        g.level_first[r / 64] |= std::uint64_t{1} << (r % 64);
-        g.level_pc.push_back(v);
-      }
-      g.level_pc.back() = v;  // ascending: the last member is the largest
-    }
-  };
-  const bool two = resolve_threads(threads) > 1 && n_open >= 8192;
-  both(two, permute, levels);
-  KeyIds().swap(ids);
+// Splits the ranked thresholds into levels, given in rank order as runs of
+// ranks of one value. Thresholds of one level are one threshold (equal
+// causes, or equal to round-off); the level's pressure is its largest
+// member, so that no pore is invaded short of its own threshold. The split
+// is a property of the set of values alone: labels do not enter it, and
+// relative differences do not change with the length unit. +inf (an arc
+// into a pore that is never invaded) is a level of its own. level_pc is
+// reserved: push_back does not allocate (nor throw) on a second thread.
+template <class I>
+class LevelSplit {
+ public:
+  LevelSplit(ThresholdGraph<I>& g, double tie_rtol) : g_(g), tie_rtol_(tie_rtol) {
+    g.level_pc.reserve(g.n_open);  // address space only: no copies as it grows
+    g.level_first.assign(g.n_open / 64 + 1, 0);
+    g.levels_before.assign(g.n_open / 64 + 1, 0);
+  }
 
-  // Adjacency, in id order: the first kSlots entries (rank, other pore) of
-  // a pore in place, the rest set aside (none on a tetrahedral network) and
-  // moved to `more` after. The ends by rank are a second job over the same
-  // links (on a second thread when there is one): each job writes its own arrays.
+  /// Ranks [r0, r0 + n), n >= 1, all of value v, after every rank before r0.
+  void add(std::size_t r0, std::size_t n, double v) {
+    const double prev = r0 ? g_.level_pc.back() : v;
+    const bool starts = r0 == 0 || std::isinf(v) != std::isinf(prev) ||
+                        v - prev > tie_rtol_ * std::max(std::fabs(v), std::fabs(prev));
+    // Levels begun before each 64-rank word that starts in the run.
+    const I before = static_cast<I>(g_.level_pc.size());
+    for (std::size_t w = (r0 + 63) / 64; 64 * w < r0 + n; ++w)
+      g_.levels_before[w] = before + (starts && 64 * w > r0 ? 1 : 0);
+    if (starts) {
+      g_.level_first[r0 / 64] |= std::uint64_t{1} << (r0 % 64);
+      g_.level_pc.push_back(v);
+    }
+    g_.level_pc.back() = v;  // ascending: the last member is the largest
+  }
+
+ private:
+  ThresholdGraph<I>& g_;
+  double tie_rtol_;
+};
+
+// The adjacency of the ranked links, in id order for each pore (the order in
+// which trapped clusters are found depends on it), and the ends by rank:
+// the first kSlots entries (rank, other pore) of a pore in place, the rest
+// set aside (none on a tetrahedral network) and moved to `more` after. Two
+// jobs over the same links, on two threads when `two`: each writes its own
+// arrays. `rank_of`: rank of each link id (never: takes no part).
+template <class I, class LinkOf>
+void link_adjacency(ThresholdGraph<I>& g, const std::vector<I>& rank_of, LinkOf&& link,
+                    bool arcs, bool two) {
+  const I never = std::numeric_limits<I>::max();
+  const std::size_t n_ids = rank_of.size(), mm = g.n_pores;
   constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
+  g.ends.resize(2 * g.n_open);
   g.slots.assign(2 * ks * mm, -1);
   std::vector<I> filled(mm, 0);
   struct Spilt {
@@ -230,6 +219,45 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
   };
   both(two, adjacency, ends);
   overflow(g, spilt, filled);
+}
+
+// Ranks the links by (value, id), splits the sorted values into levels and
+// builds the adjacency. `link(id)` gives link `id`; `ids` are those that
+// take part, ascending, with their keys. Links are made on the fly so that
+// no copy of them is held: O(n) sorting (radix) plus O(M + n), with n_ids
+// entries of rank_of; `threads` sort.
+template <class I, class LinkOf>
+ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
+                             std::size_t mm, double tie_rtol, int threads) {
+  const I never = std::numeric_limits<I>::max();
+  ThresholdGraph<I> g;
+  radix_sort(ids, threads);
+  const std::size_t n_open = g.n_open = ids.size();
+  std::vector<I> rank_of(n_ids, never);
+  g.n_pores = mm;
+  g.throat_of.resize(n_open);
+  LevelSplit<I> split(g, tie_rtol);
+  // In rank order, nothing but the key and the id is read (the value comes
+  // back from the key: a zero's sign from the link), so the links are read
+  // in id order below: random writes instead of random reads. Two jobs over
+  // the ranks, on two threads when there are: the permutation (random
+  // writes) and the levels (a running scan); each writes its own arrays.
+  auto permute = [&]() {
+    for (std::size_t r = 0; r < n_open; ++r) {
+      const std::uint64_t id = ids[r].id;
+      rank_of[id] = static_cast<I>(r);
+      g.throat_of[r] = static_cast<I>(link(id).throat);
+    }
+  };
+  auto levels = [&]() {
+    for (std::size_t r = 0; r < n_open; ++r)
+      split.add(r, 1,
+                key_value(ids[r].key, ids[r].key == order_key(0.0) ? link(ids[r].id).value : 0.0));
+  };
+  const bool two = resolve_threads(threads) > 1 && n_open >= 8192;
+  both(two, permute, levels);
+  KeyIds().swap(ids);
+  link_adjacency(g, rank_of, link, false, two);
   return g;
 }
 
@@ -264,7 +292,7 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
   ids.resize(n0 + n1);
   auto link = [&](std::uint64_t t) { return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], pe[t]}; };
   return rank_links<I>(ids, static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
-                       tie_rtol, false, threads);
+                       tie_rtol, threads);
 }
 
 template <class I>
@@ -272,21 +300,92 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
                                    std::int64_t nt, const double* pore_threshold,
                                    const std::uint8_t* excluded, std::int64_t m,
                                    double tie_rtol, int threads) {
+  const I never = std::numeric_limits<I>::max();
+  const std::size_t mm = static_cast<std::size_t>(m), n_ids = 2 * static_cast<std::size_t>(nt);
   // Arc 2t + s of throat t leads from its pore s into its pore 1 - s.
   auto link = [&](std::uint64_t id) {
     const std::uint64_t t = id / 2, s = id % 2;
     const std::int64_t a = tp[2 * t + s], b = tp[2 * t + 1 - s];
     return Link{static_cast<std::int64_t>(t), a, b, pore_threshold[b]};
   };
-  KeyIds ids;
-  ids.reserve(2 * static_cast<std::size_t>(nt));
-  for (std::int64_t t = 0; t < nt; ++t) {
-    if (!open[t] || excluded[tp[2 * t]] || excluded[tp[2 * t + 1]]) continue;
-    for (std::uint64_t id = 2 * static_cast<std::uint64_t>(t); id < 2 * static_cast<std::uint64_t>(t) + 2; ++id)
-      ids.push_back({order_key(link(id).value), id});
+  auto takes_part = [&](std::int64_t t) {
+    return open[t] && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]];
+  };
+  // The order by (threshold of the pore an arc leads into, arc id) by a
+  // counting sort: the pores' thresholds are sorted (M keys, not 2T), each
+  // distinct one a group; the arcs of a group are counted, then placed in
+  // id order. O(M) sorting plus O(M + T).
+  std::vector<I> group(mm);
+  std::vector<std::uint64_t> group_key;
+  {
+    KeyIds keys(mm);
+    for (std::size_t p = 0; p < mm; ++p) keys[p] = {order_key(pore_threshold[p]), p};
+    radix_sort(keys, threads);
+    for (std::size_t k = 0; k < mm; ++k) {
+      if (k == 0 || keys[k].key != keys[k - 1].key) group_key.push_back(keys[k].key);
+      group[keys[k].id] = static_cast<I>(group_key.size() - 1);
+    }
   }
-  return rank_links<I>(ids, 2 * static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
-                       tie_rtol, true, threads);
+  const std::size_t n_groups = group_key.size();
+  const std::size_t zero_group = static_cast<std::size_t>(
+      std::lower_bound(group_key.begin(), group_key.end(), order_key(0.0)) - group_key.begin());
+  // The arcs of each group, counted over each half of the throats (at once on
+  // two threads): the second half's arcs of a group follow the first's.
+  const bool two = resolve_threads(threads) > 1 && nt >= 8192;
+  const std::int64_t half = two ? nt / 2 : nt;
+  std::vector<I> count0(n_groups), count1(n_groups);
+  auto count = [&](std::int64_t t0, std::int64_t t1, std::vector<I>& c) {
+    for (std::int64_t t = t0; t < t1; ++t)
+      if (takes_part(t)) {
+        ++c[static_cast<std::size_t>(group[tp[2 * t]])];
+        ++c[static_cast<std::size_t>(group[tp[2 * t + 1]])];
+      }
+  };
+  both(two, [&]() { count(0, half, count0); }, [&]() { count(half, nt, count1); });
+  // A zero's sign is that of its last arc (the largest id): the level of a
+  // zero takes its last member's value.
+  double zero = 0.0;
+  if (zero_group < n_groups && group_key[zero_group] == order_key(0.0))
+    for (std::int64_t t = nt - 1; t >= 0; --t) {
+      if (!takes_part(t)) continue;
+      const std::int64_t b = group[tp[2 * t]] == static_cast<I>(zero_group) ? tp[2 * t]
+                             : group[tp[2 * t + 1]] == static_cast<I>(zero_group) ? tp[2 * t + 1]
+                                                                                  : -1;
+      if (b >= 0) {
+        zero = pore_threshold[b];  // arc 2t + 1 leads into tp[2t]: the later of the two
+        break;
+      }
+    }
+
+  ThresholdGraph<I> g;
+  g.n_pores = mm;
+  std::vector<I> first(n_groups + 1);  // first rank of each group
+  first[0] = 0;
+  for (std::size_t k = 0; k < n_groups; ++k) {
+    first[k + 1] = first[k] + count0[k] + count1[k];
+    count1[k] = first[k] + count0[k];  // the second half's next rank
+    count0[k] = first[k];              // the first half's
+  }
+  g.n_open = static_cast<std::size_t>(first[n_groups]);
+  g.throat_of.resize(g.n_open);
+  std::vector<I> rank_of(n_ids, never);
+  auto place = [&](std::int64_t t0, std::int64_t t1, std::vector<I>& next) {
+    for (std::int64_t t = t0; t < t1; ++t)
+      if (takes_part(t))
+        for (std::uint64_t s = 0; s < 2; ++s) {
+          const I r = next[static_cast<std::size_t>(group[tp[2 * t + 1 - s]])]++;
+          rank_of[2 * static_cast<std::size_t>(t) + s] = r;
+          g.throat_of[static_cast<std::size_t>(r)] = static_cast<I>(t);
+        }
+  };
+  both(two, [&]() { place(0, half, count0); }, [&]() { place(half, nt, count1); });
+  LevelSplit<I> split(g, tie_rtol);
+  for (std::size_t k = 0; k < n_groups; ++k)
+    if (first[k + 1] > first[k])
+      split.add(static_cast<std::size_t>(first[k]),
+                static_cast<std::size_t>(first[k + 1] - first[k]), key_value(group_key[k], zero));
+  link_adjacency(g, rank_of, link, true, two);
+  return g;
 }
 
 template <class I>
