@@ -40,10 +40,7 @@ ImbibitionEngineResult with_films(const std::int64_t* tp, const std::uint8_t* op
   }
   // The graph of the open throats; its ranks are only ids here (the
   // thresholds live in the elements below).
-  std::vector<double> zero(static_cast<std::size_t>(nt));
-  for (std::int64_t t = 0; t < nt; ++t)
-    zero[t] = open[t] ? 0.0 : std::numeric_limits<double>::infinity();
-  ThresholdGraph<I> g = threshold_graph<I>(tp, zero.data(), nt, excluded.data(), m, 0.0, threads);
+  ThresholdGraph<I> g = id_ranked_graph<I>(tp, open, nt, excluded.data(), m, threads);
   g.set_cut(tp, nt, nw, initial_cut);  // snapped off before: no joint, no second snap-off
 
   // What can happen: linked non-wetting pores fill, throats between two

@@ -296,6 +296,32 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
 }
 
 template <class I>
+ThresholdGraph<I> id_ranked_graph(const std::int64_t* tp, const std::uint8_t* open,
+                                  std::int64_t nt, const std::uint8_t* excluded, std::int64_t m,
+                                  int threads) {
+  const I never = std::numeric_limits<I>::max();
+  ThresholdGraph<I> g;
+  g.n_pores = static_cast<std::size_t>(m);
+  std::vector<I> rank_of(static_cast<std::size_t>(nt), never);
+  g.throat_of.resize(static_cast<std::size_t>(nt));  // cut to the open throats below
+  I n = 0;
+  for (std::int64_t t = 0; t < nt; ++t)
+    if (open[t] && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]]) {
+      rank_of[static_cast<std::size_t>(t)] = n;
+      g.throat_of[static_cast<std::size_t>(n++)] = static_cast<I>(t);
+    }
+  g.n_open = static_cast<std::size_t>(n);
+  g.throat_of.resize(g.n_open);
+  LevelSplit<I> split(g, 0.0);
+  if (g.n_open) split.add(0, g.n_open, 0.0);
+  auto link = [&](std::uint64_t t) {
+    return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], 0.0};
+  };
+  link_adjacency(g, rank_of, link, false, resolve_threads(threads) > 1 && nt >= 8192);
+  return g;
+}
+
+template <class I>
 ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* open,
                                    std::int64_t nt, const double* pore_threshold,
                                    const std::uint8_t* excluded, std::int64_t m,
@@ -446,6 +472,12 @@ template ThresholdGraph<std::int32_t> threshold_graph(const std::int64_t*, const
 template ThresholdGraph<std::int64_t> threshold_graph(const std::int64_t*, const double*,
                                                       std::int64_t, const std::uint8_t*,
                                                       std::int64_t, double, int);
+template ThresholdGraph<std::int32_t> id_ranked_graph(const std::int64_t*, const std::uint8_t*,
+                                                      std::int64_t, const std::uint8_t*,
+                                                      std::int64_t, int);
+template ThresholdGraph<std::int64_t> id_ranked_graph(const std::int64_t*, const std::uint8_t*,
+                                                      std::int64_t, const std::uint8_t*,
+                                                      std::int64_t, int);
 template ThresholdGraph<std::int32_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
                                                        std::int64_t, const double*,
                                                        const std::uint8_t*, std::int64_t, double,

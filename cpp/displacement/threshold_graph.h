@@ -117,6 +117,15 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* throat_pores, const double
                                   std::int64_t n_throats, const std::uint8_t* excluded,
                                   std::int64_t n_pores, double tie_rtol, int threads = 1);
 
+/// The open throats (flag in `open`, neither end in `excluded`) ranked by id,
+/// all of one level at 0 Pa: the graph of a displacement whose thresholds
+/// live elsewhere. The graph threshold_graph gives for equal thresholds,
+/// without a sort: O(M + T).
+template <class I>
+ThresholdGraph<I> id_ranked_graph(const std::int64_t* throat_pores, const std::uint8_t* open,
+                                  std::int64_t n_throats, const std::uint8_t* excluded,
+                                  std::int64_t n_pores, int threads = 1);
+
 /// The graph of a pore-keyed invasion (the invading phase takes a pore at
 /// the pore's own threshold, through any open throat): every open throat
 /// whose ends are not excluded is two arcs, one into each of its pores,
