@@ -135,10 +135,12 @@ ThresholdGraph<I> id_ranked_graph(const std::int64_t* throat_pores, const std::u
 /// share its throat id and its cut flag. Thresholds are in the order of
 /// the invasion (ascending; a falling Pc passes -Pc), any finite value, or
 /// +inf for a pore never invaded (its arcs stay: they join the defending
-/// phase). O(T) sorting plus O(M + T).
+/// phase). The arcs are ranked by (threshold, arc id) as threshold_graph
+/// ranks throats, by a counting sort: O(M) sorting of the pores'
+/// thresholds plus O(M + T).
 /// @param[in] open            #T flags, 1 for a throat open to the fluids
 /// @param[in] pore_threshold  #M thresholds (finite, or +inf)
-/// @param[in] threads         of the sort, as threshold_graph's
+/// @param[in] threads         of the sort and the counting, as threshold_graph's
 template <class I>
 ThresholdGraph<I> pore_keyed_graph(const std::int64_t* throat_pores, const std::uint8_t* open,
                                    std::int64_t n_throats, const double* pore_threshold,
