@@ -8,9 +8,14 @@ kept for the network and contact angle) and a second one; the imbibition
 without films; the cycle primary drainage -> main imbibition (Pc = 0) ->
 secondary drainage.
 
-    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2]
+    python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2] [--repeat K]
                                      [--join-trapping [auto forward reverse]]
 
+``--repeat K`` saves the network and runs the stages in K fresh processes that
+load it, reporting each stage's median and range: the process that has just
+built a network faults its later arrays in slowly on some machines (on this
+project's VM its first drainage took twice as long as in a process that loaded
+the same network), so the ratios between stages are fairer this way.
 ``--join-trapping`` times the secondary drainage's engine by the ways given
 (``join_trapping`` = auto, forward, reverse; all three when none is named),
 checking that they give the same result, instead.
@@ -19,8 +24,12 @@ checking that they give the same result, instead.
 from __future__ import annotations
 
 import argparse
+import json
 import platform
+import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -30,11 +39,18 @@ from bench_network import dense_packing
 
 
 def one(n: int, threads: int) -> dict:
+    import tetrapore as tp
+
+    net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
+    return {"spheres": n, **stages(net)}
+
+
+def stages(net) -> dict:
+    """Wall time (s) of each stage on `net`, in the order of the module's docstring."""
     import numpy as np
 
     import tetrapore as tp
 
-    net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
     t = time.perf_counter()
     drained = tp.drainage(net)
     t_drain = time.perf_counter() - t
@@ -55,7 +71,6 @@ def one(n: int, threads: int) -> dict:
     t_cycle = time.perf_counter() - t
     secondary = cyc.branches[2].result
     return {
-        "spheres": n,
         "pores": net.n_pores,
         "drainage_s": t_drain,
         "imbibition_first_s": t_cold,
@@ -110,10 +125,44 @@ def join_trapping(n: int, threads: int, methods: list[str]) -> dict:
     return row
 
 
+def repeated(n: int, threads: int, repeat: int) -> dict:
+    """The stages in `repeat` fresh processes on one saved network: medians, with
+    each time stage's range and its ratio to the primary drainage's median."""
+    import tetrapore as tp
+
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = str(Path(tmp) / "net.npz")
+        net = tp.PoreNetwork.from_packing(dense_packing(n), threads=threads, progress=False)
+        net.save(path, progress=False)
+        del net  # the children load their own
+        for _ in range(repeat):
+            out = subprocess.run(
+                [sys.executable, __file__, "--child", path],
+                check=True, capture_output=True, text=True,
+            )  # fmt: skip
+            runs.append(json.loads(out.stdout.splitlines()[-1]))
+            print("#", runs[-1])
+    row = {"spheres": n, "runs": repeat}
+    primary = statistics.median(r["drainage_s"] for r in runs)
+    for key, first in runs[0].items():  # the results are the same in every run
+        values = [r[key] for r in runs]
+        row[key] = first
+        if key.endswith("_s"):
+            row[key] = f"{statistics.median(values):.3g} ({min(values):.3g}-{max(values):.3g})"
+    for key in ("imbibition_s", "imbibition_no_films_s", "secondary_drainage_s", "cycle_s"):
+        row[f"{key[:-2]}/drainage"] = statistics.median(r[key] for r in runs) / primary
+    return row
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spheres", type=float, nargs="+", default=[1e5])
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument(
+        "--repeat", type=int, help="stages in this many fresh processes on a saved network"
+    )
+    ap.add_argument("--child", metavar="NET", help=argparse.SUPPRESS)
     ap.add_argument(
         "--join-trapping",
         nargs="*",
@@ -121,10 +170,18 @@ def main() -> None:
         help="time the secondary drainage's engine by these ways (none given: all three)",
     )
     args = ap.parse_args()
+    if args.child:
+        import tetrapore as tp
+
+        net = tp.PoreNetwork.load(args.child, progress=False)
+        print(json.dumps(stages(net)))
+        return
     print(f"# {platform.node()} {platform.machine()}, python {platform.python_version()}")
     keys = None
     for n in args.spheres:
-        if args.join_trapping is None:
+        if args.repeat:
+            row = repeated(int(n), args.threads, args.repeat)
+        elif args.join_trapping is None:
             row = one(int(n), args.threads)
         else:
             methods = args.join_trapping or ["auto", "forward", "reverse"]
