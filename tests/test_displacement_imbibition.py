@@ -311,7 +311,6 @@ def test_threads_do_not_change_the_imbibition(films, ties):
             np.testing.assert_array_equal(one[k], other[k], err_msg=f"{k}, {threads} threads")
 
 
-
 def test_thresholds_kept_for_the_network_follow_sigma_theta_and_criterion():
     """The imbibition keeps its thresholds for the network, keyed by what they depend
     on: after earlier calls, other sigma, theta, criterion or snap-off model give the
@@ -346,3 +345,40 @@ def test_thresholds_kept_for_the_network_follow_sigma_theta_and_criterion():
             else snap_off_pressure(fresh, sigma, theta, snap)
         )
         np.testing.assert_array_equal(snap_pc, want)
+
+
+def test_zero_thresholds_of_either_sign_give_one_answer_whatever_the_numbering():
+    # Filling thresholds of exactly 0, some written -0.0: with the throats
+    # renumbered and the zeros' signs flipped, every pore's pressures are the
+    # same, to the sign of a zero (a level of zeros is at +0, whichever member
+    # is numbered last: threshold_graph.cpp, key_value). The order within an
+    # event and the numbering of trapped clusters follow the throat ids.
+    net = random_network(21, m=3000, ties=True)
+    role = roles(net, "open").astype(np.uint8)
+    rng = np.random.default_rng(0)
+    m, t = net.n_pores, net.n_throats
+    nw0 = ((rng.random(m) < 0.8) & (role == INT)).view(np.uint8)
+    fill = rng.integers(1, 4, m) * 100.0
+    fill[rng.random(m) < 0.3] = 0.0
+    fill[(fill == 0) & (rng.random(m) < 0.5)] = -0.0
+    open_ = np.isfinite(net.pe).view(np.uint8)
+    snap = np.full(t, -np.inf)
+    perm = rng.permutation(t)
+
+    def run(throats, is_open, fill):
+        return _core.imbibition(
+            throats, is_open, snap, role, fill, nw0, None, 1000.0, TIE_RTOL, False
+        )
+
+    one = run(net.throat_pores, open_, fill)
+    other = run(net.throat_pores[perm], open_[perm], np.where(fill == 0, -fill, fill))
+    assert (one["filling_pc"] == 0).sum() > 50 and (one["cluster"] >= 0).sum() > 20
+
+    def per_pore(out):  # filling Pc, and the trapping Pc of each trapped pore (NaN: none)
+        trapped = np.where(out["cluster"] >= 0, out["cluster_pc"][out["cluster"]], np.nan)
+        return {"filling_pc": out["filling_pc"], "trap_pc": trapped, "rejoin": out["w_rejoin_pc"]}
+
+    for k, a in per_pore(one).items():
+        b = per_pore(other)[k]
+        np.testing.assert_array_equal(np.signbit(a), np.signbit(b), err_msg=k)
+        np.testing.assert_array_equal(a, b, err_msg=k)

@@ -21,10 +21,10 @@ inline std::uint64_t order_key(double x) {
   return (k & sign) ? ~k : k | sign;
 }
 
-// The double of a key of order_key, but for 0 (+0 or -0: `zero` tells which).
-inline double key_value(std::uint64_t key, double zero) {
+// The double of a key of order_key; +0 for a zero of either sign, so that a
+// level's pressure does not depend on which of its members is numbered last.
+inline double key_value(std::uint64_t key) {
   constexpr std::uint64_t sign = std::uint64_t{1} << 63;
-  if (key == sign) return zero;
   const std::uint64_t k = (key & sign) ? key & ~sign : ~key;
   double x;
   std::memcpy(&x, &k, sizeof x);
@@ -238,7 +238,7 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
   g.throat_of.resize(n_open);
   LevelSplit<I> split(g, tie_rtol);
   // In rank order, nothing but the key and the id is read (the value comes
-  // back from the key: a zero's sign from the link), so the links are read
+  // back from the key), so the links are read
   // in id order below: random writes instead of random reads. Two jobs over
   // the ranks, on two threads when there are: the permutation (random
   // writes) and the levels (a running scan); each writes its own arrays.
@@ -251,8 +251,7 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
   };
   auto levels = [&]() {
     for (std::size_t r = 0; r < n_open; ++r)
-      split.add(r, 1,
-                key_value(ids[r].key, ids[r].key == order_key(0.0) ? link(ids[r].id).value : 0.0));
+      split.add(r, 1, key_value(ids[r].key));
   };
   const bool two = resolve_threads(threads) > 1 && n_open >= 8192;
   both(two, permute, levels);
@@ -353,8 +352,6 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
     }
   }
   const std::size_t n_groups = group_key.size();
-  const std::size_t zero_group = static_cast<std::size_t>(
-      std::lower_bound(group_key.begin(), group_key.end(), order_key(0.0)) - group_key.begin());
   // The arcs of each group, counted over each half of the throats (at once on
   // two threads): the second half's arcs of a group follow the first's.
   const bool two = resolve_threads(threads) > 1 && nt >= 8192;
@@ -368,21 +365,6 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
       }
   };
   both(two, [&]() { count(0, half, count0); }, [&]() { count(half, nt, count1); });
-  // A zero's sign is that of its last arc (the largest id): the level of a
-  // zero takes its last member's value.
-  double zero = 0.0;
-  if (zero_group < n_groups && group_key[zero_group] == order_key(0.0))
-    for (std::int64_t t = nt - 1; t >= 0; --t) {
-      if (!takes_part(t)) continue;
-      const std::int64_t b = group[tp[2 * t]] == static_cast<I>(zero_group) ? tp[2 * t]
-                             : group[tp[2 * t + 1]] == static_cast<I>(zero_group) ? tp[2 * t + 1]
-                                                                                  : -1;
-      if (b >= 0) {
-        zero = pore_threshold[b];  // arc 2t + 1 leads into tp[2t]: the later of the two
-        break;
-      }
-    }
-
   ThresholdGraph<I> g;
   g.n_pores = mm;
   std::vector<I> first(n_groups + 1);  // first rank of each group
@@ -409,7 +391,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
   for (std::size_t k = 0; k < n_groups; ++k)
     if (first[k + 1] > first[k])
       split.add(static_cast<std::size_t>(first[k]),
-                static_cast<std::size_t>(first[k + 1] - first[k]), key_value(group_key[k], zero));
+                static_cast<std::size_t>(first[k + 1] - first[k]), key_value(group_key[k]));
   link_adjacency(g, rank_of, link, true, two);
   return g;
 }

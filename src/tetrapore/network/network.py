@@ -814,6 +814,7 @@ def _byte_bar(what: str, progress: bool | None):
         if bars and bars[0] is not None:
             bars[0].close()
 
+
 _ARRAYS = (
     "pore_vertices",
     "pore_neighbours",
