@@ -6,7 +6,8 @@ seconds: primary drainage; the first main imbibition (it computes the
 thresholds' geometry, pore filling by meeting rings and throat snap-off,
 kept for the network and contact angle) and a second one; the imbibition
 without films; the cycle primary drainage -> main imbibition (Pc = 0) ->
-secondary drainage.
+secondary drainage, whole and by branch (each branch's call: the secondary
+drainage is the cycle's third).
 
     python benchmarks/bench_cycle.py [--spheres 1e5 1e6] [--threads 2] [--repeat K]
                                      [--join-trapping [auto forward reverse]]
@@ -69,7 +70,7 @@ def stages(net) -> dict:
     t = time.perf_counter()
     cyc = tp.cycle(net, [pmax, 0.0, pmax])
     t_cycle = time.perf_counter() - t
-    secondary = cyc.branches[2].result
+    d0, i1, secondary = (sum(b.result.timings.values()) for b in cyc.branches)
     return {
         "pores": net.n_pores,
         "drainage_s": t_drain,
@@ -77,8 +78,10 @@ def stages(net) -> dict:
         "imbibition_s": t_imb,
         "imbibition_engine_s": imb.timings["engine_s"],
         "imbibition_no_films_s": t_dry,
-        "secondary_drainage_s": sum(secondary.timings.values()),
+        "secondary_drainage_s": secondary,
         "cycle_s": t_cycle,
+        "cycle_primary_s": d0,
+        "cycle_imbibition_s": i1,
         "residual_sw": drained.residual_sw,
         "residual_nw": imb.residual_nw,
         "residual_nw_no_films": dry.residual_nw,

@@ -40,7 +40,8 @@ const std::uint8_t* optional_flags(const char* fn, const char* name, nb::handle 
 
 nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::handle role_obj,
                   nb::handle initial_nw_obj, nb::handle initial_cut_obj, double pc_start,
-                  double tie_rtol, const std::string& join_name, int threads) {
+                  double tie_rtol, const std::string& join_name, int threads,
+                  tetrapore::KeptGraph* kept_graph) {
   constexpr const char* fn = "drainage";
   const tetrapore::JoinTrapping join = join_trapping(fn, join_name);
   require_threads(fn, threads);
@@ -60,7 +61,7 @@ nb::dict drainage(nb::handle throat_pores_obj, nb::handle entry_pc_obj, nb::hand
   try {
     nb::gil_scoped_release release;
     r = tetrapore::drainage(throat_pores.data(), entry_pc.data(), nt, role.data(), nw, cut, m,
-                            pc_start, tie_rtol, join, threads);
+                            pc_start, tie_rtol, join, threads, kept_graph);
   } catch (const std::invalid_argument& e) {
     fail(fn, e.what());
   }
@@ -131,9 +132,16 @@ nb::dict imbibition(nb::handle throat_pores_obj, nb::handle throat_open_obj, nb:
 }  // namespace
 
 void export_drainage(nb::module_& m) {
+  nb::class_<tetrapore::KeptGraph>(
+      m, "KeptDrainageGraph",
+      "A drainage's ranked graph kept for later drainages of the same network, entry "
+      "pressures, excluded pores and tie_rtol (see drainage.h); empty when made.")
+      .def(nb::init<>())
+      .def_prop_ro("nbytes", &tetrapore::KeptGraph::bytes, "Memory held, bytes.");
   m.def("drainage", &drainage, nb::arg("throat_pores"), nb::arg("entry_pc"), nb::arg("role"),
         nb::arg("initial_nw").none(), nb::arg("initial_cut").none(), nb::arg("pc_start"),
         nb::arg("tie_rtol"), nb::arg("join_trapping") = "auto", nb::arg("threads") = 0,
+        nb::arg("kept_graph").none() = nb::none(),
         "Drainage with trapping on a pore graph from any initial state -> dict of "
         "invasion_pc (M,), order (K,), cluster (M,), cluster_pc (C,), cluster_at_start (C,), "
         "nw_cluster (M,), "
@@ -144,7 +152,9 @@ void export_drainage(nb::module_& m) {
         "of each other are one threshold (see drainage.h); join_trapping: 'auto', 'forward' or "
         "'reverse', how trapping is found when cut-off clusters join (forward_trapping.h; the "
         "result does not depend on it), trapping_passes: the reverse passes used (0: forward); "
-        "threads: of the ranking's sort (0: all cores; the same result on any number).");
+        "threads: of the ranking's sort (0: all cores; the same result on any number); "
+        "kept_graph: a KeptDrainageGraph to use if built from the same inputs, else to fill "
+        "(the same result either way).");
   m.def("imbibition", &imbibition, nb::arg("throat_pores"), nb::arg("throat_open"),
         nb::arg("snap_pc"), nb::arg("role"), nb::arg("fill_pc"), nb::arg("initial_nw"),
         nb::arg("initial_cut").none(), nb::arg("pc_start"), nb::arg("tie_rtol"),

@@ -15,7 +15,10 @@ import tetrapore as tp
 from tetrapore import _core
 
 # Functions without array arguments, checked where they are used.
-NOT_HERE = {"keep_freed_memory"}  # tests/test_memory.py
+NOT_HERE = {
+    "keep_freed_memory",  # tests/test_memory.py
+    "KeptDrainageGraph",  # no arguments; tests/test_displacement_kept_graph.py
+}
 
 
 @pytest.fixture(scope="module")

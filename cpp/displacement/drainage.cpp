@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -36,11 +37,68 @@ std::vector<Exit<I>> exits(const ThresholdGraph<I>& g, const std::uint8_t* role)
   return out;
 }
 
+// A 64-bit fingerprint of the inputs of a drainage's graph: the throats, the
+// bits of their entry pressures, the excluded pores and tie_rtol. Words are
+// hashed in fixed chunks (four lanes each, so the multiplies overlap) on
+// the threads, then the chunks in order: the same key on any number.
+std::uint64_t mix(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+template <class Word>
+std::uint64_t words_key(std::size_t n, int threads, Word&& word) {
+  constexpr std::size_t chunk = std::size_t{1} << 16;
+  const std::size_t n_chunks = (n + chunk - 1) / chunk;
+  std::vector<std::uint64_t> part(n_chunks);
+  parallel_for(static_cast<std::int64_t>(n_chunks), threads, [&](std::int64_t b, std::int64_t e) {
+    for (std::int64_t c = b; c < e; ++c) {
+      std::uint64_t lane[4] = {1, 2, 3, 4};
+      const std::size_t lo = static_cast<std::size_t>(c) * chunk, hi = std::min(n, lo + chunk);
+      for (std::size_t k = lo; k < hi; ++k) {
+        std::uint64_t& h = lane[k & 3];
+        h = (h ^ word(k)) * 0x9e3779b97f4a7c15ULL;
+        h ^= h >> 29;
+      }
+      part[c] = mix(lane[0] ^ mix(lane[1] ^ mix(lane[2] ^ mix(lane[3] + hi))));
+    }
+  });
+  std::uint64_t key = n;
+  for (std::uint64_t h : part) key = mix(key ^ h);
+  return key;
+}
+
+std::uint64_t graph_key(const std::int64_t* tp, const double* pe, std::int64_t nt,
+                        const std::uint8_t* role, std::int64_t m, double tie_rtol,
+                        int threads) {
+  const std::size_t t = static_cast<std::size_t>(nt), mm = static_cast<std::size_t>(m);
+  auto bits = [](double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  std::uint64_t key = words_key(2 * t, threads, [&](std::size_t k) {
+    return static_cast<std::uint64_t>(tp[k]);
+  });
+  key = mix(key ^ words_key(t, threads, [&](std::size_t k) { return bits(pe[k]); }));
+  key = mix(key ^ words_key((mm + 63) / 64, threads, [&](std::size_t w) {
+    std::uint64_t x = 0;
+    for (std::size_t p = 64 * w, e = std::min(mm, p + 64); p < e; ++p)
+      x |= std::uint64_t{role[p] == kExcluded} << (p & 63);
+    return x;
+  }));
+  key = mix(key ^ bits(tie_rtol));
+  return key == 0 ? 1 : key;
+}
+
 template <class I>
 DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t nt,
                          const std::uint8_t* role, const std::uint8_t* initial_nw,
                          const std::uint8_t* initial_cut, std::int64_t m, double pc_start,
-                         double tie_rtol, JoinTrapping join, int threads) {
+                         double tie_rtol, JoinTrapping join, int threads, KeptGraph* kept) {
   const std::size_t mm = static_cast<std::size_t>(m);
   // Independent jobs run two at a time when there are two threads: each
   // writes its own arrays, so the result is the same on any number.
@@ -55,11 +113,30 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     wetting[p] = w_res[p] || (role[p] == kInterior && !nw[p]);
     any_nw = any_nw || (role[p] == kInterior && nw[p]);
   }
-  ThresholdGraph<I> g = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol, threads);
+  ThresholdGraph<I> own;
+  ThresholdGraph<I>* graph = &own;
+  std::unique_lock<std::mutex> using_kept;
+  if (kept) {
+    using_kept = std::unique_lock<std::mutex>(kept->busy);
+    const std::uint64_t key = graph_key(tp, pe, nt, role, m, tie_rtol, threads);
+    if (kept->key != key) {
+      // The old graph's memory goes before the new one is built.
+      kept->key = 0;
+      kept->narrow = ThresholdGraph<std::int32_t>();
+      kept->wide = ThresholdGraph<std::int64_t>();
+      kept->graph<I>() = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol, threads);
+      kept->key = key;
+    }
+    graph = &kept->graph<I>();
+  } else {
+    own = threshold_graph<I>(tp, pe, nt, excluded.data(), m, tie_rtol, threads);
+  }
+  ThresholdGraph<I>& g = *graph;
   g.set_cut(tp, nt, nw, initial_cut);
-  // Each array freed once past its last use: later ones reuse its memory
-  // instead of faulting in fresh pages. The throat ids are not read past the cut.
-  UninitVector<I>().swap(g.throat_of);
+  // Each array of a graph not kept is freed once past its last use: later
+  // ones reuse its memory instead of faulting in fresh pages. The throat ids
+  // are not read past the cut.
+  if (!kept) UninitVector<I>().swap(g.throat_of);
   // Wetting pores cut off at the start must not drain (through them the
   // invasion could meet a cut-off cluster). With no non-wetting phase at the
   // start they cannot: trapping finds them, so the search is skipped.
@@ -101,7 +178,7 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
   }
   // The ends by rank: read by the exits and for the throats an event cuts
   // (none in a drainage), not past here.
-  if (ev.throats.empty()) UninitVector<I>().swap(g.ends);
+  if (!kept && ev.throats.empty()) UninitVector<I>().swap(g.ends);
   out.trapping_passes = passes;
   out.invasion_pc.assign(mm, std::numeric_limits<double>::infinity());
   out.order.reserve(ev.pores.size());
@@ -149,16 +226,27 @@ DrainageEngineResult run(const std::int64_t* tp, const double* pe, std::int64_t 
     bt = std::min(bt, std::max(pu, x.pc));
   }
   out.breakthrough_pc = bt;
+  std::vector<std::uint8_t>().swap(g.cut);  // this drainage's own: not kept
   return out;
 }
 
 }  // namespace
 
+std::size_t KeptGraph::bytes() const {
+  const std::lock_guard<std::mutex> held(busy);
+  auto of = [](const auto& g) {
+    return sizeof(g.throat_of[0]) * (g.throat_of.size() + g.ends.size() + g.levels_before.size() +
+                                     g.slots.size() + g.more.size()) +
+           sizeof(double) * g.level_pc.size() + sizeof(std::uint64_t) * g.level_first.size();
+  };
+  return of(narrow) + of(wide);
+}
+
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                               std::int64_t n_pores, double pc_start, double tie_rtol,
-                              JoinTrapping join, int threads) {
+                              JoinTrapping join, int threads, KeptGraph* kept) {
   // The entry pressures are checked beside the rest, on a second thread when
   // there is one; an error of the rest is reported first, as in sequence.
   auto check_rest = [&]() {
@@ -183,9 +271,9 @@ DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* en
   constexpr std::int64_t small = std::numeric_limits<std::int32_t>::max() / 2;
   if (n_pores < small && 2 * n_throats < small)
     return run<std::int32_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
-                             n_pores, pc_start, tie_rtol, join, threads);
+                             n_pores, pc_start, tie_rtol, join, threads, kept);
   return run<std::int64_t>(throat_pores, entry_pc, n_throats, role, initial_nw, initial_cut,
-                           n_pores, pc_start, tie_rtol, join, threads);
+                           n_pores, pc_start, tie_rtol, join, threads, kept);
 }
 
 }  // namespace tetrapore

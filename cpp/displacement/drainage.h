@@ -40,10 +40,12 @@
 // against a literal simulation (a graph search after every single event).
 #pragma once
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include "displacement/forward_trapping.h"
 #include "displacement/pore_roles.h"
+#include "displacement/threshold_graph.h"
 
 namespace tetrapore {
 
@@ -80,6 +82,29 @@ struct DrainageEngineResult {
   int trapping_passes = 1;
 };
 
+/// The ranked graph of a drainage, kept for later drainages of the same
+/// network, entry pressures, excluded pores and tie rule (the drainages of a
+/// capillary cycle): they skip its build (a sort of the T entry pressures and
+/// the adjacency, about a quarter of a primary drainage's time). It holds
+/// about 34 bytes a throat (`bytes()`). A drainage given one whose inputs
+/// differ (told by a 64-bit fingerprint of the throats, entry pressures,
+/// excluded pores and tie_rtol, read on the engine's threads) builds the
+/// graph again and keeps that one instead: the result never depends on what
+/// was kept. Two drainages given the same one run one after the other.
+struct KeptGraph {
+  mutable std::mutex busy;              ///< held by the drainage using the graph
+  std::uint64_t key = 0;                ///< fingerprint of the graph's inputs (0: none held)
+  ThresholdGraph<std::int32_t> narrow;  ///< the graph, when the ids fit 32 bits
+  ThresholdGraph<std::int64_t> wide;    ///< the graph, otherwise
+
+  template <class I>
+  ThresholdGraph<I>& graph() {
+    if constexpr (sizeof(I) == 4) return narrow; else return wide;
+  }
+  /// Memory held, bytes.
+  std::size_t bytes() const;
+};
+
 /// Drainage with trapping from any initial state.
 /// @param[in] throat_pores  #T by 2 pore ids (0 <= id < n_pores)
 /// @param[in] entry_pc      #T entry pressures in Pa (>= 0; +inf: closed throat,
@@ -104,12 +129,14 @@ struct DrainageEngineResult {
 ///                          checks, the union-find's set-up beside the invasion,
 ///                          the two linked-phase searches); the result does not
 ///                          depend on it
+/// @param[in,out] kept      nullptr, or a graph kept from an earlier drainage:
+///                          used if built from the same inputs, else replaced
 /// @throws std::invalid_argument on ids out of range, NaN or negative Pe, bad roles,
 ///         pc_start or tie_rtol out of range.
 DrainageEngineResult drainage(const std::int64_t* throat_pores, const double* entry_pc,
                               std::int64_t n_throats, const std::uint8_t* role,
                               const std::uint8_t* initial_nw, const std::uint8_t* initial_cut,
                               std::int64_t n_pores, double pc_start, double tie_rtol,
-                              JoinTrapping join, int threads);
+                              JoinTrapping join, int threads, KeptGraph* kept = nullptr);
 
 }  // namespace tetrapore

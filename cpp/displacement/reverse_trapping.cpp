@@ -9,8 +9,7 @@
 namespace tetrapore {
 
 template <class I>
-DefendingSets<I>::DefendingSets(std::size_t n)
-    : pos(n), parent(n), head(n), tail(n), size(n), next(n), linked(n), seen(n) {
+DefendingSets<I>::DefendingSets(std::size_t n) : node(n), next(n) {
   cluster.reserve(n);  // address space: written by start()
 }
 
@@ -18,15 +17,12 @@ template <class I>
 void DefendingSets<I>::start(const std::uint8_t* defending, const std::uint8_t* reservoir) {
   const S snever = std::numeric_limits<S>::max();
   const I never = std::numeric_limits<I>::max();
-  for (std::size_t p = 0; p < pos.size(); ++p) {
-    pos[p] = defending[p] ? snever : -1;
-    parent[p] = head[p] = tail[p] = static_cast<I>(p);
-    size[p] = 1;
+  for (std::size_t p = 0; p < node.size(); ++p) {
+    const I self = static_cast<I>(p);
+    node[p] = Node{defending[p] ? snever : S{-1}, self, I{1}, self, self, S{-1}, reservoir[p]};
     next[p] = never;
-    linked[p] = reservoir[p];
-    seen[p] = -1;
   }
-  cluster.assign(pos.size(), -1);
+  cluster.assign(node.size(), -1);
 }
 
 template <class I>
@@ -43,11 +39,11 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   DefendingSets<I> sets = std::move(given);  // freed on return: later outputs reuse the memory
   const std::size_t mm = g.n_pores;
   const std::size_t n_events = ev.count();
-  // pos[p]: event of invasion, `snever` for a defending pore never invaded,
+  // nd[p].pos: event of invasion, `snever` for a defending pore never invaded,
   // -1 off the defending graph, so that "p defends after event e" is pos > e.
   using S = typename DefendingSets<I>::S;
   const S snever = std::numeric_limits<S>::max();
-  UninitVector<S>& pos = sets.pos;
+  UninitVector<typename DefendingSets<I>::Node>& nd = sets.node;
   // cut[r]: event that cuts throat rank r out of the defending graph (snever:
   // none; -1: cut before the start, as the graph's own cut throats).
   const bool cuts = !ev.throats.empty() || !g.cut.empty();
@@ -62,36 +58,33 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   // pore is in one event at most: a defending one still has pos snever.)
   for (std::size_t e = 0; e < n_events; ++e)
     for (I k = ev.start[e]; k < ev.start[e + 1]; ++k)
-      if (pos[ev.pores[k]] >= 0) pos[ev.pores[k]] = static_cast<S>(e);
+      if (nd[ev.pores[k]].pos >= 0) nd[ev.pores[k]].pos = static_cast<S>(e);
 
   // Union by size with path halving: no recursion. Member lists of the sets
   // are only ever concatenated, so the members of a set stay one contiguous
   // run head..tail of the list after later unions.
-  UninitVector<I>&parent = sets.parent, &head = sets.head, &tail = sets.tail;
-  UninitVector<I>&size = sets.size, &next = sets.next;
-  UninitVector<std::uint8_t>& linked = sets.linked;
-  UninitVector<S>& seen = sets.seen;
+  UninitVector<I>& next = sets.next;
   struct Segment {
     I root, first, last;
   };
   std::vector<Segment> touched;
-  auto touched_push = [&](I r) { touched.push_back({r, head[r], tail[r]}); };
+  auto touched_push = [&](I r) { touched.push_back({r, nd[r].head, nd[r].tail}); };
   auto find = [&](I p) {
-    while (parent[p] != p) {
-      parent[p] = parent[parent[p]];
-      p = parent[p];
+    while (nd[p].parent != p) {
+      nd[p].parent = nd[nd[p].parent].parent;
+      p = nd[p].parent;
     }
     return p;
   };
   // Joins the sets of roots a and b; returns the root of the union.
   auto unite_roots = [&](I a, I b) {
     if (a == b) return a;
-    if (size[a] < size[b]) std::swap(a, b);
-    parent[b] = a;
-    size[a] += size[b];
-    linked[a] = linked[a] | linked[b];
-    next[tail[a]] = head[b];
-    tail[a] = tail[b];
+    if (nd[a].size < nd[b].size) std::swap(a, b);
+    nd[b].parent = a;
+    nd[a].size += nd[b].size;
+    nd[a].linked = nd[a].linked | nd[b].linked;
+    next[nd[a].tail] = nd[b].head;
+    nd[a].tail = nd[b].tail;
     return a;
   };
   auto unite = [&](I a, I b) { unite_roots(find(a), find(b)); };
@@ -108,19 +101,19 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   };
   auto for_defending_after = [&](I p, S e, auto&& f) {
     g.for_each_throat(p, [&](I r, I q) {
-      if (pos[q] > e && (!cuts || cut[r] > e)) f(q);
+      if (nd[q].pos > e && (!cuts || cut[r] > e)) f(q);
     });
   };
   auto record_root = [&](I r, S e) {
-    if (!linked[r] && seen[r] != e) {
-      seen[r] = e;
+    if (!nd[r].linked && nd[r].seen != e) {
+      nd[r].seen = e;
       touched_push(r);
     }
   };
   auto record = [&](I q, S e) { record_root(find(q), e); };
 
   for (std::size_t p = 0; p < mm; ++p)
-    if (pos[p] == snever)
+    if (nd[p].pos == snever)
       for_defending_after(static_cast<I>(p), snever - 1, [&](I q) {
         if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
       });
@@ -142,12 +135,12 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
     touched.clear();
     auto join = [&](I a, I q) {
       const I root_q = find(q);
-      if (pos[q] > e) record_root(root_q, e);
-      seen[unite_roots(find(a), root_q)] = e;
+      if (nd[q].pos > e) record_root(root_q, e);
+      nd[unite_roots(find(a), root_q)].seen = e;
     };
     for (I i = k0; i < k1; ++i) {
       const I p = ev.pores[i];
-      if (pos[p] != e) continue;  // joined, not invaded
+      if (nd[p].pos != e) continue;  // joined, not invaded
       for_defending_after(p, e - 1, [&](I q) { join(p, q); });
     }
     const bool listed = !ev.throat_start.empty();
@@ -156,20 +149,20 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
       const I r = ev.throats[i];
       const I a = g.ends[2 * static_cast<std::size_t>(r)];
       const I b = g.ends[2 * static_cast<std::size_t>(r) + 1];
-      if (pos[a] > e) record(a, e);
-      if (pos[a] >= e && pos[b] >= e) join(a, b);
-      else if (pos[b] > e) record(b, e);
+      if (nd[a].pos > e) record(a, e);
+      if (nd[a].pos >= e && nd[b].pos >= e) join(a, b);
+      else if (nd[b].pos > e) record(b, e);
     }
     for (const Segment& s : touched)
-      if (linked[find(s.root)]) trap(s.first, s.last, e);
+      if (nd[find(s.root)].linked) trap(s.first, s.last, e);
   }
   // Sets still without a link were never linked to a defending reservoir.
   for (std::size_t p = 0; p < mm; ++p) {
-    if (pos[p] < 0) continue;
+    if (nd[p].pos < 0) continue;
     const I r = find(static_cast<I>(p));
-    if (linked[r]) continue;
-    trap(head[r], tail[r], -1);
-    linked[r] = 1;  // trapped once
+    if (nd[r].linked) continue;
+    trap(nd[r].head, nd[r].tail, -1);
+    nd[r].linked = 1;  // trapped once
   }
 
   // Clusters renumbered chronologically (never-linked ones first); within one

@@ -31,13 +31,20 @@ struct DefendingSets {
   explicit DefendingSets(std::size_t n_pores = 0);
   /// Sets the state before any event (flags as reverse_trapping's). O(M).
   void start(const std::uint8_t* defending, const std::uint8_t* reservoir);
-  /// event of invasion of each pore, max of S for a defending pore (until
-  /// the events are known: never invaded), -1 off the defending graph
-  UninitVector<S> pos;
-  /// union by size; member lists head..tail chained by next
-  UninitVector<I> parent, head, tail, size, next;
-  UninitVector<std::uint8_t> linked;  ///< a set that holds a reservoir pore
-  UninitVector<S> seen;               ///< event at which a set was last recorded
+  /// A pore's state, in one place: the test of a neighbour, its find and
+  /// the union or record after it read one cache line (an array a field
+  /// cost a miss a field at the front's scattered pores).
+  struct Node {
+    /// event of invasion, max of S for a defending pore (until the events
+    /// are known: never invaded), -1 off the defending graph
+    S pos;
+    I parent, size;      ///< union by size
+    I head, tail;        ///< the set's members: a list head..tail chained by next
+    S seen;              ///< event at which the set was last recorded
+    std::uint8_t linked; ///< the set holds a reservoir pore
+  };
+  UninitVector<Node> node;
+  UninitVector<I> next;
   std::vector<std::int64_t> cluster;  ///< (M) -1: the trapping's output, before any trap
 };
 

@@ -10,6 +10,7 @@ import numpy as np
 from tetrapore._memory import freed_memory_kept
 from tetrapore.displacement._drainage import drainage
 from tetrapore.displacement._imbibition import imbibition
+from tetrapore.displacement._kept_graph import drainage_graph_kept
 from tetrapore.displacement.curves import curve_axes, write_curve_csv
 
 
@@ -131,6 +132,7 @@ class CycleResult:
 
 
 @freed_memory_kept()
+@drainage_graph_kept()
 def cycle(
     network,
     reversals,

@@ -15,6 +15,7 @@ from tetrapore._validation import (
     contact_angle,
     positive_number,
 )
+from tetrapore.displacement._kept_graph import kept_drainage_graph
 from tetrapore.displacement.boundary import _NW_RES, BoundaryConditions
 from tetrapore.displacement.phases import Phase
 from tetrapore.displacement.result import DrainageResult, TrappedClusters, _frozen
@@ -165,6 +166,7 @@ def drainage(
         pc_start,
         tie_rtol,
         threads=threads,
+        kept_graph=kept_drainage_graph(),
     )
     inv_pc, order, cluster, nw_cluster = (
         out[k] for k in ("invasion_pc", "order", "cluster", "nw_cluster")
