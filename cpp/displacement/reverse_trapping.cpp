@@ -56,9 +56,16 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
   // Pores of the invading phase that an event merely joins (see
   // invasion_events) are not on the defending graph: they keep pos -1. (A
   // pore is in one event at most: a defending one still has pos snever.)
+  // Each pore's node is a random line, fetched some pores ahead so that the
+  // misses overlap.
+  constexpr std::size_t kNodesAhead = 16;
+  const std::size_t n_seq = ev.pores.size();
   for (std::size_t e = 0; e < n_events; ++e)
-    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k)
+    for (I k = ev.start[e]; k < ev.start[e + 1]; ++k) {
+      const std::size_t later = static_cast<std::size_t>(k) + kNodesAhead;
+      if (later < n_seq) __builtin_prefetch(&nd[ev.pores[later]]);
       if (nd[ev.pores[k]].pos >= 0) nd[ev.pores[k]].pos = static_cast<S>(e);
+    }
 
   // Union by size with path halving: no recursion. Member lists of the sets
   // are only ever concatenated, so the members of a set stay one contiguous
@@ -117,15 +124,19 @@ Trapping reverse_trapping(const ThresholdGraph<I>& g, const InvasionEvents<I>& e
       for_defending_after(static_cast<I>(p), snever - 1, [&](I q) {
         if (q > static_cast<I>(p)) unite(static_cast<I>(p), q);
       });
-  // The pores to undo are known in advance: their adjacency is fetched some
-  // pores ahead, so that its misses overlap (each is a random line).
+  // The pores to undo are known in advance: their adjacency and nodes are
+  // fetched some pores ahead, so that the misses overlap (each is a random
+  // line).
   constexpr std::ptrdiff_t kAhead = 16;
   std::ptrdiff_t ahead = static_cast<std::ptrdiff_t>(ev.pores.size()) - 1;
   for (std::size_t k = n_events; k-- > 0;) {
     const S e = static_cast<S>(k);
     const I k0 = ev.start[k], k1 = ev.start[k + 1];
-    for (; ahead >= 0 && ahead >= static_cast<std::ptrdiff_t>(k0) - kAhead; --ahead)
-      g.prefetch_throats(ev.pores[static_cast<std::size_t>(ahead)]);
+    for (; ahead >= 0 && ahead >= static_cast<std::ptrdiff_t>(k0) - kAhead; --ahead) {
+      const I p = ev.pores[static_cast<std::size_t>(ahead)];
+      g.prefetch_throats(p);
+      __builtin_prefetch(&nd[p]);
+    }
     // Undo the event: its pores defend again, joined to each other and to
     // their defending neighbours (through throats it had not yet cut), and
     // its cut throats join their ends again. Each set of right after the
