@@ -94,7 +94,7 @@ def test_the_context_keeps_one_graph_per_thread_and_ends():
     assert seen == [None] and kept_drainage_graph() is None
 
 
-def test_a_cycle_s_drainages_are_the_drainages_run_alone():
+def test_a_cycles_secondary_drainage_is_the_drainage_run_alone():
     # The cycle keeps the primary drainage's graph for the secondary one: its
     # secondary branch is the drainage from the end of the imbibition, run
     # outside any cycle with a graph of its own.
