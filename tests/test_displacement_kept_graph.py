@@ -92,6 +92,8 @@ def test_the_context_keeps_one_graph_per_thread_and_ends():
             assert kept_drainage_graph() is not kept
         assert kept_drainage_graph() is kept
     assert seen == [None] and kept_drainage_graph() is None
+    with drainage_graph_kept(False):  # a cycle without a later drainage keeps none
+        assert kept_drainage_graph() is None
 
 
 def test_a_cycles_secondary_drainage_is_the_drainage_run_alone():

@@ -132,7 +132,6 @@ class CycleResult:
 
 
 @freed_memory_kept()
-@drainage_graph_kept()
 def cycle(
     network,
     reversals,
@@ -214,37 +213,40 @@ def cycle(
         "threads": threads,
     }
     branches = []
-    start, pc0 = None, 0.0
-    for k, pc1 in enumerate(rev):
-        if k % 2 == 0:
-            # Below Pc = 0 nothing drains (theta < 90 degrees): a drainage from
-            # a forced imbibition starts at 0 (its steps too), and one that
-            # stays below 0 is its start and its end.
-            from_pc = max(pc0, 0.0)
-            pressures = None
-            if steps is not None and pc1 > 0:
-                pressures = np.linspace(from_pc, pc1, steps + 1)
-            res = drainage(
-                network, sigma, theta, initial=start, pc_start=from_pc, pressures=pressures,
-                **common,
-            )  # fmt: skip
-            direction = "drainage"
-        else:
-            pressures = None if steps is None else np.linspace(pc0, pc1, steps + 1)
-            res = imbibition(
-                network, start, sigma, theta, pc_start=pc0, criterion=criterion,
-                films=films, snap_off=snap_off, pressures=pressures, **common,
-            )  # fmt: skip
-            direction = "imbibition"
-        branch = _branch(direction, res, pc0, pc1)
-        branches.append(branch)
-        start = _Snapshot(
-            branch.state_at(pc1),
-            getattr(res, "trapped", None),
-            getattr(res, "trapped_nw", None),
-            res.cut_at(branch.result_pc(pc1)),
-        )
-        pc0 = pc1
+    # Only a later drainage uses the primary drainage's graph: without one,
+    # keeping it would hold its memory through the imbibition for nothing.
+    with drainage_graph_kept(len(rev) > 2):
+        start, pc0 = None, 0.0
+        for k, pc1 in enumerate(rev):
+            if k % 2 == 0:
+                # Below Pc = 0 nothing drains (theta < 90 degrees): a drainage from
+                # a forced imbibition starts at 0 (its steps too), and one that
+                # stays below 0 is its start and its end.
+                from_pc = max(pc0, 0.0)
+                pressures = None
+                if steps is not None and pc1 > 0:
+                    pressures = np.linspace(from_pc, pc1, steps + 1)
+                res = drainage(
+                    network, sigma, theta, initial=start, pc_start=from_pc, pressures=pressures,
+                    **common,
+                )  # fmt: skip
+                direction = "drainage"
+            else:
+                pressures = None if steps is None else np.linspace(pc0, pc1, steps + 1)
+                res = imbibition(
+                    network, start, sigma, theta, pc_start=pc0, criterion=criterion,
+                    films=films, snap_off=snap_off, pressures=pressures, **common,
+                )  # fmt: skip
+                direction = "imbibition"
+            branch = _branch(direction, res, pc0, pc1)
+            branches.append(branch)
+            start = _Snapshot(
+                branch.state_at(pc1),
+                getattr(res, "trapped", None),
+                getattr(res, "trapped_nw", None),
+                res.cut_at(branch.result_pc(pc1)),
+            )
+            pc0 = pc1
     imb = [b for b in branches if b.direction == "imbibition"]
     return CycleResult(
         branches=branches,

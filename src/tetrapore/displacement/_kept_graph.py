@@ -8,7 +8,8 @@ keeps it and the later ones reuse it; the engine fingerprints its inputs, so
 a drainage with other entry pressures or excluded pores builds its own
 graph and keeps that instead. It changes no result. The graph holds about
 34 bytes a throat (410 MB for the 1.2e7 throats of a 1e6-sphere network)
-until the context ends, through the imbibitions in between.
+until the context ends, through the imbibitions in between; `tetrapore.cycle`
+opens it only when a drainage follows the first.
 """
 
 from __future__ import annotations
@@ -22,8 +23,11 @@ _KEPT = contextvars.ContextVar("tetrapore_kept_drainage_graph", default=None)
 
 
 @contextlib.contextmanager
-def drainage_graph_kept():
-    """Context (and decorator) within which drainages keep and reuse their graph."""
+def drainage_graph_kept(keep: bool = True):
+    """Context within which drainages keep and reuse their graph (if `keep`)."""
+    if not keep:
+        yield
+        return
     token = _KEPT.set(_core.KeptDrainageGraph())
     try:
         yield
