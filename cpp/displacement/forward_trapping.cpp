@@ -176,7 +176,12 @@ namespace {
 /// passes a level M, a superset of what this invasion has taken by then: each
 /// step here is a step N may take. So a defending pore that N still holds
 /// linked when its pressure passes M is linked here just before any event
-/// whose earlier events reached at most level M. One reverse union-find over
+/// whose earlier events reached at most level M. On a pore-keyed graph (a
+/// pore is taken at its own threshold, ThresholdGraph::own_rank) N needs no
+/// invasion: it takes every free defending pore at its own level, wherever
+/// the invading phase is (weaker certificates, longer searches, measured
+/// cheaper than the invasion; in a drainage, where a pore's level is that of
+/// the throat it is taken through, the same shortcut leaves too few). One reverse union-find over
 /// N's events gives every pore the level, `lasts`, up to which N keeps it
 /// linked. A question at running level M searches breadth-first from its
 /// pore, through pores present before its event, for a pore with lasts > M:
@@ -233,11 +238,16 @@ class LinkQuery {
   // never linked).
   void certify(const std::vector<I>& sources, const std::uint8_t* joins,
                const std::uint8_t* defending, const std::uint8_t* reservoir, bool two) {
-    std::vector<std::uint8_t> free = free_;
     InvasionEvents<I> ev;
     DefendingSets<I> sets(flags_.size());
-    both(two, [&]() { ev = invasion_events(g_, free, sources, joins); },
-         [&]() { sets.start(defending, reservoir); });
+    both(two, [&]() {
+      if (!g_.own_rank.empty()) {
+        ev = by_own_level(defending);
+        return;
+      }
+      std::vector<std::uint8_t> free = free_;
+      ev = invasion_events(g_, free, sources, joins);
+    }, [&]() { sets.start(defending, reservoir); });
     const Trapping n = reverse_trapping(g_, ev, std::move(sets));
     std::vector<I> run_of(ev.count());
     lasts_.assign(flags_.size(), kAlways);
@@ -252,6 +262,27 @@ class LinkQuery {
       const std::int64_t cut = n.cluster_event[static_cast<std::size_t>(c)];
       lasts_[p] = cut < 0 ? kNever : run_of[static_cast<std::size_t>(cut)];
     }
+  }
+
+  // N on a pore-keyed graph: every free defending pore, taken at its own
+  // level, one event a level. O(M).
+  InvasionEvents<I> by_own_level(const std::uint8_t* defending) const {
+    const I none = std::numeric_limits<I>::max();
+    std::vector<I> at(g_.n_open, none);
+    for (std::size_t p = 0; p < flags_.size(); ++p)
+      if (defending[p] && free_[p] && g_.own_rank[p] != none) at[g_.own_rank[p]] = static_cast<I>(p);
+    InvasionEvents<I> ev;
+    for (std::size_t r = 0; r < at.size(); ++r) {
+      if (at[r] == none) continue;
+      const I level = g_.level_of(r);
+      if (ev.level.empty() || ev.level.back() != level) {
+        ev.start.push_back(static_cast<I>(ev.pores.size()));
+        ev.level.push_back(level);
+      }
+      ev.pores.push_back(at[r]);
+    }
+    ev.start.push_back(static_cast<I>(ev.pores.size()));
+    return ev;
   }
 
   bool has(I q, std::uint8_t flag) const { return flags_[q] & flag; }

@@ -56,10 +56,11 @@ constexpr int kJoinPasses = 64;
 /// that pore was linked to the reservoir just before the event (the only
 /// decisions trapping changes: invading trapped pores otherwise changes
 /// nothing); the searches stop on pores that a bolder invasion, run first
-/// (every cluster joined, no question asked), still holds linked at the
-/// same pressure (see LinkQuery in forward_trapping.cpp); then reverse
-/// union-find finds the trapping of the events. Two invasions and two
-/// reverse passes, O((M + T) log T), plus the searches. kReverse: passes of
+/// (every cluster joined, no question asked; on a pore-keyed graph, every
+/// free pore taken at its own level), still holds linked at the same
+/// pressure (see LinkQuery in forward_trapping.cpp); then reverse union-find
+/// finds the trapping of the events. Two invasions (one on a pore-keyed
+/// graph) and two reverse passes, O((M + T) log T), plus the searches. kReverse: passes of
 /// the invasion without trapping, with the
 /// pores found trapped before their own invasion in the last pass blocked
 /// from reaching clusters and crossing cut throats, until the blocked pores

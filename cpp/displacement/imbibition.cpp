@@ -179,9 +179,16 @@ ImbibitionEngineResult without_films(const std::int64_t* tp, const std::uint8_t*
     const bool fills = role[p] == kInterior && nw[p] && fill[p] > kNever;
     order_value[p] = fills ? -fill[p] : std::numeric_limits<double>::infinity();
   }
-  ThresholdGraph<I> g =
-      pore_keyed_graph<I>(tp, open, nt, order_value.data(), excluded.data(), m, tie_rtol, threads);
-  g.set_cut(tp, nt, nw, initial_cut);
+  // Snapped off before: a cut holds between two non-wetting pores only.
+  std::vector<std::uint8_t> cut;
+  if (initial_cut) {
+    cut.resize(static_cast<std::size_t>(nt));
+    for (std::int64_t t = 0; t < nt; ++t)
+      cut[static_cast<std::size_t>(t)] = initial_cut[t] && nw[tp[2 * t]] && nw[tp[2 * t + 1]];
+  }
+  const ThresholdGraph<I> g =
+      pore_keyed_graph<I>(tp, open, nt, order_value.data(), excluded.data(),
+                          initial_cut ? cut.data() : nullptr, m, tie_rtol, threads);
   std::vector<std::uint8_t> nw_linked, w_linked;
   both(resolve_threads(threads) > 1,
        [&]() { nw_linked = reached_from(g, nw.data(), nw_res.data()); },

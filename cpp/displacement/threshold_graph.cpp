@@ -171,18 +171,18 @@ class LevelSplit {
 };
 
 // The adjacency of the ranked links, in id order for each pore (the order in
-// which trapped clusters are found depends on it), and the ends by rank:
-// the first kSlots entries (rank, other pore) of a pore in place, the rest
-// set aside (none on a tetrahedral network) and moved to `more` after. Two
-// jobs over the same links, on two threads when `two`: each writes its own
-// arrays. `rank_of`: rank of each link id (never: takes no part).
-template <class I, class LinkOf>
-void link_adjacency(ThresholdGraph<I>& g, const std::vector<I>& rank_of, LinkOf&& link,
-                    bool arcs, bool two) {
+// which trapped clusters are found depends on it), and the ends by rank
+// when `with_ends` (unique ranks only): the first kSlots entries (rank,
+// other pore) of a pore in place, the rest set aside (none on a tetrahedral
+// network) and moved to `more` after. Two jobs over the same links, on two
+// threads when `two`: each writes its own arrays. `rank_of(id)`: rank of
+// link `id` (never: takes no part).
+template <class I, class RankOf, class LinkOf>
+void link_adjacency(ThresholdGraph<I>& g, std::size_t n_ids, RankOf&& rank_of, LinkOf&& link,
+                    bool arcs, bool with_ends, bool two) {
   const I never = std::numeric_limits<I>::max();
-  const std::size_t n_ids = rank_of.size(), mm = g.n_pores;
+  const std::size_t mm = g.n_pores;
   constexpr std::size_t ks = ThresholdGraph<I>::kSlots;
-  g.ends.resize(2 * g.n_open);
   g.slots.assign(2 * ks * mm, -1);
   std::vector<I> filled(mm, 0);
   struct Spilt {
@@ -201,7 +201,7 @@ void link_adjacency(ThresholdGraph<I>& g, const std::vector<I>& rank_of, LinkOf&
   };
   auto adjacency = [&]() {
     for (std::size_t k = 0; k < n_ids; ++k) {
-      const I r = rank_of[k];
+      const I r = rank_of(k);
       if (r == never) continue;
       const Link l = link(k);
       put(static_cast<I>(l.a), r, static_cast<I>(l.b));
@@ -209,15 +209,17 @@ void link_adjacency(ThresholdGraph<I>& g, const std::vector<I>& rank_of, LinkOf&
     }
   };
   auto ends = [&]() {
+    g.ends.resize(2 * g.n_open);
     for (std::size_t k = 0; k < n_ids; ++k) {
-      const I r = rank_of[k];
+      const I r = rank_of(k);
       if (r == never) continue;
       const Link l = link(k);
       g.ends[2 * static_cast<std::size_t>(r)] = static_cast<I>(l.a);
       g.ends[2 * static_cast<std::size_t>(r) + 1] = static_cast<I>(l.b);
     }
   };
-  both(two, adjacency, ends);
+  if (with_ends) both(two, adjacency, ends);
+  else adjacency();
   overflow(g, spilt, filled);
 }
 
@@ -256,7 +258,7 @@ ThresholdGraph<I> rank_links(KeyIds& ids, std::size_t n_ids, LinkOf&& link,
   const bool two = resolve_threads(threads) > 1 && n_open >= 8192;
   both(two, permute, levels);
   KeyIds().swap(ids);
-  link_adjacency(g, rank_of, link, false, two);
+  link_adjacency(g, n_ids, [&](std::size_t k) { return rank_of[k]; }, link, false, true, two);
   return g;
 }
 
@@ -316,15 +318,16 @@ ThresholdGraph<I> id_ranked_graph(const std::int64_t* tp, const std::uint8_t* op
   auto link = [&](std::uint64_t t) {
     return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], 0.0};
   };
-  link_adjacency(g, rank_of, link, false, resolve_threads(threads) > 1 && nt >= 8192);
+  link_adjacency(g, static_cast<std::size_t>(nt), [&](std::size_t k) { return rank_of[k]; }, link,
+                 false, true, resolve_threads(threads) > 1 && nt >= 8192);
   return g;
 }
 
 template <class I>
 ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* open,
                                    std::int64_t nt, const double* pore_threshold,
-                                   const std::uint8_t* excluded, std::int64_t m,
-                                   double tie_rtol, int threads) {
+                                   const std::uint8_t* excluded, const std::uint8_t* throat_cut,
+                                   std::int64_t m, double tie_rtol, int threads) {
   const I never = std::numeric_limits<I>::max();
   const std::size_t mm = static_cast<std::size_t>(m), n_ids = 2 * static_cast<std::size_t>(nt);
   // Arc 2t + s of throat t leads from its pore s into its pore 1 - s.
@@ -336,63 +339,65 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
   auto takes_part = [&](std::int64_t t) {
     return open[t] && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]];
   };
-  // The order by (threshold of the pore an arc leads into, arc id) by a
-  // counting sort: the pores' thresholds are sorted (M keys, not 2T), each
-  // distinct one a group; the arcs of a group are counted, then placed in
-  // id order. O(M) sorting plus O(M + T).
-  std::vector<I> group(mm);
-  std::vector<std::uint64_t> group_key;
-  {
-    KeyIds keys(mm);
-    for (std::size_t p = 0; p < mm; ++p) keys[p] = {order_key(pore_threshold[p]), p};
-    radix_sort(keys, threads);
-    for (std::size_t k = 0; k < mm; ++k) {
-      if (k == 0 || keys[k].key != keys[k - 1].key) group_key.push_back(keys[k].key);
-      group[keys[k].id] = static_cast<I>(group_key.size() - 1);
+  auto is_cut = [&](std::int64_t t) { return throat_cut && throat_cut[t]; };
+  // Which pores an arc leads into, and the cut arcs (few: snapped off
+  // before), in id order.
+  std::vector<std::uint8_t> entered(mm, 0);
+  std::vector<std::uint64_t> cut_arcs;
+  for (std::int64_t t = 0; t < nt; ++t) {
+    if (!takes_part(t)) continue;
+    entered[static_cast<std::size_t>(tp[2 * t])] = 1;
+    entered[static_cast<std::size_t>(tp[2 * t + 1])] = 1;
+    if (is_cut(t)) {
+      cut_arcs.push_back(2 * static_cast<std::uint64_t>(t));
+      cut_arcs.push_back(2 * static_cast<std::uint64_t>(t) + 1);
     }
   }
-  const std::size_t n_groups = group_key.size();
-  // The arcs of each group, counted over each half of the throats (at once on
-  // two threads): the second half's arcs of a group follow the first's.
-  const bool two = resolve_threads(threads) > 1 && nt >= 8192;
-  const std::int64_t half = two ? nt / 2 : nt;
-  std::vector<I> count0(n_groups), count1(n_groups);
-  auto count = [&](std::int64_t t0, std::int64_t t1, std::vector<I>& c) {
-    for (std::int64_t t = t0; t < t1; ++t)
-      if (takes_part(t)) {
-        ++c[static_cast<std::size_t>(group[tp[2 * t]])];
-        ++c[static_cast<std::size_t>(group[tp[2 * t + 1]])];
-      }
-  };
-  both(two, [&]() { count(0, half, count0); }, [&]() { count(half, nt, count1); });
+  // The pores by (threshold, id); a group of one threshold ranks its
+  // entered pores, then the cut arcs into its pores by arc id.
+  KeyIds keys(mm);
+  for (std::size_t p = 0; p < mm; ++p) keys[p] = {order_key(pore_threshold[p]), p};
+  radix_sort(keys, threads);
+  std::vector<I> rank_of_pore(mm, never), group(cut_arcs.empty() ? 0 : mm);  // kept as own_rank
+  std::vector<std::uint64_t> group_key;
+  for (std::size_t k = 0; k < mm; ++k) {
+    if (k == 0 || keys[k].key != keys[k - 1].key) group_key.push_back(keys[k].key);
+    if (!group.empty()) group[keys[k].id] = static_cast<I>(group_key.size() - 1);
+  }
+  std::stable_sort(cut_arcs.begin(), cut_arcs.end(), [&](std::uint64_t x, std::uint64_t y) {
+    return group[static_cast<std::size_t>(link(x).b)] < group[static_cast<std::size_t>(link(y).b)];
+  });
   ThresholdGraph<I> g;
   g.n_pores = mm;
-  std::vector<I> first(n_groups + 1);  // first rank of each group
-  first[0] = 0;
-  for (std::size_t k = 0; k < n_groups; ++k) {
-    first[k + 1] = first[k] + count0[k] + count1[k];
-    count1[k] = first[k] + count0[k];  // the second half's next rank
-    count0[k] = first[k];              // the first half's
-  }
-  g.n_open = static_cast<std::size_t>(first[n_groups]);
-  g.throat_of.resize(g.n_open);
-  std::vector<I> rank_of(n_ids, never);
-  auto place = [&](std::int64_t t0, std::int64_t t1, std::vector<I>& next) {
-    for (std::int64_t t = t0; t < t1; ++t)
-      if (takes_part(t))
-        for (std::uint64_t s = 0; s < 2; ++s) {
-          const I r = next[static_cast<std::size_t>(group[tp[2 * t + 1 - s]])]++;
-          rank_of[2 * static_cast<std::size_t>(t) + s] = r;
-          g.throat_of[static_cast<std::size_t>(r)] = static_cast<I>(t);
-        }
-  };
-  both(two, [&]() { place(0, half, count0); }, [&]() { place(half, nt, count1); });
+  std::size_t n_ranks = 0;
+  for (std::size_t k = 0; k < mm; ++k) n_ranks += entered[keys[k].id];
+  g.n_open = n_ranks + cut_arcs.size();
+  std::vector<I> cut_rank(cut_arcs.empty() ? 0 : n_ids, never);
+  if (!cut_arcs.empty()) g.cut.assign(g.n_open, 0);
   LevelSplit<I> split(g, tie_rtol);
-  for (std::size_t k = 0; k < n_groups; ++k)
-    if (first[k + 1] > first[k])
-      split.add(static_cast<std::size_t>(first[k]),
-                static_cast<std::size_t>(first[k + 1] - first[k]), key_value(group_key[k]));
-  link_adjacency(g, rank_of, link, true, two);
+  I r = 0;
+  for (std::size_t k = 0, c = 0, gk = 0; k < mm; ++gk) {
+    const I r0 = r;
+    for (; k < mm && keys[k].key == group_key[gk]; ++k)
+      if (entered[keys[k].id]) rank_of_pore[keys[k].id] = r++;
+    for (; c < cut_arcs.size() &&
+           group[static_cast<std::size_t>(link(cut_arcs[c]).b)] == static_cast<I>(gk);
+         ++c) {
+      cut_rank[cut_arcs[c]] = r;
+      g.cut[static_cast<std::size_t>(r++)] = 1;
+    }
+    if (r > r0)
+      split.add(static_cast<std::size_t>(r0), static_cast<std::size_t>(r - r0),
+                key_value(group_key[gk]));
+  }
+  KeyIds().swap(keys);
+  auto rank_of = [&](std::size_t id) {
+    const std::int64_t t = static_cast<std::int64_t>(id / 2);
+    if (!takes_part(t)) return never;
+    return is_cut(t) ? cut_rank[id] : rank_of_pore[static_cast<std::size_t>(link(id).b)];
+  };
+  link_adjacency(g, n_ids, rank_of, link, true, false, false);
+  g.own_rank = std::move(rank_of_pore);
   return g;
 }
 
@@ -462,11 +467,11 @@ template ThresholdGraph<std::int64_t> id_ranked_graph(const std::int64_t*, const
                                                       std::int64_t, int);
 template ThresholdGraph<std::int32_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
                                                        std::int64_t, const double*,
-                                                       const std::uint8_t*, std::int64_t, double,
-                                                       int);
+                                                       const std::uint8_t*, const std::uint8_t*,
+                                                       std::int64_t, double, int);
 template ThresholdGraph<std::int64_t> pore_keyed_graph(const std::int64_t*, const std::uint8_t*,
                                                        std::int64_t, const double*,
-                                                       const std::uint8_t*, std::int64_t, double,
-                                                       int);
+                                                       const std::uint8_t*, const std::uint8_t*,
+                                                       std::int64_t, double, int);
 
 }  // namespace tetrapore

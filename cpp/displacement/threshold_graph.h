@@ -15,8 +15,8 @@ template <class I>
 struct ThresholdGraph {
   std::size_t n_open = 0;       ///< throats that take part
   std::size_t n_pores = 0;      ///< pores of the graph (M)
-  UninitVector<I> throat_of;    ///< (n_open) throat id of each rank
-  UninitVector<I> ends;         ///< (2 n_open) the two pores of each rank
+  UninitVector<I> throat_of;    ///< (n_open) throat id of each rank (empty: pore_keyed_graph)
+  UninitVector<I> ends;         ///< (2 n_open) the two pores of each rank (empty: pore_keyed_graph)
   std::vector<double> level_pc; ///< (L) pressure of each level: its largest threshold (Pa)
   /// Levels as bits over the ranks (bit r: rank r is the first of its level)
   /// and the levels begun before each 64-rank word: a rank's level is a
@@ -32,6 +32,9 @@ struct ThresholdGraph {
   static constexpr std::size_t kSlots = 4;
   std::vector<I> slots;         ///< (2 kSlots M)
   std::vector<I> more;          ///< (2 sum of the overflows) the overflowing (rank, other pore)
+  /// (M) or empty: the rank of the arcs into each pore (pore_keyed_graph;
+  /// max of I for a pore no arc leads into).
+  std::vector<I> own_rank;
   /// (n_open) or empty: 1 for a throat the wetting phase holds between two
   /// non-wetting pores (snapped off): it does not join their non-wetting
   /// phase until that phase enters it again.
@@ -128,23 +131,29 @@ ThresholdGraph<I> id_ranked_graph(const std::int64_t* throat_pores, const std::u
 
 /// The graph of a pore-keyed invasion (the invading phase takes a pore at
 /// the pore's own threshold, through any open throat): every open throat
-/// whose ends are not excluded is two arcs, one into each of its pores,
-/// ranked by the threshold of the pore it leads into; ends[2 r] is the
-/// source and ends[2 r + 1] the target of arc r, and a pore's adjacency
-/// holds its outgoing arcs, so each neighbour once. The arcs of a throat
-/// share its throat id and its cut flag. Thresholds are in the order of
+/// whose ends are not excluded is two arcs, one into each of its pores, and
+/// a pore's adjacency holds its outgoing arcs (rank, target), so each
+/// neighbour once. All the arcs into a pore share one rank, the pore's: the
+/// front of an invasion then holds a pore once, however many invaded
+/// neighbours lead into it. Ranks follow (threshold, pore id), the tie rule
+/// of threshold_graph splits the thresholds into levels, and a group of
+/// one threshold ranks its pores before the cut arcs into them. A cut arc
+/// (a throat of `throat_cut`) has a rank of its own, flagged in `cut`, since
+/// it does not join the defending phase. `own_rank` holds each pore's rank
+/// (one for every pore an arc leads into, cut or not); `throat_of` and
+/// `ends` stay empty (a shared rank has no single throat). Thresholds are in the order of
 /// the invasion (ascending; a falling Pc passes -Pc), any finite value, or
 /// +inf for a pore never invaded (its arcs stay: they join the defending
-/// phase). The arcs are ranked by (threshold, arc id) as threshold_graph
-/// ranks throats, by a counting sort: O(M) sorting of the pores'
-/// thresholds plus O(M + T).
+/// phase). O(M) sorting (radix) plus O(M + T).
 /// @param[in] open            #T flags, 1 for a throat open to the fluids
 /// @param[in] pore_threshold  #M thresholds (finite, or +inf)
-/// @param[in] threads         of the sort and the counting, as threshold_graph's
+/// @param[in] throat_cut      #T flags, 1 for a throat cut out of the defending
+///                            graph (between two defending pores); nullptr: none
+/// @param[in] threads         of the sort, as threshold_graph's
 template <class I>
 ThresholdGraph<I> pore_keyed_graph(const std::int64_t* throat_pores, const std::uint8_t* open,
                                    std::int64_t n_throats, const double* pore_threshold,
-                                   const std::uint8_t* excluded, std::int64_t n_pores,
-                                   double tie_rtol, int threads = 1);
+                                   const std::uint8_t* excluded, const std::uint8_t* throat_cut,
+                                   std::int64_t n_pores, double tie_rtol, int threads = 1);
 
 }  // namespace tetrapore
