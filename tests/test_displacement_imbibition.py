@@ -314,7 +314,8 @@ def test_threads_do_not_change_the_imbibition(films, ties):
 def test_thresholds_kept_for_the_network_follow_sigma_theta_and_criterion():
     """The imbibition keeps its thresholds for the network, keyed by what they depend
     on: after earlier calls, other sigma, theta, criterion or snap-off model give the
-    values computed afresh (sigma halved: every pressure halved exactly)."""
+    values computed afresh (sigma halved: every pressure halved exactly), and the
+    filling pressures are shared by the snap-off models."""
     from tetrapore.displacement._imbibition import _thresholds
     from tetrapore.network.pore_filling import filling_pressure
     from tetrapore.network.snap_off import snap_off_pressure
@@ -345,6 +346,10 @@ def test_thresholds_kept_for_the_network_follow_sigma_theta_and_criterion():
             else snap_off_pressure(fresh, sigma, theta, snap)
         )
         np.testing.assert_array_equal(snap_pc, want)
+    # The filling pressures do not depend on the snap-off model: one array for all
+    # (an imbibition without films after one with them does not compute them again).
+    with_films = _thresholds(net, 0.0728, 0.0, "rings", "rings", 0)[0]
+    assert _thresholds(net, 0.0728, 0.0, "rings", "off", 0)[0] is with_films
 
 
 def test_zero_thresholds_of_either_sign_give_one_answer_whatever_the_numbering():

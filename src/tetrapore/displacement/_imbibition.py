@@ -186,23 +186,35 @@ def imbibition(
 
 def _thresholds(network, sigma, theta, criterion, snap_off, threads):
     """The pores' filling pressures (Pa), the open throats (uint8) and their snap-off
-    pressures (Pa), kept for the network (`_derived`): the branches of a cycle ask
-    for the same ones, and at 6e6 pores they cost 0.6 s of NumPy a call."""
+    pressures (Pa), each kept for the network (`_derived`) under what it depends on:
+    the branches of a cycle ask for the same ones, an imbibition without films after
+    one with them for the same filling pressures, and at 6e6 pores they cost 0.6 s
+    (snap-off) to 1.2 s (filling) a call."""
     from tetrapore.network._derived import derived
     from tetrapore.network.pore_filling import filling_pressure
     from tetrapore.network.snap_off import snap_off_pressure
 
-    def compute():
-        fill = filling_pressure(network, sigma, theta, criterion, threads=threads)
-        is_open = np.isfinite(network.entry_pressure(sigma, theta)).view(np.uint8)
-        snap = (
-            snap_off_pressure(network, sigma, theta, snap_off, threads=threads)
-            if snap_off != "off"
-            else np.full(len(is_open), -np.inf)
-        )
-        return tuple(np.ascontiguousarray(a) for a in (fill, is_open, snap))
+    def contiguous(f):
+        return lambda: np.ascontiguousarray(f())
 
-    return derived(network, ("imbibition thresholds", sigma, theta, criterion, snap_off), compute)
+    fill = derived(
+        network,
+        ("imbibition filling", sigma, theta, criterion),
+        contiguous(lambda: filling_pressure(network, sigma, theta, criterion, threads=threads)),
+    )
+    is_open = derived(
+        network,
+        ("imbibition open throats", sigma, theta),
+        contiguous(lambda: np.isfinite(network.entry_pressure(sigma, theta)).view(np.uint8)),
+    )
+    if snap_off == "off":
+        return fill, is_open, np.full(len(is_open), -np.inf)
+    snap = derived(
+        network,
+        ("imbibition snap-off", sigma, theta, snap_off),
+        contiguous(lambda: snap_off_pressure(network, sigma, theta, snap_off, threads=threads)),
+    )
+    return fill, is_open, snap
 
 
 def _check_films(films, snap_off) -> str:
