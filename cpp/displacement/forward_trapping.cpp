@@ -181,9 +181,9 @@ namespace {
 /// invasion: it takes every free defending pore at its own level, wherever
 /// the invading phase is (weaker certificates, longer searches, measured
 /// cheaper than the invasion; in a drainage, where a pore's level is that of
-/// the throat it is taken through, the same shortcut leaves too few). One reverse union-find over
-/// N's events gives every pore the level, `lasts`, up to which N keeps it
-/// linked. A question at running level M searches breadth-first from its
+/// the throat it is taken through, the same shortcut leaves too few). One
+/// reverse union-find over N's events gives every pore the level, `lasts`,
+/// up to which N keeps it linked. A question at running level M searches breadth-first from its
 /// pore, through pores present before its event, for a pore with lasts > M:
 /// found, linked; run out, trapped, and so is every pore met, for good
 /// (later searches stop on them, so the searches that run out cost O(M)
@@ -233,9 +233,9 @@ class LinkQuery {
   static constexpr I kNever = -1;  // lasts of a pore N never links
   static constexpr I kAlways = std::numeric_limits<I>::max();
 
-  // N's invasion and trapping, and each pore's `lasts`: the running level
-  // of N's event that took it or cut it off (kAlways: neither, kNever:
-  // never linked).
+  // N's events (an invasion, or by_own_level) and trapping, and each pore's
+  // `lasts`: the running level of N's event that took it or cut it off
+  // (kAlways: neither, kNever: never linked).
   void certify(const std::vector<I>& sources, const std::uint8_t* joins,
                const std::uint8_t* defending, const std::uint8_t* reservoir, bool two) {
     InvasionEvents<I> ev;
@@ -270,7 +270,8 @@ class LinkQuery {
     const I none = std::numeric_limits<I>::max();
     std::vector<I> at(g_.n_open, none);
     for (std::size_t p = 0; p < flags_.size(); ++p)
-      if (defending[p] && free_[p] && g_.own_rank[p] != none) at[g_.own_rank[p]] = static_cast<I>(p);
+      if (defending[p] && free_[p] && g_.own_rank[p] != none)
+        at[static_cast<std::size_t>(g_.own_rank[p])] = static_cast<I>(p);
     InvasionEvents<I> ev;
     for (std::size_t r = 0; r < at.size(); ++r) {
       if (at[r] == none) continue;

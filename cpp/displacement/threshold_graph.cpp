@@ -372,7 +372,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
   std::size_t n_ranks = 0;
   for (std::size_t k = 0; k < mm; ++k) n_ranks += entered[keys[k].id];
   g.n_open = n_ranks + cut_arcs.size();
-  std::vector<I> cut_rank(cut_arcs.empty() ? 0 : n_ids, never);
+  std::vector<I> cut_rank(cut_arcs.empty() ? 0 : n_ids, never);  // by arc id, only with cuts
   if (!cut_arcs.empty()) g.cut.assign(g.n_open, 0);
   LevelSplit<I> split(g, tie_rtol);
   I r = 0;
