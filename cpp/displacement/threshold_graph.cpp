@@ -129,7 +129,6 @@ void overflow(ThresholdGraph<I>& g, std::vector<Spilt>& spilt, const std::vector
 struct Link {
   std::int64_t throat;
   std::int64_t a, b;
-  double value;  // the threshold it is ranked by
 };
 
 // Splits the ranked thresholds into levels, given in rank order as runs of
@@ -291,7 +290,7 @@ ThresholdGraph<I> threshold_graph(const std::int64_t* tp, const double* pe, std:
     n0 = keys(0, nt);
   }
   ids.resize(n0 + n1);
-  auto link = [&](std::uint64_t t) { return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], pe[t]}; };
+  auto link = [&](std::uint64_t t) { return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1]}; };
   return rank_links<I>(ids, static_cast<std::size_t>(nt), link, static_cast<std::size_t>(m),
                        tie_rtol, threads);
 }
@@ -316,7 +315,7 @@ ThresholdGraph<I> id_ranked_graph(const std::int64_t* tp, const std::uint8_t* op
   LevelSplit<I> split(g, 0.0);
   if (g.n_open) split.add(0, g.n_open, 0.0);
   auto link = [&](std::uint64_t t) {
-    return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1], 0.0};
+    return Link{static_cast<std::int64_t>(t), tp[2 * t], tp[2 * t + 1]};
   };
   link_adjacency(g, static_cast<std::size_t>(nt), [&](std::size_t k) { return rank_of[k]; }, link,
                  false, true, resolve_threads(threads) > 1 && nt >= 8192);
@@ -334,7 +333,7 @@ ThresholdGraph<I> pore_keyed_graph(const std::int64_t* tp, const std::uint8_t* o
   auto link = [&](std::uint64_t id) {
     const std::uint64_t t = id / 2, s = id % 2;
     const std::int64_t a = tp[2 * t + s], b = tp[2 * t + 1 - s];
-    return Link{static_cast<std::int64_t>(t), a, b, pore_threshold[b]};
+    return Link{static_cast<std::int64_t>(t), a, b};
   };
   auto takes_part = [&](std::int64_t t) {
     return open[t] && !excluded[tp[2 * t]] && !excluded[tp[2 * t + 1]];
